@@ -1,0 +1,170 @@
+// Halfedge connectivity construction and edge splitting for TriangleMesh.
+#include "framework/mesh/triangle_mesh.h"
+
+#include <algorithm>
+#include <cassert>
+#include <numeric>
+
+namespace tailor::mesh {
+
+TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions,
+                           std::vector<std::array<Index, 3>> triangles)
+    : positions_(std::move(positions)), triangles_(std::move(triangles)) {
+  build_connectivity();
+}
+
+void TriangleMesh::build_connectivity() {
+  const Index nh = n_halfedges();
+  const Index nv = n_vertices();
+  opposite_.assign(nh, kInvalid);
+  vertex_halfedge_.assign(nv, kInvalid);
+  is_boundary_vertex_.assign(nv, 0);
+
+  // Sort halfedges by (min vertex, max vertex) to pair twins without hashing:
+  // a counting sort on the smaller endpoint, then a short scan per bucket.
+  std::vector<Index> bucket_start(nv + 1, 0);
+  for (Index h = 0; h < nh; ++h) ++bucket_start[std::min(tail(h), head(h)) + 1];
+  std::partial_sum(bucket_start.begin(), bucket_start.end(), bucket_start.begin());
+  std::vector<Index> order(nh);
+  {
+    std::vector<Index> fill(bucket_start.begin(), bucket_start.end() - 1);
+    for (Index h = 0; h < nh; ++h) order[fill[std::min(tail(h), head(h))]++] = h;
+  }
+  n_edges_ = 0;
+  for (Index v = 0; v < nv; ++v) {
+    const Index b = bucket_start[v], e = bucket_start[v + 1];
+    for (Index i = b; i < e; ++i) {
+      const Index h = order[i];
+      if (opposite_[h] != kInvalid) continue;
+      const Index other = std::max(tail(h), head(h));
+      bool paired = false;
+      for (Index j = i + 1; j < e; ++j) {
+        const Index g = order[j];
+        if (opposite_[g] == kInvalid && std::max(tail(g), head(g)) == other && tail(g) == head(h)) {
+          opposite_[h] = g;
+          opposite_[g] = h;
+          paired = true;
+          break;
+        }
+      }
+      (void)paired;
+      ++n_edges_;
+    }
+  }
+  // Edges counted once per unpaired-or-first halfedge: paired ones were
+  // skipped via the opposite_ check, so n_edges_ is the undirected count.
+  for (Index h = 0; h < nh; ++h) {
+    const Index v = tail(h);
+    if (opposite_[h] == kInvalid) {
+      vertex_halfedge_[v] = h;
+      is_boundary_vertex_[v] = 1;
+    } else if (vertex_halfedge_[v] == kInvalid) {
+      vertex_halfedge_[v] = h;
+    }
+  }
+}
+
+Index TriangleMesh::find_halfedge(Index v, Index u) const {
+  const Index start = vertex_halfedge_[v];
+  if (start == kInvalid) return kInvalid;
+  Index h = start;
+  do {
+    if (head(h) == u) return h;
+    h = rotate_ccw(h);
+  } while (h != kInvalid && h != start);
+  return kInvalid;
+}
+
+Index TriangleMesh::find_edge(Index v, Index u) const {
+  Index h = find_halfedge(v, u);
+  if (h != kInvalid) return h;
+  return find_halfedge(u, v);
+}
+
+Index TriangleMesh::split_edge(Index h) {
+  const Eigen::Vector3d mid = 0.5 * (positions_[tail(h)] + positions_[head(h)]);
+  return split_edge(h, mid);
+}
+
+Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
+  const Index o = opposite_[h];
+  assert(o != kInvalid && "split_edge needs an interior edge");
+  // Face f1 = (a, b, c) with h: a->b;  face f2 = (b, a, d) with o: b->a.
+  const Index f1 = face(h), f2 = face(o);
+  const Index a = tail(h), b = head(h);
+  const Index c = tail(prev(h)), d = tail(prev(o));
+  // Outer halfedges and their twins before the change.
+  const Index h_bc = next(h), h_ca = prev(h);
+  const Index o_ad = next(o), o_db = prev(o);
+  const Index t_bc = opposite_[h_bc], t_ca = opposite_[h_ca];
+  const Index t_ad = opposite_[o_ad], t_db = opposite_[o_db];
+
+  const Index m = n_vertices();
+  positions_.push_back(point);
+  vertex_halfedge_.push_back(kInvalid);
+  is_boundary_vertex_.push_back(0);
+
+  // New faces: f1 = (a, m, c), f3 = (m, b, c), f2 = (b, m, d), f4 = (m, a, d).
+  const Index f3 = n_faces(), f4 = n_faces() + 1;
+  triangles_[f1] = {a, m, c};
+  triangles_[f2] = {b, m, d};
+  triangles_.push_back({m, b, c});
+  triangles_.push_back({m, a, d});
+  opposite_.resize(3 * (f4 + 1), kInvalid);
+  auto he = [](Index f, int i) { return 3 * f + i; };
+  auto link = [&](Index x, Index y) {
+    opposite_[x] = y;
+    if (y != kInvalid) opposite_[y] = x;
+  };
+  // f1: a->m (0), m->c (1), c->a (2);  f3: m->b (0), b->c (1), c->m (2)
+  // f2: b->m (0), m->d (1), d->b (2);  f4: m->a (0), a->d (1), d->m (2)
+  link(he(f1, 0), he(f4, 0));
+  link(he(f1, 1), he(f3, 2));
+  link(he(f1, 2), t_ca);
+  link(he(f3, 0), he(f2, 0));
+  link(he(f3, 1), t_bc);
+  link(he(f2, 1), he(f4, 2));
+  link(he(f2, 2), t_db);
+  link(he(f4, 1), t_ad);
+  n_edges_ += 3;
+
+  // Vertex halfedges: keep boundary ones pointing at outgoing boundary
+  // halfedges; interior ones just need to be valid.
+  vertex_halfedge_[m] = he(f3, 0);
+  auto fix = [&](Index v, Index candidate) {
+    const Index cur = vertex_halfedge_[v];
+    if (cur == kInvalid || face(cur) == f1 || face(cur) == f2) {
+      // The old halfedge may have moved; recompute from a known outgoing one.
+      vertex_halfedge_[v] = candidate;
+    }
+  };
+  // Outgoing halfedges after the split: a: he(f1,0), he(f4,1); b: he(f3,1), he(f2,0);
+  // c: he(f1,2), he(f3,2)... (c->a, c->m); d: he(f2,2), he(f4,2).
+  auto boundary_outgoing = [&](std::initializer_list<Index> hs) {
+    for (Index x : hs)
+      if (opposite_[x] == kInvalid) return x;
+    return *hs.begin();
+  };
+  for (Index v : {a, b, c, d}) {
+    if (is_boundary_vertex_[v]) {
+      // The boundary halfedge of v might have been one of the rewritten ones.
+      const Index cur = vertex_halfedge_[v];
+      if (face(cur) == f1 || face(cur) == f2) {
+        Index cand;
+        if (v == a) cand = boundary_outgoing({he(f1, 0), he(f4, 1)});
+        else if (v == b) cand = boundary_outgoing({he(f3, 1), he(f2, 0)});
+        else if (v == c) cand = boundary_outgoing({he(f1, 2), he(f3, 2)});
+        else cand = boundary_outgoing({he(f2, 2), he(f4, 2)});
+        vertex_halfedge_[v] = cand;
+      }
+    } else {
+      if (v == a) fix(v, he(f1, 0));
+      else if (v == b) fix(v, he(f3, 1));
+      else if (v == c) fix(v, he(f1, 2));
+      else fix(v, he(f2, 2));
+    }
+  }
+  return m;
+}
+
+}  // namespace tailor::mesh

@@ -1,0 +1,111 @@
+// A manifold, consistently oriented triangle mesh with halfedge connectivity.
+//
+// Halfedge h = 3*f + i runs from triangles[f][i] to triangles[f][(i+1)%3].
+// Connectivity is implicit in the triangle array plus an `opposite` table, so
+// it is contiguous and cheap to build. Refinement only appends vertices (edge
+// splits), so vertex ids stored elsewhere (cycles) stay valid.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tailor::mesh {
+
+using Index = std::int32_t;
+inline constexpr Index kInvalid = -1;
+
+class TriangleMesh {
+ public:
+  TriangleMesh() = default;
+  /// Builds connectivity. \pre every edge has at most two faces, used in
+  /// opposite directions, and every vertex has a single fan (checked by
+  /// mesh::check_mesh; here asserted).
+  TriangleMesh(std::vector<Eigen::Vector3d> positions, std::vector<std::array<Index, 3>> triangles);
+
+  Index n_vertices() const { return static_cast<Index>(positions_.size()); }
+  Index n_faces() const { return static_cast<Index>(triangles_.size()); }
+  Index n_halfedges() const { return 3 * n_faces(); }
+  /// Number of undirected edges.
+  Index n_edges() const { return n_edges_; }
+
+  const std::vector<Eigen::Vector3d>& positions() const { return positions_; }
+  const Eigen::Vector3d& position(Index v) const { return positions_[v]; }
+  const std::vector<std::array<Index, 3>>& triangles() const { return triangles_; }
+  const std::array<Index, 3>& triangle(Index f) const { return triangles_[f]; }
+
+  // Halfedge navigation.
+  static Index face(Index h) { return h / 3; }
+  static Index next(Index h) { return h - h % 3 + (h % 3 + 1) % 3; }
+  static Index prev(Index h) { return h - h % 3 + (h % 3 + 2) % 3; }
+  Index tail(Index h) const { return triangles_[h / 3][h % 3]; }
+  Index head(Index h) const { return triangles_[h / 3][(h % 3 + 1) % 3]; }
+  /// The twin halfedge, or kInvalid on a boundary edge.
+  Index opposite(Index h) const { return opposite_[h]; }
+  bool is_boundary_halfedge(Index h) const { return opposite_[h] == kInvalid; }
+
+  /// An outgoing halfedge of v. For a boundary vertex it is the outgoing
+  /// boundary halfedge, so rotating counter-clockwise from it visits the fan.
+  Index vertex_halfedge(Index v) const { return vertex_halfedge_[v]; }
+  bool is_boundary_vertex(Index v) const { return is_boundary_vertex_[v] != 0; }
+  /// Next outgoing halfedge counter-clockwise around tail(h) (faces are
+  /// counter-clockwise seen from outside), or kInvalid at a boundary.
+  Index rotate_ccw(Index h) const { return opposite_[prev(h)]; }
+  /// Next outgoing halfedge clockwise around tail(h), or kInvalid at a boundary.
+  Index rotate_cw(Index h) const {
+    Index o = opposite_[h];
+    return o == kInvalid ? kInvalid : next(o);
+  }
+
+  /// Calls f(u) for each neighbour u of v, counter-clockwise, starting at
+  /// head(vertex_halfedge(v)). A boundary vertex has one neighbour more than
+  /// outgoing halfedges; it is reported last.
+  template <class F>
+  void for_each_neighbor(Index v, F&& f) const;
+
+  /// The outgoing halfedge v -> u, or kInvalid. For boundary vertices the last
+  /// spoke has no outgoing halfedge; then this returns kInvalid too (use
+  /// find_edge_face to locate an edge in either direction).
+  Index find_halfedge(Index v, Index u) const;
+  /// A halfedge of edge {v,u} in either direction, or kInvalid.
+  Index find_edge(Index v, Index u) const;
+
+  double edge_length(Index a, Index b) const { return (positions_[a] - positions_[b]).norm(); }
+
+  /// Splits the interior edge of halfedge h at its midpoint (or at `point`),
+  /// appending one vertex and two faces. Returns the new vertex.
+  /// \pre h is not a boundary halfedge.
+  Index split_edge(Index h);
+  Index split_edge(Index h, const Eigen::Vector3d& point);
+
+ private:
+  void build_connectivity();
+
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<std::array<Index, 3>> triangles_;
+  std::vector<Index> opposite_;
+  std::vector<Index> vertex_halfedge_;
+  std::vector<std::uint8_t> is_boundary_vertex_;
+  Index n_edges_ = 0;
+};
+
+template <class F>
+void TriangleMesh::for_each_neighbor(Index v, F&& f) const {
+  const Index start = vertex_halfedge_[v];
+  if (start == kInvalid) return;
+  Index h = start;
+  while (true) {
+    f(head(h));
+    const Index n = opposite_[prev(h)];
+    if (n == kInvalid) {
+      f(tail(prev(h)));  // the closing boundary spoke
+      return;
+    }
+    h = n;
+    if (h == start) return;
+  }
+}
+
+}  // namespace tailor::mesh

@@ -1,0 +1,298 @@
+// Implementation of the across-a-cut kernel (see across_cut.h).
+#include "framework/pd/across_cut.h"
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+
+#include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "framework/core/error.h"
+#include "framework/pd/dijkstra.h"
+
+namespace tailor::pd {
+
+KernelKind parse_kernel(const std::string& name) {
+  if (name == "reference") return KernelKind::Reference;
+  if (name == "fast") return KernelKind::Fast;
+  throw InvalidInput(fmt::format("unknown kernel '{}' (known: reference, fast)", name));
+}
+
+std::string kernel_name(KernelKind kind) { return kind == KernelKind::Fast ? "fast" : "reference"; }
+
+SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<Index>& gamma,
+                               const std::function<bool(Index)>& is_free,
+                               const std::function<double(Index, Index)>& weight) {
+  SlicedGraph g;
+  const std::size_t k = gamma.size() >= 2 ? gamma.size() - 2 : 0;
+  if (k == 0) throw AlgorithmError("build_sliced_graph: gamma has no interior vertex");
+  // Collect the free component containing t1.
+  std::vector<Index> node_of(m.n_vertices(), mesh::kInvalid);
+  std::vector<Index> stack{gamma[1]};
+  node_of[gamma[1]] = 0;
+  g.node_vertex.push_back(gamma[1]);
+  while (!stack.empty()) {
+    const Index v = stack.back();
+    stack.pop_back();
+    m.for_each_neighbor(v, [&](Index u) {
+      if (node_of[u] == mesh::kInvalid && is_free(u)) {
+        node_of[u] = static_cast<Index>(g.node_vertex.size());
+        g.node_vertex.push_back(u);
+        stack.push_back(u);
+      }
+    });
+  }
+  // Gamma bookkeeping: position along gamma, and each neighbour's side.
+  std::vector<int> pos_of_node(g.node_vertex.size(), -1);
+  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
+    const Index v = gamma[i];
+    if (node_of[v] == mesh::kInvalid)
+      throw AlgorithmError("build_sliced_graph: gamma is not inside one free region");
+    pos_of_node[node_of[v]] = static_cast<int>(i);
+  }
+  // side[i] lists (neighbour, +1 left / -1 right / 0 along gamma) at gamma[i].
+  std::vector<std::vector<std::pair<Index, int>>> side(gamma.size());
+  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
+    const Index t = gamma[i], prev = gamma[i - 1], next = gamma[i + 1];
+    Index h = m.find_halfedge(t, next);
+    if (h == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma is not a path");
+    int s = +1;  // counter-clockwise from next: left side until prev
+    const Index start = h;
+    do {
+      const Index u = m.head(h);
+      if (u == next || u == prev) {
+        side[i].push_back({u, 0});
+        if (u == prev) s = -1;
+      } else {
+        side[i].push_back({u, s});
+      }
+      h = m.rotate_ccw(h);
+    } while (h != mesh::kInvalid && h != start);
+    if (h == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma vertex on a boundary");
+  }
+  auto side_at = [&](int i, Index u) {
+    for (const auto& [w, s] : side[i])
+      if (w == u) return s;
+    return 0;
+  };
+  const Index n_base = static_cast<Index>(g.node_vertex.size());
+  // Right copies get new node ids.
+  std::vector<Index> right_node(gamma.size(), mesh::kInvalid);
+  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
+    right_node[i] = static_cast<Index>(g.node_vertex.size());
+    g.node_vertex.push_back(gamma[i]);
+    g.terminals.push_back({node_of[gamma[i]], right_node[i]});
+  }
+  // Node of the copy of gamma[j] seen from the given side of gamma[j].
+  auto copy = [&](int j, int s) { return s < 0 ? right_node[j] : node_of[gamma[j]]; };
+
+  g.offsets.assign(g.node_vertex.size() + 1, 0);
+  std::vector<std::vector<std::pair<Index, double>>> right_arcs(k);
+  // Arcs of base nodes (non-gamma vertices and the left copies).
+  for (Index node = 0; node < n_base; ++node) {
+    const Index v = g.node_vertex[node];
+    const int pv = pos_of_node[node];
+    m.for_each_neighbor(v, [&](Index u) {
+      const Index un = node_of[u];
+      if (un == mesh::kInvalid) return;
+      const int pu = pos_of_node[un];
+      const double w = weight(v, u);
+      if (pv < 0) {
+        const Index target = pu < 0 ? un : copy(pu, side_at(pu, v));
+        g.arc_target.push_back(target);
+        g.arc_weight.push_back(w);
+        return;
+      }
+      // v is gamma[pv]: which of its copies does the edge (v, u) attach to?
+      const int s = side_at(pv, u);
+      Index target_left, target_right;
+      if (pu < 0) {
+        target_left = target_right = un;
+      } else if (std::abs(pu - pv) == 1 && s == 0) {
+        target_left = copy(pu, +1);
+        target_right = copy(pu, -1);
+      } else {
+        const int su = side_at(pu, v);
+        target_left = target_right = copy(pu, su);
+      }
+      if (s >= 0) {
+        g.arc_target.push_back(target_left);
+        g.arc_weight.push_back(w);
+      }
+      if (s <= 0) right_arcs[pv - 1].push_back({target_right, w});
+    });
+    g.offsets[node + 1] = static_cast<Index>(g.arc_target.size());
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    for (const auto& [t, w] : right_arcs[i]) {
+      g.arc_target.push_back(t);
+      g.arc_weight.push_back(w);
+    }
+    g.offsets[n_base + i + 1] = static_cast<Index>(g.arc_target.size());
+  }
+  return g;
+}
+
+namespace {
+
+std::vector<Index> trace_back(const DijkstraBuffers& d, Index target) {
+  std::vector<Index> path;
+  for (Index v = target; v != mesh::kInvalid; v = d.pred(v)) path.push_back(v);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+AcrossCutResult make_result(const SlicedGraph& g, int terminal, double length,
+                            const std::vector<Index>& node_path) {
+  AcrossCutResult r;
+  r.found = true;
+  r.length = length;
+  r.terminal = terminal;
+  // node_path runs from the left copy to the right copy; drop the last (same vertex).
+  for (std::size_t i = 0; i + 1 < node_path.size(); ++i) r.cycle.push_back(g.node_vertex[node_path[i]]);
+  return r;
+}
+
+}  // namespace
+
+AcrossCutResult shortest_across_cut_reference(const SlicedGraph& g) {
+  AcrossCutResult best;
+  DijkstraBuffers d;
+  std::int64_t settled = 0;
+  for (std::size_t i = 0; i < g.terminals.size(); ++i) {
+    const auto [s, t] = g.terminals[i];
+    d.reset(g.n_nodes());
+    d.relax(s, 0.0, mesh::kInvalid);
+    for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+      d.settle(v);
+      if (v == t) break;
+      for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a)
+        d.relax(g.arc_target[a], d.dist(v) + g.arc_weight[a], v);
+    }
+    settled += d.n_settled;
+    if (d.settled(t) && (!best.found || d.dist(t) < best.length))
+      best = make_result(g, static_cast<int>(i), d.dist(t), trace_back(d, t));
+  }
+  best.searches = static_cast<std::int64_t>(g.terminals.size());
+  best.settled = settled;
+  return best;
+}
+
+AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
+  struct Best {
+    double length = DijkstraBuffers::kInf;
+    int terminal = -1;
+    std::vector<Index> path;
+  };
+  std::mutex mutex;
+  Best best;
+  std::atomic<double> best_length{DijkstraBuffers::kInf};
+  std::atomic<std::int64_t> settled{0}, searches{0};
+  // Beats (length, index) lexicographically?
+  auto beats = [](double len, int i, double blen, int bi) { return len < blen || (len == blen && i < bi); };
+
+  struct Buffers {
+    DijkstraBuffers fwd, bwd;
+  };
+  tbb::enumerable_thread_specific<Buffers> buffers;
+  const int k = static_cast<int>(g.terminals.size());
+  // Visit terminals from the middle of gamma outwards: the middle tends to
+  // give a good first bound. The order does not affect the result.
+  std::vector<int> order(k);
+  for (int i = 0; i < k; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return std::abs(2 * a - k) < std::abs(2 * b - k); });
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, k, 1), [&](const tbb::blocked_range<int>& range) {
+    Buffers& buf = buffers.local();
+    for (int idx = range.begin(); idx != range.end(); ++idx) {
+      const int i = order[idx];
+      const auto [s, t] = g.terminals[i];
+      DijkstraBuffers& f = buf.fwd;
+      DijkstraBuffers& b = buf.bwd;
+      f.reset(g.n_nodes());
+      b.reset(g.n_nodes());
+      f.relax(s, 0.0, mesh::kInvalid);
+      b.relax(t, 0.0, mesh::kInvalid);
+      double mu = DijkstraBuffers::kInf;
+      Index meet_f = mesh::kInvalid, meet_b = mesh::kInvalid;  // arc meet_f -> meet_b
+      searches.fetch_add(1, std::memory_order_relaxed);
+      bool pruned = false;
+      while (true) {
+        f.prune_top();
+        b.prune_top();
+        const double kf = f.top_key(), kb = b.top_key();
+        if (kf + kb >= mu) break;  // the best meeting is final
+        // Prune against the global best (ties resolved by index).
+        {
+          const double bl = best_length.load(std::memory_order_relaxed);
+          if (kf + kb > bl) {
+            pruned = true;
+            break;
+          }
+          if (kf + kb == bl) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!beats(kf + kb, i, best.length, best.terminal)) {
+              pruned = true;
+              break;
+            }
+          }
+        }
+        if (kf == DijkstraBuffers::kInf && kb == DijkstraBuffers::kInf) break;
+        const bool forward = kf <= kb;
+        DijkstraBuffers& me = forward ? f : b;
+        DijkstraBuffers& other = forward ? b : f;
+        const Index v = me.pop();
+        if (v == mesh::kInvalid) break;
+        me.settle(v);
+        const double dv = me.dist(v);
+        for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a) {
+          const Index u = g.arc_target[a];
+          const double du = dv + g.arc_weight[a];
+          me.relax(u, du, v);
+          const double ou = other.dist(u);
+          if (ou < DijkstraBuffers::kInf && du + ou < mu) {
+            mu = du + ou;
+            meet_f = forward ? v : u;
+            meet_b = forward ? u : v;
+          }
+        }
+      }
+      settled.fetch_add(f.n_settled + b.n_settled, std::memory_order_relaxed);
+      if (pruned || meet_f == mesh::kInvalid) continue;
+      // Path: s .. meet_f (forward tree), then meet_b .. t (backward tree).
+      std::vector<Index> path = trace_back(f, meet_f);
+      for (Index v = meet_b; v != mesh::kInvalid; v = b.pred(v)) path.push_back(v);
+      // mu as the plain sum along the path keeps lengths comparable with the
+      // reference (same summation order).
+      double len = 0;
+      for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+        const Index x = path[j], y = path[j + 1];
+        double w = DijkstraBuffers::kInf;
+        for (Index a = g.offsets[x]; a < g.offsets[x + 1]; ++a)
+          if (g.arc_target[a] == y) w = std::min(w, g.arc_weight[a]);
+        len += w;
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      if (beats(len, i, best.length, best.terminal)) {
+        best.length = len;
+        best.terminal = i;
+        best.path = std::move(path);
+        best_length.store(len, std::memory_order_relaxed);
+      }
+    }
+  });
+  AcrossCutResult r;
+  if (best.terminal >= 0) r = make_result(g, best.terminal, best.length, best.path);
+  r.searches = searches.load();
+  r.settled = settled.load();
+  return r;
+}
+
+AcrossCutResult shortest_across_cut(const SlicedGraph& g, KernelKind kind) {
+  return kind == KernelKind::Fast ? shortest_across_cut_fast(g) : shortest_across_cut_reference(g);
+}
+
+}  // namespace tailor::pd

@@ -1,0 +1,341 @@
+// Cut system computation (see cut_system.h).
+//
+// Why tree-cotree works here: for a spanning tree T of a closed surface and a
+// non-tree edge e, the fundamental cycle loop(e) separates the surface iff
+// the dual edge e* is a bridge of the dual graph restricted to non-tree edges
+// (the faces on one side are joined to the rest only through e). Capping the
+// boundaries with cones makes the cut surface closed without changing which
+// loops separate it. Loops are closed in the shortest-path tree of the free
+// (interior) vertices only, so they never touch a boundary.
+#include "framework/pd/cut_system.h"
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "framework/core/error.h"
+#include "framework/pd/dijkstra.h"
+#include "framework/topology/topology.h"
+
+namespace tailor::pd {
+namespace {
+
+struct CappedMesh {
+  TriangleMesh mesh;
+  Index n_original = 0;  // vertices >= this are cone apexes
+};
+
+CappedMesh cap_boundaries(const TriangleMesh& m) {
+  std::vector<Eigen::Vector3d> positions = m.positions();
+  std::vector<std::array<Index, 3>> tris = m.triangles();
+  for (const auto& loop : topology::boundary_loops(m)) {
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    for (Index v : loop) center += m.position(v);
+    const Index cone = static_cast<Index>(positions.size());
+    positions.push_back(center / static_cast<double>(loop.size()));
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Index a = loop[i], b = loop[(i + 1) % loop.size()];
+      tris.push_back({b, a, cone});  // boundary halfedge a->b is matched by b->a
+    }
+  }
+  CappedMesh c;
+  c.n_original = m.n_vertices();
+  c.mesh = TriangleMesh(std::move(positions), std::move(tris));
+  return c;
+}
+
+// Bridges of an undirected multigraph (iterative Tarjan; edges by id).
+std::vector<char> find_bridges(Index n_nodes, const std::vector<std::pair<Index, Index>>& edges) {
+  std::vector<Index> deg(n_nodes + 1, 0);
+  for (const auto& [a, b] : edges) {
+    ++deg[a + 1];
+    ++deg[b + 1];
+  }
+  for (Index i = 0; i < n_nodes; ++i) deg[i + 1] += deg[i];
+  std::vector<std::pair<Index, Index>> adj(deg[n_nodes]);  // (neighbour, edge id)
+  {
+    std::vector<Index> fill(deg.begin(), deg.end() - 1);
+    for (Index e = 0; e < static_cast<Index>(edges.size()); ++e) {
+      adj[fill[edges[e].first]++] = {edges[e].second, e};
+      adj[fill[edges[e].second]++] = {edges[e].first, e};
+    }
+  }
+  std::vector<char> bridge(edges.size(), 0);
+  std::vector<Index> disc(n_nodes, -1), low(n_nodes, 0);
+  struct Frame {
+    Index node, parent_edge, next;
+  };
+  std::vector<Frame> stack;
+  Index time = 0;
+  for (Index root = 0; root < n_nodes; ++root) {
+    if (disc[root] >= 0) continue;
+    disc[root] = low[root] = time++;
+    stack.push_back({root, -1, deg[root]});
+    while (!stack.empty()) {
+      Frame& fr = stack.back();
+      if (fr.next < deg[fr.node + 1]) {
+        const auto [u, e] = adj[fr.next++];
+        if (e == fr.parent_edge) continue;
+        if (disc[u] < 0) {
+          disc[u] = low[u] = time++;
+          stack.push_back({u, e, deg[u]});
+        } else {
+          low[fr.node] = std::min(low[fr.node], disc[u]);
+        }
+      } else {
+        const Index v = fr.node, pe = fr.parent_edge;
+        stack.pop_back();
+        if (!stack.empty()) {
+          const Index p = stack.back().node;
+          low[p] = std::min(low[p], low[v]);
+          if (low[v] > disc[p]) bridge[pe] = 1;
+        }
+      }
+    }
+  }
+  return bridge;
+}
+
+struct LoopCandidate {
+  double length = DijkstraBuffers::kInf;
+  std::vector<Index> cycle;
+};
+
+// Best non-separating tree-cotree loop rooted at r. `bound` prunes the
+// search (a loop through r shorter than bound stays within bound/2 of r).
+LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, Index root,
+                                  double bound, DijkstraBuffers& d, std::vector<double>* dist_out) {
+  const TriangleMesh& m = cm.mesh;
+  const int level = lm.n_levels() - 1;
+  const TriangleMesh& top = lm.top();
+  auto is_free = [&](Index v) { return v < cm.n_original && !top.is_boundary_vertex(v); };
+  const Index n = m.n_vertices();
+  d.reset(n);
+  d.relax(root, 0.0, mesh::kInvalid);
+  std::vector<Index> parent(n, -2);  // -2: not in tree yet
+  std::vector<Index> settled_order;
+  for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+    d.settle(v);
+    const double dv = d.dist(v);
+    if (dv > bound / 2 && !dist_out) break;
+    parent[v] = d.pred(v);
+    settled_order.push_back(v);
+    m.for_each_neighbor(v, [&](Index u) {
+      if (!d.settled(u) && is_free(u)) d.relax(u, dv + lm.weight(level, v, u), v);
+    });
+  }
+  if (dist_out) {
+    dist_out->assign(n, DijkstraBuffers::kInf);
+    for (Index v : settled_order) (*dist_out)[v] = d.dist(v);
+  }
+  // Extend to a spanning tree by BFS over all edges (non-free vertices and
+  // unsettled free ones hang below the shortest-path tree).
+  std::vector<Index> queue = settled_order;
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    const Index v = queue[qi];
+    m.for_each_neighbor(v, [&](Index u) {
+      if (parent[u] == -2) {
+        parent[u] = v;
+        queue.push_back(u);
+      }
+    });
+  }
+  // Dual graph of non-tree edges.
+  std::vector<std::pair<Index, Index>> dual_edges;
+  std::vector<Index> dual_halfedge;
+  for (Index h = 0; h < m.n_halfedges(); ++h) {
+    const Index o = m.opposite(h);
+    if (o < h) continue;
+    const Index a = m.tail(h), b = m.head(h);
+    if (parent[a] == b || parent[b] == a) continue;
+    dual_edges.push_back({TriangleMesh::face(h), TriangleMesh::face(o)});
+    dual_halfedge.push_back(h);
+  }
+  const std::vector<char> bridge = find_bridges(m.n_faces(), dual_edges);
+  LoopCandidate best;
+  Index best_a = mesh::kInvalid, best_b = mesh::kInvalid;
+  for (std::size_t e = 0; e < dual_edges.size(); ++e) {
+    if (bridge[e]) continue;
+    const Index h = dual_halfedge[e];
+    const Index a = m.tail(h), b = m.head(h);
+    if (!d.settled(a) || !d.settled(b) || !is_free(a) || !is_free(b)) continue;
+    const double len = d.dist(a) + d.dist(b) + lm.weight(level, a, b);
+    if (len < best.length || (len == best.length && std::minmax(a, b) < std::minmax(best_a, best_b))) {
+      best.length = len;
+      best_a = a;
+      best_b = b;
+    }
+  }
+  if (best_a == mesh::kInvalid) return best;
+  // Loop: a -> LCA <- b, closed by edge (b, a).
+  std::vector<Index> pa, pb;
+  for (Index v = best_a; v != mesh::kInvalid; v = d.pred(v)) pa.push_back(v);
+  for (Index v = best_b; v != mesh::kInvalid; v = d.pred(v)) pb.push_back(v);
+  while (pa.size() >= 2 && pb.size() >= 2 && pa[pa.size() - 2] == pb[pb.size() - 2]) {
+    pa.pop_back();
+    pb.pop_back();
+  }
+  // Now pa.back() == pb.back() == LCA.
+  std::vector<Index> cycle(pa.begin(), pa.end());
+  for (auto it = pb.rbegin() + 1; it != pb.rend(); ++it) cycle.push_back(*it);
+  best.cycle = std::move(cycle);
+  return best;
+}
+
+bool is_connected_after_cut(const TriangleMesh& m, const std::vector<std::pair<Index, Index>>& edges) {
+  CutResult c = cut_along_edges(m, edges);
+  int count = 0;
+  face_components(c.mesh, &count);
+  return count == 1;
+}
+
+}  // namespace
+
+int refine_boundary_full(LayeredMesh& lm) {
+  return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; });
+}
+
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm, const CutSystemOptions& options) {
+  const TriangleMesh& top = lm.top();
+  const CappedMesh cm = cap_boundaries(top);
+  std::vector<Index> free_vertices;
+  for (Index v = 0; v < top.n_vertices(); ++v)
+    if (!top.is_boundary_vertex(v)) free_vertices.push_back(v);
+  if (free_vertices.empty()) return {};
+  DijkstraBuffers d;
+  LoopCandidate best;
+  const int n_roots = options.roots <= 0 ? static_cast<int>(free_vertices.size())
+                                         : std::min<int>(options.roots, free_vertices.size());
+  // Farthest-point sampling of roots: each root's distances update the
+  // nearest-root distance of every vertex; the next root maximises it.
+  std::vector<double> nearest(cm.mesh.n_vertices(), DijkstraBuffers::kInf);
+  Index root = free_vertices.front();
+  for (int k = 0; k < n_roots; ++k) {
+    std::vector<double> dist;
+    const bool sampling = options.roots > 0 && k + 1 < n_roots;
+    LoopCandidate c = best_loop_from_root(lm, cm, root, best.length, d, sampling ? &dist : nullptr);
+    if (c.length < best.length) best = std::move(c);
+    if (options.roots <= 0) {
+      if (k + 1 < n_roots) root = free_vertices[k + 1];
+      continue;
+    }
+    if (!sampling) break;
+    Index far = mesh::kInvalid;
+    double far_d = -1;
+    for (Index v : free_vertices) {
+      nearest[v] = std::min(nearest[v], dist[v]);
+      if (nearest[v] > far_d && nearest[v] < DijkstraBuffers::kInf) {
+        far_d = nearest[v];
+        far = v;
+      }
+    }
+    if (far == mesh::kInvalid || far_d <= 0) break;
+    root = far;
+  }
+  return best.cycle;
+}
+
+std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
+                                                   const CutSystemOptions& options) {
+  std::vector<std::vector<Index>> cycles;
+  if (lm.n_levels() == 1) {
+    lm.push_cut({});
+  }
+  refine_boundary_full(lm);
+  for (int i = 0; i < genus; ++i) {
+    std::vector<Index> cycle = shortest_nonseparating_cycle(lm, options);
+    if (cycle.size() < 3)
+      throw AlgorithmError(fmt::format("cut system: no non-separating cycle found for handle {} of {}",
+                                       i + 1, genus));
+    const auto edges = edges_of(cycle, true);
+    if (!is_connected_after_cut(lm.top(), edges))
+      throw AlgorithmError("cut system: the traced loop separates the surface (tree-cotree check failed)");
+    std::vector<Index> base_cycle;
+    for (Index v : cycle) base_cycle.push_back(lm.to_base(lm.n_levels() - 1, v));
+    lm.cut_top(edges);
+    refine_boundary_full(lm);
+    cycles.push_back(std::move(base_cycle));
+  }
+  return cycles;
+}
+
+void apply_given_cut_system(LayeredMesh& lm, int genus, int boundaries,
+                            const std::vector<std::vector<Index>>& loops) {
+  const TriangleMesh& base = lm.base();
+  if (static_cast<int>(loops.size()) != genus)
+    throw InvalidInput(fmt::format("--loops: {} loops given, but the surface has genus {} and needs "
+                                   "exactly {} disjoint non-separating loops",
+                                   loops.size(), genus, genus));
+  std::vector<int> owner(base.n_vertices(), -1);
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const auto& loop = loops[i];
+    if (loop.size() < 3)
+      throw InvalidInput(fmt::format("--loops: loop {} has {} vertices (at least 3 needed)", i, loop.size()));
+    for (std::size_t j = 0; j < loop.size(); ++j) {
+      const Index v = loop[j];
+      if (v < 0 || v >= base.n_vertices())
+        throw InvalidInput(fmt::format("--loops: loop {} uses vertex {}, out of range 0..{}", i, v,
+                                       base.n_vertices() - 1));
+      if (owner[v] == static_cast<int>(i))
+        throw InvalidInput(fmt::format("--loops: loop {} is not simple (vertex {} repeats)", i, v));
+      if (owner[v] >= 0)
+        throw InvalidInput(fmt::format("--loops: loops {} and {} are not disjoint (both use vertex {})",
+                                       owner[v], i, v));
+      if (base.is_boundary_vertex(v))
+        throw InvalidInput(fmt::format("--loops: loop {} touches the mesh boundary at vertex {}", i, v));
+      owner[v] = static_cast<int>(i);
+    }
+    for (std::size_t j = 0; j < loop.size(); ++j)
+      if (base.find_edge(loop[j], loop[(j + 1) % loop.size()]) == mesh::kInvalid)
+        throw InvalidInput(fmt::format("--loops: loop {} is not along mesh edges ({} and {} are not adjacent)",
+                                       i, loop[j], loop[(j + 1) % loop.size()]));
+  }
+  std::vector<std::pair<Index, Index>> edges;
+  for (const auto& loop : loops) {
+    const auto e = edges_of(loop, true);
+    edges.insert(edges.end(), e.begin(), e.end());
+  }
+  if (lm.n_levels() == 1) lm.push_cut({});
+  lm.cut_top(edges);
+  int components = 0;
+  face_components(lm.top(), &components);
+  const topology::Topology t = topology::compute_topology(lm.top());
+  if (components != 1)
+    throw InvalidInput("--loops: the loops are separating (cutting along them disconnects the surface)");
+  if (t.type.boundaries != 2 * genus + boundaries || t.euler_characteristic != 2 - 2 * genus - boundaries)
+    throw InvalidInput(fmt::format("--loops: cutting along the loops does not leave a genus-0 surface "
+                                   "with {} boundaries (got {} boundaries)",
+                                   2 * genus + boundaries, t.type.boundaries));
+  refine_boundary_full(lm);
+}
+
+std::vector<std::vector<Index>> read_loops_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ReadError(fmt::format("{}: cannot open loops file", path));
+  std::vector<std::vector<Index>> loops;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    for (char& c : line)
+      if (c == ',' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream tokens(line);
+    std::vector<Index> loop;
+    std::string tok;
+    while (tokens >> tok) {
+      long long value = 0;
+      auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), value);
+      if (ec != std::errc() || ptr != tok.data() + tok.size() || value < 0 || value > (1LL << 31) - 1)
+        throw ReadError(fmt::format("{}:{}: '{}' is not a vertex id", path, line_no, tok));
+      loop.push_back(static_cast<Index>(value));
+    }
+    if (!loop.empty()) loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+}  // namespace tailor::pd

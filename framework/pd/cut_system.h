@@ -1,0 +1,46 @@
+// The initial cut system (paper §2.2): g disjoint non-separating cycles whose
+// removal leaves a genus-0 surface with 2g+b boundaries. Found by repeated
+// shortest non-separating cycle (tree-cotree loops from several roots, with
+// boundaries capped by virtual cone vertices that paths may not use) and
+// cutting along it; or taken from user-given loops.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/pd/layered_mesh.h"
+
+namespace tailor::pd {
+
+struct CutSystemOptions {
+  /// Tree-cotree roots tried per cycle (farthest-point samples); 0 = every
+  /// free vertex (the exact shortest non-separating cycle; slow).
+  int roots = 4;
+};
+
+/// Finds a short simple non-separating cycle among the interior vertices of
+/// the top level of `mesh` (top-level ids), or an empty vector if the top
+/// level has genus 0.
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& mesh, const CutSystemOptions& options);
+
+/// Computes g cycles on a mesh whose top level is level 0 or level 1; on
+/// return level 1 exists and is the input cut along all of them (refined so
+/// that its boundary is a full subcomplex). Returns the cycles in base ids.
+std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& mesh, int genus,
+                                                   const CutSystemOptions& options);
+
+/// Uses given loops (base ids) as the cut system: checks that they are simple
+/// closed edge loops, pairwise disjoint, off the boundary, g of them, and
+/// jointly non-separating (cutting leaves a connected genus-0 surface).
+/// \throw InvalidInput naming the first violated condition.
+void apply_given_cut_system(LayeredMesh& mesh, int genus, int boundaries,
+                            const std::vector<std::vector<Index>>& loops);
+
+/// Reads loops from a text file: one loop per line, vertex ids separated by
+/// spaces or commas ('#' starts a comment). \throw ReadError.
+std::vector<std::vector<Index>> read_loops_file(const std::string& path);
+
+/// Splits every interior edge of the top level joining two boundary vertices.
+int refine_boundary_full(LayeredMesh& mesh);
+
+}  // namespace tailor::pd

@@ -1,0 +1,126 @@
+// Output folder of a decomposition (see decomposition_io.h).
+#include "framework/pd/decomposition_io.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
+#include "framework/io/colors.h"
+#include "framework/io/write_mesh.h"
+
+namespace tailor::pd {
+
+namespace fs = std::filesystem;
+
+nlohmann::json boundary_ref_to_json(const BoundaryRef& r) {
+  if (r.is_cycle()) return {{"cycle", r.cycle}, {"side", r.side}};
+  return {{"boundary", r.boundary}};
+}
+
+BoundaryRef boundary_ref_from_json(const nlohmann::json& j) {
+  BoundaryRef r;
+  if (j.contains("cycle")) {
+    r.cycle = j.at("cycle").get<int>();
+    r.side = j.at("side").get<int>();
+  } else {
+    r.boundary = j.at("boundary").get<int>();
+  }
+  return r;
+}
+
+nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string& mesh_file,
+                                     const nlohmann::json& extra) {
+  nlohmann::json j;
+  j["format"] = "tailor-decomposition";
+  j["version"] = 1;
+  j["mesh"] = mesh_file;
+  j["vertices"] = dec.positions.size();
+  j["faces"] = dec.triangles.size();
+  j["genus"] = dec.genus;
+  j["boundaries"] = dec.boundaries;
+  j["criterion"] = dec.criterion;
+  j["cycles"] = dec.cycles;
+  j["cycle_costs"] = dec.cycle_costs;
+  j["total_cost"] = dec.total_cost;
+  nlohmann::json pants = nlohmann::json::array();
+  for (const auto& p : dec.pants) {
+    nlohmann::json slots = nlohmann::json::array();
+    for (const auto& s : p.slots) slots.push_back(boundary_ref_to_json(s));
+    pants.push_back({{"slots", slots}});
+  }
+  j["pants"] = pants;
+  j["refined_vertices"] = dec.refined_vertices();
+  j["input_vertices"] = dec.input_vertices;
+  nlohmann::json timings = nlohmann::json::object();
+  double total = 0;
+  for (const auto& [phase, s] : dec.timings) {
+    timings[phase] = s;
+    total += s;
+  }
+  timings["total"] = total;
+  j["timings"] = timings;
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  return j;
+}
+
+void write_decomposition_folder(const std::string& dir, const Decomposition& dec, const nlohmann::json& extra) {
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  if (fs::exists(target)) {
+    const bool ok = fs::is_directory(target) &&
+                    (fs::is_empty(target) || fs::exists(target / "decomposition.json"));
+    if (!ok)
+      throw InvalidInput(fmt::format("{}: exists and is not a previous tailor output folder; refusing to "
+                                     "overwrite it",
+                                     dir));
+  }
+  fs::path parent = target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  const fs::path tmp = parent / fmt::format(".{}.partial-{}", target.filename().string(), getpid());
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  try {
+    io::write_off((tmp / "mesh.off").string(), dec.positions, dec.triangles);
+    std::vector<std::array<std::uint8_t, 3>> colors;
+    colors.reserve(dec.face_patch.size());
+    for (int p : dec.face_patch) colors.push_back(io::distinct_color(p));
+    io::write_ply((tmp / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch, &colors);
+    io::write_polylines_obj((tmp / "cycles.obj").string(), dec.positions, dec.cycles);
+    io::write_text_atomically((tmp / "decomposition.json").string(),
+                              decomposition_to_json(dec, "mesh.off", extra).dump(1) + "\n");
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(tmp, target);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+DecompositionFile read_decomposition_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ReadError(fmt::format("{}: cannot open", path));
+  DecompositionFile f;
+  try {
+    f.json = nlohmann::json::parse(in);
+    const fs::path mesh_rel = f.json.at("mesh").get<std::string>();
+    f.mesh_path = (fs::path(path).parent_path() / mesh_rel).string();
+    f.cycles = f.json.at("cycles").get<std::vector<std::vector<Index>>>();
+    if (f.json.contains("pants"))
+      for (const auto& p : f.json.at("pants")) {
+        Pants pants;
+        const auto& slots = p.contains("slots") ? p.at("slots") : p;
+        if (slots.size() != 3) throw ReadError(fmt::format("{}: a pants does not have 3 slots", path));
+        for (int k = 0; k < 3; ++k) pants.slots[k] = boundary_ref_from_json(slots[k]);
+        f.pants.push_back(pants);
+      }
+  } catch (const nlohmann::json::exception& e) {
+    throw ReadError(fmt::format("{}: not a valid decomposition file ({})", path, e.what()));
+  }
+  return f;
+}
+
+}  // namespace tailor::pd

@@ -1,0 +1,411 @@
+// Initial pants decomposition (see initial_decomposition.h).
+//
+// Work happens on a LayeredMesh: level 0 is the input (refined as needed),
+// level 1 the input cut along all cycles so far, so every region boundary is
+// an honest mesh boundary; level 2 is the current region cut further along
+// the connecting paths of §2.3 (an annulus). After each cut the new boundary
+// is made a full subcomplex by edge splits (DESIGN.md §4), so interior
+// vertices always span a copy of the region and traced cycles stay disjoint.
+#include "framework/pd/initial_decomposition.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "framework/core/error.h"
+#include "framework/pd/wall_paths.h"
+#include "framework/topology/topology.h"
+
+namespace tailor::pd {
+
+Pairing parse_pairing(const std::string& name) {
+  if (name == "order") return Pairing::Order;
+  if (name == "cheapest") return Pairing::Cheapest;
+  throw InvalidInput(fmt::format("unknown pairing '{}' (known: order, cheapest)", name));
+}
+
+bool InitialDecompositionOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (cut_system.roots < 0) return fail("cut-system roots must be >= 0 (0 = all vertices)");
+  if (pairing_candidates < 0) return fail("pairing candidates must be >= 0 (0 = all pairs)");
+  return true;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Says which cycle side or original boundary a boundary loop of a cut level is.
+class LoopIdentifier {
+ public:
+  LoopIdentifier(const std::vector<std::vector<Index>>& original_boundaries, Index n_base) {
+    ensure(n_base);
+    for (std::size_t k = 0; k < original_boundaries.size(); ++k)
+      for (Index v : original_boundaries[k]) boundary_of_[v] = static_cast<int>(k);
+  }
+  void add_cycle(const std::vector<Index>& cycle) {
+    const int c = static_cast<int>(cycles_.size());
+    cycles_.push_back(cycle);
+    for (std::size_t p = 0; p < cycle.size(); ++p) {
+      ensure(cycle[p] + 1);
+      cycle_of_[cycle[p]] = c;
+      pos_[cycle[p]] = static_cast<int>(p);
+    }
+  }
+  const std::vector<std::vector<Index>>& cycles() const { return cycles_; }
+  /// Identifies a loop given by base ids of two consecutive vertices.
+  BoundaryRef identify(Index b0, Index b1) const {
+    BoundaryRef r;
+    if (b0 < static_cast<Index>(boundary_of_.size()) && boundary_of_[b0] >= 0) {
+      r.boundary = boundary_of_[b0];
+      return r;
+    }
+    if (b0 >= static_cast<Index>(cycle_of_.size()) || cycle_of_[b0] < 0) return r;  // unknown
+    const int c = cycle_of_[b0];
+    const auto& cyc = cycles_[c];
+    const std::size_t n = cyc.size(), p = static_cast<std::size_t>(pos_[b0]);
+    r.cycle = c;
+    if (cyc[(p + 1) % n] == b1) r.side = +1;
+    else if (cyc[(p + n - 1) % n] == b1) r.side = -1;
+    else throw AlgorithmError("loop identification: boundary loop does not follow its cycle");
+    return r;
+  }
+
+ private:
+  void ensure(Index n) {
+    if (static_cast<Index>(cycle_of_.size()) < n) {
+      cycle_of_.resize(n, -1);
+      pos_.resize(n, -1);
+      boundary_of_.resize(n, -1);
+    }
+  }
+  std::vector<int> cycle_of_, pos_, boundary_of_;
+  std::vector<std::vector<Index>> cycles_;
+};
+
+struct LevelLoop {
+  std::vector<Index> vertices;  // level ids, in boundary-halfedge order
+  BoundaryRef ref;
+  int component = -1;
+};
+
+std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const LoopIdentifier& id,
+                                      const std::vector<int>& face_comp) {
+  const TriangleMesh& m = lm.level(level);
+  std::vector<LevelLoop> out;
+  for (auto& verts : topology::boundary_loops(m)) {
+    LevelLoop l;
+    const Index h = m.find_halfedge(verts[0], verts[1]);
+    l.component = face_comp[TriangleMesh::face(h)];
+    l.ref = id.identify(lm.to_base(level, verts[0]), lm.to_base(level, verts[1]));
+    l.vertices = std::move(verts);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+struct TraceResult {
+  std::vector<Index> cycle;  // level-1 ids
+  double length = 0;
+  std::int64_t searches = 0, settled = 0;
+};
+
+// Shortest cycle homotopic to w_i o w_j inside the region bounded by
+// `region_loops` (level-1 vertex lists), via paper §2.3. Leaves the mesh with
+// two levels (refined).
+TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops,
+                                  int i, int j, KernelKind kernel) {
+  DijkstraBuffers d;
+  const int n_loops = static_cast<int>(region_loops.size());
+  // Level-1 vertex -> index of its region loop.
+  std::vector<int> loop_of(lm.level(1).n_vertices(), -1);
+  for (int k = 0; k < n_loops; ++k)
+    for (Index v : region_loops[k]) loop_of[v] = k;
+  auto loop_of_level1 = [&](Index v) { return v < static_cast<Index>(loop_of.size()) ? loop_of[v] : -1; };
+  {
+    const TriangleMesh& m1 = lm.level(1);
+    auto free1 = [&](Index v) { return !m1.is_boundary_vertex(v); };
+    auto target = [&](Index v) { return loop_of_level1(v) == j; };
+    const std::vector<Index> p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
+    if (p1.empty()) throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
+    lm.push_cut(edges_of(p1, false));
+  }
+  refine_boundary_full(lm);
+  // Level-2 loops of the region, each with the set of region loops it contains.
+  auto region_level2_loops = [&]() {
+    std::vector<std::pair<std::vector<Index>, std::set<int>>> out;
+    for (auto& verts : topology::boundary_loops(lm.level(2))) {
+      std::set<int> members;
+      for (Index v : verts) {
+        const int k = loop_of_level1(lm.to_parent(2, v));
+        if (k >= 0) members.insert(k);
+      }
+      if (!members.empty()) out.push_back({std::move(verts), std::move(members)});
+    }
+    return out;
+  };
+  // Connect the other boundaries by a tree of shortest paths (Prim-like).
+  while (true) {
+    auto loops = region_level2_loops();
+    if (loops.size() == 2) break;
+    if (loops.size() < 2) throw AlgorithmError("homotopic cycle: region lost a boundary");
+    int src = -1, best_member = n_loops;
+    for (int k = 0; k < static_cast<int>(loops.size()); ++k) {
+      if (loops[k].second.count(i)) continue;
+      const int m = *loops[k].second.begin();
+      if (m < best_member) {
+        best_member = m;
+        src = k;
+      }
+    }
+    std::vector<char> is_target(lm.level(2).n_vertices(), 0);
+    for (int k = 0; k < static_cast<int>(loops.size()); ++k)
+      if (k != src && !loops[k].second.count(i))
+        for (Index v : loops[k].first) is_target[v] = 1;
+    const TriangleMesh& m2 = lm.level(2);
+    const std::vector<Index> path = shortest_wall_path(
+        lm, 2, loops[src].first, [&](Index v) { return !m2.is_boundary_vertex(v); },
+        [&](Index v) { return is_target[v] != 0; }, d);
+    if (path.empty()) throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
+    lm.cut_top(edges_of(path, false));
+    refine_boundary_full(lm);
+  }
+  auto loops = region_level2_loops();
+  const int a_loop = loops[0].second.count(i) ? 0 : 1;
+  const TriangleMesh& m2 = lm.level(2);
+  std::vector<char> is_b(m2.n_vertices(), 0);
+  for (Index v : loops[1 - a_loop].first) is_b[v] = 1;
+  auto free2 = [&](Index v) { return !m2.is_boundary_vertex(v); };
+  const std::vector<Index> gamma = shortest_wall_path(
+      lm, 2, loops[a_loop].first, free2, [&](Index v) { return is_b[v] != 0; }, d);
+  if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
+  const SlicedGraph graph = build_sliced_graph(
+      m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
+  const AcrossCutResult kr = shortest_across_cut(graph, kernel);
+  if (!kr.found || kr.cycle.size() < 3) throw AlgorithmError("homotopic cycle: kernel found no cycle");
+  TraceResult r;
+  for (Index v : kr.cycle) r.cycle.push_back(lm.to_parent(2, v));
+  r.length = kr.length;
+  r.searches = kr.searches;
+  r.settled = kr.settled;
+  lm.pop();
+  return r;
+}
+
+// Distances between region boundaries (first-hit connecting-path costs) for
+// choosing candidate pairs.
+std::vector<std::pair<int, int>> candidate_pairs(const LayeredMesh& lm,
+                                                 const std::vector<std::vector<Index>>& loops, int k) {
+  const int n = static_cast<int>(loops.size());
+  std::vector<std::pair<int, int>> pairs;
+  if (k <= 0 || k >= n - 1) {
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) pairs.push_back({a, b});
+    return pairs;
+  }
+  const TriangleMesh& m = lm.level(1);
+  std::vector<int> loop_of(m.n_vertices(), -1);
+  for (int a = 0; a < n; ++a)
+    for (Index v : loops[a]) loop_of[v] = a;
+  std::set<std::pair<int, int>> chosen;
+  DijkstraBuffers d;
+  for (int a = 0; a < n; ++a) {
+    // One multi-source search from loop a; record the first hit of each other loop.
+    d.reset(m.n_vertices());
+    for (Index v : loops[a]) d.relax(v, 0.0, mesh::kInvalid);
+    std::vector<std::pair<double, int>> hits;
+    std::vector<char> hit(n, 0);
+    hit[a] = 1;
+    for (Index v; (v = d.pop()) != mesh::kInvalid && static_cast<int>(hits.size()) < k;) {
+      d.settle(v);
+      const int lv = loop_of[v];
+      if (lv >= 0 && lv != a) {
+        if (!hit[lv]) {
+          hit[lv] = 1;
+          hits.push_back({d.dist(v), lv});
+        }
+        continue;
+      }
+      if (lv == a || !m.is_boundary_vertex(v)) {
+        const double dv = d.dist(v);
+        m.for_each_neighbor(v, [&](Index u) {
+          if (!d.settled(u) && (loop_of[u] >= 0 || !m.is_boundary_vertex(u)))
+            d.relax(u, dv + lm.weight(1, v, u), v);
+        });
+      }
+    }
+    for (const auto& [dist, b] : hits) chosen.insert({std::min(a, b), std::max(a, b)});
+  }
+  pairs.assign(chosen.begin(), chosen.end());
+  return pairs;
+}
+
+}  // namespace
+
+Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::Criterion& criterion,
+                                    const InitialDecompositionOptions& options,
+                                    InitialDecompositionStats* stats) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput(why);
+  auto progress = [&](const std::string& s) {
+    if (options.progress) options.progress(s);
+  };
+  const topology::Topology topo = topology::compute_topology(input);
+  const topology::SurfaceType type = topo.type;
+  if (!type.admits_pants_decomposition()) throw InvalidInput(type.why_no_decomposition());
+
+  Decomposition dec;
+  dec.genus = type.genus;
+  dec.boundaries = type.boundaries;
+  dec.boundary_loops = topo.boundary_loops;
+  dec.input_vertices = input.n_vertices();
+  dec.criterion = criterion.name();
+
+  LayeredMesh lm(input, &criterion);
+  LoopIdentifier ident(topo.boundary_loops, input.n_vertices());
+
+  // 1. Cut system.
+  auto t0 = Clock::now();
+  if (!options.given_loops.empty() || type.genus == 0) {
+    if (type.genus > 0) {
+      apply_given_cut_system(lm, type.genus, type.boundaries, options.given_loops);
+      for (const auto& c : options.given_loops) ident.add_cycle(c);
+    } else {
+      if (!options.given_loops.empty())
+        throw InvalidInput("--loops: a genus-0 surface needs no loops");
+      lm.push_cut({});
+      refine_boundary_full(lm);
+    }
+  } else {
+    progress(fmt::format("cut system: {} non-separating cycles", type.genus));
+    for (const auto& c : compute_cut_system(lm, type.genus, options.cut_system)) ident.add_cycle(c);
+  }
+  dec.timings.push_back({"cut_system", seconds_since(t0)});
+
+  // 2. Algorithm 1: boundaries W in a fixed order: both sides of each cut
+  // cycle, then the original boundaries.
+  auto t1 = Clock::now();
+  std::vector<BoundaryRef> W;
+  for (int c = 0; c < type.genus; ++c) {
+    W.push_back({c, +1, -1});
+    W.push_back({c, -1, -1});
+  }
+  for (int b = 0; b < type.boundaries; ++b) W.push_back({-1, 0, b});
+  std::int64_t searches = 0, settled = 0;
+  const int n_steps = static_cast<int>(W.size()) - 3;
+  for (int step = 0; static_cast<int>(W.size()) > 3; ++step) {
+    int comps = 0;
+    const std::vector<int> face_comp = face_components(lm.level(1), &comps);
+    const std::vector<LevelLoop> all = loops_of_level(lm, 1, ident, face_comp);
+    std::vector<std::vector<Index>> region_loops;
+    for (const BoundaryRef& w : W) {
+      const auto it = std::find_if(all.begin(), all.end(), [&](const LevelLoop& l) { return l.ref == w; });
+      if (it == all.end()) throw AlgorithmError("initial decomposition: a region boundary was lost");
+      region_loops.push_back(it->vertices);
+    }
+    int bi = 0, bj = 1;
+    TraceResult tr;
+    if (options.pairing == Pairing::Order) {
+      tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel);
+    } else {
+      const auto pairs = candidate_pairs(lm, region_loops, options.pairing_candidates);
+      std::mutex mutex;
+      double best = DijkstraBuffers::kInf;
+      std::size_t best_k = pairs.size();
+      std::unique_ptr<LayeredMesh> best_mesh;
+      TraceResult best_tr;
+      tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t k) {
+        auto copy = std::make_unique<LayeredMesh>(lm);
+        TraceResult r = trace_homotopic_cycle(*copy, region_loops, pairs[k].first, pairs[k].second,
+                                              options.kernel);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (r.length < best || (r.length == best && k < best_k)) {
+          best = r.length;
+          best_k = k;
+          best_mesh = std::move(copy);
+          best_tr = std::move(r);
+        }
+      });
+      bi = pairs[best_k].first;
+      bj = pairs[best_k].second;
+      lm = std::move(*best_mesh);
+      tr = std::move(best_tr);
+    }
+    searches += tr.searches;
+    settled += tr.settled;
+    // Cut along the new cycle and make its two sides full subcomplexes.
+    std::vector<Index> base_cycle;
+    for (Index v : tr.cycle) base_cycle.push_back(lm.to_base(1, v));
+    lm.cut_top(edges_of(tr.cycle, true));
+    refine_boundary_full(lm);
+    const int c = static_cast<int>(ident.cycles().size());
+    ident.add_cycle(base_cycle);
+    // Which side of the new cycle faces the pants (the side of w_i)?
+    const std::vector<int> comp_after = face_components(lm.level(1), &comps);
+    const std::vector<LevelLoop> after = loops_of_level(lm, 1, ident, comp_after);
+    int pants_comp = -1;
+    for (const auto& l : after)
+      if (l.ref == W[bi]) pants_comp = l.component;
+    BoundaryRef pants_side, region_side;
+    for (const auto& l : after)
+      if (l.ref.cycle == c) (l.component == pants_comp ? pants_side : region_side) = l.ref;
+    if (pants_side.cycle != c || region_side.cycle != c)
+      throw AlgorithmError("initial decomposition: the new cycle does not separate a pants");
+    dec.pants.push_back({{W[bi], W[bj], pants_side}});
+    W.erase(W.begin() + bj);
+    W.erase(W.begin() + bi);
+    W.push_back(region_side);
+    progress(fmt::format("pants {}/{}: cycle {} ({} vertices, cost {:.6g})", step + 1, n_steps + 1, c,
+                         base_cycle.size(), tr.length));
+  }
+  dec.pants.push_back({{W[0], W[1], W[2]}});
+  dec.timings.push_back({"pants_cycles", seconds_since(t1)});
+
+  // 3. Outputs: the refined mesh, cycles and costs, and the patch of every face.
+  auto t2 = Clock::now();
+  dec.positions = lm.base().positions();
+  dec.triangles = lm.base().triangles();
+  dec.cycles = ident.cycles();
+  dec.total_cost = 0;
+  for (const auto& cyc : dec.cycles) {
+    dec.cycle_costs.push_back(criterion.cycle_cost(dec.positions, cyc));
+    dec.total_cost += dec.cycle_costs.back();
+  }
+  int comps = 0;
+  const std::vector<int> face_comp = face_components(lm.level(1), &comps);
+  if (comps != static_cast<int>(dec.pants.size()))
+    throw AlgorithmError(fmt::format("initial decomposition: {} patches for {} pants", comps, dec.pants.size()));
+  std::map<std::set<BoundaryRef>, int> pants_of_slots;
+  for (std::size_t p = 0; p < dec.pants.size(); ++p)
+    pants_of_slots[{dec.pants[p].slots.begin(), dec.pants[p].slots.end()}] = static_cast<int>(p);
+  std::vector<std::set<BoundaryRef>> comp_slots(comps);
+  for (const auto& l : loops_of_level(lm, 1, ident, face_comp)) comp_slots[l.component].insert(l.ref);
+  std::vector<int> pants_of_comp(comps, -1);
+  for (int k = 0; k < comps; ++k) {
+    const auto it = pants_of_slots.find(comp_slots[k]);
+    if (it == pants_of_slots.end()) throw AlgorithmError("initial decomposition: a patch is not a recorded pants");
+    pants_of_comp[k] = it->second;
+  }
+  dec.face_patch.resize(face_comp.size());
+  for (std::size_t f = 0; f < face_comp.size(); ++f) dec.face_patch[f] = pants_of_comp[face_comp[f]];
+  dec.timings.push_back({"labeling", seconds_since(t2)});
+  if (stats) {
+    stats->kernel_searches = searches;
+    stats->kernel_settled = settled;
+    stats->refinement_splits = lm.splits();
+  }
+  return dec;
+}
+
+}  // namespace tailor::pd

@@ -1,0 +1,100 @@
+// A stack of meshes, each the one below cut open along some edges: level 0 is
+// the (refined) input mesh, level 1 the input cut along the decomposition's
+// cycles, level 2 a region cut further along temporary paths. All levels keep
+// the same faces and corner order, so one halfedge id names the same edge at
+// every level and an edge split is applied to all levels at once.
+#pragma once
+
+#include <vector>
+
+#include "framework/core/criterion.h"
+#include "framework/pd/cut_mesh.h"
+
+namespace tailor::pd {
+
+class LayeredMesh {
+ public:
+  explicit LayeredMesh(TriangleMesh base, criteria::Criterion* criterion = nullptr);
+
+  int n_levels() const { return static_cast<int>(levels_.size()); }
+  const TriangleMesh& level(int k) const { return levels_[k].mesh; }
+  const TriangleMesh& top() const { return levels_.back().mesh; }
+  const TriangleMesh& base() const { return levels_.front().mesh; }
+  /// Vertex of level k-1 that vertex v of level k comes from (k >= 1).
+  Index to_parent(int k, Index v) const { return levels_[k].to_parent[v]; }
+  /// Base vertex of vertex v of level k.
+  Index to_base(int k, Index v) const;
+
+  /// Pushes the top level cut along the given edges (top-level vertex pairs).
+  void push_cut(const std::vector<std::pair<Index, Index>>& edges);
+  /// Replaces the top level by itself cut along the given edges.
+  void cut_top(const std::vector<std::pair<Index, Index>>& edges);
+  void pop();
+
+  /// Splits the interior edge of top-level halfedge h at every level.
+  /// Returns the new top-level vertex.
+  Index split_edge(Index h);
+
+  /// Splits every interior edge of the top level whose two endpoints are
+  /// boundary vertices or satisfy `is_wall` (top-level ids), except edges
+  /// for which `is_wall_edge` holds, so that the walls become a full
+  /// subcomplex: afterwards the non-wall vertices span a subcomplex
+  /// homotopy-equivalent to the surface minus the walls. Only vertices in
+  /// `candidates` (and all vertices if empty) are scanned. Returns the number
+  /// of splits.
+  template <class IsWall, class IsWallEdge>
+  int make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge,
+                      const std::vector<Index>& candidates = {});
+
+  /// Edge weight of top-level edge (a, b) under the criterion.
+  double weight(int k, Index a, Index b) const {
+    const TriangleMesh& m = levels_[k].mesh;
+    return criterion_->edge_weight(m.position(a), m.position(b), to_base(k, a), to_base(k, b));
+  }
+  const criteria::Criterion& criterion() const { return *criterion_; }
+  int splits() const { return splits_; }
+
+ private:
+  struct Level {
+    TriangleMesh mesh;
+    std::vector<Index> to_parent;
+  };
+  std::vector<Level> levels_;
+  criteria::Criterion* criterion_;
+  int splits_ = 0;
+};
+
+template <class IsWall, class IsWallEdge>
+int LayeredMesh::make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge,
+                                 const std::vector<Index>& candidates) {
+  const TriangleMesh& m = top();
+  auto wall = [&](Index v) { return m.is_boundary_vertex(v) || is_wall(v); };
+  std::vector<std::pair<Index, Index>> to_split;
+  auto scan = [&](Index v) {
+    if (!wall(v)) return;
+    m.for_each_neighbor(v, [&](Index u) {
+      if (u > v && wall(u) && !is_wall_edge(v, u)) {
+        const Index h = m.find_edge(v, u);
+        if (!m.is_boundary_halfedge(h) && !m.is_boundary_halfedge(m.opposite(h)))
+          to_split.emplace_back(v, u);
+      }
+    });
+  };
+  if (candidates.empty()) {
+    for (Index v = 0; v < m.n_vertices(); ++v) scan(v);
+  } else {
+    for (Index v : candidates) {
+      scan(v);
+      m.for_each_neighbor(v, [&](Index u) { scan(u); });
+    }
+    std::sort(to_split.begin(), to_split.end());
+    to_split.erase(std::unique(to_split.begin(), to_split.end()), to_split.end());
+  }
+  for (const auto& [a, b] : to_split) {
+    const Index h = top().find_edge(a, b);
+    if (h != mesh::kInvalid) split_edge(h);
+  }
+  return static_cast<int>(to_split.size());
+}
+
+}  // namespace tailor::pd

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs every build, test and analysis dependency of Tailor from Debian
+# packages. Idempotent: apt-get skips what is already installed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config clang-format
+  libeigen3-dev libtbb-dev libceres-dev libhdf5-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev
+  python3 python3-h5py python3-numpy python3-matplotlib
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}"
+echo "install-deps: all Tailor dependencies are installed"

@@ -1,0 +1,55 @@
+// Implementation of the shared test helpers.
+#include "test_support.h"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+namespace tailor::testing {
+
+std::optional<std::filesystem::path> shared_models_dir() {
+  if (const char* env = std::getenv("TAILOR_MODELS")) {
+    std::filesystem::path p(env);
+    if (std::filesystem::exists(p / "MANIFEST.tsv")) return p;
+  }
+  const std::filesystem::path p = std::filesystem::path(TAILOR_SOURCE_DIR) / ".." / "shared" / "models";
+  if (std::filesystem::exists(p / "MANIFEST.tsv")) return std::filesystem::canonical(p);
+  return std::nullopt;
+}
+
+std::filesystem::path scratch_dir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string id = name;
+  if (info) id = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
+  for (char& c : id)
+    if (c == '/') c = '_';
+  std::filesystem::path dir = std::filesystem::path(TAILOR_TEST_TMP) / id;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+CommandResult run_cli(const std::string& args) {
+  CommandResult result;
+  const std::string command = std::string(TAILOR_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+}  // namespace tailor::testing

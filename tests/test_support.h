@@ -1,0 +1,28 @@
+// Shared helpers for the GoogleTest suite: where the shared model folder is,
+// scratch directories, and running the `tailor` CLI.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace tailor::testing {
+
+/// The folder of real test meshes (../shared/models next to the repository,
+/// or $TAILOR_MODELS), or nullopt when it is absent (a user's clone).
+std::optional<std::filesystem::path> shared_models_dir();
+
+/// A fresh, empty scratch directory unique to the calling test.
+std::filesystem::path scratch_dir(const std::string& name);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr, interleaved
+};
+/// Runs `tailor <args>` and captures its output.
+CommandResult run_cli(const std::string& args);
+
+/// Writes text to a file (creating parent folders).
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace tailor::testing
