@@ -25,7 +25,7 @@ struct DecomposeOptions {
   std::string criterion = "length";
   std::string search = "none";
   std::string kernel = "fast";
-  std::string pairing = "order";
+  std::string pairing = "nearest";
   int pairing_candidates = 3;
   int cut_roots = 4;
   std::string loops_file;
@@ -115,7 +115,7 @@ Runner add_decompose_command(CLI::App& app) {
   sub->add_option("--kernel", o->kernel, "Shortest-path-across-a-cut kernel: fast | reference")
       ->capture_default_str();
   sub->add_option("--pairing", o->pairing,
-                  "Which two boundaries Algorithm 1 joins next: order (fixed order, for consistency) | "
+                  "Which two boundaries Algorithm 1 joins next: nearest (smallest estimated new cycle, balanced) | order (fixed order, for consistency) | "
                   "cheapest (the pair whose new cycle is cheapest)")
       ->capture_default_str();
   sub->add_option("--pairing-candidates", o->pairing_candidates,

@@ -1,13 +1,13 @@
 // Benchmarks of the mesh readers: a torus grid of ~10K, ~100K and ~1M
 // vertices is written once as binary PLY and ASCII OFF into a temporary
 // folder, then read_ply and read_off are timed on each.
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 
@@ -94,7 +94,11 @@ void BM_ReadPlyBinary(benchmark::State& state) {
   }
   report(state, soup);
 }
-BENCHMARK(BM_ReadPlyBinary)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadPlyBinary)
+    ->Arg(10'000)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ReadOffAscii(benchmark::State& state) {
   const std::string path = files().get(state.range(0), ".off");
@@ -105,6 +109,10 @@ void BM_ReadOffAscii(benchmark::State& state) {
   }
   report(state, soup);
 }
-BENCHMARK(BM_ReadOffAscii)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadOffAscii)
+    ->Arg(10'000)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

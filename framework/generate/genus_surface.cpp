@@ -70,13 +70,20 @@ int ring_position(int a, int b) {
   return 7 * d + (b + d);
 }
 
+// Inverse of ring_position: the grid offset at position p of ring d.
+std::pair<int, int> ring_offset(int d, int p) {
+  if (p < d) return {d, p};
+  if (p < 3 * d) return {2 * d - p, d};
+  if (p < 5 * d) return {-d, 4 * d - p};
+  if (p < 7 * d) return {p - 6 * d, -d};
+  return {d, p - 8 * d};
+}
+
 // Grid offsets of the boundary loop of the hole (Chebyshev ring k), in ring
 // order.
 std::vector<std::pair<int, int>> hole_loop(int k) {
   std::vector<std::pair<int, int>> loop(8 * static_cast<std::size_t>(k));
-  for (int a = -k; a <= k; ++a)
-    for (int b = -k; b <= k; ++b)
-      if (std::max(std::abs(a), std::abs(b)) == k) loop[ring_position(a, b)] = {a, b};
+  for (int p = 0; p < 8 * k; ++p) loop[p] = ring_offset(k, p);
   return loop;
 }
 
@@ -88,7 +95,6 @@ struct Layout {
   int fillet = 0;     // Chebyshev rings k .. k + fillet - 1 form the fillet
   int outer = 0;      // Chebyshev distance where the hole's grid warp ends
   int m = 0;          // intermediate vertex rings per tube
-  double neck = 0.0;  // radius of the circular mid-tube cross-section
   std::int64_t vertices = 0;
 };
 
@@ -110,9 +116,9 @@ struct Warped {
 Warped warp(const Layout& L, int a, int b) {
   const int d = std::max(std::abs(a), std::abs(b));
   if (d >= L.outer) return {Eigen::Vector2d(a, b), 0.0};
-  const double fillet = kFillet / L.cell;                // fillet radius, cells
-  const double arc = kRingStep * (d - L.k);              // profile arc length, cells
-  const double phi = fillet > 0.0 ? arc / fillet : kPi;  // angle along the fillet
+  const double fillet = kFillet / L.cell;    // fillet radius, cells
+  const double arc = kRingStep * (d - L.k);  // profile arc length, cells
+  const double phi = arc / fillet;           // angle along the fillet
   double radius = kRingStep * L.k, lift = 0.0;
   if (phi < kPi / 2) {
     radius += fillet * (1.0 - std::cos(phi));
@@ -151,18 +157,20 @@ Layout make_layout(int nu, int nw, int genus) {
   };
   set_rings(std::max(1, static_cast<int>(std::lround(kHoleRadius / kRingStep / L.cell))));
   while (L.k > 1 && (L.outer > nw / 2 - 1 || L.outer > nu / 4 - 1)) set_rings(L.k - 1);
+  L.outer = std::min({L.outer, nw / 2, nu / 4});  // keeps the warp zones disjoint
   if (genus > 1) {
-    const int n = 8 * L.k;
-    std::vector<Eigen::Vector3d> loop;
-    for (const auto& [a, b] : hole_loop(L.k)) loop.push_back(hole_point(L, a, b));
-    double perimeter = 0.0, radius = 0.0, length = 0.0;
-    for (int q = 0; q < n; ++q) {
-      perimeter += (loop[(q + 1) % n] - loop[q]).norm();
-      radius += loop[q].tail<2>().norm();
-      length += 2.0 * (kSpacing / 2.0 - loop[q].x());
+    // Tube rings about one loop edge apart, from a sample of the loop.
+    const int n = 8 * L.k, samples = std::min(n, 32);
+    double edge = 0.0, length = 0.0;
+    for (int i = 0; i < samples; ++i) {
+      const int q = static_cast<int>(static_cast<std::int64_t>(i) * n / samples);
+      const auto [a0, b0] = ring_offset(L.k, q);
+      const auto [a1, b1] = ring_offset(L.k, (q + 1) % n);
+      const Eigen::Vector3d p = hole_point(L, a0, b0);
+      edge += (hole_point(L, a1, b1) - p).norm();
+      length += 2.0 * (kSpacing / 2.0 - p.x());
     }
-    L.neck = radius / n;
-    L.m = std::max(1, static_cast<int>(std::lround(length / perimeter)) - 1);
+    L.m = std::max(1, static_cast<int>(std::lround(length / edge)) - 1);
   }
   const std::int64_t G = genus;
   const std::int64_t removed = (2 * L.k - 1) * (2 * L.k - 1);
@@ -171,26 +179,38 @@ Layout make_layout(int nu, int nw, int genus) {
 }
 
 // The grid closest to the target vertex count among grids with near-square
-// cells (aspect within 15%; the minimum grid may be less square).
+// cells (aspect within 15%; the minimum grid may be less square). Holes and
+// tubes change the count by a few percent only, so only grids near the plain
+// torus estimate are tried.
 Layout choose_layout(int genus, std::int64_t target) {
+  const double cells_per_torus = static_cast<double>(target) / genus;
+  const double nu_estimate = std::sqrt(cells_per_torus * 2.0 * kPi / kPeriodW);
+  const int nu_lo = std::max(kMinNu, 2 * static_cast<int>(std::floor(0.35 * nu_estimate)));
+  const int nu_hi = std::max(nu_lo, 2 * static_cast<int>(std::ceil(0.65 * nu_estimate)));
   Layout best;
   double best_score = 0.0;
-  for (int nu = kMinNu;; nu += 2) {
-    const double square_nw = nu * kPeriodW / (2.0 * kPi);
-    const int lo = std::max(kMinNw, 2 * static_cast<int>(std::floor(0.42 * square_nw)));
-    const int hi = std::max(kMinNw, 2 * static_cast<int>(std::ceil(0.58 * square_nw)));
-    for (int nw = lo; nw <= hi; nw += 2) {
-      const double aspect = std::abs(std::log(nw / square_nw));
-      if (aspect > 0.15 && nw != kMinNw) continue;
-      const Layout L = make_layout(nu, nw, genus);
-      const double score =
-          std::abs(static_cast<double>(L.vertices - target)) / target + 0.25 * aspect;
-      if (best.nu == 0 || score < best_score) {
-        best = L;
-        best_score = score;
-      }
+  const auto consider = [&](int nu, int nw, double square_nw) {
+    const double aspect = std::abs(std::log(nw / square_nw));
+    if (aspect > 0.15 && nw != kMinNw) return;
+    const Layout L = make_layout(nu, nw, genus);
+    const double score =
+        std::abs(static_cast<double>(L.vertices - target)) / target + 0.25 * aspect;
+    if (best.nu == 0 || score < best_score) {
+      best = L;
+      best_score = score;
     }
-    if (static_cast<double>(genus) * nu * lo > 1.5 * target) break;
+  };
+  for (int nu = nu_lo; nu <= nu_hi; nu += 2) {
+    const double square_nw = nu * kPeriodW / (2.0 * kPi);
+    const int nw_square = std::max(kMinNw, 2 * static_cast<int>(std::lround(square_nw / 2.0)));
+    // Each row of cells adds genus * nu vertices: try the row count nearest
+    // the target and its neighbours.
+    const Layout L = make_layout(nu, nw_square, genus);
+    const double rows =
+        static_cast<double>(target - L.vertices) / (static_cast<double>(genus) * nu);
+    const int nw_fit = nw_square + 2 * static_cast<int>(std::lround(rows / 2.0));
+    for (int nw : {nw_square, nw_fit - 2, nw_fit, nw_fit + 2})
+      if (nw >= kMinNw) consider(nu, nw, square_nw);
   }
   return best;
 }
@@ -223,7 +243,11 @@ class Builder {
       cos_v_[j] = std::cos(v);
       sin_v_[j] = std::sin(v);
     }
-    if (genus > 1) loop_ = hole_loop(L.k);
+    if (genus > 1) {
+      loop_ = hole_loop(L.k);
+      for (const auto& [a, b] : loop_) neck_ += hole_point(L, a, b).tail<2>().norm();
+      neck_ /= static_cast<double>(loop_.size());
+    }
     const std::int64_t faces = 2 * (L.vertices - 2 + 2 * std::int64_t{genus});
     out_.positions.reserve(static_cast<std::size_t>(L.vertices));
     out_.triangles.reserve(static_cast<std::size_t>(faces));
@@ -240,9 +264,9 @@ class Builder {
   }
 
  private:
-  // Offsets of grid index (i, j) of torus t from the centre of its hole
-  // facing +x (at u = 0) and facing -x (at u = pi); nullopt-like flags when
-  // the torus has no such hole.
+  // Offsets of grid index (i, j) of torus t from the centres of its holes
+  // facing +x (at u = 0) and facing -x (at u = pi), and which of the two
+  // holes torus t has.
   struct HoleOffsets {
     bool plus = false, minus = false;
     int a_plus = 0, a_minus = 0, b = 0;
@@ -295,10 +319,10 @@ class Builder {
         const Index d = id[static_cast<std::size_t>(i) * nw + j1];
         if (a < 0 || b < 0 || c < 0 || d < 0) continue;  // inside a hole
         const HoleOffsets h = offsets(t, i, j);
-        const auto near = [&](int off) {
+        const auto near_hole = [&](int off) {
           return off >= -L_.outer - 1 && off <= L_.outer && h.b >= -L_.outer - 1 && h.b <= L_.outer;
         };
-        const bool in_warp = (h.plus && near(h.a_plus)) || (h.minus && near(h.a_minus));
+        const bool in_warp = (h.plus && near_hole(h.a_plus)) || (h.minus && near_hole(h.a_minus));
         add_quad(a, b, c, d, (i + j) % 2 == 0, in_warp);
       }
     }
@@ -330,7 +354,7 @@ class Builder {
           const Eigen::Vector3d& pb = out_.positions[ring_b[q]];
           Eigen::Vector3d p = (1.0 - s) * pa + s * pb;
           const double angle = 2.0 * kPi * q / n;
-          const Eigen::Vector2d circle(L_.neck * std::cos(angle), L_.neck * std::sin(angle));
+          const Eigen::Vector2d circle(neck_ * std::cos(angle), neck_ * std::sin(angle));
           p.tail<2>() = (1.0 - blend) * p.tail<2>() + blend * circle;
           ring_next[q] = static_cast<Index>(out_.positions.size());
           out_.positions.push_back(p);
@@ -371,6 +395,7 @@ class Builder {
   const int genus_;
   std::vector<double> cos_u_, sin_u_, cos_v_, sin_v_;
   std::vector<std::pair<int, int>> loop_;
+  double neck_ = 0.0;  // radius of the circular mid-tube cross-section
   GeneratedSurface out_;
 };
 

@@ -17,10 +17,11 @@ namespace tailor::generate {
 struct GenusSurfaceOptions {
   /// Number of handles, 1..64.
   int genus = 3;
-  /// About this many vertices, 1000..2'000'000. The result is within a few
-  /// percent of it, except that every handle needs a minimum resolution of
-  /// about 140 vertices (a 16 x 8 torus grid plus its tube), so tiny targets
-  /// with a large genus give more vertices (e.g. ~3.4K for genus 24).
+  /// About this many vertices, 1000..2'000'000; the result is within a few
+  /// percent of it (grids have integer sizes). Every
+  /// handle needs a minimum resolution of about 165 vertices (a 20 x 8 torus
+  /// grid plus its tube), so tiny targets with a large genus give more
+  /// vertices: ~4K for genus 24 and ~10.6K for genus 64.
   std::int64_t target_vertices = 10000;
 
   /// True when the options can be used; otherwise false, and *why (when not
@@ -35,17 +36,22 @@ struct GeneratedSurface {
 };
 
 /// A closed, connected, manifold, outward-oriented triangle mesh of exactly
-/// genus options.genus (Euler characteristic 2 - 2G) with about
-/// options.target_vertices vertices and near-isotropic triangles (minimum
-/// angles mostly near 45 degrees). The output depends only on the options.
+/// genus options.genus (Euler characteristic 2 - 2G), free of
+/// self-intersections, with about options.target_vertices vertices and
+/// well-shaped triangles (minimum angles mostly 40-45 degrees, none below
+/// about 25). Linear time; the output depends only on the options.
 ///
 /// Construction: torus i (major radius 3, minor radius 1, axis z) is centred
-/// at x = (i - (G-1)/2) * 9.25 and meshed by a conformal (u, w) grid, so its
+/// at x = (i - (G-1)/2) * 9.5 and meshed by a conformal (u, w) grid, so its
 /// cells are near-square everywhere; each quad is split into two triangles
-/// with a checkerboard diagonal. Consecutive tori lose a 2k x 2k block of
-/// cells where their outer equators face each other, and the two square hole
-/// loops (mirror images) are joined by rings of quads whose cross-section
-/// blends from the square loop to a circle at mid-tube and back.
+/// with a checkerboard diagonal. Where neighbouring tori face each other (their
+/// outer equators) a round hole of radius ~0.7 is cut: the square rings of
+/// grid vertices around the hole are warped into circles (blending back to
+/// the grid further out), and the innermost rings are lifted towards the
+/// neighbour to form a quarter-circle fillet of radius 0.3. The two mirror-
+/// image hole loops are joined by a tube of quad rings whose cross-section
+/// is a circle at mid-tube. Near holes and in tubes each quad takes the
+/// diagonal with the larger minimum angle.
 ///
 /// \throw tailor::InvalidInput when the options are invalid (message from
 /// is_valid).

@@ -1,13 +1,13 @@
 // Implementation of the atomic file writers (temporary file + rename).
 #include "framework/io/atomic_file.h"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 #include <vector>
 
 namespace tailor::io {

@@ -21,12 +21,24 @@ std::array<std::uint8_t, 3> distinct_color(int label) {
   const double p = v * (1 - s), q = v * (1 - s * frac), t = v * (1 - s * (1 - frac));
   double r = 0, g = 0, b = 0;
   switch (sector) {
-    case 0: r = v, g = t, b = p; break;
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    default: r = v, g = p, b = q; break;
+    case 0:
+      r = v, g = t, b = p;
+      break;
+    case 1:
+      r = q, g = v, b = p;
+      break;
+    case 2:
+      r = p, g = v, b = t;
+      break;
+    case 3:
+      r = p, g = q, b = v;
+      break;
+    case 4:
+      r = t, g = p, b = v;
+      break;
+    default:
+      r = v, g = p, b = q;
+      break;
   }
   auto byte = [](double x) { return static_cast<std::uint8_t>(std::lround(x * 255.0)); };
   return {byte(r), byte(g), byte(b)};

@@ -43,7 +43,8 @@ mesh::PolygonSoup read_mesh(const std::string& path) {
   if (ext == ".ply") return read_ply(path);
   if (ext == ".stl") return read_stl(path);
 
-  const std::string data = detail::load_file(path);
+  const detail::FileBuffer file = detail::load_file(path);
+  const std::string_view data = file.view();
   std::string_view text = data;
   if (std::all_of(text.begin(), text.end(), detail::is_space)) detail::fail(path, "empty file");
   text.remove_prefix(detail::bom_length(text));
@@ -53,7 +54,7 @@ mesh::PolygonSoup read_mesh(const std::string& path) {
   const std::string_view first_token =
       head.substr(0, std::min(head.find_first_of(" \t\r\n\v\f#"), head.size()));
 
-  if (head.substr(0, 4) == "ply\n" || head.substr(0, 5) == "ply\r\n")
+  if (text.substr(0, 4) == "ply\n" || text.substr(0, 5) == "ply\r\n")
     return detail::parse_ply(path, data);
   // OFF files may start with '#' comments.
   detail::TextCursor off_cursor(text.substr(0, 1 << 16), /*hash_comments=*/true);

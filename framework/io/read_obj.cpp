@@ -53,8 +53,9 @@ mesh::PolygonSoup parse_obj(const std::string& path, std::string_view data) {
 
   mesh::PolygonSoup soup;
   soup.source = path;
-  // A vertex line takes at least 8 bytes ("v 0 0 0\n"): cap the guess.
-  soup.points.reserve(data.size() / 64);
+  // A guess (typical files have ~60 bytes per vertex, faces included) that
+  // needs no trust in the content; vectors grow past it as needed.
+  reserve_large(soup.points, data.size() / 64);
 
   std::string joined;  // only used for lines continued with '\'
   std::vector<std::int64_t> face;
@@ -65,7 +66,8 @@ mesh::PolygonSoup parse_obj(const std::string& path, std::string_view data) {
     // Cut the next logical line, joining '\' continuations.
     ++line_no;
     const std::int64_t first_line = line_no;
-    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* nl =
+        static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* line_end = nl ? nl : end;
     std::string_view line(p, static_cast<std::size_t>(line_end - p));
     p = nl ? nl + 1 : end;
@@ -142,9 +144,8 @@ mesh::PolygonSoup parse_obj(const std::string& path, std::string_view data) {
                                 [nv](std::int64_t i) { return i >= nv; });
   if (bad != soup.face_vertices.end()) {
     const auto at = bad - soup.face_vertices.begin();
-    const auto f =
-        std::upper_bound(soup.face_offsets.begin(), soup.face_offsets.end(), at) -
-        soup.face_offsets.begin() - 1;
+    const auto f = std::upper_bound(soup.face_offsets.begin(), soup.face_offsets.end(), at) -
+                   soup.face_offsets.begin() - 1;
     fail(path, fmt::format("face {} uses vertex index {} but there are only {} vertices (out of "
                            "range)",
                            f, *bad + 1, nv));
@@ -155,8 +156,8 @@ mesh::PolygonSoup parse_obj(const std::string& path, std::string_view data) {
 }  // namespace detail
 
 mesh::PolygonSoup read_obj(const std::string& path) {
-  const std::string data = detail::load_file(path);
-  return detail::parse_obj(path, data);
+  const detail::FileBuffer file = detail::load_file(path);
+  return detail::parse_obj(path, file.view());
 }
 
 }  // namespace tailor::io

@@ -14,11 +14,11 @@ namespace {
 
 struct OffHeader {
   bool ok = false;
-  bool has_extras = false;  // ST, C or N prefix: extra per-vertex values
   bool unsupported = false;  // 4OFF / nOFF (not 3D)
 };
 
-/// Recognizes "[ST][C][N][4][n]OFF".
+/// Recognizes "[ST][C][N][4][n]OFF". The extra per-vertex values of the ST,
+/// C and N variants need no count: each vertex line is read up to its end.
 OffHeader parse_off_keyword(std::string_view t) {
   OffHeader h;
   std::size_t i = 0;
@@ -31,7 +31,6 @@ OffHeader parse_off_keyword(std::string_view t) {
   }
   if (t.substr(i) != "OFF") return h;
   h.ok = true;
-  h.has_extras = i > 0;
   return h;
 }
 
@@ -51,8 +50,8 @@ mesh::PolygonSoup parse_off(const std::string& path, std::string_view data) {
     fail(path, fmt::format("bad header: expected 'OFF' (or COFF, NOFF, STOFF, ...), got {}",
                            quote(keyword)));
   if (header.unsupported)
-    fail(path, fmt::format("unsupported OFF variant {}: only 3D vertices are supported",
-                           quote(keyword)));
+    fail(path,
+         fmt::format("unsupported OFF variant {}: only 3D vertices are supported", quote(keyword)));
 
   auto read_count = [&](const char* what) {
     const std::string_view t = c.token();
@@ -83,9 +82,11 @@ mesh::PolygonSoup parse_off(const std::string& path, std::string_view data) {
   // bytes ("0 0 0\n") and a face at least 8 ("3 0 1 2\n"), so the file size
   // bounds what can really be there. Parsing then reports the truncation.
   const std::size_t left = c.remaining() + 1;
-  soup.points.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(nv, left / 6)));
-  soup.face_offsets.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(nf, left / 8)) + 1);
-  soup.face_vertices.reserve(3 * static_cast<std::size_t>(std::min<std::uint64_t>(nf, left / 8)));
+  reserve_large(soup.points, static_cast<std::size_t>(std::min<std::uint64_t>(nv, left / 6)));
+  reserve_large(soup.face_offsets,
+                static_cast<std::size_t>(std::min<std::uint64_t>(nf, left / 8)) + 1);
+  reserve_large(soup.face_vertices,
+                3 * static_cast<std::size_t>(std::min<std::uint64_t>(nf, left / 8)));
 
   for (std::int64_t v = 0; v < nv; ++v) {
     std::array<double, 3> p;
@@ -94,8 +95,8 @@ mesh::PolygonSoup parse_off(const std::string& path, std::string_view data) {
       if (t.empty())
         fail(path, fmt::format("truncated: header says {} vertices, file ends after {}", nv, v));
       if (!parse_double(t, p[k]))
-        fail(path, fmt::format("line {}: vertex {}: expected a number, got {}", c.line(), v,
-                               quote(t)));
+        fail(path,
+             fmt::format("line {}: vertex {}: expected a number, got {}", c.line(), v, quote(t)));
     }
     soup.points.push_back(p);
     c.skip_line();  // extra values (colors, normals, texture coordinates)
@@ -115,8 +116,7 @@ mesh::PolygonSoup parse_off(const std::string& path, std::string_view data) {
     for (std::int64_t j = 0; j < n; ++j) {
       const std::string_view s = c.token();
       if (s.empty())
-        fail(path,
-             fmt::format("truncated: header says {} faces, file ends inside face {}", nf, f));
+        fail(path, fmt::format("truncated: header says {} faces, file ends inside face {}", nf, f));
       std::int64_t index = 0;
       if (!parse_int(s, index))
         fail(path, fmt::format("line {}: face {}: expected a vertex index, got {}", c.line(), f,
@@ -139,8 +139,8 @@ mesh::PolygonSoup parse_off(const std::string& path, std::string_view data) {
 }  // namespace detail
 
 mesh::PolygonSoup read_off(const std::string& path) {
-  const std::string data = detail::load_file(path);
-  return detail::parse_off(path, data);
+  const detail::FileBuffer file = detail::load_file(path);
+  return detail::parse_off(path, file.view());
 }
 
 }  // namespace tailor::io

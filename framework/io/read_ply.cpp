@@ -162,8 +162,8 @@ Header parse_header(const std::string& path, std::string_view data) {
       e.line = line_no;
       std::int64_t count = 0;
       if (!parse_int(words[2], count) || count < 0)
-        fail(path, fmt::format("bad header: line {}: bad element count {}", line_no,
-                               quote(words[2])));
+        fail(path,
+             fmt::format("bad header: line {}: bad element count {}", line_no, quote(words[2])));
       e.count = static_cast<std::uint64_t>(count);
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
@@ -189,12 +189,12 @@ Header parse_header(const std::string& path, std::string_view data) {
         p.name = std::string(words[4]);
       } else {
         if (words.size() != 3)
-          fail(path, fmt::format("bad header: line {}: expected 'property <type> <name>'", line_no));
+          fail(path,
+               fmt::format("bad header: line {}: expected 'property <type> <name>'", line_no));
         const auto t = parse_type(words[1]);
         if (!t)
-          fail(path,
-               fmt::format("bad header: line {}: unknown property type {}", line_no,
-                           quote(words[1])));
+          fail(path, fmt::format("bad header: line {}: unknown property type {}", line_no,
+                                 quote(words[1])));
         p.type = *t;
         p.name = std::string(words[2]);
       }
@@ -328,7 +328,8 @@ struct Layout {
 Layout find_layout(const std::string& path, const Header& h) {
   Layout l;
   for (std::size_t i = 0; i < h.elements.size(); ++i) {
-    if (h.elements[i].name == "vertex" && l.vertex_element < 0) l.vertex_element = static_cast<int>(i);
+    if (h.elements[i].name == "vertex" && l.vertex_element < 0)
+      l.vertex_element = static_cast<int>(i);
     if (h.elements[i].name == "face" && l.face_element < 0) l.face_element = static_cast<int>(i);
   }
   if (l.vertex_element < 0) fail(path, "bad header: no 'vertex' element");
@@ -365,18 +366,19 @@ Layout find_layout(const std::string& path, const Header& h) {
 [[noreturn]] void index_error(const std::string& path, std::uint64_t f, std::int64_t index,
                               std::int64_t nv) {
   if (index < 0) fail(path, fmt::format("face {}: vertex index {} is negative", f, index));
-  fail(path,
-       fmt::format("face {}: vertex index {} is out of range (there are {} vertices)", f, index, nv));
+  fail(path, fmt::format("face {}: vertex index {} is out of range (there are {} vertices)", f,
+                         index, nv));
 }
 
 [[noreturn]] void binary_truncated(const std::string& path, const Element& e, std::uint64_t done) {
-  fail(path, fmt::format("truncated: header says {} {}, file ends after {}", e.count, plural(e),
-                         done));
+  fail(path,
+       fmt::format("truncated: header says {} {}, file ends after {}", e.count, plural(e), done));
 }
 
 template <class T, bool Swap>
 void decode_fixed_vertices(const char* p, std::uint64_t count, std::size_t stride,
                            const std::size_t off[3], std::vector<std::array<double, 3>>& out) {
+  reserve_large(out, count);
   out.resize(count);
   for (std::uint64_t i = 0; i < count; ++i, p += stride)
     out[i] = {static_cast<double>(load<T, Swap>(p + off[0])),
@@ -385,8 +387,8 @@ void decode_fixed_vertices(const char* p, std::uint64_t count, std::size_t strid
 }
 
 template <bool Swap>
-void parse_binary(const std::string& path, std::string_view data, const Header& h,
-                  const Layout& l, mesh::PolygonSoup& soup) {
+void parse_binary(const std::string& path, std::string_view data, const Header& h, const Layout& l,
+                  mesh::PolygonSoup& soup) {
   const char* p = data.data() + h.data_offset;
   const char* const end = data.data() + data.size();
 
@@ -416,7 +418,8 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
         const int axes[3] = {l.x, l.y, l.z};
         for (int k = 0; k < 3; ++k) {
           off[k] = 0;
-          for (int j = 0; j < axes[k]; ++j) off[k] += size_of(e.props[static_cast<std::size_t>(j)].type);
+          for (int j = 0; j < axes[k]; ++j)
+            off[k] += size_of(e.props[static_cast<std::size_t>(j)].type);
         }
         const PlyType tx = e.props[static_cast<std::size_t>(l.x)].type;
         const PlyType ty = e.props[static_cast<std::size_t>(l.y)].type;
@@ -426,6 +429,7 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
         } else if (tx == ty && tx == tz && tx == PlyType::Float64) {
           decode_fixed_vertices<double, Swap>(p, e.count, stride, off, soup.points);
         } else {
+          reserve_large(soup.points, e.count);
           soup.points.resize(e.count);
           const char* q = p;
           for (std::uint64_t i = 0; i < e.count; ++i, q += stride)
@@ -438,14 +442,15 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
     }
 
     // Records with lists: walk property by property.
-    if (is_vertex) soup.points.reserve(e.count);
+    if (is_vertex) reserve_large(soup.points, e.count);
     if (is_face) {
       // Reserve only what the remaining bytes could really hold.
       const Property& list = e.props[static_cast<std::size_t>(l.face_list)];
       const std::uint64_t min_face = e.min_binary_size() + 3 * size_of(list.type);
-      const std::uint64_t n = std::min<std::uint64_t>(e.count, static_cast<std::uint64_t>(end - p) / min_face);
-      soup.face_offsets.reserve(n + 1);
-      soup.face_vertices.reserve(3 * n);
+      const std::uint64_t n =
+          std::min<std::uint64_t>(e.count, static_cast<std::uint64_t>(end - p) / min_face);
+      reserve_large(soup.face_offsets, n + 1);
+      reserve_large(soup.face_vertices, 3 * n);
     }
     for (std::uint64_t i = 0; i < e.count; ++i) {
       std::array<double, 3> xyz{0, 0, 0};
@@ -498,14 +503,15 @@ void parse_ascii(const std::string& path, std::string_view data, const Header& h
     const Element& e = h.elements[ei];
     const bool is_vertex = static_cast<int>(ei) == l.vertex_element;
     const bool is_face = static_cast<int>(ei) == l.face_element && l.face_list >= 0;
+    if (e.props.empty()) continue;  // holds no data, whatever its count
     // Every value takes at least two bytes (digit and separator): cap the
     // reservation by what the rest of the file could hold.
     const std::uint64_t cap = (c.remaining() + 1) / (2 * std::max<std::size_t>(e.props.size(), 1));
     const std::uint64_t expect = std::min<std::uint64_t>(e.count, cap);
-    if (is_vertex) soup.points.reserve(expect);
+    if (is_vertex) reserve_large(soup.points, expect);
     if (is_face) {
-      soup.face_offsets.reserve(expect + 1);
-      soup.face_vertices.reserve(3 * expect);
+      reserve_large(soup.face_offsets, expect + 1);
+      reserve_large(soup.face_vertices, 3 * expect);
     }
     auto next = [&](std::uint64_t i) {
       const std::string_view t = c.token();
@@ -563,6 +569,7 @@ void parse_ascii(const std::string& path, std::string_view data, const Header& h
 }  // namespace
 
 mesh::PolygonSoup parse_ply(const std::string& path, std::string_view data) {
+  data.remove_prefix(bom_length(data));
   if (data.empty()) fail(path, "empty file");
   const Header header = parse_header(path, data);
   const Layout layout = find_layout(path, header);
@@ -586,8 +593,8 @@ mesh::PolygonSoup parse_ply(const std::string& path, std::string_view data) {
 }  // namespace detail
 
 mesh::PolygonSoup read_ply(const std::string& path) {
-  const std::string data = detail::load_file(path);
-  return detail::parse_ply(path, data);
+  const detail::FileBuffer file = detail::load_file(path);
+  return detail::parse_ply(path, file.view());
 }
 
 }  // namespace tailor::io

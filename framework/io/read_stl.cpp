@@ -18,8 +18,7 @@ namespace {
 /// -0.0 and 0.0 are the same position; NaNs with equal bits weld too.
 class VertexWelder {
  public:
-  VertexWelder(std::vector<std::array<double, 3>>& points, std::size_t expected)
-      : points_(points) {
+  VertexWelder(std::vector<std::array<double, 3>>& points, std::size_t expected) : points_(points) {
     std::size_t cap = 16;
     while (cap < 2 * expected) cap *= 2;
     table_.assign(cap, -1);
@@ -87,9 +86,9 @@ mesh::PolygonSoup parse_binary_stl(const std::string& path, std::string_view dat
                            n, need, data.size()));
   mesh::PolygonSoup soup;
   soup.source = path;
-  soup.points.reserve(n / 2 + 3);
-  soup.face_offsets.reserve(n + 1);
-  soup.face_vertices.reserve(3 * n);
+  reserve_large(soup.points, n / 2 + 3);
+  reserve_large(soup.face_offsets, n + 1);
+  reserve_large(soup.face_vertices, 3 * n);
   VertexWelder weld(soup.points, n / 2 + 3);
   const char* p = data.data() + 84;
   for (std::uint64_t f = 0; f < n; ++f, p += 50) {
@@ -120,8 +119,8 @@ mesh::PolygonSoup parse_ascii_stl(const std::string& path, std::string_view data
     const std::string_view t = c.token();
     if (t.empty()) fail(path, fmt::format("truncated: file ends inside facet {}", f));
     if (what && !iequals(t, what))
-      fail(path, fmt::format("line {}: facet {}: expected '{}', got {}", c.line(), f, what,
-                             quote(t)));
+      fail(path,
+           fmt::format("line {}: facet {}: expected '{}', got {}", c.line(), f, what, quote(t)));
     return t;
   };
   auto number = [&]() {
@@ -147,7 +146,8 @@ mesh::PolygonSoup parse_ascii_stl(const std::string& path, std::string_view data
       continue;
     }
     if (!iequals(t, "facet"))
-      fail(path, fmt::format("line {}: expected 'facet' or 'endsolid', got {}", c.line(), quote(t)));
+      fail(path,
+           fmt::format("line {}: expected 'facet' or 'endsolid', got {}", c.line(), quote(t)));
     need("normal");
     for (int k = 0; k < 3; ++k) number();
     need("outer");
@@ -165,9 +165,8 @@ mesh::PolygonSoup parse_ascii_stl(const std::string& path, std::string_view data
       face.push_back(weld.id(x, y, z));
     }
     if (face.size() < 3)
-      fail(path,
-           fmt::format("line {}: facet {} has {} vertices (at least 3 needed)", c.line(), f,
-                       face.size()));
+      fail(path, fmt::format("line {}: facet {} has {} vertices (at least 3 needed)", c.line(), f,
+                             face.size()));
     need("endfacet");
     soup.add_face(face.data(), face.size());
     ++f;
@@ -193,16 +192,15 @@ mesh::PolygonSoup parse_stl(const std::string& path, std::string_view data) {
   // Many binary files start with "solid" too; text never holds NUL bytes.
   const bool text = !looks_binary(data);
   if (starts_with_solid(data) && text) return parse_ascii_stl(path, data);
-  if (text)
-    fail(path, "bad header: neither an ASCII STL (starting with 'solid') nor a binary STL");
+  if (text) fail(path, "bad header: neither an ASCII STL (starting with 'solid') nor a binary STL");
   return parse_binary_stl(path, data);
 }
 
 }  // namespace detail
 
 mesh::PolygonSoup read_stl(const std::string& path) {
-  const std::string data = detail::load_file(path);
-  return detail::parse_stl(path, data);
+  const detail::FileBuffer file = detail::load_file(path);
+  return detail::parse_stl(path, file.view());
 }
 
 }  // namespace tailor::io

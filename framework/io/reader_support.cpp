@@ -2,14 +2,16 @@
 // parsing).
 #include "framework/io/reader_support.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -21,7 +23,46 @@ void fail(const std::string& path, const std::string& problem) {
   throw ReadError(path + ": " + problem);
 }
 
-std::string load_file(const std::string& path) {
+namespace {
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kMapThreshold = std::size_t{4} << 20;  // smaller files use a string
+}  // namespace
+
+void advise_huge_pages(const void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  if (bytes < 2 * kHugePage) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t last = (begin + bytes) & ~(kHugePage - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+FileBuffer::FileBuffer(FileBuffer&& other) noexcept
+    : small_(std::move(other.small_)),
+      mapped_(std::exchange(other.mapped_, nullptr)),
+      mapped_size_(std::exchange(other.mapped_size_, 0)),
+      size_(std::exchange(other.size_, 0)) {}
+
+FileBuffer& FileBuffer::operator=(FileBuffer&& other) noexcept {
+  if (this != &other) {
+    if (mapped_) ::munmap(mapped_, mapped_size_);
+    small_ = std::move(other.small_);
+    mapped_ = std::exchange(other.mapped_, nullptr);
+    mapped_size_ = std::exchange(other.mapped_size_, 0);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+FileBuffer::~FileBuffer() {
+  if (mapped_) ::munmap(mapped_, mapped_size_);
+}
+
+FileBuffer load_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) fail(path, fmt::format("cannot open file: {}", std::strerror(errno)));
   struct FdCloser {
@@ -31,13 +72,11 @@ std::string load_file(const std::string& path) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) fail(path, fmt::format("cannot open file: {}", std::strerror(errno)));
   if (S_ISDIR(st.st_mode)) fail(path, "cannot open file: it is a directory");
-  std::string data;
-  if (S_ISREG(st.st_mode)) {
-    // Regular file: one allocation of the exact size, then read it all.
-    data.resize(static_cast<std::size_t>(st.st_size));
+
+  auto read_into = [&](char* dst, std::size_t want) {
     std::size_t done = 0;
-    while (done < data.size()) {
-      const ssize_t n = ::read(fd, data.data() + done, data.size() - done);
+    while (done < want) {
+      const ssize_t n = ::read(fd, dst + done, want - done);
       if (n < 0) {
         if (errno == EINTR) continue;
         fail(path, fmt::format("cannot read file: {}", std::strerror(errno)));
@@ -45,21 +84,32 @@ std::string load_file(const std::string& path) {
       if (n == 0) break;  // the file shrank while we read it
       done += static_cast<std::size_t>(n);
     }
-    data.resize(done);
-  } else {
-    // A pipe or device: read in chunks until the end.
-    char buffer[1 << 16];
-    for (;;) {
-      const ssize_t n = ::read(fd, buffer, sizeof buffer);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        fail(path, fmt::format("cannot read file: {}", std::strerror(errno)));
-      }
-      if (n == 0) break;
-      data.append(buffer, static_cast<std::size_t>(n));
+    return done;
+  };
+
+  FileBuffer buffer;
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (S_ISREG(st.st_mode) && size >= kMapThreshold) {
+    const std::size_t mapped = (size + kHugePage - 1) & ~(kHugePage - 1);
+    void* p = ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p != MAP_FAILED) {
+      buffer.mapped_ = static_cast<char*>(p);
+      buffer.mapped_size_ = mapped;
+      advise_huge_pages(p, mapped);
+      buffer.size_ = read_into(buffer.mapped_, size);
+      return buffer;
     }
   }
-  return data;
+  if (S_ISREG(st.st_mode)) {
+    // One allocation of the exact size, then read it all.
+    buffer.small_.resize(size);
+    buffer.small_.resize(read_into(buffer.small_.data(), size));
+  } else {
+    // A pipe or device: read in chunks until the end.
+    char chunk[1 << 16];
+    for (std::size_t n; (n = read_into(chunk, sizeof chunk)) > 0;) buffer.small_.append(chunk, n);
+  }
+  return buffer;
 }
 
 std::string quote(std::string_view token) {

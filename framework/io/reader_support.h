@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "framework/mesh/polygon_soup.h"
 
@@ -14,9 +15,46 @@ namespace tailor::io::detail {
 /// Throws tailor::ReadError("<path>: <problem>").
 [[noreturn]] void fail(const std::string& path, const std::string& problem);
 
-/// The whole file as bytes. Throws ReadError when it is missing, a directory
-/// or unreadable. An empty file is returned as an empty string.
-std::string load_file(const std::string& path);
+/// A whole file in memory (move-only). Large files live in an anonymous
+/// mapping that asks for transparent huge pages: on small VMs, faulting in
+/// 4 KiB pages one by one costs more than parsing.
+class FileBuffer {
+ public:
+  FileBuffer() = default;
+  FileBuffer(FileBuffer&& other) noexcept;
+  FileBuffer& operator=(FileBuffer&& other) noexcept;
+  FileBuffer(const FileBuffer&) = delete;
+  FileBuffer& operator=(const FileBuffer&) = delete;
+  ~FileBuffer();
+
+  std::string_view view() const {
+    return mapped_ ? std::string_view(mapped_, size_) : std::string_view(small_);
+  }
+
+ private:
+  friend FileBuffer load_file(const std::string& path);
+  std::string small_;            // small files and pipes
+  char* mapped_ = nullptr;       // or a private anonymous mapping
+  std::size_t mapped_size_ = 0;  // bytes mapped (>= size_)
+  std::size_t size_ = 0;         // bytes of file data in the mapping
+};
+
+/// The whole file. Throws ReadError when it is missing, a directory or
+/// unreadable. An empty file gives an empty view.
+FileBuffer load_file(const std::string& path);
+
+/// Advises the kernel to back [data, data + bytes) with transparent huge
+/// pages where it is 2 MiB aligned; call it on freshly reserved, untouched
+/// vector storage before filling it. A no-op for small ranges.
+void advise_huge_pages(const void* data, std::size_t bytes);
+
+/// v.reserve(n) followed by advise_huge_pages on the new storage.
+template <class T>
+void reserve_large(std::vector<T>& v, std::size_t n) {
+  if (n <= v.capacity()) return;
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(T));
+}
 
 /// A token quoted for an error message: at most 24 characters, control and
 /// non-ASCII bytes shown as \xNN.
@@ -31,7 +69,9 @@ bool parse_int(std::string_view token, std::int64_t& out);
 inline bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 /// A cursor over a text buffer that yields whitespace-separated tokens and
 /// counts lines. With hash_comments, '#' starts a comment to the end of line.

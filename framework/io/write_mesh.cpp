@@ -146,10 +146,10 @@ void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& posi
                                 triangles.size()));
 
   std::string header = "ply\n";
-  header += binary ? (std::endian::native == std::endian::little
-                          ? "format binary_little_endian 1.0\n"
-                          : "format binary_big_endian 1.0\n")
-                   : "format ascii 1.0\n";
+  header += binary
+                ? (std::endian::native == std::endian::little ? "format binary_little_endian 1.0\n"
+                                                              : "format binary_big_endian 1.0\n")
+                : "format ascii 1.0\n";
   header += "comment written by Tailor\n";
   header += fmt::format("element vertex {}\n", positions.size());
   header += "property double x\nproperty double y\nproperty double z\n";

@@ -195,7 +195,15 @@ bool is_connected_after_cut(const TriangleMesh& m, const std::vector<std::pair<I
 }  // namespace
 
 int refine_boundary_full(LayeredMesh& lm) {
-  return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; });
+  return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; },
+                            [](Index) { return true; });
+}
+
+int refine_boundary_full(LayeredMesh& lm, const std::vector<int>& face_component, int component) {
+  // Faces appended by splits belong to the region being refined.
+  const Index n_known = static_cast<Index>(face_component.size());
+  return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; },
+                            [&](Index f) { return f >= n_known || face_component[f] == component; });
 }
 
 std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm, const CutSystemOptions& options) {

@@ -42,5 +42,8 @@ std::vector<std::vector<Index>> read_loops_file(const std::string& path);
 
 /// Splits every interior edge of the top level joining two boundary vertices.
 int refine_boundary_full(LayeredMesh& mesh);
+/// The same, restricted to the faces of one connected component of the top
+/// level (given the component of every face).
+int refine_boundary_full(LayeredMesh& mesh, const std::vector<int>& face_component, int component);
 
 }  // namespace tailor::pd

@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -25,8 +26,9 @@ namespace tailor::pd {
 
 Pairing parse_pairing(const std::string& name) {
   if (name == "order") return Pairing::Order;
+  if (name == "nearest") return Pairing::Nearest;
   if (name == "cheapest") return Pairing::Cheapest;
-  throw InvalidInput(fmt::format("unknown pairing '{}' (known: order, cheapest)", name));
+  throw InvalidInput(fmt::format("unknown pairing '{}' (known: order, nearest, cheapest)", name));
 }
 
 bool InitialDecompositionOptions::is_valid(std::string* why) const {
@@ -119,6 +121,7 @@ struct TraceResult {
   std::vector<Index> cycle;  // level-1 ids
   double length = 0;
   std::int64_t searches = 0, settled = 0;
+  int splits = 0;  // refinement splits made for the connecting paths
 };
 
 // Shortest cycle homotopic to w_i o w_j inside the region bounded by
@@ -128,6 +131,16 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
                                   int i, int j, KernelKind kernel) {
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
+  // The region's faces (shared by levels 1 and 2); refinement stays inside.
+  int n_comp = 0;
+  const std::vector<int> face_comp = face_components(lm.level(1), &n_comp);
+  const int region_comp = [&] {
+    const TriangleMesh& m1 = lm.level(1);
+    const Index h = m1.find_halfedge(region_loops[0][0], region_loops[0][1]);
+    return face_comp[TriangleMesh::face(h)];
+  }();
+  const int splits_at_start = lm.splits();
+  auto refine_region = [&] { refine_boundary_full(lm, face_comp, region_comp); };
   // Level-1 vertex -> index of its region loop.
   std::vector<int> loop_of(lm.level(1).n_vertices(), -1);
   for (int k = 0; k < n_loops; ++k)
@@ -141,7 +154,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
     if (p1.empty()) throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
     lm.push_cut(edges_of(p1, false));
   }
-  refine_boundary_full(lm);
+  refine_region();
   // Level-2 loops of the region, each with the set of region loops it contains.
   auto region_level2_loops = [&]() {
     std::vector<std::pair<std::vector<Index>, std::set<int>>> out;
@@ -179,7 +192,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
         [&](Index v) { return is_target[v] != 0; }, d);
     if (path.empty()) throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
     lm.cut_top(edges_of(path, false));
-    refine_boundary_full(lm);
+    refine_region();
   }
   auto loops = region_level2_loops();
   const int a_loop = loops[0].second.count(i) ? 0 : 1;
@@ -199,6 +212,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
   r.length = kr.length;
   r.searches = kr.searches;
   r.settled = kr.settled;
+  r.splits = lm.splits() - splits_at_start;
   lm.pop();
   return r;
 }
@@ -249,6 +263,55 @@ std::vector<std::pair<int, int>> candidate_pairs(const LayeredMesh& lm,
   }
   pairs.assign(chosen.begin(), chosen.end());
   return pairs;
+}
+
+// The pair whose new cycle is estimated cheapest: a cycle around w_i, w_j and
+// their connecting path costs about |w_i| + |w_j| + 2 d(w_i, w_j). One
+// multi-source search from all boundaries labels every vertex with its
+// nearest boundary (a Voronoi diagram); neighbouring labels are the
+// candidates. Merging by this estimate behaves like Huffman coding: small
+// nearby boundaries are joined first and clusters stay balanced, which keeps
+// later cycles from nesting tightly around each other (each nesting level
+// needs a ring of vertices, and refinement to make one).
+std::pair<int, int> nearest_pair(const LayeredMesh& lm, const std::vector<std::vector<Index>>& loops) {
+  const TriangleMesh& m = lm.level(1);
+  const int n = static_cast<int>(loops.size());
+  std::vector<int> label(m.n_vertices(), -1);
+  std::vector<double> loop_length(n, 0.0);
+  DijkstraBuffers d;
+  d.reset(m.n_vertices());
+  for (int a = 0; a < n; ++a)
+    for (std::size_t k = 0; k < loops[a].size(); ++k) {
+      const Index v = loops[a][k];
+      label[v] = a;
+      d.relax(v, 0.0, mesh::kInvalid);
+      loop_length[a] += lm.weight(1, v, loops[a][(k + 1) % loops[a].size()]);
+    }
+  std::map<std::pair<int, int>, double> connect;  // cheapest connecting path per label pair
+  for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+    d.settle(v);
+    const double dv = d.dist(v);
+    m.for_each_neighbor(v, [&](Index u) {
+      const double w = lm.weight(1, v, u);
+      if (d.settled(u) && label[u] >= 0 && label[u] != label[v]) {
+        const std::pair<int, int> p = std::minmax(label[u], label[v]);
+        const double c = dv + w + d.dist(u);
+        auto [it, inserted] = connect.try_emplace(p, c);
+        if (!inserted && c < it->second) it->second = c;
+      }
+      if (!d.settled(u) && !m.is_boundary_vertex(u) && d.relax(u, dv + w, v)) label[u] = label[v];
+    });
+  }
+  double best = DijkstraBuffers::kInf;
+  std::pair<int, int> best_pair{0, 1};
+  for (const auto& [p, c] : connect) {
+    const double score = loop_length[p.first] + loop_length[p.second] + 2 * c;
+    if (score < best) {
+      best = score;
+      best_pair = p;
+    }
+  }
+  return best_pair;
 }
 
 }  // namespace
@@ -318,6 +381,9 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
     TraceResult tr;
     if (options.pairing == Pairing::Order) {
       tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel);
+    } else if (options.pairing == Pairing::Nearest) {
+      std::tie(bi, bj) = nearest_pair(lm, region_loops);
+      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel);
     } else {
       const auto pairs = candidate_pairs(lm, region_loops, options.pairing_candidates);
       std::mutex mutex;
@@ -348,26 +414,37 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
     std::vector<Index> base_cycle;
     for (Index v : tr.cycle) base_cycle.push_back(lm.to_base(1, v));
     lm.cut_top(edges_of(tr.cycle, true));
-    refine_boundary_full(lm);
     const int c = static_cast<int>(ident.cycles().size());
     ident.add_cycle(base_cycle);
     // Which side of the new cycle faces the pants (the side of w_i)?
     const std::vector<int> comp_after = face_components(lm.level(1), &comps);
     const std::vector<LevelLoop> after = loops_of_level(lm, 1, ident, comp_after);
-    int pants_comp = -1;
+    int pants_comp = -1, region_comp = -1;
     for (const auto& l : after)
       if (l.ref == W[bi]) pants_comp = l.component;
     BoundaryRef pants_side, region_side;
     for (const auto& l : after)
-      if (l.ref.cycle == c) (l.component == pants_comp ? pants_side : region_side) = l.ref;
+      if (l.ref.cycle == c) {
+        if (l.component == pants_comp) {
+          pants_side = l.ref;
+        } else {
+          region_side = l.ref;
+          region_comp = l.component;
+        }
+      }
     if (pants_side.cycle != c || region_side.cycle != c)
       throw AlgorithmError("initial decomposition: the new cycle does not separate a pants");
+    // Only the remaining region needs room for further cycles; the pants is done.
+    const int splits_before = lm.splits();
+    if (W.size() > 4) refine_boundary_full(lm, comp_after, region_comp);
+    const int cycle_splits = lm.splits() - splits_before;
     dec.pants.push_back({{W[bi], W[bj], pants_side}});
     W.erase(W.begin() + bj);
     W.erase(W.begin() + bi);
     W.push_back(region_side);
-    progress(fmt::format("pants {}/{}: cycle {} ({} vertices, cost {:.6g})", step + 1, n_steps + 1, c,
-                         base_cycle.size(), tr.length));
+    progress(fmt::format("pants {}/{}: cycle {} ({} vertices, cost {:.6g}; refinement: {} splits for "
+                         "paths, {} for the cycle)",
+                         step + 1, n_steps + 1, c, base_cycle.size(), tr.length, tr.splits, cycle_splits));
   }
   dec.pants.push_back({{W[0], W[1], W[2]}});
   dec.timings.push_back({"pants_cycles", seconds_since(t1)});

@@ -17,13 +17,14 @@ namespace tailor::pd {
 
 enum class Pairing {
   Order,     // always the first two boundaries; the new cycle goes last (needed for consistency)
-  Cheapest,  // the candidate pair whose new cycle is cheapest
+  Nearest,   // the pair minimising |w_i| + |w_j| + 2 d(w_i, w_j) (one search per step)
+  Cheapest,  // the candidate pair whose new cycle is cheapest (one trace per candidate)
 };
-Pairing parse_pairing(const std::string& name);  // "order" | "cheapest"
+Pairing parse_pairing(const std::string& name);  // "order" | "nearest" | "cheapest"
 
 struct InitialDecompositionOptions {
   KernelKind kernel = KernelKind::Fast;  // shortest-path-across-a-cut implementation
-  Pairing pairing = Pairing::Order;
+  Pairing pairing = Pairing::Nearest;
   /// With Pairing::Cheapest: each boundary is paired with at most this many
   /// nearest others (by connecting-path cost); 0 = all pairs.
   int pairing_candidates = 3;

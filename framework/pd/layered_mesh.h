@@ -39,12 +39,11 @@ class LayeredMesh {
   /// boundary vertices or satisfy `is_wall` (top-level ids), except edges
   /// for which `is_wall_edge` holds, so that the walls become a full
   /// subcomplex: afterwards the non-wall vertices span a subcomplex
-  /// homotopy-equivalent to the surface minus the walls. Only vertices in
-  /// `candidates` (and all vertices if empty) are scanned. Returns the number
-  /// of splits.
-  template <class IsWall, class IsWallEdge>
-  int make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge,
-                      const std::vector<Index>& candidates = {});
+  /// homotopy-equivalent to the surface minus the walls. Only edges whose
+  /// faces satisfy `in_region(face)` are split (regions that are finished
+  /// need no room). Returns the number of splits.
+  template <class IsWall, class IsWallEdge, class InRegion>
+  int make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge, InRegion&& in_region);
 
   /// Edge weight of top-level edge (a, b) under the criterion.
   double weight(int k, Index a, Index b) const {
@@ -64,32 +63,19 @@ class LayeredMesh {
   int splits_ = 0;
 };
 
-template <class IsWall, class IsWallEdge>
-int LayeredMesh::make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge,
-                                 const std::vector<Index>& candidates) {
+template <class IsWall, class IsWallEdge, class InRegion>
+int LayeredMesh::make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge, InRegion&& in_region) {
   const TriangleMesh& m = top();
   auto wall = [&](Index v) { return m.is_boundary_vertex(v) || is_wall(v); };
   std::vector<std::pair<Index, Index>> to_split;
-  auto scan = [&](Index v) {
-    if (!wall(v)) return;
-    m.for_each_neighbor(v, [&](Index u) {
-      if (u > v && wall(u) && !is_wall_edge(v, u)) {
-        const Index h = m.find_edge(v, u);
-        if (!m.is_boundary_halfedge(h) && !m.is_boundary_halfedge(m.opposite(h)))
-          to_split.emplace_back(v, u);
-      }
-    });
-  };
-  if (candidates.empty()) {
-    for (Index v = 0; v < m.n_vertices(); ++v) scan(v);
-  } else {
-    for (Index v : candidates) {
-      scan(v);
-      m.for_each_neighbor(v, [&](Index u) { scan(u); });
-    }
-    std::sort(to_split.begin(), to_split.end());
-    to_split.erase(std::unique(to_split.begin(), to_split.end()), to_split.end());
+  for (Index h = 0; h < m.n_halfedges(); ++h) {
+    const Index o = m.opposite(h);
+    if (o == mesh::kInvalid || o < h) continue;
+    const Index a = m.tail(h), b = m.head(h);
+    if (wall(a) && wall(b) && !is_wall_edge(a, b) && in_region(TriangleMesh::face(h)))
+      to_split.emplace_back(a, b);
   }
+  // Splits create only edges with a non-wall endpoint, so one pass suffices.
   for (const auto& [a, b] : to_split) {
     const Index h = top().find_edge(a, b);
     if (h != mesh::kInvalid) split_edge(h);

@@ -25,7 +25,7 @@ using mesh::Index;
 struct SurfaceStats {
   std::int64_t vertices = 0, edges = 0, faces = 0;
   double min_angle_deg = 180.0;
-  double fraction_below_20 = 0.0;  // triangles with a minimum angle below 20 degrees
+  double mean_min_angle_deg = 0.0;  // mean over triangles of their minimum angle
   double signed_volume = 0.0;
 };
 
@@ -132,7 +132,7 @@ SurfaceStats check_surface(const GeneratedSurface& s) {
   EXPECT_EQ(duplicates, 0) << "duplicate vertex positions";
 
   // Angles and signed volume.
-  std::int64_t below_20 = 0;
+  double sum_min_angles = 0.0;
   for (const auto& t : T) {
     const Eigen::Vector3d &a = P[t[0]], &b = P[t[1]], &c = P[t[2]];
     st.signed_volume += a.dot(b.cross(c)) / 6.0;
@@ -145,9 +145,9 @@ SurfaceStats check_surface(const GeneratedSurface& s) {
       smallest = std::min(smallest, angle);
     }
     st.min_angle_deg = std::min(st.min_angle_deg, smallest);
-    below_20 += smallest < 20.0;
+    sum_min_angles += smallest;
   }
-  st.fraction_below_20 = T.empty() ? 0.0 : static_cast<double>(below_20) / T.size();
+  st.mean_min_angle_deg = T.empty() ? 0.0 : sum_min_angles / T.size();
   return st;
 }
 
@@ -160,12 +160,12 @@ void check_case(int genus, std::int64_t target) {
   const SurfaceStats st = check_surface(s);
   EXPECT_EQ(st.vertices - st.edges + st.faces, 2 - 2 * genus) << "wrong Euler characteristic";
   EXPECT_GT(st.signed_volume, 0.0) << "not outward oriented";
-  EXPECT_GE(st.min_angle_deg, 10.0);
-  EXPECT_LE(st.fraction_below_20, 0.02);
+  EXPECT_GE(st.min_angle_deg, 20.0) << "sliver triangles";
+  EXPECT_GE(st.mean_min_angle_deg, 38.0) << "poorly shaped triangles";
   if (target >= 5000) {
     EXPECT_NEAR(static_cast<double>(st.vertices), static_cast<double>(target), 0.1 * target);
   } else {
-    // Tiny targets: at most the minimum resolution of ~170 vertices per handle.
+    // Tiny targets: at most the minimum resolution of ~165 vertices per handle.
     EXPECT_LE(st.vertices, std::max<std::int64_t>(target + target / 10, 180 * genus));
   }
   // Deterministic.

@@ -1,6 +1,9 @@
 // Tests of read_mesh: dispatch by (case-insensitive) extension, content
 // sniffing for other extensions, and the unknown-format / missing-file errors.
 #include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -8,6 +11,7 @@
 
 #include "framework/core/error.h"
 #include "framework/io/read_mesh.h"
+#include "framework/io/write_mesh.h"
 #include "test_support.h"
 
 namespace {
@@ -127,6 +131,79 @@ TEST(IoReadMesh, DirectoryIsNotAFile) {
   const fs::path dir = tailor::testing::scratch_dir("dir") / "folder.obj";
   fs::create_directories(dir);
   expect_mesh_error(dir, {"directory"});
+}
+
+TEST(IoReadMesh, CorruptedFilesOnlyThrowReadError) {
+  // Valid files in every encoding, then random byte edits, deletions,
+  // truncations and insertions of nasty tokens: the readers must either
+  // return a soup whose faces are valid, or throw a one-line ReadError.
+  const fs::path dir = tailor::testing::scratch_dir("fuzz");
+  const std::vector<Eigen::Vector3d> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::vector<std::array<tailor::mesh::Index, 3>> triangles = {
+      {0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const std::vector<int> labels = {0, 1, 2, 3};
+  tailor::io::write_off((dir / "s.off").string(), positions, triangles);
+  tailor::io::write_obj((dir / "s.obj").string(), positions, triangles);
+  tailor::io::write_ply((dir / "b.ply").string(), positions, triangles, &labels);
+  tailor::io::write_ply((dir / "a.ply").string(), positions, triangles, &labels, nullptr, false);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const std::vector<std::pair<std::string, std::string>> seeds = {{".off", slurp(dir / "s.off")},
+                                                                  {".obj", slurp(dir / "s.obj")},
+                                                                  {".ply", slurp(dir / "b.ply")},
+                                                                  {".ply", slurp(dir / "a.ply")},
+                                                                  {".stl", kStl},
+                                                                  {".stl", binary_stl_triangle()}};
+  const std::vector<std::string> tokens = {
+      "0", "-1", "7",    "99999999999",        "nan",  "#", "\n", " ",
+      "/", "\\", "\xff", std::string(1, '\0'), "1e999"};
+  std::mt19937 rng(12345);
+  int parsed = 0, rejected = 0;
+  for (int it = 0; it < 1200; ++it) {
+    const auto& [ext, seed] = seeds[it % seeds.size()];
+    std::string bytes = seed;
+    for (int m = 1 + static_cast<int>(rng() % 3); m > 0 && !bytes.empty(); --m) {
+      const std::size_t pos = rng() % bytes.size();
+      switch (rng() % 4) {
+        case 0:
+          bytes[pos] = static_cast<char>(rng());
+          break;
+        case 1:
+          bytes.erase(pos, 1 + rng() % 8);
+          break;
+        case 2:
+          bytes.resize(pos);
+          break;
+        default:
+          bytes.insert(pos, tokens[rng() % tokens.size()]);
+      }
+    }
+    const fs::path p = dir / ((it % 5 == 0 ? std::string("f.bin") : "f" + ext));
+    tailor::testing::write_text(p, bytes);
+    try {
+      const PolygonSoup s = tailor::io::read_mesh(p.string());
+      ++parsed;
+      for (std::size_t f = 0; f < s.n_faces(); ++f) {
+        ASSERT_GE(s.face_offsets[f + 1] - s.face_offsets[f], 3) << "iteration " << it;
+        for (auto i = s.face_offsets[f]; i < s.face_offsets[f + 1]; ++i) {
+          ASSERT_GE(s.face_vertices[i], 0) << "iteration " << it;
+          ASSERT_LT(s.face_vertices[i], static_cast<std::int64_t>(s.points.size()))
+              << "iteration " << it;
+        }
+      }
+    } catch (const tailor::ReadError& e) {
+      ++rejected;
+      const std::string msg = e.what();
+      ASSERT_EQ(msg.rfind(p.string() + ": ", 0), 0u) << msg;
+      ASSERT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+  EXPECT_GT(parsed, 0);
+  EXPECT_GT(rejected, 0);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 using tailor::mesh::PolygonSoup;
 
 std::vector<std::int64_t> face(const PolygonSoup& s, std::size_t f) {
-  return {s.face_vertices.begin() + s.face_offsets[f], s.face_vertices.begin() + s.face_offsets[f + 1]};
+  return {s.face_vertices.begin() + s.face_offsets[f],
+          s.face_vertices.begin() + s.face_offsets[f + 1]};
 }
 
 fs::path write_file(const std::string& name, const std::string& text) {
@@ -45,7 +46,7 @@ const std::string kAllForms =
     "mtllib scene.mtl\n"
     "o thing\n"
     "v 0 0 0\n"
-    "v 1 0 0 1.0\n"       // with w
+    "v 1 0 0 1.0\n"          // with w
     "v 1 1 0 0.5 0.5 0.5\n"  // with vertex color
     "v 0 1 0\n"
     "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
@@ -53,10 +54,10 @@ const std::string kAllForms =
     "g group\n"
     "usemtl red\n"
     "s 1\n"
-    "f 1/1/1 2/2/1 3/3/1 4/4/1\n"  // quad, v/vt/vn
-    "f 1//1 2//1 3//1\n"           // v//vn
-    "f 1/1 3/3 4/4\n"              // v/vt
-    "f -4 -3 -1\n"                 // relative
+    "f 1/1/1 2/2/1 3/3/1 4/4/1\n"   // quad, v/vt/vn
+    "f 1//1 2//1 3//1\n"            // v//vn
+    "f 1/1 3/3 4/4\n"               // v/vt
+    "f -4 -3 -1\n"                  // relative
     "f -4/-4/-1 -2/-2/-1 -1//-1\n"  // relative with slashes
     "l 1 2 3\n"
     "p 1\n"
@@ -108,8 +109,8 @@ TEST(ReadObj, ForwardReferencesAreAllowed) {
 }
 
 TEST(ReadObj, LineContinuation) {
-  const fs::path p = write_file("cont.obj",
-                                "v 0 0 0\nv 1 \\\n 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 \\\r\n 4 \\\n 3\n");
+  const fs::path p =
+      write_file("cont.obj", "v 0 0 0\nv 1 \\\n 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 \\\r\n 4 \\\n 3\n");
   const PolygonSoup s = tailor::io::read_obj(p.string());
   ASSERT_EQ(s.points.size(), 4u);
   EXPECT_EQ(s.points[1], (std::array<double, 3>{1, 0, 0}));
@@ -168,7 +169,8 @@ TEST(ReadObj, RelativeIndexOutOfRange) {
 }
 
 TEST(ReadObj, BadVertexReference) {
-  expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/x 3\n", {"face 0", "vertex reference", "'2/x'"});
+  expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/x 3\n",
+                   {"face 0", "vertex reference", "'2/x'"});
 }
 
 TEST(ReadObj, NonNumericIndex) {

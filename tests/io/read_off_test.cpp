@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 using tailor::mesh::PolygonSoup;
 
 std::vector<std::int64_t> face(const PolygonSoup& s, std::size_t f) {
-  return {s.face_vertices.begin() + s.face_offsets[f], s.face_vertices.begin() + s.face_offsets[f + 1]};
+  return {s.face_vertices.begin() + s.face_offsets[f],
+          s.face_vertices.begin() + s.face_offsets[f + 1]};
 }
 
 fs::path write_file(const std::string& name, const std::string& text) {
@@ -89,11 +90,14 @@ TEST(ReadOff, PrefixedHeadersIgnoreExtraVertexValues) {
   // COFF: RGBA after xyz; NOFF: normal; STOFF: texture coordinates;
   // STCNOFF: all of them.
   const std::vector<std::pair<std::string, std::string>> variants = {
-      {"COFF", " 255 0 0 255"}, {"NOFF", " 0 0 1"}, {"STOFF", " 0.5 0.5"},
-      {"CNOFF", " 0 0 1 0.1 0.2 0.3 1"}, {"STCNOFF", " 0 0 1 1 1 1 1 0.5 0.5"}};
+      {"COFF", " 255 0 0 255"},
+      {"NOFF", " 0 0 1"},
+      {"STOFF", " 0.5 0.5"},
+      {"CNOFF", " 0 0 1 0.1 0.2 0.3 1"},
+      {"STCNOFF", " 0 0 1 1 1 1 1 0.5 0.5"}};
   for (const auto& [keyword, extra] : variants) {
-    const std::string text = keyword + "\n3 1 0\n0 0 0" + extra + "\n1 2 3" + extra + "\n4 5 6" +
-                             extra + "\n3 0 1 2\n";
+    const std::string text =
+        keyword + "\n3 1 0\n0 0 0" + extra + "\n1 2 3" + extra + "\n4 5 6" + extra + "\n3 0 1 2\n";
     const fs::path p = write_file(keyword + ".off", text);
     const PolygonSoup s = tailor::io::read_off(p.string());
     ASSERT_EQ(s.points.size(), 3u) << keyword;
@@ -121,15 +125,16 @@ TEST(ReadOff, FaceSplitOverLines) {
 }
 
 TEST(ReadOff, CrlfLineEndings) {
-  const fs::path p = write_file("crlf.off", "OFF\r\n3 1 0\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n");
+  const fs::path p =
+      write_file("crlf.off", "OFF\r\n3 1 0\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n");
   const PolygonSoup s = tailor::io::read_off(p.string());
   EXPECT_EQ(s.points.size(), 3u);
   EXPECT_EQ(face(s, 0), (std::vector<std::int64_t>{0, 1, 2}));
 }
 
 TEST(ReadOff, NanAndInfinityAreReadAsValues) {
-  const fs::path p = write_file("nan.off",
-                                "OFF\n3 1 0\nnan 0 0\n1 inf -inf\n+2 -NaN 1e400\n3 0 1 2\n");
+  const fs::path p =
+      write_file("nan.off", "OFF\n3 1 0\nnan 0 0\n1 inf -inf\n+2 -NaN 1e400\n3 0 1 2\n");
   const PolygonSoup s = tailor::io::read_off(p.string());
   ASSERT_EQ(s.points.size(), 3u);
   EXPECT_TRUE(std::isnan(s.points[0][0]));
@@ -194,8 +199,7 @@ TEST(ReadOff, AbsurdVertexCountFailsFastWithoutAllocating) {
 }
 
 TEST(ReadOff, NonNumericCoordinate) {
-  expect_off_error("OFF\n3 1 0\n0 0 0\n1 abc 0\n0 1 0\n3 0 1 2\n",
-                   {"line 4", "vertex 1", "'abc'"});
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 abc 0\n0 1 0\n3 0 1 2\n", {"line 4", "vertex 1", "'abc'"});
 }
 
 TEST(ReadOff, NonNumericIndex) {
@@ -208,11 +212,13 @@ TEST(ReadOff, IndexOutOfRange) {
 }
 
 TEST(ReadOff, NegativeIndex) {
-  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", {"face 0", "index -1", "negative"});
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+                   {"face 0", "index -1", "negative"});
 }
 
 TEST(ReadOff, FaceWithTwoVertices) {
-  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", {"face 0", "2 vertices", "at least 3"});
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+                   {"face 0", "2 vertices", "at least 3"});
 }
 
 }  // namespace

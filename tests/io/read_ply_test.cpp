@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 using tailor::mesh::PolygonSoup;
 
 std::vector<std::int64_t> face(const PolygonSoup& s, std::size_t f) {
-  return {s.face_vertices.begin() + s.face_offsets[f], s.face_vertices.begin() + s.face_offsets[f + 1]};
+  return {s.face_vertices.begin() + s.face_offsets[f],
+          s.face_vertices.begin() + s.face_offsets[f + 1]};
 }
 
 fs::path write_file(const std::string& name, const std::string& bytes) {
@@ -41,8 +42,8 @@ class PlyData {
   PlyData& put(const std::string& type, double value) {
     if (enc_ == Encoding::Ascii) {
       if (!text_.empty() && text_.back() != '\n') text_ += ' ';
-      const bool is_float = type == "float" || type == "double" || type == "float32" ||
-                            type == "float64";
+      const bool is_float =
+          type == "float" || type == "double" || type == "float32" || type == "float64";
       char buf[64];
       if (is_float)
         std::snprintf(buf, sizeof buf, "%.17g", value);
@@ -51,15 +52,24 @@ class PlyData {
       text_ += buf;
       return *this;
     }
-    if (type == "char" || type == "int8") raw(static_cast<std::int8_t>(value));
-    else if (type == "uchar" || type == "uint8") raw(static_cast<std::uint8_t>(value));
-    else if (type == "short" || type == "int16") raw(static_cast<std::int16_t>(value));
-    else if (type == "ushort" || type == "uint16") raw(static_cast<std::uint16_t>(value));
-    else if (type == "int" || type == "int32") raw(static_cast<std::int32_t>(value));
-    else if (type == "uint" || type == "uint32") raw(static_cast<std::uint32_t>(value));
-    else if (type == "float" || type == "float32") raw(static_cast<float>(value));
-    else if (type == "double" || type == "float64") raw(value);
-    else ADD_FAILURE() << "test bug: type " << type;
+    if (type == "char" || type == "int8")
+      raw(static_cast<std::int8_t>(value));
+    else if (type == "uchar" || type == "uint8")
+      raw(static_cast<std::uint8_t>(value));
+    else if (type == "short" || type == "int16")
+      raw(static_cast<std::int16_t>(value));
+    else if (type == "ushort" || type == "uint16")
+      raw(static_cast<std::uint16_t>(value));
+    else if (type == "int" || type == "int32")
+      raw(static_cast<std::int32_t>(value));
+    else if (type == "uint" || type == "uint32")
+      raw(static_cast<std::uint32_t>(value));
+    else if (type == "float" || type == "float32")
+      raw(static_cast<float>(value));
+    else if (type == "double" || type == "float64")
+      raw(value);
+    else
+      ADD_FAILURE() << "test bug: type " << type;
     return *this;
   }
   /// Ends an element (a line in ascii).
@@ -172,36 +182,39 @@ void check_pyramid(const PolygonSoup& s) {
 }
 
 TEST(ReadPly, OddLayoutAscii) {
-  check_pyramid(tailor::io::read_ply(write_file("odd_ascii.ply", odd_pyramid(Encoding::Ascii)).string()));
+  check_pyramid(
+      tailor::io::read_ply(write_file("odd_ascii.ply", odd_pyramid(Encoding::Ascii)).string()));
 }
 TEST(ReadPly, OddLayoutBinaryLittleEndian) {
-  check_pyramid(tailor::io::read_ply(write_file("odd_le.ply", odd_pyramid(Encoding::Little)).string()));
+  check_pyramid(
+      tailor::io::read_ply(write_file("odd_le.ply", odd_pyramid(Encoding::Little)).string()));
 }
 TEST(ReadPly, OddLayoutBinaryBigEndian) {
-  check_pyramid(tailor::io::read_ply(write_file("odd_be.ply", odd_pyramid(Encoding::Big)).string()));
+  check_pyramid(
+      tailor::io::read_ply(write_file("odd_be.ply", odd_pyramid(Encoding::Big)).string()));
 }
 
 /// A triangle pair with the given vertex coordinate type, face list name,
 /// count type and index type.
 std::string simple_ply(Encoding enc, const std::string& coord_type, const std::string& list_name,
                        const std::string& count_type, const std::string& index_type) {
-  std::string header = "ply\n" + PlyData::format_line(enc) + "element vertex 4\n" +
-                       "property " + coord_type + " x\nproperty " + coord_type + " y\nproperty " +
-                       coord_type + " z\nelement face 2\nproperty list " + count_type + " " +
-                       index_type + " " + list_name + "\nend_header\n";
+  std::string header = "ply\n" + PlyData::format_line(enc) + "element vertex 4\n" + "property " +
+                       coord_type + " x\nproperty " + coord_type + " y\nproperty " + coord_type +
+                       " z\nelement face 2\nproperty list " + count_type + " " + index_type + " " +
+                       list_name + "\nend_header\n";
   PlyData d(enc);
   const int xyz[4][3] = {{0, 0, 0}, {3, 0, 0}, {3, 4, 0}, {0, 4, 5}};
-  for (const auto& p : xyz) d.put(coord_type, p[0]).put(coord_type, p[1]).put(coord_type, p[2]).end();
+  for (const auto& p : xyz)
+    d.put(coord_type, p[0]).put(coord_type, p[1]).put(coord_type, p[2]).end();
   d.put(count_type, 3).put(index_type, 0).put(index_type, 1).put(index_type, 2).end();
   d.put(count_type, 3).put(index_type, 0).put(index_type, 2).put(index_type, 3).end();
   return header + d.bytes();
 }
 
 TEST(ReadPly, AllNumericTypesAndListNames) {
-  const std::vector<std::string> coord_types = {"char",   "uchar", "short",  "ushort", "int",
-                                                "uint",   "float", "double", "int8",   "uint8",
-                                                "int16",  "uint16", "int32", "uint32", "float32",
-                                                "float64"};
+  const std::vector<std::string> coord_types = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   const std::vector<std::string> count_types = {"uchar", "char", "ushort", "int", "uint32"};
   const std::vector<std::string> index_types = {"int", "uint", "int32", "uint16", "uchar", "short"};
   int n = 0;
@@ -212,8 +225,8 @@ TEST(ReadPly, AllNumericTypesAndListNames) {
       const std::string name = i % 2 ? "vertex_index" : "vertex_indices";
       const std::string file = "types" + std::to_string(n++) + ".ply";
       SCOPED_TRACE(coord_types[i] + " " + ct + " " + it + " " + name);
-      const PolygonSoup s =
-          tailor::io::read_ply(write_file(file, simple_ply(enc, coord_types[i], name, ct, it)).string());
+      const PolygonSoup s = tailor::io::read_ply(
+          write_file(file, simple_ply(enc, coord_types[i], name, ct, it)).string());
       ASSERT_EQ(s.points.size(), 4u);
       EXPECT_EQ(s.points[2], (std::array<double, 3>{3, 4, 0}));
       EXPECT_EQ(s.points[3], (std::array<double, 3>{0, 4, 5}));
@@ -254,6 +267,23 @@ TEST(ReadPly, BinaryNanCoordinatesAreKept) {
   EXPECT_TRUE(std::isinf(s.points[0][1]));
 }
 
+TEST(ReadPly, ElementsWithoutPropertiesHoldNoData) {
+  // A huge count on an element without properties must not loop or allocate.
+  for (const Encoding enc : {Encoding::Ascii, Encoding::Little}) {
+    std::string header = "ply\n" + PlyData::format_line(enc) +
+                         "element nothing 1099511627776\nelement vertex 1\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n";
+    PlyData d(enc);
+    d.put("float", 1).put("float", 2).put("float", 3).end();
+    const auto start = std::chrono::steady_clock::now();
+    const PolygonSoup s =
+        tailor::io::read_ply(write_file("nothing.ply", header + d.bytes()).string());
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+    ASSERT_EQ(s.points.size(), 1u);
+    EXPECT_EQ(s.points[0], (std::array<double, 3>{1, 2, 3}));
+  }
+}
+
 // ---- errors ----------------------------------------------------------------
 
 const std::string kTriHeader =
@@ -279,21 +309,24 @@ TEST(ReadPly, NoEndHeader) {
   expect_ply_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n", {"end_header"});
 }
 TEST(ReadPly, MissingCoordinate) {
-  expect_ply_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                   "end_header\n0 0\n",
-                   {"no 'z' property"});
+  expect_ply_error(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "end_header\n0 0\n",
+      {"no 'z' property"});
 }
 TEST(ReadPly, FaceWithoutIndexList) {
-  expect_ply_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                   "property float z\nelement face 1\nproperty list uchar int corners\n"
-                   "end_header\n0 0 0\n3 0 0 0\n",
-                   {"vertex_indices"});
+  expect_ply_error(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int corners\n"
+      "end_header\n0 0 0\n3 0 0 0\n",
+      {"vertex_indices"});
 }
 TEST(ReadPly, FloatListCount) {
-  expect_ply_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                   "property float z\nelement face 1\nproperty list float int vertex_indices\n"
-                   "end_header\n",
-                   {"not an integer type"});
+  expect_ply_error(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list float int vertex_indices\n"
+      "end_header\n",
+      {"not an integer type"});
 }
 TEST(ReadPly, BadElementCount) {
   expect_ply_error("ply\nformat ascii 1.0\nelement vertex many\nend_header\n",
@@ -327,19 +360,21 @@ TEST(ReadPly, TruncatedBinaryFaces) {
 
 TEST(ReadPly, AbsurdBinaryCountFailsFastWithoutAllocating) {
   const auto start = std::chrono::steady_clock::now();
-  expect_ply_error("ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\n"
-                   "property double x\nproperty double y\nproperty double z\nend_header\n"
-                   "0123456789",
-                   {"truncated", "1099511627776 vertices", "10 bytes"});
+  expect_ply_error(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\n"
+      "property double x\nproperty double y\nproperty double z\nend_header\n"
+      "0123456789",
+      {"truncated", "1099511627776 vertices", "10 bytes"});
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
 }
 
 TEST(ReadPly, AbsurdAsciiCountFailsFastWithoutAllocating) {
   const auto start = std::chrono::steady_clock::now();
-  expect_ply_error("ply\nformat ascii 1.0\nelement vertex 1099511627776\nproperty double x\n"
-                   "property double y\nproperty double z\nelement face 1099511627776\n"
-                   "property list uchar int vertex_indices\nend_header\n0 0 0\n",
-                   {"truncated", "1099511627776 vertices", "after 1"});
+  expect_ply_error(
+      "ply\nformat ascii 1.0\nelement vertex 1099511627776\nproperty double x\n"
+      "property double y\nproperty double z\nelement face 1099511627776\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n",
+      {"truncated", "1099511627776 vertices", "after 1"});
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
 }
 

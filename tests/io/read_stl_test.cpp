@@ -160,7 +160,9 @@ TEST(ReadStl, TruncatedBinaryWithSolidHeader) {
   expect_stl_error(bytes, {"truncated", "4 facets"});
 }
 
-TEST(ReadStl, BinaryTooShort) { expect_stl_error(std::string(40, '\0'), {"truncated", "84 bytes"}); }
+TEST(ReadStl, BinaryTooShort) {
+  expect_stl_error(std::string(40, '\0'), {"truncated", "84 bytes"});
+}
 
 TEST(ReadStl, TextThatIsNotStl) {
   expect_stl_error("this is just a text file\n", {"header", "solid"});
@@ -183,15 +185,17 @@ TEST(ReadStl, AsciiNonNumericCoordinate) {
 }
 
 TEST(ReadStl, AsciiFacetWithTwoVertices) {
-  expect_stl_error("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                   "endloop\nendfacet\nendsolid\n",
-                   {"facet 0", "2 vertices", "at least 3"});
+  expect_stl_error(
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+      "endloop\nendfacet\nendsolid\n",
+      {"facet 0", "2 vertices", "at least 3"});
 }
 
 TEST(ReadStl, AsciiGarbageAfterFacets) {
-  expect_stl_error("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                   "vertex 0 1 0\nendloop\nendfacet\nbanana\n",
-                   {"line 9", "'banana'"});
+  expect_stl_error(
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+      "vertex 0 1 0\nendloop\nendfacet\nbanana\n",
+      {"line 9", "'banana'"});
 }
 
 }  // namespace

@@ -61,8 +61,8 @@ void expect_same(const Mesh& m, const PolygonSoup& s) {
     for (int k = 0; k < 3; ++k) {
       // Bitwise: -0.0 must stay -0.0, denormals exact.
       const double want = m.positions[v][k], got = s.points[v][k];
-      EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << "vertex " << v << " axis " << k
-                                                             << ": " << want << " vs " << got;
+      EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0)
+          << "vertex " << v << " axis " << k << ": " << want << " vs " << got;
     }
   ASSERT_EQ(s.n_faces(), m.triangles.size());
   for (std::size_t f = 0; f < m.triangles.size(); ++f) {
@@ -245,7 +245,8 @@ TEST(IoAtomicFile, FailingWriterKeepsOldFileAndRemovesTemporary) {
     });
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot write " + (dir / "out.txt").string() + ": disk on fire");
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write " + (dir / "out.txt").string() + ": disk on fire");
   }
   EXPECT_EQ(read_all(dir / "out.txt"), "old");
   EXPECT_EQ(temp_files(dir), 0);
