@@ -14,7 +14,9 @@ option(TAILOR_ASSERTIONS "Keep assert() active in Release builds (used for tests
 option(TAILOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAILOR_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 
-add_compile_options(-Wall -Wextra)
+# Designated initializers are our named parameters (STYLE.md): fields left
+# out take their defaults on purpose, so that -Wextra warning is off.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 if(TAILOR_ASSERTIONS)
   # CMake's Release flags add -DNDEBUG; strip it so assertions stay on.
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")

@@ -241,26 +241,13 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
       }
     }
   }
-  if (!non_orientable && inconsistent) {
-    if (options.reorient) {
-      int flipped = 0;
-      for (Index f = 0; f < nf; ++f)
-        if (flip[f] == 1) {
-          std::swap(tris[f][1], tris[f][2]);
-          ++flipped;
-        }
-      warning("reoriented", fmt::format("flipped {} faces to a consistent orientation", flipped));
-      // Twins stay twins; directions are now opposite.
-    } else {
-      error("inconsistent_orientation",
-            "faces are not consistently oriented (the surface is orientable: use --reorient "
-            "to fix)");
-    }
-  }
+  if (!non_orientable && inconsistent && !options.reorient)
+    error("inconsistent_orientation",
+          "faces are not consistently oriented (the surface is orientable: use --reorient to fix)");
 
   // Non-manifold vertices: corners around a vertex joined across manifold
-  // edges must form one fan. (After a possible reorientation, twin pairs are
-  // unchanged as undirected edges, so the corner unions below are too.)
+  // edges must form one fan. Runs before any reorientation, because the twin
+  // table refers to the triangles' current corner order.
   if (n_nonmanifold == 0) {
     auto corner_of = [&](Index f, Index v) -> Index {
       for (int i = 0; i < 3; ++i)
@@ -292,6 +279,16 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
       error("non_manifold_vertex",
             fmt::format("non-manifold vertex {} (its faces form several fans; {} such vertices)",
                         r.input_vertex_of[first], bad));
+  }
+
+  if (!non_orientable && inconsistent && options.reorient) {
+    int flipped = 0;
+    for (Index f = 0; f < nf; ++f)
+      if (flip[f] == 1) {
+        std::swap(tris[f][1], tris[f][2]);
+        ++flipped;
+      }
+    warning("reoriented", fmt::format("flipped {} faces to a consistent orientation", flipped));
   }
 
   // Warnings: zero-area faces, duplicate positions.

@@ -128,7 +128,8 @@ struct TraceResult {
 // `region_loops` (level-1 vertex lists), via paper §2.3. Leaves the mesh with
 // two levels (refined).
 TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops,
-                                  int i, int j, KernelKind kernel) {
+                                  int i, int j, const InitialDecompositionOptions& options) {
+  const KernelKind kernel = options.kernel;
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.
@@ -205,6 +206,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
   if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
   const SlicedGraph graph = build_sliced_graph(
       m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
+  if (options.on_sliced_graph) options.on_sliced_graph(graph);
   const AcrossCutResult kr = shortest_across_cut(graph, kernel);
   if (!kr.found || kr.cycle.size() < 3) throw AlgorithmError("homotopic cycle: kernel found no cycle");
   TraceResult r;
@@ -380,10 +382,10 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
     int bi = 0, bj = 1;
     TraceResult tr;
     if (options.pairing == Pairing::Order) {
-      tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel);
+      tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options);
     } else if (options.pairing == Pairing::Nearest) {
       std::tie(bi, bj) = nearest_pair(lm, region_loops);
-      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel);
+      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options);
     } else {
       const auto pairs = candidate_pairs(lm, region_loops, options.pairing_candidates);
       std::mutex mutex;
@@ -393,8 +395,7 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
       TraceResult best_tr;
       tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t k) {
         auto copy = std::make_unique<LayeredMesh>(lm);
-        TraceResult r = trace_homotopic_cycle(*copy, region_loops, pairs[k].first, pairs[k].second,
-                                              options.kernel);
+        TraceResult r = trace_homotopic_cycle(*copy, region_loops, pairs[k].first, pairs[k].second, options);
         std::lock_guard<std::mutex> lock(mutex);
         if (r.length < best || (r.length == best && k < best_k)) {
           best = r.length;

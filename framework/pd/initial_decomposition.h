@@ -33,6 +33,9 @@ struct InitialDecompositionOptions {
   std::vector<std::vector<Index>> given_loops;
   /// Progress messages (one line each); may be empty.
   std::function<void(const std::string&)> progress;
+  /// Called with every sliced region handed to the kernel (for tests that
+  /// compare kernels and for benchmarks); may be empty.
+  std::function<void(const SlicedGraph&)> on_sliced_graph;
   bool is_valid(std::string* why) const;
 };
 
