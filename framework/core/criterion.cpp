@@ -3,12 +3,10 @@
 
 namespace tailor::criteria {
 
-double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p, const std::vector<Index>& cycle) const {
+double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p, const std::vector<VertexField>& fields,
+                             const std::vector<Index>& cycle) const {
   double cost = 0;
-  for (std::size_t i = 0; i < cycle.size(); ++i) {
-    const Index a = cycle[i], b = cycle[(i + 1) % cycle.size()];
-    cost += edge_weight(p[a], p[b], a, b);
-  }
+  for (std::size_t i = 0; i < cycle.size(); ++i) cost += weight(p, fields, cycle[i], cycle[(i + 1) % cycle.size()]);
   return cost;
 }
 

@@ -1,8 +1,15 @@
 // The Criterion plugin interface: positive edge weights used by every
 // shortest-path trace, and the cost of a cycle / decomposition. Concrete
 // criteria live in criteria/ (the framework only sees this interface).
+//
+// Per-vertex fields (curvature, distance to a symmetry plane, ...) are
+// computed once on the input mesh by vertex_fields(); the mesh state owns
+// them and appends the average of the two endpoints whenever refinement
+// splits an edge. Criteria therefore stay immutable and can be shared by
+// parallel move evaluations.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +21,8 @@
 namespace tailor::criteria {
 
 using mesh::Index;
+/// Values a criterion keeps per vertex (meaning defined by the criterion).
+using VertexField = std::array<double, 2>;
 
 class Criterion {
  public:
@@ -24,17 +33,26 @@ class Criterion {
 
   /// Stable name used by the CLI and in logs.
   virtual std::string name() const = 0;
-  /// Weight of the edge between two vertices, > 0. `base_a`/`base_b` are the
-  /// vertices' ids in the (refined) input mesh, for per-vertex fields.
-  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, Index base_a,
-                             Index base_b) const = 0;
-  /// Called when refinement splits base edge (a, b) at new base vertex m, so
-  /// per-vertex fields can be interpolated. Default: nothing to do.
-  virtual void on_edge_split(Index /*a*/, Index /*b*/, Index /*m*/) {}
+  /// Per-vertex fields of the input mesh; empty when the criterion needs none.
+  virtual std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& /*input*/) const { return {}; }
+  /// Weight of the edge between two vertices, > 0. fa, fb are the vertices'
+  /// fields (zero when the criterion has none).
+  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
+                             const VertexField& fb) const = 0;
+  /// The configuration as JSON text (for logs); default: just the name.
+  virtual std::string config_json() const { return "{\"name\": \"" + name() + "\"}"; }
 
-  /// Cost of a closed cycle of base vertex ids: the sum of its edge weights.
-  double cycle_cost(const std::vector<Eigen::Vector3d>& base_positions,
+  /// Cost of a closed cycle: the sum of its edge weights. `fields` may be
+  /// empty (no fields) or hold one entry per position.
+  double cycle_cost(const std::vector<Eigen::Vector3d>& positions, const std::vector<VertexField>& fields,
                     const std::vector<Index>& cycle) const;
+  /// Weight of edge (a, b) of a mesh with the given fields (possibly empty).
+  double weight(const std::vector<Eigen::Vector3d>& positions, const std::vector<VertexField>& fields, Index a,
+                Index b) const {
+    static const VertexField zero{};
+    return edge_weight(positions[a], positions[b], fields.empty() ? zero : fields[a],
+                       fields.empty() ? zero : fields[b]);
+  }
 };
 
 }  // namespace tailor::criteria

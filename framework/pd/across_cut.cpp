@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <mutex>
 
 #include <fmt/format.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "framework/core/error.h"
 #include "framework/pd/dijkstra.h"
@@ -180,112 +182,118 @@ AcrossCutResult shortest_across_cut_reference(const SlicedGraph& g) {
   return best;
 }
 
+namespace {
+
+// Distances from a set of nodes (multi-source Dijkstra over the whole graph).
+std::vector<double> distances_from(const SlicedGraph& g, const std::vector<Index>& sources, std::int64_t* settled) {
+  DijkstraBuffers d;
+  d.reset(g.n_nodes());
+  for (Index s : sources) d.relax(s, 0.0, mesh::kInvalid);
+  for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+    d.settle(v);
+    for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a) d.relax(g.arc_target[a], d.dist(v) + g.arc_weight[a], v);
+  }
+  *settled += d.n_settled;
+  std::vector<double> dist(g.n_nodes());
+  for (Index v = 0; v < g.n_nodes(); ++v) dist[v] = d.dist(v);
+  return dist;
+}
+
+}  // namespace
+
+// Fast exact kernel. Two multi-source searches give, for every node, its
+// distance to the nearest left copy (D) and to the nearest right copy (E).
+// Any path from t_L to t_R is at least max(D(t_R), E(t_L)) long, so
+// terminals are visited in increasing order of that bound and the loop
+// stops as soon as the bound exceeds the best cycle found. Each remaining
+// search is an A* towards t_R with the consistent potential E (the distance
+// to the right side is a lower bound of the distance to t_R), which keeps it
+// inside the narrow band of near-shortest loops. Searches run in parallel;
+// ties go to the lower terminal index, so the result does not depend on the
+// thread count or on scheduling.
 AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
+  const int k = static_cast<int>(g.terminals.size());
+  std::int64_t settled_bounds = 0;
+  std::vector<Index> lefts, rights;
+  for (const auto& [l, r] : g.terminals) {
+    lefts.push_back(l);
+    rights.push_back(r);
+  }
+  std::vector<double> D, E;
+  std::int64_t settled_d = 0, settled_e = 0;
+  tbb::parallel_invoke([&] { D = distances_from(g, lefts, &settled_d); },
+                       [&] { E = distances_from(g, rights, &settled_e); });
+  settled_bounds = settled_d + settled_e;
+  std::vector<double> bound(k);
+  std::vector<int> order(k);
+  for (int i = 0; i < k; ++i) {
+    bound[i] = std::max(D[g.terminals[i].second], E[g.terminals[i].first]);
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
+
   struct Best {
     double length = DijkstraBuffers::kInf;
-    int terminal = -1;
+    int terminal = std::numeric_limits<int>::max();
     std::vector<Index> path;
   };
   std::mutex mutex;
   Best best;
-  std::atomic<double> best_length{DijkstraBuffers::kInf};
-  std::atomic<std::int64_t> settled{0}, searches{0};
-  // Beats (length, index) lexicographically?
-  auto beats = [](double len, int i, double blen, int bi) { return len < blen || (len == blen && i < bi); };
-
-  struct Buffers {
-    DijkstraBuffers fwd, bwd;
+  std::atomic<std::int64_t> settled{settled_bounds}, searches{0};
+  // Is (len, i) still able to win against the best so far (lexicographic)?
+  auto can_win = [&](double len, int i) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return len < best.length || (len == best.length && i < best.terminal);
   };
-  tbb::enumerable_thread_specific<Buffers> buffers;
-  const int k = static_cast<int>(g.terminals.size());
-  // Visit terminals from the middle of gamma outwards: the middle tends to
-  // give a good first bound. The order does not affect the result.
-  std::vector<int> order(k);
-  for (int i = 0; i < k; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return std::abs(2 * a - k) < std::abs(2 * b - k); });
-
+  tbb::enumerable_thread_specific<DijkstraBuffers> buffers;
   tbb::parallel_for(tbb::blocked_range<int>(0, k, 1), [&](const tbb::blocked_range<int>& range) {
-    Buffers& buf = buffers.local();
+    DijkstraBuffers& d = buffers.local();
     for (int idx = range.begin(); idx != range.end(); ++idx) {
       const int i = order[idx];
+      if (!can_win(bound[i], i)) continue;
       const auto [s, t] = g.terminals[i];
-      DijkstraBuffers& f = buf.fwd;
-      DijkstraBuffers& b = buf.bwd;
-      f.reset(g.n_nodes());
-      b.reset(g.n_nodes());
-      f.relax(s, 0.0, mesh::kInvalid);
-      b.relax(t, 0.0, mesh::kInvalid);
-      double mu = DijkstraBuffers::kInf;
-      Index meet_f = mesh::kInvalid, meet_b = mesh::kInvalid;  // arc meet_f -> meet_b
       searches.fetch_add(1, std::memory_order_relaxed);
-      bool pruned = false;
-      while (true) {
-        f.prune_top();
-        b.prune_top();
-        const double kf = f.top_key(), kb = b.top_key();
-        if (kf + kb >= mu) break;  // the best meeting is final
-        // Prune against the global best (ties resolved by index).
-        {
-          const double bl = best_length.load(std::memory_order_relaxed);
-          if (kf + kb > bl) {
-            pruned = true;
-            break;
-          }
-          if (kf + kb == bl) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (!beats(kf + kb, i, best.length, best.terminal)) {
-              pruned = true;
-              break;
-            }
-          }
+      // A* on reduced keys: key(v) = dist(v) + E(v).
+      d.reset(g.n_nodes());
+      d.relax(s, E[s], mesh::kInvalid);  // stores keys, not distances
+      bool reached = false;
+      std::int64_t popped = 0;
+      for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+        d.settle(v);
+        ++popped;
+        const double key = d.dist(v);
+        if ((popped & 63) == 0 && !can_win(key, i)) break;
+        if (v == t) {
+          reached = true;
+          break;
         }
-        if (kf == DijkstraBuffers::kInf && kb == DijkstraBuffers::kInf) break;
-        const bool forward = kf <= kb;
-        DijkstraBuffers& me = forward ? f : b;
-        DijkstraBuffers& other = forward ? b : f;
-        const Index v = me.pop();
-        if (v == mesh::kInvalid) break;
-        me.settle(v);
-        const double dv = me.dist(v);
+        const double gv = key - E[v];
         for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a) {
           const Index u = g.arc_target[a];
-          const double du = dv + g.arc_weight[a];
-          me.relax(u, du, v);
-          const double ou = other.dist(u);
-          if (ou < DijkstraBuffers::kInf && du + ou < mu) {
-            mu = du + ou;
-            meet_f = forward ? v : u;
-            meet_b = forward ? u : v;
-          }
+          if (E[u] == DijkstraBuffers::kInf) continue;
+          d.relax(u, gv + g.arc_weight[a] + E[u], v);
         }
       }
-      settled.fetch_add(f.n_settled + b.n_settled, std::memory_order_relaxed);
-      if (pruned || meet_f == mesh::kInvalid) continue;
-      // Path: s .. meet_f (forward tree), then meet_b .. t (backward tree).
-      std::vector<Index> path = trace_back(f, meet_f);
-      for (Index v = meet_b; v != mesh::kInvalid; v = b.pred(v)) path.push_back(v);
-      // mu as the plain sum along the path keeps lengths comparable with the
-      // reference (same summation order).
-      double len = 0;
+      settled.fetch_add(d.n_settled, std::memory_order_relaxed);
+      if (!reached) continue;
+      std::vector<Index> path = trace_back(d, t);
+      double len = 0;  // summed along the path, as the reference does
       for (std::size_t j = 0; j + 1 < path.size(); ++j) {
-        const Index x = path[j], y = path[j + 1];
         double w = DijkstraBuffers::kInf;
-        for (Index a = g.offsets[x]; a < g.offsets[x + 1]; ++a)
-          if (g.arc_target[a] == y) w = std::min(w, g.arc_weight[a]);
+        for (Index a = g.offsets[path[j]]; a < g.offsets[path[j] + 1]; ++a)
+          if (g.arc_target[a] == path[j + 1]) w = std::min(w, g.arc_weight[a]);
         len += w;
       }
       std::lock_guard<std::mutex> lock(mutex);
-      if (beats(len, i, best.length, best.terminal)) {
+      if (len < best.length || (len == best.length && i < best.terminal)) {
         best.length = len;
         best.terminal = i;
         best.path = std::move(path);
-        best_length.store(len, std::memory_order_relaxed);
       }
     }
   });
   AcrossCutResult r;
-  if (best.terminal >= 0) r = make_result(g, best.terminal, best.length, best.path);
+  if (best.terminal < k) r = make_result(g, best.terminal, best.length, best.path);
   r.searches = searches.load();
   r.settled = settled.load();
   return r;

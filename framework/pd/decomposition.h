@@ -33,6 +33,8 @@ struct Decomposition {
   // The mesh the cycles index into: the input, possibly refined (appended vertices).
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<Index, 3>> triangles;
+  /// The criterion's per-vertex fields for every position (empty if none).
+  std::vector<std::array<double, 2>> fields;  // = criteria::VertexField
   Index input_vertices = 0;  // vertices of the input; the rest were added by refinement
   int genus = 0;
   int boundaries = 0;

@@ -318,7 +318,7 @@ std::pair<int, int> nearest_pair(const LayeredMesh& lm, const std::vector<std::v
 
 }  // namespace
 
-Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::Criterion& criterion,
+Decomposition initial_decomposition(const mesh::TriangleMesh& input, const criteria::Criterion& criterion,
                                     const InitialDecompositionOptions& options,
                                     InitialDecompositionStats* stats) {
   std::string why;
@@ -337,7 +337,7 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
   dec.input_vertices = input.n_vertices();
   dec.criterion = criterion.name();
 
-  LayeredMesh lm(input, &criterion);
+  LayeredMesh lm(input, &criterion, criterion.vertex_fields(input));
   LoopIdentifier ident(topo.boundary_loops, input.n_vertices());
 
   // 1. Cut system.
@@ -454,10 +454,11 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, criteria::C
   auto t2 = Clock::now();
   dec.positions = lm.base().positions();
   dec.triangles = lm.base().triangles();
+  dec.fields = lm.fields();
   dec.cycles = ident.cycles();
   dec.total_cost = 0;
   for (const auto& cyc : dec.cycles) {
-    dec.cycle_costs.push_back(criterion.cycle_cost(dec.positions, cyc));
+    dec.cycle_costs.push_back(criterion.cycle_cost(dec.positions, dec.fields, cyc));
     dec.total_cost += dec.cycle_costs.back();
   }
   int comps = 0;

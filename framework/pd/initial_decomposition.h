@@ -48,7 +48,7 @@ struct InitialDecompositionStats {
 /// Computes a pants decomposition of `mesh` (connected, manifold, oriented).
 /// \throw InvalidInput when the surface admits no pants decomposition (sphere,
 /// disk, annulus, torus) or the options / given loops are invalid.
-Decomposition initial_decomposition(const mesh::TriangleMesh& mesh, criteria::Criterion& criterion,
+Decomposition initial_decomposition(const mesh::TriangleMesh& mesh, const criteria::Criterion& criterion,
                                     const InitialDecompositionOptions& options = {},
                                     InitialDecompositionStats* stats = nullptr);
 

@@ -5,7 +5,9 @@
 
 namespace tailor::pd {
 
-LayeredMesh::LayeredMesh(TriangleMesh base, criteria::Criterion* criterion) : criterion_(criterion) {
+LayeredMesh::LayeredMesh(TriangleMesh base, const criteria::Criterion* criterion,
+                         std::vector<criteria::VertexField> fields)
+    : criterion_(criterion), fields_(std::move(fields)) {
   levels_.push_back({std::move(base), {}});
 }
 
@@ -43,7 +45,11 @@ Index LayeredMesh::split_edge(Index h) {
     const Index a = m.tail(h), b = m.head(h);
     const Index v = m.split_edge(h);
     if (k == 0) {
-      if (criterion_) criterion_->on_edge_split(a, b, v);
+      if (!fields_.empty()) {
+        criteria::VertexField f;
+        for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.5 * (fields_[a][i] + fields_[b][i]);
+        fields_.push_back(f);
+      }
     } else {
       levels_[k].to_parent.push_back(below);
     }

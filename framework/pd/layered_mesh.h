@@ -14,7 +14,10 @@ namespace tailor::pd {
 
 class LayeredMesh {
  public:
-  explicit LayeredMesh(TriangleMesh base, criteria::Criterion* criterion = nullptr);
+  /// `fields` holds the criterion's per-vertex fields of `base` (may be
+  /// empty); splits append the average of the endpoints' fields.
+  LayeredMesh(TriangleMesh base, const criteria::Criterion* criterion,
+              std::vector<criteria::VertexField> fields = {});
 
   int n_levels() const { return static_cast<int>(levels_.size()); }
   const TriangleMesh& level(int k) const { return levels_[k].mesh; }
@@ -48,9 +51,13 @@ class LayeredMesh {
   /// Edge weight of top-level edge (a, b) under the criterion.
   double weight(int k, Index a, Index b) const {
     const TriangleMesh& m = levels_[k].mesh;
-    return criterion_->edge_weight(m.position(a), m.position(b), to_base(k, a), to_base(k, b));
+    static const criteria::VertexField zero{};
+    return criterion_->edge_weight(m.position(a), m.position(b), fields_.empty() ? zero : fields_[to_base(k, a)],
+                                   fields_.empty() ? zero : fields_[to_base(k, b)]);
   }
   const criteria::Criterion& criterion() const { return *criterion_; }
+  /// Per-vertex fields of the base level (empty when the criterion has none).
+  const std::vector<criteria::VertexField>& fields() const { return fields_; }
   int splits() const { return splits_; }
 
  private:
@@ -59,7 +66,8 @@ class LayeredMesh {
     std::vector<Index> to_parent;
   };
   std::vector<Level> levels_;
-  criteria::Criterion* criterion_;
+  const criteria::Criterion* criterion_;
+  std::vector<criteria::VertexField> fields_;
   int splits_ = 0;
 };
 
