@@ -26,15 +26,20 @@ std::string kernel_name(KernelKind kind) { return kind == KernelKind::Fast ? "fa
 
 SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<Index>& gamma,
                                const std::function<bool(Index)>& is_free,
-                               const std::function<double(Index, Index)>& weight) {
+                               const std::function<double(Index, Index)>& weight, bool closed) {
   SlicedGraph g;
-  const std::size_t k = gamma.size() >= 2 ? gamma.size() - 2 : 0;
-  if (k == 0) throw AlgorithmError("build_sliced_graph: gamma has no interior vertex");
-  // Collect the free component containing t1.
+  const int n_gamma = static_cast<int>(gamma.size());
+  // Positions of gamma that are cut points: all of a closed loop, the
+  // interior of an open path.
+  const int first = closed ? 0 : 1, last = closed ? n_gamma - 1 : n_gamma - 2;
+  if (last < first || (closed && n_gamma < 3)) throw AlgorithmError("build_sliced_graph: gamma has no cut point");
+  auto prev_of = [&](int i) { return closed ? gamma[(i + n_gamma - 1) % n_gamma] : gamma[i - 1]; };
+  auto next_of = [&](int i) { return closed ? gamma[(i + 1) % n_gamma] : gamma[i + 1]; };
+  // Collect the free component containing the first cut point.
   std::vector<Index> node_of(m.n_vertices(), mesh::kInvalid);
-  std::vector<Index> stack{gamma[1]};
-  node_of[gamma[1]] = 0;
-  g.node_vertex.push_back(gamma[1]);
+  std::vector<Index> stack{gamma[first]};
+  node_of[gamma[first]] = 0;
+  g.node_vertex.push_back(gamma[first]);
   while (!stack.empty()) {
     const Index v = stack.back();
     stack.pop_back();
@@ -46,52 +51,50 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<In
       }
     });
   }
-  // Gamma bookkeeping: position along gamma, and each neighbour's side.
   std::vector<int> pos_of_node(g.node_vertex.size(), -1);
-  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
+  for (int i = first; i <= last; ++i) {
     const Index v = gamma[i];
-    if (node_of[v] == mesh::kInvalid)
-      throw AlgorithmError("build_sliced_graph: gamma is not inside one free region");
-    pos_of_node[node_of[v]] = static_cast<int>(i);
+    if (node_of[v] == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma is not inside one free region");
+    pos_of_node[node_of[v]] = i;
   }
   // side[i] lists (neighbour, +1 left / -1 right / 0 along gamma) at gamma[i].
-  std::vector<std::vector<std::pair<Index, int>>> side(gamma.size());
-  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
-    const Index t = gamma[i], prev = gamma[i - 1], next = gamma[i + 1];
+  std::vector<std::vector<std::pair<Index, int>>> side(n_gamma);
+  for (int i = first; i <= last; ++i) {
+    const Index t = gamma[i], prev = prev_of(i), next = next_of(i);
     Index h = m.find_halfedge(t, next);
     if (h == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma is not a path");
-    int s = +1;  // counter-clockwise from next: left side until prev
+    int sd = +1;  // counter-clockwise from next: left side until prev
     const Index start = h;
     do {
       const Index u = m.head(h);
       if (u == next || u == prev) {
         side[i].push_back({u, 0});
-        if (u == prev) s = -1;
+        if (u == prev) sd = -1;
       } else {
-        side[i].push_back({u, s});
+        side[i].push_back({u, sd});
       }
       h = m.rotate_ccw(h);
     } while (h != mesh::kInvalid && h != start);
     if (h == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma vertex on a boundary");
   }
   auto side_at = [&](int i, Index u) {
-    for (const auto& [w, s] : side[i])
-      if (w == u) return s;
+    for (const auto& [w, sd] : side[i])
+      if (w == u) return sd;
     return 0;
   };
   const Index n_base = static_cast<Index>(g.node_vertex.size());
   // Right copies get new node ids.
-  std::vector<Index> right_node(gamma.size(), mesh::kInvalid);
-  for (std::size_t i = 1; i + 1 < gamma.size(); ++i) {
+  std::vector<Index> right_node(n_gamma, mesh::kInvalid);
+  for (int i = first; i <= last; ++i) {
     right_node[i] = static_cast<Index>(g.node_vertex.size());
     g.node_vertex.push_back(gamma[i]);
     g.terminals.push_back({node_of[gamma[i]], right_node[i]});
   }
   // Node of the copy of gamma[j] seen from the given side of gamma[j].
-  auto copy = [&](int j, int s) { return s < 0 ? right_node[j] : node_of[gamma[j]]; };
+  auto copy = [&](int j, int sd) { return sd < 0 ? right_node[j] : node_of[gamma[j]]; };
 
   g.offsets.assign(g.node_vertex.size() + 1, 0);
-  std::vector<std::vector<std::pair<Index, double>>> right_arcs(k);
+  std::vector<std::vector<std::pair<Index, double>>> right_arcs(n_gamma);
   // Arcs of base nodes (non-gamma vertices and the left copies).
   for (Index node = 0; node < n_base; ++node) {
     const Index v = g.node_vertex[node];
@@ -102,37 +105,36 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<In
       const int pu = pos_of_node[un];
       const double w = weight(v, u);
       if (pv < 0) {
-        const Index target = pu < 0 ? un : copy(pu, side_at(pu, v));
-        g.arc_target.push_back(target);
+        g.arc_target.push_back(pu < 0 ? un : copy(pu, side_at(pu, v)));
         g.arc_weight.push_back(w);
         return;
       }
       // v is gamma[pv]: which of its copies does the edge (v, u) attach to?
-      const int s = side_at(pv, u);
+      const int sd = side_at(pv, u);
       Index target_left, target_right;
       if (pu < 0) {
         target_left = target_right = un;
-      } else if (std::abs(pu - pv) == 1 && s == 0) {
+      } else if (sd == 0) {  // along gamma: left copies meet left copies
         target_left = copy(pu, +1);
         target_right = copy(pu, -1);
-      } else {
-        const int su = side_at(pu, v);
-        target_left = target_right = copy(pu, su);
+      } else {  // a chord between two cut points
+        target_left = target_right = copy(pu, side_at(pu, v));
       }
-      if (s >= 0) {
+      if (sd >= 0) {
         g.arc_target.push_back(target_left);
         g.arc_weight.push_back(w);
       }
-      if (s <= 0) right_arcs[pv - 1].push_back({target_right, w});
+      if (sd <= 0) right_arcs[pv].push_back({target_right, w});
     });
     g.offsets[node + 1] = static_cast<Index>(g.arc_target.size());
   }
-  for (std::size_t i = 0; i < k; ++i) {
+  Index next_node = n_base;
+  for (int i = first; i <= last; ++i) {
     for (const auto& [t, w] : right_arcs[i]) {
       g.arc_target.push_back(t);
       g.arc_weight.push_back(w);
     }
-    g.offsets[n_base + i + 1] = static_cast<Index>(g.arc_target.size());
+    g.offsets[++next_node] = static_cast<Index>(g.arc_target.size());
   }
   return g;
 }

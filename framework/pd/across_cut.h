@@ -37,14 +37,16 @@ struct SlicedGraph {
   Index n_nodes() const { return static_cast<Index>(node_vertex.size()); }
 };
 
-/// Builds the sliced graph. `gamma` = (a0, t1, ..., tk, b0): a0 and b0 are
-/// wall vertices (not free), t1..tk are free; the graph holds the free
-/// vertices connected to t1, with t1..tk doubled. `is_free(v)` says whether
-/// a vertex may be used; `weight(a, b)` gives positive edge weights.
+/// Builds the sliced graph. Open gamma = (a0, t1, ..., tk, b0): a0 and b0
+/// are wall vertices (not free), t1..tk are free and are the cut points.
+/// Closed gamma (a cycle, used by S-moves): every vertex is a cut point. The
+/// graph holds the free vertices connected to the first cut point, with the
+/// cut points doubled. `is_free(v)` says whether a vertex may be used;
+/// `weight(a, b)` gives positive edge weights.
 /// \pre every free vertex is an interior vertex of `mesh`.
 SlicedGraph build_sliced_graph(const mesh::TriangleMesh& mesh, const std::vector<Index>& gamma,
                                const std::function<bool(Index)>& is_free,
-                               const std::function<double(Index, Index)>& weight);
+                               const std::function<double(Index, Index)>& weight, bool closed = false);
 
 struct AcrossCutResult {
   bool found = false;

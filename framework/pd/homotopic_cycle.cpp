@@ -1,0 +1,122 @@
+// Region loops and the homotopic-cycle construction (see homotopic_cycle.h).
+#include "framework/pd/homotopic_cycle.h"
+
+#include <set>
+
+#include "framework/core/error.h"
+#include "framework/pd/cut_system.h"
+#include "framework/pd/wall_paths.h"
+#include "framework/topology/topology.h"
+
+namespace tailor::pd {
+
+std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const LoopIdentifier& id,
+                                      const std::vector<int>& face_comp) {
+  const TriangleMesh& m = lm.level(level);
+  std::vector<LevelLoop> out;
+  for (auto& verts : topology::boundary_loops(m)) {
+    LevelLoop l;
+    const Index h = m.find_halfedge(verts[0], verts[1]);
+    l.component = face_comp[TriangleMesh::face(h)];
+    l.ref = id.identify(lm.to_base(level, verts[0]), lm.to_base(level, verts[1]));
+    l.vertices = std::move(verts);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+// Shortest cycle homotopic to w_i o w_j inside the region bounded by
+// `region_loops` (level-1 vertex lists), via paper §2.3. Leaves the mesh with
+// two levels (refined).
+TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops, int i,
+                                  int j, KernelKind kernel, const std::function<void(const SlicedGraph&)>& on_graph) {
+  DijkstraBuffers d;
+  const int n_loops = static_cast<int>(region_loops.size());
+  // The region's faces (shared by levels 1 and 2); refinement stays inside.
+  int n_comp = 0;
+  const std::vector<int> face_comp = face_components(lm.level(1), &n_comp);
+  const int region_comp = [&] {
+    const TriangleMesh& m1 = lm.level(1);
+    const Index h = m1.find_halfedge(region_loops[0][0], region_loops[0][1]);
+    return face_comp[TriangleMesh::face(h)];
+  }();
+  const int splits_at_start = lm.splits();
+  auto refine_region = [&] { refine_boundary_full(lm, face_comp, region_comp); };
+  // Level-1 vertex -> index of its region loop.
+  std::vector<int> loop_of(lm.level(1).n_vertices(), -1);
+  for (int k = 0; k < n_loops; ++k)
+    for (Index v : region_loops[k]) loop_of[v] = k;
+  auto loop_of_level1 = [&](Index v) { return v < static_cast<Index>(loop_of.size()) ? loop_of[v] : -1; };
+  {
+    const TriangleMesh& m1 = lm.level(1);
+    auto free1 = [&](Index v) { return !m1.is_boundary_vertex(v); };
+    auto target = [&](Index v) { return loop_of_level1(v) == j; };
+    const std::vector<Index> p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
+    if (p1.empty()) throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
+    lm.push_cut(edges_of(p1, false));
+  }
+  refine_region();
+  // Level-2 loops of the region, each with the set of region loops it contains.
+  auto region_level2_loops = [&]() {
+    std::vector<std::pair<std::vector<Index>, std::set<int>>> out;
+    for (auto& verts : topology::boundary_loops(lm.level(2))) {
+      std::set<int> members;
+      for (Index v : verts) {
+        const int k = loop_of_level1(lm.to_parent(2, v));
+        if (k >= 0) members.insert(k);
+      }
+      if (!members.empty()) out.push_back({std::move(verts), std::move(members)});
+    }
+    return out;
+  };
+  // Connect the other boundaries by a tree of shortest paths (Prim-like).
+  while (true) {
+    auto loops = region_level2_loops();
+    if (loops.size() == 2) break;
+    if (loops.size() < 2) throw AlgorithmError("homotopic cycle: region lost a boundary");
+    int src = -1, best_member = n_loops;
+    for (int k = 0; k < static_cast<int>(loops.size()); ++k) {
+      if (loops[k].second.count(i)) continue;
+      const int m = *loops[k].second.begin();
+      if (m < best_member) {
+        best_member = m;
+        src = k;
+      }
+    }
+    std::vector<char> is_target(lm.level(2).n_vertices(), 0);
+    for (int k = 0; k < static_cast<int>(loops.size()); ++k)
+      if (k != src && !loops[k].second.count(i))
+        for (Index v : loops[k].first) is_target[v] = 1;
+    const TriangleMesh& m2 = lm.level(2);
+    const std::vector<Index> path = shortest_wall_path(
+        lm, 2, loops[src].first, [&](Index v) { return !m2.is_boundary_vertex(v); },
+        [&](Index v) { return is_target[v] != 0; }, d);
+    if (path.empty()) throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
+    lm.cut_top(edges_of(path, false));
+    refine_region();
+  }
+  auto loops = region_level2_loops();
+  const int a_loop = loops[0].second.count(i) ? 0 : 1;
+  const TriangleMesh& m2 = lm.level(2);
+  std::vector<char> is_b(m2.n_vertices(), 0);
+  for (Index v : loops[1 - a_loop].first) is_b[v] = 1;
+  auto free2 = [&](Index v) { return !m2.is_boundary_vertex(v); };
+  const std::vector<Index> gamma = shortest_wall_path(
+      lm, 2, loops[a_loop].first, free2, [&](Index v) { return is_b[v] != 0; }, d);
+  if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
+  const SlicedGraph graph = build_sliced_graph(
+      m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
+  if (on_graph) on_graph(graph);
+  const AcrossCutResult kr = shortest_across_cut(graph, kernel);
+  if (!kr.found || kr.cycle.size() < 3) throw AlgorithmError("homotopic cycle: kernel found no cycle");
+  TraceResult r;
+  for (Index v : kr.cycle) r.cycle.push_back(lm.to_parent(2, v));
+  r.length = kr.length;
+  r.searches = kr.searches;
+  r.settled = kr.settled;
+  r.splits = lm.splits() - splits_at_start;
+  lm.pop();
+  return r;
+}
+
+}  // namespace tailor::pd
