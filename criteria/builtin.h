@@ -1,9 +1,15 @@
-// Built-in criteria (length, length2) and the registry that builds criteria by name.
+// Built-in criteria (length, length2), the options shared by the geometric
+// criteria (minima rule, symmetry, combined; paper section 3.1) and the
+// registry that builds any built-in criterion by name.
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "framework/core/criterion.h"
 
@@ -29,8 +35,52 @@ class SquaredLengthCriterion final : public Criterion {
   }
 };
 
-/// Builds a built-in criterion by name. \throw InvalidInput for unknown names.
-std::unique_ptr<Criterion> make_criterion(const std::string& name);
+/// Options of the built-in criteria. `length` and `length2` ignore them (but
+/// they are still validated); see docs/criteria.md for the formulas.
+struct CriterionOptions {
+  /// Exponent of the minima-rule term in `combined` (paper eq. (1)); >= 0,
+  /// 0 disables the term. Dimensionless. Default 1. `minima` itself always
+  /// uses exponent 1.
+  double alpha_m = 1.0;
+  /// Exponent of the symmetry term in `combined`; >= 0, 0 disables the term.
+  /// Dimensionless. Default 1. `symmetry` itself always uses exponent 1.
+  double alpha_s = 1.0;
+  /// Symmetry plane as {px, py, pz, nx, ny, nz}: a point on the plane (mesh
+  /// units) and a normal (any non-zero length; normalized on use). Default
+  /// none: the plane is estimated from the mesh (criteria/symmetry.h) and
+  /// reported by config_json().
+  std::optional<std::array<double, 6>> symmetry_plane;
+  /// Lower clamp of the normalized fields r (minima) and d (symmetry), which
+  /// otherwise lie in (0, 1]; keeps every weight positive. In (0, 1].
+  /// Dimensionless. Default 0.05: the cheapest edge costs 1/20 of its length.
+  /// Together with the exponents it must satisfy
+  /// field_floor^(alpha_m + alpha_s) >= 1e-200 (no underflow to 0).
+  double field_floor = 0.05;
+
+  /// True when the options can be used; otherwise false, and *why (when not
+  /// null) explains the bad value in one line.
+  bool is_valid(std::string* why) const;
+  /// Reads the object written by to_json(); missing keys keep their
+  /// defaults, "symmetry_plane" may be null. Values are not range-checked
+  /// here (see is_valid).
+  /// \throw InvalidInput when `j` is not an object, has an unknown key or a
+  /// value of the wrong type.
+  static CriterionOptions from_json(const nlohmann::json& j);
+  /// {"alpha_m", "alpha_s", "symmetry_plane" (array of 6 or null), "field_floor"}.
+  nlohmann::json to_json() const;
+};
+
+/// x clamped to [floor, 1] (NaN gives floor): the normalized fields' range.
+inline double clamp_field(double x, double floor) {
+  if (!(x >= floor)) return floor;
+  return x > 1.0 ? 1.0 : x;
+}
+
+/// Builds a built-in criterion by name: "length", "length2", "minima",
+/// "symmetry" or "combined".
+/// \throw InvalidInput for unknown names or invalid options (one-line message).
+std::unique_ptr<Criterion> make_criterion(const std::string& name,
+                                          const CriterionOptions& options = {});
 /// Names of the built-in criteria.
 std::vector<std::string> criterion_names();
 

@@ -5,7 +5,6 @@
 #include <fstream>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
@@ -67,37 +66,31 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
   return j;
 }
 
-void write_decomposition_folder(const std::string& dir, const Decomposition& dec, const nlohmann::json& extra) {
+void prepare_output_folder(const std::string& dir) {
   const fs::path target = fs::absolute(dir).lexically_normal();
   if (fs::exists(target)) {
-    const bool ok = fs::is_directory(target) &&
-                    (fs::is_empty(target) || fs::exists(target / "decomposition.json"));
+    const bool ok = fs::is_directory(target) && (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
+                                                 fs::exists(target / "trajectory.h5"));
     if (!ok)
       throw InvalidInput(fmt::format("{}: exists and is not a previous tailor output folder; refusing to "
                                      "overwrite it",
                                      dir));
+    return;
   }
-  fs::path parent = target.parent_path();
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  const fs::path tmp = parent / fmt::format(".{}.partial-{}", target.filename().string(), getpid());
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp);
-  try {
-    io::write_off((tmp / "mesh.off").string(), dec.positions, dec.triangles);
-    std::vector<std::array<std::uint8_t, 3>> colors;
-    colors.reserve(dec.face_patch.size());
-    for (int p : dec.face_patch) colors.push_back(io::distinct_color(p));
-    io::write_ply((tmp / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch, &colors);
-    io::write_polylines_obj((tmp / "cycles.obj").string(), dec.positions, dec.cycles);
-    io::write_text_atomically((tmp / "decomposition.json").string(),
-                              decomposition_to_json(dec, "mesh.off", extra).dump(1) + "\n");
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(tmp, target);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  fs::create_directories(target);
+}
+
+void write_decomposition_folder(const std::string& dir, const Decomposition& dec, const nlohmann::json& extra) {
+  prepare_output_folder(dir);
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  io::write_off((target / "mesh.off").string(), dec.positions, dec.triangles);
+  std::vector<std::array<std::uint8_t, 3>> colors;
+  colors.reserve(dec.face_patch.size());
+  for (int p : dec.face_patch) colors.push_back(io::distinct_color(p));
+  io::write_ply((target / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch, &colors);
+  io::write_polylines_obj((target / "cycles.obj").string(), dec.positions, dec.cycles);
+  io::write_text_atomically((target / "decomposition.json").string(),
+                            decomposition_to_json(dec, "mesh.off", extra).dump(1) + "\n");
 }
 
 DecompositionFile read_decomposition_json(const std::string& path) {

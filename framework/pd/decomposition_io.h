@@ -1,8 +1,8 @@
 // Reading and writing a decomposition's output folder: decomposition.json,
 // the mesh the cycles index into (mesh.off), patches.ply (per-face patch id
-// and color) and cycles.obj (each cycle as a closed polyline). The folder is
-// written next to its destination and renamed into place, so a failure never
-// leaves half an output.
+// and color) and cycles.obj (each cycle as a closed polyline). Every file is
+// written to a temporary name and renamed into place, and decomposition.json
+// comes last, so a failure never leaves half a file or a JSON without its mesh.
 #pragma once
 
 #include <string>
@@ -18,9 +18,15 @@ namespace tailor::pd {
 nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string& mesh_file,
                                      const nlohmann::json& extra = {});
 
-/// Writes the whole output folder atomically. An existing folder is replaced
-/// only if it is empty or holds a previous decomposition.json.
-/// \throw InvalidInput if `dir` exists and is something else.
+/// Creates the output folder, or checks that an existing one may be
+/// reused: it must be empty or hold a previous tailor output
+/// (decomposition.json or trajectory.h5).
+/// \throw InvalidInput otherwise (nothing is touched).
+void prepare_output_folder(const std::string& dir);
+
+/// Writes the output files, each atomically (temporary file, then rename),
+/// decomposition.json last, so it only appears when everything else is there.
+/// \throw InvalidInput if `dir` cannot be used (see prepare_output_folder).
 void write_decomposition_folder(const std::string& dir, const Decomposition& dec,
                                 const nlohmann::json& extra = {});
 

@@ -1,0 +1,56 @@
+// A-moves and S-moves (paper §2.4): each takes a decomposition and one of its
+// cycles and returns a new decomposition in which that cycle is replaced by
+// one of a different isotopy class; the input is never modified.
+//
+// A-move on a cycle c between pants p != q: p and q glued along c form a
+// (0,4) region with boundaries G1, G2 (p's other slots, in slot order) and
+// g1, g2 (q's). Alternative 0 traces the shortest cycle separating {G1, g1}
+// from {G2, g2}; alternative 1 separates {G1, g2} from {G2, g1}.
+// S-move on a self-loop c of pants p: the (1,1) patch p glued to itself
+// along c is sliced along c, and the shortest path joining the two copies of
+// a point of c closes into the new cycle, which crosses c once.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/core/criterion.h"
+#include "framework/pd/across_cut.h"
+#include "framework/pd/decomposition.h"
+
+namespace tailor::pd {
+
+enum class MoveType { A, S };
+
+struct MoveSpec {
+  MoveType type = MoveType::A;
+  int cycle = 0;
+  int alternative = 0;  // 0 or 1 for A-moves, 0 for S-moves
+  char code() const { return type == MoveType::A ? 'A' : 'S'; }
+};
+
+/// Every move available from a decomposition, in a fixed order: for each
+/// cycle, an S-move if it is a self-loop of the PD-graph, otherwise the two
+/// alternatives of its A-move.
+std::vector<MoveSpec> available_moves(const Decomposition& dec);
+
+struct MoveResult {
+  bool ok = false;
+  std::string failure;  // why the move could not be made (when !ok)
+  Decomposition result;
+  double seconds = 0;
+  std::int64_t kernel_settled = 0;
+};
+
+/// Applies one move. Never throws for geometric failures (they are
+/// reported in `failure`); throws InvalidInput for a move that does not
+/// exist (bad cycle index, A-move on a self-loop, S-move on a non-loop).
+MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const criteria::Criterion& criterion,
+                      KernelKind kernel = KernelKind::Fast);
+
+/// Recomputes the patch of every face by cutting along all cycles and
+/// matching each patch's boundary slots to a recorded pants.
+/// \throw AlgorithmError when the cycles do not cut exactly the recorded pants.
+std::vector<int> label_patches(const Decomposition& dec);
+
+}  // namespace tailor::pd

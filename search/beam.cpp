@@ -1,0 +1,82 @@
+// Beam search with the greedy chain kept inside the beam, so the result is
+// never worse than greedy's (within the depth limit).
+#include <algorithm>
+
+#include "search/strategies.h"
+
+namespace tailor::search {
+
+SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                             const SearchOptions& options, SearchObserver* observer) const {
+  SearchDriver d(criterion, options, observer);
+  std::vector<int> beam{d.start(initial)};
+  int greedy = 0;
+  bool greedy_alive = true;
+  SearchResult r;
+  r.status = "depth_limit";
+  for (int depth = 1; depth <= options.beam_depth; ++depth) {
+    if (d.out_of_time()) {
+      r.status = "time_limit";
+      break;
+    }
+    std::vector<std::vector<Candidate>> per_state;
+    for (int s : beam) per_state.push_back(d.expand(s));
+    // The greedy chain's next state.
+    Candidate* greedy_child = nullptr;
+    if (greedy_alive) {
+      for (std::size_t b = 0; b < beam.size(); ++b)
+        if (beam[b] == greedy) {
+          auto* c = const_cast<Candidate*>(best_candidate(per_state[b], true));
+          if (c && improves(c->cost, d.state(greedy)->total_cost)) greedy_child = c;
+        }
+      if (!greedy_child) greedy_alive = false;
+    }
+    std::vector<Candidate*> pool;
+    for (auto& cands : per_state)
+      for (Candidate& c : cands)
+        if (c.ok && c.outcome != "visited") pool.push_back(&c);
+    std::stable_sort(pool.begin(), pool.end(),
+                     [](const Candidate* a, const Candidate* b) { return a->cost < b->cost; });
+    std::vector<int> next;
+    if (greedy_child) {
+      const int existing = d.step_of(*greedy_child->state);
+      if (existing >= 0) {
+        greedy = existing;
+        if (std::find(beam.begin(), beam.end(), existing) != beam.end()) next.push_back(existing);
+      } else {
+        greedy_child->outcome = "accepted";
+        greedy = d.accept(*greedy_child);
+        next.push_back(greedy);
+      }
+    }
+    for (Candidate* c : pool) {
+      if (static_cast<int>(next.size()) >= options.beam_width) break;
+      if (c == greedy_child) continue;
+      if (d.visited(*c->state)) {  // reached twice within this depth
+        c->outcome = "visited";
+        continue;
+      }
+      c->outcome = "accepted";
+      next.push_back(d.accept(*c));
+    }
+    for (const auto& cands : per_state) d.report(cands);
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    if (next.empty()) {
+      r.status = "exhausted";
+      break;
+    }
+    beam = std::move(next);
+  }
+  int best = 0;
+  for (int s = 0; s < d.n_steps(); ++s)
+    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
+  r.best = *d.state(best);
+  r.best_step = best;
+  r.accepted_steps = d.n_steps() - 1;
+  r.evaluated = d.evaluated();
+  r.seconds = d.elapsed();
+  return r;
+}
+
+}  // namespace tailor::search

@@ -1,0 +1,78 @@
+// Exhaustive breadth-first search over reachable states up to a budget, and
+// the trivial "none" strategy.
+#include <deque>
+
+#include <fmt/format.h>
+
+#include "framework/core/error.h"
+#include "search/strategies.h"
+
+namespace tailor::search {
+
+SearchResult ExhaustiveSearch::run(const pd::Decomposition& initial,
+                                   const criteria::Criterion& criterion,
+                                   const SearchOptions& options, SearchObserver* observer) const {
+  SearchDriver d(criterion, options, observer);
+  std::deque<int> queue{d.start(initial)};
+  SearchResult r;
+  r.status = "exhausted";
+  while (!queue.empty()) {
+    if (d.n_steps() >= options.max_states) {
+      r.status = "max_states";
+      break;
+    }
+    if (d.out_of_time()) {
+      r.status = "time_limit";
+      break;
+    }
+    const int s = queue.front();
+    queue.pop_front();
+    std::vector<Candidate> cands = d.expand(s);
+    for (Candidate& c : cands) {
+      if (!c.ok || d.visited(*c.state)) {
+        if (c.ok) c.outcome = "visited";
+        continue;
+      }
+      if (d.n_steps() >= options.max_states) break;
+      c.outcome = "accepted";
+      queue.push_back(d.accept(c));
+    }
+    d.report(cands);
+  }
+  int best = 0;
+  for (int s = 0; s < d.n_steps(); ++s)
+    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
+  r.best = *d.state(best);
+  r.best_step = best;
+  r.accepted_steps = d.n_steps() - 1;
+  r.evaluated = d.evaluated();
+  r.seconds = d.elapsed();
+  return r;
+}
+
+SearchResult NoSearch::run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                           const SearchOptions& options, SearchObserver* observer) const {
+  SearchDriver d(criterion, options, observer);
+  d.start(initial);
+  SearchResult r;
+  r.best = initial;
+  r.status = "none";
+  r.seconds = d.elapsed();
+  return r;
+}
+
+std::vector<std::string> strategy_names() {
+  return {"none", "greedy", "lookahead", "beam", "exhaustive"};
+}
+
+std::unique_ptr<SearchStrategy> make_strategy(const std::string& name) {
+  if (name == "none") return std::make_unique<NoSearch>();
+  if (name == "greedy") return std::make_unique<GreedySearch>();
+  if (name == "lookahead") return std::make_unique<LookaheadSearch>();
+  if (name == "beam") return std::make_unique<BeamSearch>();
+  if (name == "exhaustive") return std::make_unique<ExhaustiveSearch>();
+  throw InvalidInput(fmt::format("unknown search strategy '{}' (known: {})", name,
+                                 fmt::join(strategy_names(), ", ")));
+}
+
+}  // namespace tailor::search

@@ -1,0 +1,71 @@
+// Lookahead search: each decision looks `lookahead_depth` moves ahead.
+#include <limits>
+
+#include "search/strategies.h"
+
+namespace tailor::search {
+namespace {
+
+// The lowest cost reachable from `state` within `depth` more moves
+// (including the state itself). Every evaluation is reported.
+double min_reachable(SearchDriver& d, const std::shared_ptr<const pd::Decomposition>& state,
+                     int depth, int from_step) {
+  double best = state->total_cost;
+  if (depth == 0 || d.out_of_time()) return best;
+  std::vector<Candidate> cands = d.evaluate(state, from_step);
+  for (Candidate& c : cands) {
+    if (c.outcome == "rejected") c.outcome = "lookahead";
+    if (c.ok && c.outcome != "visited")
+      best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
+  }
+  d.report(cands);
+  return best;
+}
+
+}  // namespace
+
+SearchResult LookaheadSearch::run(const pd::Decomposition& initial,
+                                  const criteria::Criterion& criterion,
+                                  const SearchOptions& options, SearchObserver* observer) const {
+  SearchDriver d(criterion, options, observer);
+  int cur = d.start(initial);
+  SearchResult r;
+  r.status = "max_steps";
+  for (int k = 0; k < options.max_steps; ++k) {
+    if (d.out_of_time()) {
+      r.status = "time_limit";
+      break;
+    }
+    std::vector<Candidate> cands = d.expand(cur);
+    double best_seq = std::numeric_limits<double>::infinity();
+    Candidate* first = nullptr;
+    for (Candidate& c : cands) {
+      if (!c.ok || c.outcome == "visited") continue;
+      const double v = min_reachable(d, c.state, options.lookahead_depth - 1, cur);
+      if (v < best_seq) {  // ties: the earlier first move
+        best_seq = v;
+        first = &c;
+      }
+    }
+    if (!first || !improves(best_seq, d.state(cur)->total_cost)) {
+      d.report(cands);
+      r.status = "converged";
+      break;
+    }
+    first->outcome = "accepted";
+    d.report(cands);
+    cur = d.accept(*first);
+    ++r.accepted_steps;
+  }
+  // The best state accepted (a lookahead step may go uphill on the way).
+  int best = 0;
+  for (int s = 0; s < d.n_steps(); ++s)
+    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
+  r.best = *d.state(best);
+  r.best_step = best;
+  r.evaluated = d.evaluated();
+  r.seconds = d.elapsed();
+  return r;
+}
+
+}  // namespace tailor::search

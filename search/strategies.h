@@ -1,0 +1,57 @@
+// The built-in search strategies. See docs/search.md for what each does and
+// the guarantees tests check (greedy never increases the cost; beam with
+// width >= 2 ends no worse than greedy; exhaustive returns the best state it
+// reached; all give the same result for any thread count).
+#pragma once
+
+#include "search/search.h"
+#include "search/search_driver.h"
+
+namespace tailor::search {
+
+/// The lowest-cost successful candidate (ties: the earliest move), or null.
+const Candidate* best_candidate(const std::vector<Candidate>& cands, bool include_visited);
+
+class NoSearch final : public SearchStrategy {
+ public:
+  std::string name() const override { return "none"; }
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const override;
+};
+
+class GreedySearch final : public SearchStrategy {
+ public:
+  std::string name() const override { return "greedy"; }
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const override;
+};
+
+/// At each step looks `lookahead_depth` moves ahead and takes the first move
+/// of the cheapest sequence, if that sequence ends below the current cost.
+class LookaheadSearch final : public SearchStrategy {
+ public:
+  std::string name() const override { return "lookahead"; }
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const override;
+};
+
+/// Keeps the `beam_width` cheapest new states per depth (always including
+/// the greedy chain's next state) up to `beam_depth`; returns the best seen.
+class BeamSearch final : public SearchStrategy {
+ public:
+  std::string name() const override { return "beam"; }
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const override;
+};
+
+/// Breadth-first over the reachable states until `max_states` are kept;
+/// returns the best of them (the reference the other strategies are
+/// measured against).
+class ExhaustiveSearch final : public SearchStrategy {
+ public:
+  std::string name() const override { return "exhaustive"; }
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const override;
+};
+
+}  // namespace tailor::search

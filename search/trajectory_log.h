@@ -1,0 +1,139 @@
+// The trajectory log of a decomposition search: an HDF5 file holding the final
+// mesh, every accepted state (cycles, costs, pants) and every evaluated
+// candidate, flushed after each step so that a killed run keeps its history.
+// The schema is documented in docs/trajectory-log.md. This header is free of
+// HDF5 (the writer is a pimpl); the reader backs `tailor validate FILE.h5`.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "search/sha256.h"
+
+namespace tailor::search {
+
+/// What the log records about the run in its root attributes.
+struct RunInfo {
+  std::string input_path;
+  std::string input_sha256;  // hex, see sha256_of_file()
+  long long input_vertices = 0, input_faces = 0;
+  int genus = 0, boundaries = 0;
+  std::string config_json;     // the full configuration
+  std::string tailor_version;  // empty: the version this library was built as
+};
+
+/// One boundary slot of a pants: a side of a cycle (cycle >= 0, side +1 when
+/// the pants lies left of the cycle's direction, -1 right; boundary -1) or an
+/// original boundary loop (cycle -1, side 0, boundary >= 0).
+struct SlotRecord {
+  int cycle = -1;
+  int side = 0;
+  int boundary = -1;
+  bool operator==(const SlotRecord&) const = default;
+};
+
+/// One accepted state of the search.
+struct StepRecord {
+  int index = 0;  // must be the number of steps appended before (0 = the initial PD)
+  std::vector<std::vector<int>> cycles;  // vertex ids into the final /mesh/vertices
+  std::vector<double> cycle_costs;       // one per cycle
+  double total_cost = 0;
+  std::string move = "init";  // "init", "A" or "S"
+  int moved_cycle = -1;       // -1 for init
+  int alternative = -1;       // -1 if none
+  int parent = -1;            // step this one was produced from, -1 for init
+  double seconds = 0;         // time spent producing this step
+  double elapsed = 0;         // seconds since the run started
+  std::vector<std::array<SlotRecord, 3>> pants;
+  /// Optional: the faces of this step's mesh (ids into /mesh/vertices). When
+  /// given they are stored as /steps/NNNNNN/faces, a hard link to the
+  /// previous step's dataset when unchanged (so they cost space only when
+  /// refinement changed the mesh); when empty, /mesh/faces is the only mesh.
+  std::vector<std::array<int, 3>> faces;
+};
+
+/// One evaluated candidate move.
+struct CandidateRecord {
+  int step = 0;         // the step the candidate was evaluated from
+  int cycle = 0;        // the cycle moved
+  char move = 'A';      // 'A' or 'S'
+  int alternative = 0;  // which alternative of the move
+  double cost = 0;      // total cost of the resulting decomposition, NaN if it failed
+  double seconds = 0;   // evaluation time
+  std::string outcome;  // "accepted", "rejected", "failed" or "visited"
+};
+
+/// Writes a trajectory log. Not safe to call from several threads at once
+/// without outside locking (calls on one object are serialized internally,
+/// but the order of steps is the caller's). Errors throw std::runtime_error
+/// naming the file and the problem.
+class TrajectoryLog {
+ public:
+  /// Creates (or truncates) the log at `path` and writes the run's root
+  /// attributes, with status "running".
+  TrajectoryLog(const std::string& path, const RunInfo& info);
+  /// Closes the file. Without a finish() before, sets status "aborted".
+  ~TrajectoryLog();
+  TrajectoryLog(const TrajectoryLog&) = delete;
+  TrajectoryLog& operator=(const TrajectoryLog&) = delete;
+
+  /// Replaces /mesh with these positions and faces (call after every step
+  /// whose mesh grew, and at the end), then flushes.
+  void write_mesh(const std::vector<Eigen::Vector3d>& positions,
+                  const std::vector<std::array<int, 3>>& faces);
+  /// Adds /steps/NNNNNN for `step` (its index must be steps_written()), then flushes.
+  void append_step(const StepRecord& step);
+  /// Appends rows to /candidates, then flushes.
+  void append_candidates(const std::vector<CandidateRecord>& rows);
+  /// Records final_step, final_cost and status (e.g. "converged",
+  /// "max_steps", "time_limit", "interrupted"), then flushes.
+  void finish(int final_step, double final_cost, const std::string& status);
+
+  const std::string& path() const;
+  int steps_written() const;
+  long long candidates_written() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---- Reading (for `tailor validate FILE.h5 --step K` and tests) ----
+
+/// One logged state, as read back.
+struct LoggedStep {
+  std::vector<std::vector<int>> cycles;
+  std::vector<std::array<SlotRecord, 3>> pants;
+  double total_cost = 0;
+  std::string move;
+  std::vector<double> cycle_costs;
+  int moved_cycle = -1, alternative = -1, parent = -1;
+  double seconds = 0, elapsed = 0;
+  std::vector<std::array<int, 3>> faces;  // empty if the step stored none (use /mesh/faces)
+};
+
+/// The log's mesh and run description.
+struct TrajectoryContents {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<int, 3>> faces;
+  int n_steps = 0;
+  std::string config_json;
+  int genus = 0, boundaries = 0;
+  std::string input_path, input_sha256;
+  std::string status;  // "running" while a writer is live (or was killed)
+  long long n_candidates = 0;
+};
+
+/// Reads /mesh and the root attributes. Throws tailor::ReadError
+/// ("<path>: <problem>") when the file is missing, not HDF5, or not a log.
+TrajectoryContents read_trajectory_mesh(const std::string& path);
+/// Reads /steps/NNNNNN. Throws tailor::ReadError when it is missing or malformed.
+LoggedStep read_trajectory_step(const std::string& path, int step);
+/// Reads every /candidates row. Throws tailor::ReadError like the others.
+std::vector<CandidateRecord> read_trajectory_candidates(const std::string& path);
+
+}  // namespace tailor::search
