@@ -60,7 +60,7 @@ target_link_libraries(tailor_core PUBLIC
   PRIVATE CGAL::CGAL ${HDF5_CXX_LIBRARIES})
 target_include_directories(tailor_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tailor_core PUBLIC
-  TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TAILOR_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(apps)
 if(TAILOR_BUILD_TESTS)

@@ -1,6 +1,8 @@
-// `tailor validate DIR/decomposition.json`: recomputes from the files alone
-// whether the cycles form a pants decomposition of the mesh. Exit 0 valid,
-// 1 invalid (or unreadable), with the reason.
+// `tailor validate DIR/decomposition.json` or `tailor validate LOG.h5
+// [--step K]`: recomputes from the files alone whether the cycles form a
+// pants decomposition of the mesh (for a trajectory log: of one step, or of
+// every step). Exit 0 valid, 1 invalid (or unreadable), with the reason.
+#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -10,16 +12,107 @@
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
 #include "framework/pd/validate.h"
+#include "search/trajectory_log.h"
 
 namespace tailor::apps {
 namespace {
 
 struct ValidateOptions {
   std::string input;
+  int step = -1;  // trajectory logs: -1 = every step
   bool quiet = false;
 };
 
+// A step's mesh: the run-wide vertices restricted to those its faces use.
+pd::ValidationReport validate_logged_step(const search::TrajectoryContents& log, const search::LoggedStep& step) {
+  const auto& faces = step.faces.empty() ? log.faces : step.faces;
+  std::vector<mesh::Index> new_id(log.positions.size(), mesh::kInvalid);
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<mesh::Index, 3>> tris;
+  for (const auto& f : faces) {
+    std::array<mesh::Index, 3> t;
+    for (int k = 0; k < 3; ++k) {
+      if (f[k] < 0 || f[k] >= static_cast<int>(log.positions.size()))
+        throw ReadError("a face uses a vertex outside /mesh/vertices");
+      if (new_id[f[k]] == mesh::kInvalid) {
+        new_id[f[k]] = static_cast<mesh::Index>(positions.size());
+        positions.push_back(log.positions[f[k]]);
+      }
+      t[k] = new_id[f[k]];
+    }
+    tris.push_back(t);
+  }
+  mesh::PolygonSoup soup;
+  for (const auto& p : positions) soup.points.push_back({p.x(), p.y(), p.z()});
+  for (const auto& t : tris) {
+    const std::int64_t ids[3] = {t[0], t[1], t[2]};
+    soup.add_face(ids, 3);
+  }
+  mesh::MeshCheckResult check = mesh::check_mesh(soup);
+  pd::ValidationReport bad;
+  if (!check.ok()) {
+    bad.reason = "the step's mesh is unusable: " + check.first_error();
+    return bad;
+  }
+  std::vector<std::vector<mesh::Index>> cycles;
+  for (const auto& c : step.cycles) {
+    std::vector<mesh::Index> mapped;
+    for (int v : c) {
+      if (v < 0 || v >= static_cast<int>(new_id.size()) || new_id[v] == mesh::kInvalid) {
+        bad.reason = fmt::format("cycle uses vertex {}, which no face of the step uses", v);
+        return bad;
+      }
+      mapped.push_back(new_id[v]);
+    }
+    cycles.push_back(std::move(mapped));
+  }
+  std::vector<pd::Pants> pants;
+  for (const auto& p : step.pants) {
+    pd::Pants q;
+    for (int k = 0; k < 3; ++k) q.slots[k] = {p[k].cycle, p[k].side, p[k].boundary};
+    pants.push_back(q);
+  }
+  return pd::validate_decomposition(*check.mesh, cycles, &pants);
+}
+
+int run_validate_log(const ValidateOptions& o) {
+  search::TrajectoryContents log;
+  try {
+    log = search::read_trajectory_mesh(o.input);
+  } catch (const std::exception& e) {
+    std::cerr << "invalid: " << e.what() << "\n";
+    return 1;
+  }
+  if (o.step >= log.n_steps) {
+    std::cerr << fmt::format("invalid: {}: no step {} (the log has {} steps)\n", o.input, o.step, log.n_steps);
+    return 1;
+  }
+  const int first = o.step >= 0 ? o.step : 0, last = o.step >= 0 ? o.step : log.n_steps - 1;
+  for (int k = first; k <= last; ++k) {
+    pd::ValidationReport r;
+    try {
+      r = validate_logged_step(log, search::read_trajectory_step(o.input, k));
+    } catch (const std::exception& e) {
+      std::cerr << fmt::format("invalid: {}: step {}: {}\n", o.input, k, e.what());
+      return 1;
+    }
+    if (!r.valid) {
+      std::cerr << fmt::format("invalid: {}: step {}: {}\n", o.input, k, r.reason);
+      return 1;
+    }
+    if (!o.quiet)
+      std::cout << fmt::format("valid: {}: step {}: genus {}, {} boundaries, {} cycles, {} pants\n", o.input, k,
+                               r.genus, r.boundaries, r.n_cycles, r.n_patches);
+  }
+  return 0;
+}
+
 int run_validate(const ValidateOptions& o) {
+  if (std::filesystem::path(o.input).extension() == ".h5") return run_validate_log(o);
+  if (o.step >= 0) {
+    std::cerr << "invalid: --step applies to trajectory logs (.h5)\n";
+    return 1;
+  }
   pd::DecompositionFile file;
   mesh::TriangleMesh m;
   try {
@@ -46,7 +139,8 @@ int run_validate(const ValidateOptions& o) {
 Runner add_validate_command(CLI::App& app) {
   auto o = std::make_shared<ValidateOptions>();
   CLI::App* sub = app.add_subcommand("validate", "Check a decomposition.json independently");
-  sub->add_option("decomposition", o->input, "Path to decomposition.json")->required();
+  sub->add_option("file", o->input, "decomposition.json, or a trajectory log (.h5)")->required();
+  sub->add_option("--step", o->step, "Trajectory logs: validate only this step (default: every step)");
   sub->add_flag("-q,--quiet", o->quiet, "Print nothing when valid");
   return [o] { return run_validate(*o); };
 }

@@ -213,7 +213,7 @@ SymmetryPlane estimate_symmetry_plane(const TriangleMesh& mesh,
       if (!scorer.refine(plane.point, plane.normal, c, n)) break;
       const double s = scorer.score(c, n);
       if (!(s < plane.mirror_score)) break;  // ICP stalled or diverged
-      const bool converged = plane.mirror_score - s < 1e-6 * plane.mirror_score;
+      const bool converged = plane.mirror_score - s < 1e-3 * plane.mirror_score;
       plane.point = c;
       plane.normal = n;
       plane.mirror_score = s;

@@ -38,10 +38,11 @@ struct SymmetryPlane {
 
 struct SymmetryEstimateOptions {
   /// Vertices used for mirror scores (every k-th vertex, in id order), >= 1.
-  /// Default 2000: scores to ~1e-3 on smooth meshes, a few ms each.
-  int max_samples = 2000;
+  /// Default 1000: scores agree with 2000 samples to ~1e-3; a few ms each.
+  int max_samples = 1000;
   /// Mirror-ICP refinement steps per candidate plane, >= 0 (0: PCA planes
-  /// only). Default 8; each step costs one score.
+  /// only). Default 8; each step costs one score. Refinement stops early once
+  /// a step improves the score by less than 0.1%.
   int refine_iterations = 8;
 
   /// True when the options can be used; otherwise false, and *why (when not

@@ -40,6 +40,7 @@ StepRecord step_record(const pd::Decomposition& dec, const std::vector<int>& ids
     for (int k = 0; k < 3; ++k) slots[k] = {p.slots[k].cycle, p.slots[k].side, p.slots[k].boundary};
     r.pants.push_back(slots);
   }
+  for (const auto& t : dec.triangles) r.faces.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
   return r;
 }
 
@@ -53,9 +54,7 @@ void LoggingObserver::on_step(const SearchStep& step) {
   r.alternative = step.is_initial || step.move.type == pd::MoveType::S ? -1 : step.move.alternative;
   r.seconds = step.seconds;
   r.elapsed = step.elapsed;
-  std::vector<std::array<int, 3>> faces;
-  for (const auto& t : step.state->triangles) faces.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
-  log_.write_mesh(vertices_, faces);  // keeps /mesh covering every step so far
+  log_.write_mesh(vertices_, r.faces);  // keeps /mesh covering every step so far
   log_.append_step(r);
 }
 

@@ -1,0 +1,130 @@
+// Invariants of the search strategies: every accepted state is a valid
+// decomposition, greedy never increases the cost, beam (width >= 2) ends no
+// worse than greedy, exhaustive returns the best state it reached, and
+// results do not depend on the thread count.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "criteria/builtin.h"
+#include "framework/core/error.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/initial_decomposition.h"
+#include "framework/pd/validate.h"
+#include "pd/pd_test_support.h"
+#include "search/search.h"
+#include "test_support.h"
+
+namespace tailor::search {
+namespace {
+
+struct Recorder : SearchObserver {
+  std::vector<SearchStep> steps;
+  std::vector<Candidate> candidates;
+  void on_step(const SearchStep& s) override { steps.push_back(s); }
+  void on_candidates(const std::vector<Candidate>& rows) override {
+    candidates.insert(candidates.end(), rows.begin(), rows.end());
+  }
+};
+
+void expect_valid(const pd::Decomposition& d) {
+  const pd::ValidationReport r =
+      pd::validate_decomposition(mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants);
+  EXPECT_TRUE(r.valid) << r.reason;
+}
+
+SearchResult run(const std::string& strategy, const pd::Decomposition& initial, const SearchOptions& options,
+                 Recorder* rec = nullptr) {
+  criteria::LengthCriterion length;
+  return make_strategy(strategy)->run(initial, length, options, rec);
+}
+
+pd::Decomposition initial_of(const mesh::TriangleMesh& m) {
+  criteria::LengthCriterion length;
+  return pd::initial_decomposition(m, length, {.pairing = pd::Pairing::Order});
+}
+
+void check_strategies(const pd::Decomposition& initial) {
+  Recorder greedy_rec;
+  const SearchResult greedy = run("greedy", initial, {}, &greedy_rec);
+  ASSERT_FALSE(greedy_rec.steps.empty());
+  for (std::size_t i = 0; i < greedy_rec.steps.size(); ++i) {
+    expect_valid(*greedy_rec.steps[i].state);
+    if (i > 0) {
+      EXPECT_LT(greedy_rec.steps[i].state->total_cost, greedy_rec.steps[i - 1].state->total_cost);
+      EXPECT_EQ(greedy_rec.steps[i].parent, static_cast<int>(i) - 1);
+    }
+  }
+  EXPECT_LE(greedy.best.total_cost, initial.total_cost);
+  EXPECT_EQ(greedy.status, "converged");
+  // Every candidate is logged with an outcome; exactly one accepted per step.
+  int accepted = 0;
+  for (const Candidate& c : greedy_rec.candidates) accepted += c.outcome == "accepted";
+  EXPECT_EQ(accepted, greedy.accepted_steps);
+
+  Recorder beam_rec;
+  const SearchResult beam = run("beam", initial, {.beam_width = 2, .beam_depth = 30}, &beam_rec);
+  EXPECT_LE(beam.best.total_cost, greedy.best.total_cost * (1 + 1e-12));
+  for (const auto& s : beam_rec.steps) expect_valid(*s.state);
+
+  Recorder ex_rec;
+  const SearchResult ex = run("exhaustive", initial, {.max_states = 25}, &ex_rec);
+  double min_cost = ex_rec.steps[0].state->total_cost;
+  for (const auto& s : ex_rec.steps) {
+    expect_valid(*s.state);
+    min_cost = std::min(min_cost, s.state->total_cost);
+  }
+  EXPECT_EQ(ex.best.total_cost, min_cost);
+  EXPECT_LE(static_cast<int>(ex_rec.steps.size()), 25);
+
+  const SearchResult look = run("lookahead", initial, {.max_steps = 5, .lookahead_depth = 2});
+  expect_valid(look.best);
+  EXPECT_LE(look.best.total_cost, initial.total_cost);
+}
+
+TEST(Search, StrategiesOnGeneratedSurfaces) {
+  check_strategies(initial_of(testing::generated_surface(3, 3000)));
+  check_strategies(initial_of(testing::with_holes(testing::generated_surface(2, 3000), 2)));
+}
+
+TEST(Search, StrategiesOnRealModels) {
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found";
+  for (const char* name : {"fertility.off", "double_torus_3holes.off", "sy.off"}) {
+    SCOPED_TRACE(name);
+    check_strategies(initial_of(mesh::load_mesh((*dir / name).string())));
+  }
+}
+
+TEST(Search, SameResultForAnyThreadCount) {
+  const pd::Decomposition initial = initial_of(testing::generated_surface(4, 4000));
+  for (const char* strategy : {"greedy", "beam"}) {
+    SCOPED_TRACE(strategy);
+    SearchResult one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = run(strategy, initial, {.beam_width = 2, .beam_depth = 6});
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = run(strategy, initial, {.beam_width = 2, .beam_depth = 6});
+    }
+    EXPECT_EQ(one.best.cycles, two.best.cycles);
+    EXPECT_EQ(one.best.total_cost, two.best.total_cost);
+    EXPECT_EQ(one.best_step, two.best_step);
+  }
+}
+
+TEST(Search, LimitsAreHonoured) {
+  const pd::Decomposition initial = initial_of(testing::generated_surface(3, 3000));
+  Recorder rec;
+  const SearchResult r = run("greedy", initial, {.max_steps = 1}, &rec);
+  EXPECT_LE(r.accepted_steps, 1);
+  EXPECT_LE(rec.steps.size(), 2u);
+  const SearchResult none = run("none", initial, {});
+  EXPECT_EQ(none.best.cycles, initial.cycles);
+  EXPECT_THROW(run("greedy", initial, {.max_steps = -1}), tailor::InvalidInput);
+  EXPECT_THROW(make_strategy("simulated-annealing"), tailor::InvalidInput);
+}
+
+}  // namespace
+}  // namespace tailor::search
