@@ -13,6 +13,31 @@ TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions,
   build_connectivity();
 }
 
+TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions, std::vector<std::array<Index, 3>> triangles,
+                           std::vector<Index> opposite)
+    : positions_(std::move(positions)), triangles_(std::move(triangles)), opposite_(std::move(opposite)) {
+  assert(static_cast<Index>(opposite_.size()) == n_halfedges());
+  build_vertex_tables();
+}
+
+void TriangleMesh::build_vertex_tables() {
+  const Index nh = n_halfedges();
+  vertex_halfedge_.assign(n_vertices(), kInvalid);
+  is_boundary_vertex_.assign(n_vertices(), 0);
+  n_edges_ = 0;
+  for (Index h = 0; h < nh; ++h) {
+    const Index o = opposite_[h];
+    if (o == kInvalid || h < o) ++n_edges_;
+    const Index v = tail(h);
+    if (o == kInvalid) {
+      vertex_halfedge_[v] = h;
+      is_boundary_vertex_[v] = 1;
+    } else if (vertex_halfedge_[v] == kInvalid) {
+      vertex_halfedge_[v] = h;
+    }
+  }
+}
+
 void TriangleMesh::build_connectivity() {
   const Index nh = n_halfedges();
   const Index nv = n_vertices();

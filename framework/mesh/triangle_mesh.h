@@ -24,6 +24,10 @@ class TriangleMesh {
   /// opposite directions, and every vertex has a single fan (checked by
   /// mesh::check_mesh; here asserted).
   TriangleMesh(std::vector<Eigen::Vector3d> positions, std::vector<std::array<Index, 3>> triangles);
+  /// Same, with the twin table already known (e.g. a cut copy of another
+  /// mesh, whose twins are the parent's except along the cut): O(n), no pairing.
+  TriangleMesh(std::vector<Eigen::Vector3d> positions, std::vector<std::array<Index, 3>> triangles,
+               std::vector<Index> opposite);
 
   Index n_vertices() const { return static_cast<Index>(positions_.size()); }
   Index n_faces() const { return static_cast<Index>(triangles_.size()); }
@@ -82,6 +86,7 @@ class TriangleMesh {
 
  private:
   void build_connectivity();
+  void build_vertex_tables();  // vertex halfedges, boundary flags, edge count from opposite_
 
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::array<Index, 3>> triangles_;

@@ -72,7 +72,10 @@ CutResult cut_along_edges(const TriangleMesh& m, const std::vector<std::pair<Ind
   }
   std::vector<Eigen::Vector3d> positions(next_id);
   for (Index v = 0; v < next_id; ++v) positions[v] = m.position(to_parent[v]);
-  CutResult r{TriangleMesh(std::move(positions), std::move(tris)), std::move(to_parent)};
+  // Twins are the parent's, except across the cut.
+  std::vector<Index> opposite(nh);
+  for (Index h = 0; h < nh; ++h) opposite[h] = is_cut[h] ? mesh::kInvalid : m.opposite(h);
+  CutResult r{TriangleMesh(std::move(positions), std::move(tris), std::move(opposite)), std::move(to_parent)};
   return r;
 }
 

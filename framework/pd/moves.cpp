@@ -61,20 +61,12 @@ std::vector<MoveSpec> available_moves(const Decomposition& dec) {
   return moves;
 }
 
-std::vector<int> label_patches(const Decomposition& dec) {
-  const TriangleMesh base(dec.positions, dec.triangles);
-  LayeredMesh lm(base, nullptr);
-  std::vector<std::pair<Index, Index>> edges;
-  for (const auto& c : dec.cycles) {
-    const auto e = edges_of(c, true);
-    edges.insert(edges.end(), e.begin(), e.end());
-  }
-  lm.push_cut(edges);
+// Patch labels from a level-1 mesh cut along all of `dec`'s cycles.
+static std::vector<int> labels_from_cut(const Decomposition& dec, const LayeredMesh& lm, const LoopIdentifier& id) {
   int comps = 0;
   const std::vector<int> face_comp = face_components(lm.level(1), &comps);
   if (comps != static_cast<int>(dec.pants.size()))
     throw AlgorithmError(fmt::format("labeling: the cycles cut {} patches, not {}", comps, dec.pants.size()));
-  const LoopIdentifier id = identifier_for(dec, dec.cycles, base.n_vertices());
   std::vector<std::set<BoundaryRef>> comp_slots(comps);
   for (const auto& l : loops_of_level(lm, 1, id, face_comp)) comp_slots[l.component].insert(l.ref);
   std::map<std::set<BoundaryRef>, int> pants_of_slots;
@@ -89,6 +81,18 @@ std::vector<int> label_patches(const Decomposition& dec) {
   std::vector<int> labels(face_comp.size());
   for (std::size_t f = 0; f < face_comp.size(); ++f) labels[f] = pants_of_comp[face_comp[f]];
   return labels;
+}
+
+std::vector<int> label_patches(const Decomposition& dec) {
+  const TriangleMesh base(dec.positions, dec.triangles);
+  LayeredMesh lm(base, nullptr);
+  std::vector<std::pair<Index, Index>> edges;
+  for (const auto& c : dec.cycles) {
+    const auto e = edges_of(c, true);
+    edges.insert(edges.end(), e.begin(), e.end());
+  }
+  lm.push_cut(edges);
+  return labels_from_cut(dec, lm, identifier_for(dec, dec.cycles, base.n_vertices()));
 }
 
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const criteria::Criterion& criterion,
@@ -214,7 +218,8 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const crit
     out.cycle_costs[c] = criterion.cycle_cost(out.positions, out.fields, out.cycles[c]);
     out.total_cost = 0;
     for (double x : out.cycle_costs) out.total_cost += x;
-    out.face_patch = label_patches(out);
+    // Level 1 is now cut along every cycle of `out`: label its patches.
+    out.face_patch = labels_from_cut(out, lm, id_new);
     result.result = std::move(out);
     result.ok = true;
   } catch (const AlgorithmError& e) {

@@ -50,8 +50,11 @@ int check_all_moves(const mesh::TriangleMesh& m) {
     EXPECT_GE(out.positions.size(), dec.positions.size());
     if (out.positions.size() < dec.positions.size()) continue;
     EXPECT_TRUE(std::equal(dec.positions.begin(), dec.positions.end(), out.positions.begin()));
-    for (std::size_t c = 0; c < dec.cycles.size(); ++c)
-      if (static_cast<int>(c) != mv.cycle) EXPECT_EQ(out.cycles[c], dec.cycles[c]);
+    for (std::size_t c = 0; c < dec.cycles.size(); ++c) {
+      if (static_cast<int>(c) != mv.cycle) {
+        EXPECT_EQ(out.cycles[c], dec.cycles[c]);
+      }
+    }
     EXPECT_NE(out.cycles[mv.cycle], dec.cycles[mv.cycle]);
     EXPECT_NEAR(out.total_cost, length.cycle_cost(out.positions, out.fields, out.cycles[mv.cycle]) - dec.cycle_costs[mv.cycle] + dec.total_cost, 1e-9 * dec.total_cost);
     if (mv.type == MoveType::A) {

@@ -1,0 +1,99 @@
+// Benchmarks of single A-moves and S-moves and of a full greedy search, on
+// real models of ~20-30K vertices (when ../shared/models is present) and on
+// generated surfaces. Reports per-move time; the paper reports 4.0 s per
+// A-move and 0.2 s per S-move at 28K vertices.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "criteria/builtin.h"
+#include "framework/generate/genus_surface.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/initial_decomposition.h"
+#include "framework/pd/moves.h"
+#include "search/search.h"
+
+namespace tailor {
+namespace {
+
+const pd::Decomposition* initial_for(const std::string& key) {
+  static std::map<std::string, std::unique_ptr<pd::Decomposition>> cache;
+  auto& slot = cache[key];
+  if (slot) return slot.get();
+  criteria::LengthCriterion length;
+  if (key.rfind("gen:", 0) == 0) {
+    int genus = 0;
+    long long n = 0;
+    std::sscanf(key.c_str(), "gen:%d:%lld", &genus, &n);
+    auto s = generate::generate_genus_surface({.genus = genus, .target_vertices = n});
+    slot = std::make_unique<pd::Decomposition>(pd::initial_decomposition(
+        mesh::TriangleMesh(std::move(s.positions), std::move(s.triangles)), length));
+  } else {
+    const auto path = std::filesystem::path(TAILOR_SOURCE_DIR) / ".." / "shared" / "models" / key;
+    if (!std::filesystem::exists(path)) return nullptr;
+    slot = std::make_unique<pd::Decomposition>(pd::initial_decomposition(mesh::load_mesh(path.string()), length));
+  }
+  return slot.get();
+}
+
+// Times every move of the given type on the initial decomposition, one per iteration.
+void run_moves(benchmark::State& state, const std::string& key, pd::MoveType type) {
+  const pd::Decomposition* dec = initial_for(key);
+  if (!dec) {
+    state.SkipWithError("../shared/models not found");
+    return;
+  }
+  std::vector<pd::MoveSpec> moves;
+  for (const auto& m : pd::available_moves(*dec))
+    if (m.type == type) moves.push_back(m);
+  if (moves.empty()) {
+    state.SkipWithError("no move of this type in the initial decomposition");
+    return;
+  }
+  criteria::LengthCriterion length;
+  std::size_t k = 0;
+  int failed = 0;
+  for (auto _ : state) {
+    const pd::MoveResult r = pd::apply_move(*dec, moves[k++ % moves.size()], length);
+    failed += !r.ok;
+    benchmark::DoNotOptimize(r.result.total_cost);
+  }
+  state.counters["vertices"] = static_cast<double>(dec->positions.size());
+  state.counters["moves"] = static_cast<double>(moves.size());
+  state.counters["failed"] = failed;
+}
+
+void BM_AMove(benchmark::State& state, const char* key) { run_moves(state, key, pd::MoveType::A); }
+void BM_SMove(benchmark::State& state, const char* key) { run_moves(state, key, pd::MoveType::S); }
+
+BENCHMARK_CAPTURE(BM_AMove, joint_21k, "joint.off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SMove, joint_21k, "joint.off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AMove, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SMove, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AMove, fertility_4k, "fertility.off")->Unit(benchmark::kMillisecond);
+
+void BM_GreedySearch(benchmark::State& state, const char* key) {
+  const pd::Decomposition* dec = initial_for(key);
+  if (!dec) {
+    state.SkipWithError("../shared/models not found");
+    return;
+  }
+  criteria::LengthCriterion length;
+  search::SearchResult r;
+  for (auto _ : state) {
+    r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
+    benchmark::DoNotOptimize(r.best.total_cost);
+  }
+  state.counters["steps"] = r.accepted_steps;
+  state.counters["evaluated"] = r.evaluated;
+  state.counters["initial_cost"] = dec->total_cost;
+  state.counters["final_cost"] = r.best.total_cost;
+}
+BENCHMARK_CAPTURE(BM_GreedySearch, joint_21k, "joint.off")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_GreedySearch, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_GreedySearch, fertility_4k, "fertility.off")->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace tailor
