@@ -2,8 +2,8 @@
 // search over isotopy classes under a criterion; the whole trajectory goes
 // to an HDF5 log and the best decomposition to DIR.
 #include <chrono>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -51,7 +51,8 @@ criteria::CriterionOptions criterion_options(const DecomposeOptions& o, const CL
   criteria::CriterionOptions c;
   if (!o.criterion_config.empty()) {
     std::ifstream in(o.criterion_config);
-    if (!in) throw ReadError(fmt::format("{}: cannot open criterion configuration", o.criterion_config));
+    if (!in)
+      throw ReadError(fmt::format("{}: cannot open criterion configuration", o.criterion_config));
     try {
       c = criteria::CriterionOptions::from_json(nlohmann::json::parse(in));
     } catch (const nlohmann::json::exception& e) {
@@ -76,7 +77,8 @@ criteria::CriterionOptions criterion_options(const DecomposeOptions& o, const CL
 int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
   std::unique_ptr<tbb::global_control> threads;
   if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    o.threads);
   auto log = [&](const std::string& s) {
     if (!o.quiet) std::cerr << s << "\n";
   };
@@ -97,27 +99,29 @@ int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<mesh::MeshProblem> warnings;
-  const mesh::TriangleMesh m =
-      mesh::load_mesh(o.input, {.keep_largest_component = o.largest_component, .reorient = o.reorient}, &warnings);
+  const mesh::TriangleMesh m = mesh::load_mesh(
+      o.input, {.keep_largest_component = o.largest_component, .reorient = o.reorient}, &warnings);
   for (const auto& w : warnings) log("warning: " + w.message);
   const topology::Topology topo = topology::compute_topology(m);
   if (!topo.type.admits_pants_decomposition())
     throw InvalidInput(fmt::format("{}: {}", o.input, topo.type.why_no_decomposition()));
-  log(fmt::format("{}: {} vertices, {} faces, genus {}, {} boundaries -> {} cycles, {} pants", o.input,
-                  m.n_vertices(), m.n_faces(), topo.type.genus, topo.type.boundaries, topo.type.n_cycles(),
-                  topo.type.n_pants()));
-  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  log(fmt::format("{}: {} vertices, {} faces, genus {}, {} boundaries -> {} cycles, {} pants",
+                  o.input, m.n_vertices(), m.n_faces(), topo.type.genus, topo.type.boundaries,
+                  topo.type.n_cycles(), topo.type.n_pants()));
+  const double read_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const auto tc = std::chrono::steady_clock::now();
   std::unique_ptr<criteria::Criterion> criterion = criteria::make_criterion(o.criterion, copts);
   opts.progress = [&](const std::string& s) { log("  " + s); };
   pd::InitialDecompositionStats stats;
-  const double criterion_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
+  const double criterion_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
   pd::Decomposition initial = pd::initial_decomposition(m, *criterion, opts, &stats);
   initial.timings.insert(initial.timings.begin(), {"read", read_seconds});
   initial.timings.insert(initial.timings.begin() + 1, {"criterion_setup", criterion_seconds});
-  log(fmt::format("initial decomposition: {} cycles, total {} {:.6g}", initial.cycles.size(), initial.criterion,
-                  initial.total_cost));
+  log(fmt::format("initial decomposition: {} cycles, total {} {:.6g}", initial.cycles.size(),
+                  initial.criterion, initial.total_cost));
 
   // The full configuration, as logged and written to the JSON.
   nlohmann::json config = {{"criterion", o.criterion},
@@ -144,7 +148,8 @@ int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
   std::unique_ptr<search::LoggingObserver> observer;
   std::string log_path;
   if (!o.no_log) {
-    log_path = o.log_path.empty() ? (std::filesystem::path(o.out) / "trajectory.h5").string() : o.log_path;
+    log_path =
+        o.log_path.empty() ? (std::filesystem::path(o.out) / "trajectory.h5").string() : o.log_path;
     pd::prepare_output_folder(o.out);
     if (auto parent = std::filesystem::path(log_path).parent_path(); !parent.empty())
       std::filesystem::create_directories(parent);
@@ -161,23 +166,28 @@ int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
   sopts.progress = [&](const std::string& s) { log("  " + s); };
   const auto ts = std::chrono::steady_clock::now();
   search::SearchResult sr = strategy->run(initial, *criterion, sopts, observer.get());
-  const double search_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+  const double search_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
   pd::Decomposition dec = std::move(sr.best);
   dec.timings = initial.timings;
   dec.timings.push_back({"search", search_seconds});
   if (o.search != "none")
-    log(fmt::format("search {}: {} after {} accepted steps, {} moves evaluated; best is step {} with total {:.6g} "
+    log(
+        fmt::format("search {}: {} after {} accepted steps, {} moves evaluated; best is step {} "
+                    "with total {:.6g} "
                     "({:.2f} s)",
-                    o.search, sr.status, sr.accepted_steps, sr.evaluated, sr.best_step, dec.total_cost,
-                    search_seconds));
+                    o.search, sr.status, sr.accepted_steps, sr.evaluated, sr.best_step,
+                    dec.total_cost, search_seconds));
 
   // Self-check before the outputs are written.
   const auto tv = std::chrono::steady_clock::now();
   const mesh::TriangleMesh refined(dec.positions, dec.triangles);
   const pd::ValidationReport report = pd::validate_decomposition(refined, dec.cycles, &dec.pants);
   if (!report.valid) throw AlgorithmError("internal check failed: " + report.reason);
-  const pd::PdGraph graph = pd::build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
-  dec.timings.push_back({"self_check", std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count()});
+  const pd::PdGraph graph =
+      pd::build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
+  dec.timings.push_back(
+      {"self_check", std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count()});
   if (trajectory) {
     observer->write_final_mesh(dec);
     trajectory->finish(sr.best_step, dec.total_cost, sr.status);
@@ -185,9 +195,12 @@ int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
 
   nlohmann::json extra;
   extra["input"] = std::filesystem::absolute(o.input).string();
-  extra["search"] = {{"strategy", o.search},       {"status", sr.status},
-                     {"accepted_steps", sr.accepted_steps}, {"evaluated", sr.evaluated},
-                     {"best_step", sr.best_step},  {"initial_cost", initial.total_cost},
+  extra["search"] = {{"strategy", o.search},
+                     {"status", sr.status},
+                     {"accepted_steps", sr.accepted_steps},
+                     {"evaluated", sr.evaluated},
+                     {"best_step", sr.best_step},
+                     {"initial_cost", initial.total_cost},
                      {"seconds", search_seconds}};
   extra["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
   extra["pd_graph"] = graph.to_string();
@@ -199,10 +212,11 @@ int run_decompose(const DecomposeOptions& o, const CLI::App& app) {
   pd::write_decomposition_folder(o.out, dec, extra);
   double total = 0;
   for (const auto& [k, s] : dec.timings) total += s;
-  log(fmt::format("decomposition: {} cycles, {} pants, total {} {:.6g}, {} vertices added by refinement, "
-                  "{:.3f} s",
-                  dec.cycles.size(), dec.pants.size(), dec.criterion, dec.total_cost, dec.refined_vertices(),
-                  total));
+  log(fmt::format(
+      "decomposition: {} cycles, {} pants, total {} {:.6g}, {} vertices added by refinement, "
+      "{:.3f} s",
+      dec.cycles.size(), dec.pants.size(), dec.criterion, dec.total_cost, dec.refined_vertices(),
+      total));
   log(fmt::format("wrote {}/decomposition.json, mesh.off, patches.ply, cycles.obj{}", o.out,
                   log_path.empty() ? "" : ", and the trajectory " + log_path));
   return 0;
@@ -215,10 +229,12 @@ Runner add_decompose_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("decompose", "Compute a pants decomposition of a mesh");
   sub->add_option("mesh", o->input, "Input mesh file (OFF, OBJ, PLY, STL)")->required();
   sub->add_option("--out", o->out, "Output folder")->required();
-  sub->add_option("--criterion", o->criterion, "Criterion: length | length2 | minima | symmetry | combined")
+  sub->add_option("--criterion", o->criterion,
+                  "Criterion: length | length2 | minima | symmetry | combined")
       ->capture_default_str();
   sub->add_option("--criterion-config", o->criterion_config,
-                  "JSON file with criterion options (alpha_m, alpha_s, symmetry_plane, field_floor); flags override it");
+                  "JSON file with criterion options (alpha_m, alpha_s, symmetry_plane, "
+                  "field_floor); flags override it");
   sub->add_option("--alpha-m", o->alpha_m, "Exponent of the minima-rule term of 'combined' (eq. 1)")
       ->capture_default_str();
   sub->add_option("--alpha-s", o->alpha_s, "Exponent of the symmetry term of 'combined' (eq. 1)")
@@ -227,22 +243,29 @@ Runner add_decompose_command(CLI::App& app) {
                   "Symmetry plane px,py,pz,nx,ny,nz (estimated from the mesh when not given)")
       ->delimiter(',')
       ->expected(6);
-  sub->add_option("--search", o->search, "Search strategy: greedy | lookahead | beam | exhaustive | none")
+  sub->add_option("--search", o->search,
+                  "Search strategy: greedy | lookahead | beam | exhaustive | none")
       ->capture_default_str();
   auto& so = o->search_options;
-  sub->add_option("--max-steps", so.max_steps, "Accepted moves at most (greedy, lookahead)")->capture_default_str();
-  sub->add_option("--time-limit", so.time_limit, "Seconds of search at most (0 = no limit)")->capture_default_str();
-  sub->add_option("--lookahead-depth", so.lookahead_depth, "Moves looked ahead per decision (lookahead)")
+  sub->add_option("--max-steps", so.max_steps, "Accepted moves at most (greedy, lookahead)")
       ->capture_default_str();
-  sub->add_option("--beam-width", so.beam_width, "States kept per depth (beam)")->capture_default_str();
+  sub->add_option("--time-limit", so.time_limit, "Seconds of search at most (0 = no limit)")
+      ->capture_default_str();
+  sub->add_option("--lookahead-depth", so.lookahead_depth,
+                  "Moves looked ahead per decision (lookahead)")
+      ->capture_default_str();
+  sub->add_option("--beam-width", so.beam_width, "States kept per depth (beam)")
+      ->capture_default_str();
   sub->add_option("--beam-depth", so.beam_depth, "Depth limit (beam)")->capture_default_str();
-  sub->add_option("--max-states", so.max_states, "States explored at most (exhaustive)")->capture_default_str();
+  sub->add_option("--max-states", so.max_states, "States explored at most (exhaustive)")
+      ->capture_default_str();
   sub->add_option("--log", o->log_path, "Trajectory log (HDF5); default DIR/trajectory.h5");
   sub->add_flag("--no-log", o->no_log, "Do not write a trajectory log");
   sub->add_option("--kernel", o->kernel, "Shortest-path-across-a-cut kernel: fast | reference")
       ->capture_default_str();
   sub->add_option("--pairing", o->pairing,
-                  "Which two boundaries Algorithm 1 joins next: nearest (smallest estimated new cycle, balanced) | order (fixed order, for consistency) | "
+                  "Which two boundaries Algorithm 1 joins next: nearest (smallest estimated new "
+                  "cycle, balanced) | order (fixed order, for consistency) | "
                   "cheapest (the pair whose new cycle is cheapest)")
       ->capture_default_str();
   sub->add_option("--pairing-candidates", o->pairing_candidates,
@@ -253,7 +276,8 @@ Runner add_decompose_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--loops", o->loops_file,
                   "Use these g loops as the cut system (text: one loop of vertex ids per line)");
-  sub->add_flag("--largest-component", o->largest_component, "Keep only the largest connected component");
+  sub->add_flag("--largest-component", o->largest_component,
+                "Keep only the largest connected component");
   sub->add_flag("--reorient", o->reorient, "Fix inconsistent face orientation");
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");

@@ -28,8 +28,8 @@ int run_generate(const GenerateOptions& o) {
   const generate::GeneratedSurface s = generate::generate_genus_surface(g);
   write_mesh_by_extension(o.out, s.positions, s.triangles);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cerr << fmt::format("generated genus {} surface: {} vertices, {} faces -> {} ({:.2f} s)\n", o.genus,
-                           s.positions.size(), s.triangles.size(), o.out, secs);
+  std::cerr << fmt::format("generated genus {} surface: {} vertices, {} faces -> {} ({:.2f} s)\n",
+                           o.genus, s.positions.size(), s.triangles.size(), o.out, secs);
   return 0;
 }
 
@@ -37,9 +37,11 @@ int run_generate(const GenerateOptions& o) {
 
 Runner add_generate_command(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
-  CLI::App* sub = app.add_subcommand("generate", "Write a closed genus-G test surface (OFF, OBJ or PLY)");
+  CLI::App* sub =
+      app.add_subcommand("generate", "Write a closed genus-G test surface (OFF, OBJ or PLY)");
   sub->add_option("--genus", o->genus, "Genus (number of handles), 1..64")->capture_default_str();
-  sub->add_option("--vertices", o->vertices, "Approximate vertex count, 1000..2000000")->capture_default_str();
+  sub->add_option("--vertices", o->vertices, "Approximate vertex count, 1000..2000000")
+      ->capture_default_str();
   sub->add_option("--out", o->out, "Output mesh file (.off, .obj or .ply)")->required();
   return [o] { return run_generate(*o); };
 }

@@ -34,8 +34,8 @@ int run_info(const InfoOptions& o) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
-  mesh::MeshCheckResult check =
-      mesh::check_mesh(soup, {.keep_largest_component = o.largest_component, .reorient = o.reorient});
+  mesh::MeshCheckResult check = mesh::check_mesh(
+      soup, {.keep_largest_component = o.largest_component, .reorient = o.reorient});
   nlohmann::json j;
   j["file"] = o.input;
   j["readable"] = true;
@@ -66,7 +66,8 @@ int run_info(const InfoOptions& o) {
   } else {
     j["vertices"] = check.input_vertices;
     j["faces"] = check.input_faces;
-    for (const char* key : {"edges", "euler_characteristic", "genus", "boundaries", "cycles", "pants"})
+    for (const char* key :
+         {"edges", "euler_characteristic", "genus", "boundaries", "cycles", "pants"})
       j[key] = nullptr;
     j["admits_pants_decomposition"] = false;
   }
@@ -111,7 +112,8 @@ int run_info(const InfoOptions& o) {
 
 Runner add_info_command(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* sub = app.add_subcommand("info", "Report topology and problems of a mesh (OFF, OBJ, PLY, STL)");
+  CLI::App* sub =
+      app.add_subcommand("info", "Report topology and problems of a mesh (OFF, OBJ, PLY, STL)");
   sub->add_option("mesh", options->input, "Input mesh file")->required();
   sub->add_flag("--json", options->json, "Print the report as JSON");
   sub->add_flag("--largest-component", options->largest_component,

@@ -24,7 +24,8 @@ struct ValidateOptions {
 };
 
 // A step's mesh: the run-wide vertices restricted to those its faces use.
-pd::ValidationReport validate_logged_step(const search::TrajectoryContents& log, const search::LoggedStep& step) {
+pd::ValidationReport validate_logged_step(const search::TrajectoryContents& log,
+                                          const search::LoggedStep& step) {
   const auto& faces = step.faces.empty() ? log.faces : step.faces;
   std::vector<mesh::Index> new_id(log.positions.size(), mesh::kInvalid);
   std::vector<Eigen::Vector3d> positions;
@@ -84,7 +85,8 @@ int run_validate_log(const ValidateOptions& o) {
     return 1;
   }
   if (o.step >= log.n_steps) {
-    std::cerr << fmt::format("invalid: {}: no step {} (the log has {} steps)\n", o.input, o.step, log.n_steps);
+    std::cerr << fmt::format("invalid: {}: no step {} (the log has {} steps)\n", o.input, o.step,
+                             log.n_steps);
     return 1;
   }
   const int first = o.step >= 0 ? o.step : 0, last = o.step >= 0 ? o.step : log.n_steps - 1;
@@ -101,8 +103,8 @@ int run_validate_log(const ValidateOptions& o) {
       return 1;
     }
     if (!o.quiet)
-      std::cout << fmt::format("valid: {}: step {}: genus {}, {} boundaries, {} cycles, {} pants\n", o.input, k,
-                               r.genus, r.boundaries, r.n_cycles, r.n_patches);
+      std::cout << fmt::format("valid: {}: step {}: genus {}, {} boundaries, {} cycles, {} pants\n",
+                               o.input, k, r.genus, r.boundaries, r.n_cycles, r.n_patches);
   }
   return 0;
 }
@@ -122,15 +124,17 @@ int run_validate(const ValidateOptions& o) {
     std::cerr << "invalid: " << e.what() << "\n";
     return 1;
   }
-  const pd::ValidationReport r = pd::validate_decomposition(m, file.cycles, file.pants.empty() ? nullptr : &file.pants);
+  const pd::ValidationReport r =
+      pd::validate_decomposition(m, file.cycles, file.pants.empty() ? nullptr : &file.pants);
   if (!r.valid) {
     std::cerr << fmt::format("invalid: {}: {}\n", o.input, r.reason);
     return 1;
   }
   if (!o.quiet)
-    std::cout << fmt::format("valid: {}: genus {}, {} boundaries, {} cycles, {} pants (each Euler "
-                             "characteristic -1 with 3 boundary loops)\n",
-                             o.input, r.genus, r.boundaries, r.n_cycles, r.n_patches);
+    std::cout << fmt::format(
+        "valid: {}: genus {}, {} boundaries, {} cycles, {} pants (each Euler "
+        "characteristic -1 with 3 boundary loops)\n",
+        o.input, r.genus, r.boundaries, r.n_cycles, r.n_patches);
   return 0;
 }
 
@@ -140,7 +144,8 @@ Runner add_validate_command(CLI::App& app) {
   auto o = std::make_shared<ValidateOptions>();
   CLI::App* sub = app.add_subcommand("validate", "Check a decomposition.json independently");
   sub->add_option("file", o->input, "decomposition.json, or a trajectory log (.h5)")->required();
-  sub->add_option("--step", o->step, "Trajectory logs: validate only this step (default: every step)");
+  sub->add_option("--step", o->step,
+                  "Trajectory logs: validate only this step (default: every step)");
   sub->add_flag("-q,--quiet", o->quiet, "Print nothing when valid");
   return [o] { return run_validate(*o); };
 }

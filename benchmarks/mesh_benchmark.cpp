@@ -30,7 +30,11 @@ void BM_BuildConnectivity(benchmark::State& state) {
   }
   state.counters["vertices"] = static_cast<double>(s.positions.size());
 }
-BENCHMARK(BM_BuildConnectivity)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildConnectivity)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_CheckMesh(benchmark::State& state) {
   const auto& s = surface(state.range(0));

@@ -33,7 +33,8 @@ const pd::Decomposition* initial_for(const std::string& key) {
   } else {
     const auto path = std::filesystem::path(TAILOR_SOURCE_DIR) / ".." / "shared" / "models" / key;
     if (!std::filesystem::exists(path)) return nullptr;
-    slot = std::make_unique<pd::Decomposition>(pd::initial_decomposition(mesh::load_mesh(path.string()), length));
+    slot = std::make_unique<pd::Decomposition>(
+        pd::initial_decomposition(mesh::load_mesh(path.string()), length));
   }
   return slot.get();
 }
@@ -91,9 +92,15 @@ void BM_GreedySearch(benchmark::State& state, const char* key) {
   state.counters["initial_cost"] = dec->total_cost;
   state.counters["final_cost"] = r.best.total_cost;
 }
-BENCHMARK_CAPTURE(BM_GreedySearch, joint_21k, "joint.off")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_GreedySearch, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_GreedySearch, fertility_4k, "fertility.off")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_GreedySearch, joint_21k, "joint.off")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_GreedySearch, generated_g3_28k, "gen:3:28000")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_GreedySearch, fertility_4k, "fertility.off")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace tailor

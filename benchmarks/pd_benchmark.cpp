@@ -70,7 +70,8 @@ void BM_InitialPD_Model(benchmark::State& state, const char* name) {
 }
 BENCHMARK_CAPTURE(BM_InitialPD_Model, joint_21k, "joint.off")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_InitialPD_Model, cup_10k, "cup.off")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_InitialPD_Model, turbine_9k_genus11, "turbine.off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_InitialPD_Model, turbine_9k_genus11, "turbine.off")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_InitialPD_Model, eiffel_8k, "eiffel_tower.off")->Unit(benchmark::kMillisecond);
 
 // The largest region the initial decomposition of a surface hands to the kernel.
@@ -101,12 +102,14 @@ void run_kernel(benchmark::State& state, const pd::SlicedGraph& g, pd::KernelKin
 }
 
 void BM_Kernel_Generated30K(benchmark::State& state) {
-  run_kernel(state, largest_region(generated(3, 30000)), static_cast<pd::KernelKind>(state.range(0)));
+  run_kernel(state, largest_region(generated(3, 30000)),
+             static_cast<pd::KernelKind>(state.range(0)));
 }
 BENCHMARK(BM_Kernel_Generated30K)->ArgName("fast")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_Kernel_Generated100K(benchmark::State& state) {
-  run_kernel(state, largest_region(generated(3, 100000)), static_cast<pd::KernelKind>(state.range(0)));
+  run_kernel(state, largest_region(generated(3, 100000)),
+             static_cast<pd::KernelKind>(state.range(0)));
 }
 BENCHMARK(BM_Kernel_Generated100K)->ArgName("fast")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -61,8 +61,8 @@ void LoggingObserver::on_step(const SearchStep& step) {
 void LoggingObserver::on_candidates(const std::vector<Candidate>& rows) {
   std::vector<CandidateRecord> out;
   for (const Candidate& c : rows)
-    out.push_back({c.from_step, c.move.cycle, c.move.code(), c.move.alternative, c.ok ? c.cost : std::nan(""),
-                   c.seconds, c.outcome});
+    out.push_back({c.from_step, c.move.cycle, c.move.code(), c.move.alternative,
+                   c.ok ? c.cost : std::nan(""), c.seconds, c.outcome});
   log_.append_candidates(out);
 }
 

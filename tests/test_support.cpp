@@ -1,11 +1,11 @@
 // Implementation of the shared test helpers.
 #include "test_support.h"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,8 @@ std::optional<std::filesystem::path> shared_models_dir() {
     std::filesystem::path p(env);
     if (std::filesystem::exists(p / "MANIFEST.tsv")) return p;
   }
-  const std::filesystem::path p = std::filesystem::path(TAILOR_SOURCE_DIR) / ".." / "shared" / "models";
+  const std::filesystem::path p =
+      std::filesystem::path(TAILOR_SOURCE_DIR) / ".." / "shared" / "models";
   if (std::filesystem::exists(p / "MANIFEST.tsv")) return std::filesystem::canonical(p);
   return std::nullopt;
 }
@@ -40,7 +41,8 @@ CommandResult run_cli(const std::string& args) {
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;

@@ -3,10 +3,12 @@
 
 namespace tailor::criteria {
 
-double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p, const std::vector<VertexField>& fields,
+double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p,
+                             const std::vector<VertexField>& fields,
                              const std::vector<Index>& cycle) const {
   double cost = 0;
-  for (std::size_t i = 0; i < cycle.size(); ++i) cost += weight(p, fields, cycle[i], cycle[(i + 1) % cycle.size()]);
+  for (std::size_t i = 0; i < cycle.size(); ++i)
+    cost += weight(p, fields, cycle[i], cycle[(i + 1) % cycle.size()]);
   return cost;
 }
 

@@ -34,21 +34,23 @@ class Criterion {
   /// Stable name used by the CLI and in logs.
   virtual std::string name() const = 0;
   /// Per-vertex fields of the input mesh; empty when the criterion needs none.
-  virtual std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& /*input*/) const { return {}; }
+  virtual std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& /*input*/) const {
+    return {};
+  }
   /// Weight of the edge between two vertices, > 0. fa, fb are the vertices'
   /// fields (zero when the criterion has none).
-  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
-                             const VertexField& fb) const = 0;
+  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
+                             const VertexField& fa, const VertexField& fb) const = 0;
   /// The configuration as JSON text (for logs); default: just the name.
   virtual std::string config_json() const { return "{\"name\": \"" + name() + "\"}"; }
 
   /// Cost of a closed cycle: the sum of its edge weights. `fields` may be
   /// empty (no fields) or hold one entry per position.
-  double cycle_cost(const std::vector<Eigen::Vector3d>& positions, const std::vector<VertexField>& fields,
-                    const std::vector<Index>& cycle) const;
+  double cycle_cost(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<VertexField>& fields, const std::vector<Index>& cycle) const;
   /// Weight of edge (a, b) of a mesh with the given fields (possibly empty).
-  double weight(const std::vector<Eigen::Vector3d>& positions, const std::vector<VertexField>& fields, Index a,
-                Index b) const {
+  double weight(const std::vector<Eigen::Vector3d>& positions,
+                const std::vector<VertexField>& fields, Index a, Index b) const {
     static const VertexField zero{};
     return edge_weight(positions[a], positions[b], fields.empty() ? zero : fields[a],
                        fields.empty() ? zero : fields[b]);

@@ -36,7 +36,9 @@ constexpr int kMaxReported = 1;  // errors of one kind listed individually
 
 }  // namespace
 
-std::string MeshCheckResult::first_error() const { return errors.empty() ? "" : errors.front().message; }
+std::string MeshCheckResult::first_error() const {
+  return errors.empty() ? "" : errors.front().message;
+}
 
 MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& options) {
   MeshCheckResult r;
@@ -54,7 +56,8 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
     return r;
   }
   const std::int64_t nin = r.input_vertices;
-  if (nin > std::numeric_limits<Index>::max() / 2 || soup.face_vertices.size() > std::size_t(1) << 31) {
+  if (nin > std::numeric_limits<Index>::max() / 2 || soup.face_vertices.size() > std::size_t(1)
+                                                                                     << 31) {
     error("too_large", "mesh too large for 32-bit indices");
     return r;
   }
@@ -66,15 +69,16 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
   for (std::size_t f = 0; f < soup.n_faces(); ++f) {
     const std::int64_t b = soup.face_offsets[f], e = soup.face_offsets[f + 1];
     if (e - b < 3) {
-      error("degenerate_face", fmt::format("face {} has {} vertices (at least 3 needed)", f, e - b));
+      error("degenerate_face",
+            fmt::format("face {} has {} vertices (at least 3 needed)", f, e - b));
       return r;
     }
     for (std::int64_t i = b; i < e; ++i) {
       const std::int64_t v = soup.face_vertices[i];
       if (v < 0 || v >= nin) {
         error("index_out_of_range",
-              fmt::format("face {} has vertex index {}, but there are {} vertices (valid: 0..{})", f,
-                          v, nin, nin - 1));
+              fmt::format("face {} has vertex index {}, but there are {} vertices (valid: 0..{})",
+                          f, v, nin, nin - 1));
         return r;
       }
     }

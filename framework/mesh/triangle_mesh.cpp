@@ -13,9 +13,11 @@ TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions,
   build_connectivity();
 }
 
-TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions, std::vector<std::array<Index, 3>> triangles,
-                           std::vector<Index> opposite)
-    : positions_(std::move(positions)), triangles_(std::move(triangles)), opposite_(std::move(opposite)) {
+TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> positions,
+                           std::vector<std::array<Index, 3>> triangles, std::vector<Index> opposite)
+    : positions_(std::move(positions)),
+      triangles_(std::move(triangles)),
+      opposite_(std::move(opposite)) {
   assert(static_cast<Index>(opposite_.size()) == n_halfedges());
   build_vertex_tables();
 }
@@ -176,17 +178,25 @@ Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
       const Index cur = vertex_halfedge_[v];
       if (face(cur) == f1 || face(cur) == f2) {
         Index cand;
-        if (v == a) cand = boundary_outgoing({he(f1, 0), he(f4, 1)});
-        else if (v == b) cand = boundary_outgoing({he(f3, 1), he(f2, 0)});
-        else if (v == c) cand = boundary_outgoing({he(f1, 2), he(f3, 2)});
-        else cand = boundary_outgoing({he(f2, 2), he(f4, 2)});
+        if (v == a)
+          cand = boundary_outgoing({he(f1, 0), he(f4, 1)});
+        else if (v == b)
+          cand = boundary_outgoing({he(f3, 1), he(f2, 0)});
+        else if (v == c)
+          cand = boundary_outgoing({he(f1, 2), he(f3, 2)});
+        else
+          cand = boundary_outgoing({he(f2, 2), he(f4, 2)});
         vertex_halfedge_[v] = cand;
       }
     } else {
-      if (v == a) fix(v, he(f1, 0));
-      else if (v == b) fix(v, he(f3, 1));
-      else if (v == c) fix(v, he(f1, 2));
-      else fix(v, he(f2, 2));
+      if (v == a)
+        fix(v, he(f1, 0));
+      else if (v == b)
+        fix(v, he(f3, 1));
+      else if (v == c)
+        fix(v, he(f1, 2));
+      else
+        fix(v, he(f2, 2));
     }
   }
   return m;

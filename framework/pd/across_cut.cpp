@@ -32,7 +32,8 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<In
   // Positions of gamma that are cut points: all of a closed loop, the
   // interior of an open path.
   const int first = closed ? 0 : 1, last = closed ? n_gamma - 1 : n_gamma - 2;
-  if (last < first || (closed && n_gamma < 3)) throw AlgorithmError("build_sliced_graph: gamma has no cut point");
+  if (last < first || (closed && n_gamma < 3))
+    throw AlgorithmError("build_sliced_graph: gamma has no cut point");
   auto prev_of = [&](int i) { return closed ? gamma[(i + n_gamma - 1) % n_gamma] : gamma[i - 1]; };
   auto next_of = [&](int i) { return closed ? gamma[(i + 1) % n_gamma] : gamma[i + 1]; };
   // Collect the free component containing the first cut point.
@@ -54,7 +55,8 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& m, const std::vector<In
   std::vector<int> pos_of_node(g.node_vertex.size(), -1);
   for (int i = first; i <= last; ++i) {
     const Index v = gamma[i];
-    if (node_of[v] == mesh::kInvalid) throw AlgorithmError("build_sliced_graph: gamma is not inside one free region");
+    if (node_of[v] == mesh::kInvalid)
+      throw AlgorithmError("build_sliced_graph: gamma is not inside one free region");
     pos_of_node[node_of[v]] = i;
   }
   // side[i] lists (neighbour, +1 left / -1 right / 0 along gamma) at gamma[i].
@@ -155,7 +157,8 @@ AcrossCutResult make_result(const SlicedGraph& g, int terminal, double length,
   r.length = length;
   r.terminal = terminal;
   // node_path runs from the left copy to the right copy; drop the last (same vertex).
-  for (std::size_t i = 0; i + 1 < node_path.size(); ++i) r.cycle.push_back(g.node_vertex[node_path[i]]);
+  for (std::size_t i = 0; i + 1 < node_path.size(); ++i)
+    r.cycle.push_back(g.node_vertex[node_path[i]]);
   return r;
 }
 
@@ -187,13 +190,15 @@ AcrossCutResult shortest_across_cut_reference(const SlicedGraph& g) {
 namespace {
 
 // Distances from a set of nodes (multi-source Dijkstra over the whole graph).
-std::vector<double> distances_from(const SlicedGraph& g, const std::vector<Index>& sources, std::int64_t* settled) {
+std::vector<double> distances_from(const SlicedGraph& g, const std::vector<Index>& sources,
+                                   std::int64_t* settled) {
   DijkstraBuffers d;
   d.reset(g.n_nodes());
   for (Index s : sources) d.relax(s, 0.0, mesh::kInvalid);
   for (Index v; (v = d.pop()) != mesh::kInvalid;) {
     d.settle(v);
-    for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a) d.relax(g.arc_target[a], d.dist(v) + g.arc_weight[a], v);
+    for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a)
+      d.relax(g.arc_target[a], d.dist(v) + g.arc_weight[a], v);
   }
   *settled += d.n_settled;
   std::vector<double> dist(g.n_nodes());
@@ -232,7 +237,8 @@ AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
     bound[i] = std::max(D[g.terminals[i].second], E[g.terminals[i].first]);
     order[i] = i;
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
 
   struct Best {
     double length = DijkstraBuffers::kInf;

@@ -46,15 +46,16 @@ struct SlicedGraph {
 /// \pre every free vertex is an interior vertex of `mesh`.
 SlicedGraph build_sliced_graph(const mesh::TriangleMesh& mesh, const std::vector<Index>& gamma,
                                const std::function<bool(Index)>& is_free,
-                               const std::function<double(Index, Index)>& weight, bool closed = false);
+                               const std::function<double(Index, Index)>& weight,
+                               bool closed = false);
 
 struct AcrossCutResult {
   bool found = false;
   double length = 0;
-  std::vector<Index> cycle;  // mesh vertices, closed, first not repeated
-  int terminal = -1;         // index into terminals of the winning pair
-  std::int64_t searches = 0; // searches started
-  std::int64_t settled = 0;  // nodes settled over all searches
+  std::vector<Index> cycle;   // mesh vertices, closed, first not repeated
+  int terminal = -1;          // index into terminals of the winning pair
+  std::int64_t searches = 0;  // searches started
+  std::int64_t settled = 0;   // nodes settled over all searches
 };
 
 AcrossCutResult shortest_across_cut(const SlicedGraph& graph, KernelKind kind);

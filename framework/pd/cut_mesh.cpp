@@ -19,7 +19,8 @@ std::vector<std::pair<Index, Index>> edges_of(const std::vector<Index>& v, bool 
   return e;
 }
 
-CutResult cut_along_edges(const TriangleMesh& m, const std::vector<std::pair<Index, Index>>& edges) {
+CutResult cut_along_edges(const TriangleMesh& m,
+                          const std::vector<std::pair<Index, Index>>& edges) {
   const Index nh = m.n_halfedges();
   std::vector<char> is_cut(nh, 0);
   for (const auto& [a, b] : edges) {
@@ -75,7 +76,8 @@ CutResult cut_along_edges(const TriangleMesh& m, const std::vector<std::pair<Ind
   // Twins are the parent's, except across the cut.
   std::vector<Index> opposite(nh);
   for (Index h = 0; h < nh; ++h) opposite[h] = is_cut[h] ? mesh::kInvalid : m.opposite(h);
-  CutResult r{TriangleMesh(std::move(positions), std::move(tris), std::move(opposite)), std::move(to_parent)};
+  CutResult r{TriangleMesh(std::move(positions), std::move(tris), std::move(opposite)),
+              std::move(to_parent)};
   return r;
 }
 

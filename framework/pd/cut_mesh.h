@@ -22,7 +22,8 @@ struct CutResult {
 
 /// Cuts along the given undirected edges (vertex pairs). Each must be an edge
 /// of the mesh; interior edges become two boundary edges.
-CutResult cut_along_edges(const TriangleMesh& mesh, const std::vector<std::pair<Index, Index>>& edges);
+CutResult cut_along_edges(const TriangleMesh& mesh,
+                          const std::vector<std::pair<Index, Index>>& edges);
 
 /// Consecutive vertex pairs of a closed loop (closed = true) or an open path.
 std::vector<std::pair<Index, Index>> edges_of(const std::vector<Index>& vertices, bool closed);

@@ -163,7 +163,8 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
     const Index a = m.tail(h), b = m.head(h);
     if (!d.settled(a) || !d.settled(b) || !is_free(a) || !is_free(b)) continue;
     const double len = d.dist(a) + d.dist(b) + lm.weight(level, a, b);
-    if (len < best.length || (len == best.length && std::minmax(a, b) < std::minmax(best_a, best_b))) {
+    if (len < best.length ||
+        (len == best.length && std::minmax(a, b) < std::minmax(best_a, best_b))) {
       best.length = len;
       best_a = a;
       best_b = b;
@@ -185,7 +186,8 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
   return best;
 }
 
-bool is_connected_after_cut(const TriangleMesh& m, const std::vector<std::pair<Index, Index>>& edges) {
+bool is_connected_after_cut(const TriangleMesh& m,
+                            const std::vector<std::pair<Index, Index>>& edges) {
   CutResult c = cut_along_edges(m, edges);
   int count = 0;
   face_components(c.mesh, &count);
@@ -202,11 +204,13 @@ int refine_boundary_full(LayeredMesh& lm) {
 int refine_boundary_full(LayeredMesh& lm, const std::vector<int>& face_component, int component) {
   // Faces appended by splits belong to the region being refined.
   const Index n_known = static_cast<Index>(face_component.size());
-  return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; },
-                            [&](Index f) { return f >= n_known || face_component[f] == component; });
+  return lm.make_walls_full(
+      [](Index) { return false; }, [](Index, Index) { return false; },
+      [&](Index f) { return f >= n_known || face_component[f] == component; });
 }
 
-std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm, const CutSystemOptions& options) {
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
+                                                const CutSystemOptions& options) {
   const TriangleMesh& top = lm.top();
   const CappedMesh cm = cap_boundaries(top);
   std::vector<Index> free_vertices;
@@ -256,11 +260,12 @@ std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
   for (int i = 0; i < genus; ++i) {
     std::vector<Index> cycle = shortest_nonseparating_cycle(lm, options);
     if (cycle.size() < 3)
-      throw AlgorithmError(fmt::format("cut system: no non-separating cycle found for handle {} of {}",
-                                       i + 1, genus));
+      throw AlgorithmError(fmt::format(
+          "cut system: no non-separating cycle found for handle {} of {}", i + 1, genus));
     const auto edges = edges_of(cycle, true);
     if (!is_connected_after_cut(lm.top(), edges))
-      throw AlgorithmError("cut system: the traced loop separates the surface (tree-cotree check failed)");
+      throw AlgorithmError(
+          "cut system: the traced loop separates the surface (tree-cotree check failed)");
     std::vector<Index> base_cycle;
     for (Index v : cycle) base_cycle.push_back(lm.to_base(lm.n_levels() - 1, v));
     lm.cut_top(edges);
@@ -274,14 +279,16 @@ void apply_given_cut_system(LayeredMesh& lm, int genus, int boundaries,
                             const std::vector<std::vector<Index>>& loops) {
   const TriangleMesh& base = lm.base();
   if (static_cast<int>(loops.size()) != genus)
-    throw InvalidInput(fmt::format("--loops: {} loops given, but the surface has genus {} and needs "
-                                   "exactly {} disjoint non-separating loops",
-                                   loops.size(), genus, genus));
+    throw InvalidInput(
+        fmt::format("--loops: {} loops given, but the surface has genus {} and needs "
+                    "exactly {} disjoint non-separating loops",
+                    loops.size(), genus, genus));
   std::vector<int> owner(base.n_vertices(), -1);
   for (std::size_t i = 0; i < loops.size(); ++i) {
     const auto& loop = loops[i];
     if (loop.size() < 3)
-      throw InvalidInput(fmt::format("--loops: loop {} has {} vertices (at least 3 needed)", i, loop.size()));
+      throw InvalidInput(
+          fmt::format("--loops: loop {} has {} vertices (at least 3 needed)", i, loop.size()));
     for (std::size_t j = 0; j < loop.size(); ++j) {
       const Index v = loop[j];
       if (v < 0 || v >= base.n_vertices())
@@ -290,16 +297,18 @@ void apply_given_cut_system(LayeredMesh& lm, int genus, int boundaries,
       if (owner[v] == static_cast<int>(i))
         throw InvalidInput(fmt::format("--loops: loop {} is not simple (vertex {} repeats)", i, v));
       if (owner[v] >= 0)
-        throw InvalidInput(fmt::format("--loops: loops {} and {} are not disjoint (both use vertex {})",
-                                       owner[v], i, v));
+        throw InvalidInput(fmt::format(
+            "--loops: loops {} and {} are not disjoint (both use vertex {})", owner[v], i, v));
       if (base.is_boundary_vertex(v))
-        throw InvalidInput(fmt::format("--loops: loop {} touches the mesh boundary at vertex {}", i, v));
+        throw InvalidInput(
+            fmt::format("--loops: loop {} touches the mesh boundary at vertex {}", i, v));
       owner[v] = static_cast<int>(i);
     }
     for (std::size_t j = 0; j < loop.size(); ++j)
       if (base.find_edge(loop[j], loop[(j + 1) % loop.size()]) == mesh::kInvalid)
-        throw InvalidInput(fmt::format("--loops: loop {} is not along mesh edges ({} and {} are not adjacent)",
-                                       i, loop[j], loop[(j + 1) % loop.size()]));
+        throw InvalidInput(
+            fmt::format("--loops: loop {} is not along mesh edges ({} and {} are not adjacent)", i,
+                        loop[j], loop[(j + 1) % loop.size()]));
   }
   std::vector<std::pair<Index, Index>> edges;
   for (const auto& loop : loops) {
@@ -312,11 +321,14 @@ void apply_given_cut_system(LayeredMesh& lm, int genus, int boundaries,
   face_components(lm.top(), &components);
   const topology::Topology t = topology::compute_topology(lm.top());
   if (components != 1)
-    throw InvalidInput("--loops: the loops are separating (cutting along them disconnects the surface)");
-  if (t.type.boundaries != 2 * genus + boundaries || t.euler_characteristic != 2 - 2 * genus - boundaries)
-    throw InvalidInput(fmt::format("--loops: cutting along the loops does not leave a genus-0 surface "
-                                   "with {} boundaries (got {} boundaries)",
-                                   2 * genus + boundaries, t.type.boundaries));
+    throw InvalidInput(
+        "--loops: the loops are separating (cutting along them disconnects the surface)");
+  if (t.type.boundaries != 2 * genus + boundaries ||
+      t.euler_characteristic != 2 - 2 * genus - boundaries)
+    throw InvalidInput(
+        fmt::format("--loops: cutting along the loops does not leave a genus-0 surface "
+                    "with {} boundaries (got {} boundaries)",
+                    2 * genus + boundaries, t.type.boundaries));
   refine_boundary_full(lm);
 }
 
@@ -337,7 +349,8 @@ std::vector<std::vector<Index>> read_loops_file(const std::string& path) {
     while (tokens >> tok) {
       long long value = 0;
       auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), value);
-      if (ec != std::errc() || ptr != tok.data() + tok.size() || value < 0 || value > (1LL << 31) - 1)
+      if (ec != std::errc() || ptr != tok.data() + tok.size() || value < 0 ||
+          value > (1LL << 31) - 1)
         throw ReadError(fmt::format("{}:{}: '{}' is not a vertex id", path, line_no, tok));
       loop.push_back(static_cast<Index>(value));
     }

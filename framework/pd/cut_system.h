@@ -21,7 +21,8 @@ struct CutSystemOptions {
 /// Finds a short simple non-separating cycle among the interior vertices of
 /// the top level of `mesh` (top-level ids), or an empty vector if the top
 /// level has genus 0.
-std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& mesh, const CutSystemOptions& options);
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& mesh,
+                                                const CutSystemOptions& options);
 
 /// Computes g cycles on a mesh whose top level is level 0 or level 1; on
 /// return level 1 exists and is the input cut along all of them (refined so

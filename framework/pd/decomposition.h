@@ -44,7 +44,7 @@ struct Decomposition {
   double total_cost = 0;
   std::string criterion;
   std::vector<Pants> pants;
-  std::vector<int> face_patch;  // pants index of every face
+  std::vector<int> face_patch;                          // pants index of every face
   std::vector<std::pair<std::string, double>> timings;  // seconds per phase
 
   Index refined_vertices() const { return static_cast<Index>(positions.size()) - input_vertices; }

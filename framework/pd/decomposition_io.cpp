@@ -69,25 +69,29 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
 void prepare_output_folder(const std::string& dir) {
   const fs::path target = fs::absolute(dir).lexically_normal();
   if (fs::exists(target)) {
-    const bool ok = fs::is_directory(target) && (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
-                                                 fs::exists(target / "trajectory.h5"));
+    const bool ok = fs::is_directory(target) &&
+                    (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
+                     fs::exists(target / "trajectory.h5"));
     if (!ok)
-      throw InvalidInput(fmt::format("{}: exists and is not a previous tailor output folder; refusing to "
-                                     "overwrite it",
-                                     dir));
+      throw InvalidInput(
+          fmt::format("{}: exists and is not a previous tailor output folder; refusing to "
+                      "overwrite it",
+                      dir));
     return;
   }
   fs::create_directories(target);
 }
 
-void write_decomposition_folder(const std::string& dir, const Decomposition& dec, const nlohmann::json& extra) {
+void write_decomposition_folder(const std::string& dir, const Decomposition& dec,
+                                const nlohmann::json& extra) {
   prepare_output_folder(dir);
   const fs::path target = fs::absolute(dir).lexically_normal();
   io::write_off((target / "mesh.off").string(), dec.positions, dec.triangles);
   std::vector<std::array<std::uint8_t, 3>> colors;
   colors.reserve(dec.face_patch.size());
   for (int p : dec.face_patch) colors.push_back(io::distinct_color(p));
-  io::write_ply((target / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch, &colors);
+  io::write_ply((target / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch,
+                &colors);
   io::write_polylines_obj((target / "cycles.obj").string(), dec.positions, dec.cycles);
   io::write_text_atomically((target / "decomposition.json").string(),
                             decomposition_to_json(dec, "mesh.off", extra).dump(1) + "\n");
@@ -106,7 +110,8 @@ DecompositionFile read_decomposition_json(const std::string& path) {
       for (const auto& p : f.json.at("pants")) {
         Pants pants;
         const auto& slots = p.contains("slots") ? p.at("slots") : p;
-        if (slots.size() != 3) throw ReadError(fmt::format("{}: a pants does not have 3 slots", path));
+        if (slots.size() != 3)
+          throw ReadError(fmt::format("{}: a pants does not have 3 slots", path));
         for (int k = 0; k < 3; ++k) pants.slots[k] = boundary_ref_from_json(slots[k]);
         f.pants.push_back(pants);
       }

@@ -2,10 +2,10 @@
 // generation stamp, so starting a new search costs O(1), not O(n).
 #pragma once
 
-#include <cstdint>
-#include <limits>
 #include <algorithm>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "framework/mesh/triangle_mesh.h"

@@ -28,8 +28,10 @@ std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const Lo
 // Shortest cycle homotopic to w_i o w_j inside the region bounded by
 // `region_loops` (level-1 vertex lists), via paper §2.3. Leaves the mesh with
 // two levels (refined).
-TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops, int i,
-                                  int j, KernelKind kernel, const std::function<void(const SlicedGraph&)>& on_graph) {
+TraceResult trace_homotopic_cycle(LayeredMesh& lm,
+                                  const std::vector<std::vector<Index>>& region_loops, int i, int j,
+                                  KernelKind kernel,
+                                  const std::function<void(const SlicedGraph&)>& on_graph) {
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.
@@ -46,13 +48,16 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
   std::vector<int> loop_of(lm.level(1).n_vertices(), -1);
   for (int k = 0; k < n_loops; ++k)
     for (Index v : region_loops[k]) loop_of[v] = k;
-  auto loop_of_level1 = [&](Index v) { return v < static_cast<Index>(loop_of.size()) ? loop_of[v] : -1; };
+  auto loop_of_level1 = [&](Index v) {
+    return v < static_cast<Index>(loop_of.size()) ? loop_of[v] : -1;
+  };
   {
     const TriangleMesh& m1 = lm.level(1);
     auto free1 = [&](Index v) { return !m1.is_boundary_vertex(v); };
     auto target = [&](Index v) { return loop_of_level1(v) == j; };
     const std::vector<Index> p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
-    if (p1.empty()) throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
+    if (p1.empty())
+      throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
     lm.push_cut(edges_of(p1, false));
   }
   refine_region();
@@ -104,11 +109,12 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector
   const std::vector<Index> gamma = shortest_wall_path(
       lm, 2, loops[a_loop].first, free2, [&](Index v) { return is_b[v] != 0; }, d);
   if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
-  const SlicedGraph graph = build_sliced_graph(
-      m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
+  const SlicedGraph graph =
+      build_sliced_graph(m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
   if (on_graph) on_graph(graph);
   const AcrossCutResult kr = shortest_across_cut(graph, kernel);
-  if (!kr.found || kr.cycle.size() < 3) throw AlgorithmError("homotopic cycle: kernel found no cycle");
+  if (!kr.found || kr.cycle.size() < 3)
+    throw AlgorithmError("homotopic cycle: kernel found no cycle");
   TraceResult r;
   for (Index v : kr.cycle) r.cycle.push_back(lm.to_parent(2, v));
   r.length = kr.length;

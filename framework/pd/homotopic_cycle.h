@@ -44,9 +44,12 @@ class LoopIdentifier {
     const auto& cyc = cycles_[c];
     const std::size_t n = cyc.size(), p = static_cast<std::size_t>(pos_[b0]);
     r.cycle = c;
-    if (cyc[(p + 1) % n] == b1) r.side = +1;
-    else if (cyc[(p + n - 1) % n] == b1) r.side = -1;
-    else throw AlgorithmError("loop identification: boundary loop does not follow its cycle");
+    if (cyc[(p + 1) % n] == b1)
+      r.side = +1;
+    else if (cyc[(p + n - 1) % n] == b1)
+      r.side = -1;
+    else
+      throw AlgorithmError("loop identification: boundary loop does not follow its cycle");
     return r;
   }
 
@@ -87,8 +90,9 @@ struct TraceResult {
 /// its two sides by gamma and take the shortest path across gamma. Expects
 /// exactly two levels; leaves two levels (refined). `on_graph` (optional) is
 /// called with the sliced region before the kernel runs.
-TraceResult trace_homotopic_cycle(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops, int i,
-                                  int j, KernelKind kernel,
+TraceResult trace_homotopic_cycle(LayeredMesh& lm,
+                                  const std::vector<std::vector<Index>>& region_loops, int i, int j,
+                                  KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph = {});
 
 }  // namespace tailor::pd

@@ -52,7 +52,8 @@ double seconds_since(Clock::time_point t) {
 // Distances between region boundaries (first-hit connecting-path costs) for
 // choosing candidate pairs.
 std::vector<std::pair<int, int>> candidate_pairs(const LayeredMesh& lm,
-                                                 const std::vector<std::vector<Index>>& loops, int k) {
+                                                 const std::vector<std::vector<Index>>& loops,
+                                                 int k) {
   const int n = static_cast<int>(loops.size());
   std::vector<std::pair<int, int>> pairs;
   if (k <= 0 || k >= n - 1) {
@@ -105,7 +106,8 @@ std::vector<std::pair<int, int>> candidate_pairs(const LayeredMesh& lm,
 // nearby boundaries are joined first and clusters stay balanced, which keeps
 // later cycles from nesting tightly around each other (each nesting level
 // needs a ring of vertices, and refinement to make one).
-std::pair<int, int> nearest_pair(const LayeredMesh& lm, const std::vector<std::vector<Index>>& loops) {
+std::pair<int, int> nearest_pair(const LayeredMesh& lm,
+                                 const std::vector<std::vector<Index>>& loops) {
   const TriangleMesh& m = lm.level(1);
   const int n = static_cast<int>(loops.size());
   std::vector<int> label(m.n_vertices(), -1);
@@ -148,7 +150,8 @@ std::pair<int, int> nearest_pair(const LayeredMesh& lm, const std::vector<std::v
 
 }  // namespace
 
-Decomposition initial_decomposition(const mesh::TriangleMesh& input, const criteria::Criterion& criterion,
+Decomposition initial_decomposition(const mesh::TriangleMesh& input,
+                                    const criteria::Criterion& criterion,
                                     const InitialDecompositionOptions& options,
                                     InitialDecompositionStats* stats) {
   std::string why;
@@ -205,8 +208,10 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, const crite
     const std::vector<LevelLoop> all = loops_of_level(lm, 1, ident, face_comp);
     std::vector<std::vector<Index>> region_loops;
     for (const BoundaryRef& w : W) {
-      const auto it = std::find_if(all.begin(), all.end(), [&](const LevelLoop& l) { return l.ref == w; });
-      if (it == all.end()) throw AlgorithmError("initial decomposition: a region boundary was lost");
+      const auto it =
+          std::find_if(all.begin(), all.end(), [&](const LevelLoop& l) { return l.ref == w; });
+      if (it == all.end())
+        throw AlgorithmError("initial decomposition: a region boundary was lost");
       region_loops.push_back(it->vertices);
     }
     int bi = 0, bj = 1;
@@ -225,8 +230,8 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, const crite
       TraceResult best_tr;
       tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t k) {
         auto copy = std::make_unique<LayeredMesh>(lm);
-        TraceResult r = trace_homotopic_cycle(*copy, region_loops, pairs[k].first, pairs[k].second, options.kernel,
-                                              options.on_sliced_graph);
+        TraceResult r = trace_homotopic_cycle(*copy, region_loops, pairs[k].first, pairs[k].second,
+                                              options.kernel, options.on_sliced_graph);
         std::lock_guard<std::mutex> lock(mutex);
         if (r.length < best || (r.length == best && k < best_k)) {
           best = r.length;
@@ -274,9 +279,10 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, const crite
     W.erase(W.begin() + bj);
     W.erase(W.begin() + bi);
     W.push_back(region_side);
-    progress(fmt::format("pants {}/{}: cycle {} ({} vertices, cost {:.6g}; refinement: {} splits for "
-                         "paths, {} for the cycle)",
-                         step + 1, n_steps + 1, c, base_cycle.size(), tr.length, tr.splits, cycle_splits));
+    progress(fmt::format(
+        "pants {}/{}: cycle {} ({} vertices, cost {:.6g}; refinement: {} splits for "
+        "paths, {} for the cycle)",
+        step + 1, n_steps + 1, c, base_cycle.size(), tr.length, tr.splits, cycle_splits));
   }
   dec.pants.push_back({{W[0], W[1], W[2]}});
   dec.timings.push_back({"pants_cycles", seconds_since(t1)});
@@ -295,20 +301,24 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input, const crite
   int comps = 0;
   const std::vector<int> face_comp = face_components(lm.level(1), &comps);
   if (comps != static_cast<int>(dec.pants.size()))
-    throw AlgorithmError(fmt::format("initial decomposition: {} patches for {} pants", comps, dec.pants.size()));
+    throw AlgorithmError(
+        fmt::format("initial decomposition: {} patches for {} pants", comps, dec.pants.size()));
   std::map<std::set<BoundaryRef>, int> pants_of_slots;
   for (std::size_t p = 0; p < dec.pants.size(); ++p)
     pants_of_slots[{dec.pants[p].slots.begin(), dec.pants[p].slots.end()}] = static_cast<int>(p);
   std::vector<std::set<BoundaryRef>> comp_slots(comps);
-  for (const auto& l : loops_of_level(lm, 1, ident, face_comp)) comp_slots[l.component].insert(l.ref);
+  for (const auto& l : loops_of_level(lm, 1, ident, face_comp))
+    comp_slots[l.component].insert(l.ref);
   std::vector<int> pants_of_comp(comps, -1);
   for (int k = 0; k < comps; ++k) {
     const auto it = pants_of_slots.find(comp_slots[k]);
-    if (it == pants_of_slots.end()) throw AlgorithmError("initial decomposition: a patch is not a recorded pants");
+    if (it == pants_of_slots.end())
+      throw AlgorithmError("initial decomposition: a patch is not a recorded pants");
     pants_of_comp[k] = it->second;
   }
   dec.face_patch.resize(face_comp.size());
-  for (std::size_t f = 0; f < face_comp.size(); ++f) dec.face_patch[f] = pants_of_comp[face_comp[f]];
+  for (std::size_t f = 0; f < face_comp.size(); ++f)
+    dec.face_patch[f] = pants_of_comp[face_comp[f]];
   dec.timings.push_back({"labeling", seconds_since(t2)});
   if (stats) {
     stats->kernel_searches = searches;

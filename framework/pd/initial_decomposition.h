@@ -28,7 +28,7 @@ struct InitialDecompositionOptions {
   /// With Pairing::Cheapest: each boundary is paired with at most this many
   /// nearest others (by connecting-path cost); 0 = all pairs.
   int pairing_candidates = 3;
-  CutSystemOptions cut_system;           // tree-cotree roots
+  CutSystemOptions cut_system;  // tree-cotree roots
   /// Cut system given by the user (base vertex ids); empty = compute it.
   std::vector<std::vector<Index>> given_loops;
   /// Progress messages (one line each); may be empty.
@@ -48,7 +48,8 @@ struct InitialDecompositionStats {
 /// Computes a pants decomposition of `mesh` (connected, manifold, oriented).
 /// \throw InvalidInput when the surface admits no pants decomposition (sphere,
 /// disk, annulus, torus) or the options / given loops are invalid.
-Decomposition initial_decomposition(const mesh::TriangleMesh& mesh, const criteria::Criterion& criterion,
+Decomposition initial_decomposition(const mesh::TriangleMesh& mesh,
+                                    const criteria::Criterion& criterion,
                                     const InitialDecompositionOptions& options = {},
                                     InitialDecompositionStats* stats = nullptr);
 

@@ -52,7 +52,8 @@ class LayeredMesh {
   double weight(int k, Index a, Index b) const {
     const TriangleMesh& m = levels_[k].mesh;
     static const criteria::VertexField zero{};
-    return criterion_->edge_weight(m.position(a), m.position(b), fields_.empty() ? zero : fields_[to_base(k, a)],
+    return criterion_->edge_weight(m.position(a), m.position(b),
+                                   fields_.empty() ? zero : fields_[to_base(k, a)],
                                    fields_.empty() ? zero : fields_[to_base(k, b)]);
   }
   const criteria::Criterion& criterion() const { return *criterion_; }
@@ -72,7 +73,8 @@ class LayeredMesh {
 };
 
 template <class IsWall, class IsWallEdge, class InRegion>
-int LayeredMesh::make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge, InRegion&& in_region) {
+int LayeredMesh::make_walls_full(IsWall&& is_wall, IsWallEdge&& is_wall_edge,
+                                 InRegion&& in_region) {
   const TriangleMesh& m = top();
   auto wall = [&](Index v) { return m.is_boundary_vertex(v) || is_wall(v); };
   std::vector<std::pair<Index, Index>> to_split;

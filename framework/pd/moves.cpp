@@ -30,8 +30,8 @@ LayeredMesh cut_all_but(const Decomposition& dec, const criteria::Criterion& cri
   return lm;
 }
 
-LoopIdentifier identifier_for(const Decomposition& dec, const std::vector<std::vector<Index>>& cycles,
-                              Index n_base) {
+LoopIdentifier identifier_for(const Decomposition& dec,
+                              const std::vector<std::vector<Index>>& cycles, Index n_base) {
   LoopIdentifier id(dec.boundary_loops, n_base);
   for (const auto& c : cycles) id.add_cycle(c);
   return id;
@@ -62,11 +62,13 @@ std::vector<MoveSpec> available_moves(const Decomposition& dec) {
 }
 
 // Patch labels from a level-1 mesh cut along all of `dec`'s cycles.
-static std::vector<int> labels_from_cut(const Decomposition& dec, const LayeredMesh& lm, const LoopIdentifier& id) {
+static std::vector<int> labels_from_cut(const Decomposition& dec, const LayeredMesh& lm,
+                                        const LoopIdentifier& id) {
   int comps = 0;
   const std::vector<int> face_comp = face_components(lm.level(1), &comps);
   if (comps != static_cast<int>(dec.pants.size()))
-    throw AlgorithmError(fmt::format("labeling: the cycles cut {} patches, not {}", comps, dec.pants.size()));
+    throw AlgorithmError(
+        fmt::format("labeling: the cycles cut {} patches, not {}", comps, dec.pants.size()));
   std::vector<std::set<BoundaryRef>> comp_slots(comps);
   for (const auto& l : loops_of_level(lm, 1, id, face_comp)) comp_slots[l.component].insert(l.ref);
   std::map<std::set<BoundaryRef>, int> pants_of_slots;
@@ -75,7 +77,8 @@ static std::vector<int> labels_from_cut(const Decomposition& dec, const LayeredM
   std::vector<int> pants_of_comp(comps);
   for (int k = 0; k < comps; ++k) {
     const auto it = pants_of_slots.find(comp_slots[k]);
-    if (it == pants_of_slots.end()) throw AlgorithmError("labeling: a patch matches no recorded pants");
+    if (it == pants_of_slots.end())
+      throw AlgorithmError("labeling: a patch matches no recorded pants");
     pants_of_comp[k] = it->second;
   }
   std::vector<int> labels(face_comp.size());
@@ -95,8 +98,8 @@ std::vector<int> label_patches(const Decomposition& dec) {
   return labels_from_cut(dec, lm, identifier_for(dec, dec.cycles, base.n_vertices()));
 }
 
-MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const criteria::Criterion& criterion,
-                      KernelKind kernel) {
+MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
+                      const criteria::Criterion& criterion, KernelKind kernel) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n_cycles = static_cast<int>(dec.cycles.size());
   if (move.cycle < 0 || move.cycle >= n_cycles)
@@ -104,9 +107,11 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const crit
   const PdGraph graph = build_pd_graph(dec.pants, n_cycles, dec.boundaries);
   const PdGraphEdge edge = graph.edges[move.cycle];
   if (move.type == MoveType::A && edge.is_self_loop())
-    throw InvalidInput(fmt::format("A-move on cycle {}: it is a self-loop (use an S-move)", move.cycle));
+    throw InvalidInput(
+        fmt::format("A-move on cycle {}: it is a self-loop (use an S-move)", move.cycle));
   if (move.type == MoveType::S && !edge.is_self_loop())
-    throw InvalidInput(fmt::format("S-move on cycle {}: it is not a self-loop (use an A-move)", move.cycle));
+    throw InvalidInput(
+        fmt::format("S-move on cycle {}: it is not a self-loop (use an A-move)", move.cycle));
   if (move.type == MoveType::A && move.alternative != 0 && move.alternative != 1)
     throw InvalidInput("A-move alternative must be 0 or 1");
 
@@ -136,8 +141,8 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const crit
       const BoundaryRef b1 = G[1], b2 = move.alternative == 0 ? g[1] : g[0];
       const int region = loop_of(a1).component;
       refine_boundary_full(lm, face_comp, region);
-      const std::vector<std::vector<Index>> region_loops = {loop_of(a1).vertices, loop_of(a2).vertices,
-                                                            loop_of(b1).vertices, loop_of(b2).vertices};
+      const std::vector<std::vector<Index>> region_loops = {
+          loop_of(a1).vertices, loop_of(a2).vertices, loop_of(b1).vertices, loop_of(b2).vertices};
       const TraceResult tr = trace_homotopic_cycle(lm, region_loops, 0, 1, kernel);
       new_cycle = tr.cycle;
       result.kernel_settled = tr.settled;
@@ -171,7 +176,8 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const crit
           m1, cyc, [&](Index v) { return !m1.is_boundary_vertex(v); },
           [&](Index a, Index b) { return lm.weight(1, a, b); }, /*closed=*/true);
       const AcrossCutResult kr = shortest_across_cut(sg, kernel);
-      if (!kr.found || kr.cycle.size() < 3) throw AlgorithmError("S-move: no cycle crosses the self-loop");
+      if (!kr.found || kr.cycle.size() < 3)
+        throw AlgorithmError("S-move: no cycle crosses the self-loop");
       new_cycle = kr.cycle;
       result.kernel_settled = kr.settled;
       pants_a.slots = {G, BoundaryRef{}, BoundaryRef{}};
@@ -199,7 +205,8 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const crit
           (l.component == comp_a ? side_a : side_b) = l.ref;
         }
       }
-    if (side_a.cycle != c || side_b.cycle != c) throw AlgorithmError("move: the new cycle has a side missing");
+    if (side_a.cycle != c || side_b.cycle != c)
+      throw AlgorithmError("move: the new cycle has a side missing");
     Decomposition out = dec;
     out.positions = lm.base().positions();
     out.triangles = lm.base().triangles();

@@ -45,8 +45,8 @@ struct MoveResult {
 /// Applies one move. Never throws for geometric failures (they are
 /// reported in `failure`); throws InvalidInput for a move that does not
 /// exist (bad cycle index, A-move on a self-loop, S-move on a non-loop).
-MoveResult apply_move(const Decomposition& dec, const MoveSpec& move, const criteria::Criterion& criterion,
-                      KernelKind kernel = KernelKind::Fast);
+MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
+                      const criteria::Criterion& criterion, KernelKind kernel = KernelKind::Fast);
 
 /// Recomputes the patch of every face by cutting along all cycles and
 /// matching each patch's boundary slots to a recorded pants.

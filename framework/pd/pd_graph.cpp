@@ -44,14 +44,16 @@ PdGraph build_pd_graph(const std::vector<Pants>& pants, int n_cycles, int n_boun
         target = &g.dangling[r.boundary];
       if (!target) throw AlgorithmError(fmt::format("PD-graph: pants {} slot {} is invalid", p, k));
       if (target->pants >= 0)
-        throw AlgorithmError(fmt::format("PD-graph: pants {} slot {} repeats a boundary already used", p, k));
+        throw AlgorithmError(
+            fmt::format("PD-graph: pants {} slot {} repeats a boundary already used", p, k));
       *target = at;
     }
   for (int c = 0; c < n_cycles; ++c)
     if (g.edges[c].left.pants < 0 || g.edges[c].right.pants < 0)
       throw AlgorithmError(fmt::format("PD-graph: a side of cycle {} bounds no pants", c));
   for (int b = 0; b < n_boundaries; ++b)
-    if (g.dangling[b].pants < 0) throw AlgorithmError(fmt::format("PD-graph: boundary {} bounds no pants", b));
+    if (g.dangling[b].pants < 0)
+      throw AlgorithmError(fmt::format("PD-graph: boundary {} bounds no pants", b));
   return g;
 }
 

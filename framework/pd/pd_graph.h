@@ -25,8 +25,8 @@ struct PdGraphEdge {
 
 struct PdGraph {
   std::vector<Pants> nodes;
-  std::vector<PdGraphEdge> edges;     // one per cycle
-  std::vector<SlotRef> dangling;      // one per original boundary
+  std::vector<PdGraphEdge> edges;  // one per cycle
+  std::vector<SlotRef> dangling;   // one per original boundary
   int n_self_loops() const;
   /// A compact text form, e.g. "P0[c0+ c0- c1+] P1[c1- b0 b1]".
   std::string to_string() const;

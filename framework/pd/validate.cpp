@@ -32,14 +32,18 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
   std::vector<int> owner(m.n_vertices(), -1), pos(m.n_vertices(), -1);
   for (int c = 0; c < r.n_cycles; ++c) {
     const auto& cyc = cycles[c];
-    if (cyc.size() < 3) return fail(fmt::format("cycle {} has {} vertices (at least 3 needed)", c, cyc.size()));
+    if (cyc.size() < 3)
+      return fail(fmt::format("cycle {} has {} vertices (at least 3 needed)", c, cyc.size()));
     for (std::size_t k = 0; k < cyc.size(); ++k) {
       const Index v = cyc[k];
       if (v < 0 || v >= m.n_vertices())
-        return fail(fmt::format("cycle {} uses vertex {}, out of range 0..{}", c, v, m.n_vertices() - 1));
-      if (owner[v] == c) return fail(fmt::format("cycle {} is not simple: vertex {} repeats", c, v));
+        return fail(
+            fmt::format("cycle {} uses vertex {}, out of range 0..{}", c, v, m.n_vertices() - 1));
+      if (owner[v] == c)
+        return fail(fmt::format("cycle {} is not simple: vertex {} repeats", c, v));
       if (owner[v] >= 0)
-        return fail(fmt::format("cycles {} and {} are not disjoint: both use vertex {}", owner[v], c, v));
+        return fail(
+            fmt::format("cycles {} and {} are not disjoint: both use vertex {}", owner[v], c, v));
       if (m.is_boundary_vertex(v))
         return fail(fmt::format("cycle {} touches the mesh boundary at vertex {}", c, v));
       owner[v] = c;
@@ -47,8 +51,9 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
     }
     for (std::size_t k = 0; k < cyc.size(); ++k)
       if (m.find_edge(cyc[k], cyc[(k + 1) % cyc.size()]) == mesh::kInvalid)
-        return fail(fmt::format("cycle {} is not along mesh edges: vertices {} and {} are not adjacent", c,
-                                cyc[k], cyc[(k + 1) % cyc.size()]));
+        return fail(
+            fmt::format("cycle {} is not along mesh edges: vertices {} and {} are not adjacent", c,
+                        cyc[k], cyc[(k + 1) % cyc.size()]));
   }
   std::vector<std::pair<Index, Index>> edges;
   for (const auto& cyc : cycles) {
@@ -60,8 +65,8 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
   r.face_patch = face_components(cut.mesh, &n_comp);
   r.n_patches = n_comp;
   if (n_comp != want_pants)
-    return fail(fmt::format("cutting along the cycles leaves {} patches, but {} pants are needed", n_comp,
-                            want_pants));
+    return fail(fmt::format("cutting along the cycles leaves {} patches, but {} pants are needed",
+                            n_comp, want_pants));
   // Per patch: V, E, F and boundary loops.
   const mesh::TriangleMesh& cm = cut.mesh;
   std::vector<long> V(n_comp, 0), E(n_comp, 0), F(n_comp, 0);
@@ -103,19 +108,22 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
   for (int p = 0; p < n_comp; ++p) {
     const long chi = V[p] - E[p] + F[p];
     if (chi != -1 || n_loops[p] != 3)
-      return fail(fmt::format("patch {} is not a pants: Euler characteristic {} (want -1) and {} boundary "
-                              "loops (want 3)",
-                              p, chi, n_loops[p]));
+      return fail(
+          fmt::format("patch {} is not a pants: Euler characteristic {} (want -1) and {} boundary "
+                      "loops (want 3)",
+                      p, chi, n_loops[p]));
   }
   if (claimed) {
     if (static_cast<int>(claimed->size()) != n_comp)
-      return fail(fmt::format("the file lists {} pants but the cycles cut {} patches", claimed->size(), n_comp));
+      return fail(fmt::format("the file lists {} pants but the cycles cut {} patches",
+                              claimed->size(), n_comp));
     std::set<std::set<BoundaryRef>> actual;
     for (const auto& s : r.patch_slots) actual.insert({s.begin(), s.end()});
     for (std::size_t p = 0; p < claimed->size(); ++p) {
       const auto& slots = (*claimed)[p].slots;
       if (!actual.count({slots.begin(), slots.end()}))
-        return fail(fmt::format("pants {} of the file does not match any patch cut by the cycles", p));
+        return fail(
+            fmt::format("pants {} of the file does not match any patch cut by the cycles", p));
     }
   }
   r.valid = true;

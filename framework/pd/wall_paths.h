@@ -17,13 +17,15 @@ namespace tailor::pd {
 /// Weights are the criterion's at level `level` of `mesh`.
 /// (A template so the predicates inline: this search runs on every trace.)
 template <class IsFree, class IsTarget>
-std::vector<Index> shortest_wall_path(const LayeredMesh& mesh, int level, const std::vector<Index>& sources,
-                                      IsFree&& is_free, IsTarget&& is_target, DijkstraBuffers& buffers,
+std::vector<Index> shortest_wall_path(const LayeredMesh& mesh, int level,
+                                      const std::vector<Index>& sources, IsFree&& is_free,
+                                      IsTarget&& is_target, DijkstraBuffers& buffers,
                                       double* length = nullptr);
 
 template <class IsFree, class IsTarget>
-std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level, const std::vector<Index>& sources,
-                                      IsFree&& is_free, IsTarget&& is_target, DijkstraBuffers& d, double* length) {
+std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level,
+                                      const std::vector<Index>& sources, IsFree&& is_free,
+                                      IsTarget&& is_target, DijkstraBuffers& d, double* length) {
   const TriangleMesh& m = lm.level(level);
   d.reset(m.n_vertices());
   for (Index s : sources) d.relax(s, 0.0, mesh::kInvalid);  // sources: pred == kInvalid

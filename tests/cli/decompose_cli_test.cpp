@@ -28,8 +28,8 @@ TEST(DecomposeCli, WritesAllOutputsAndValidates) {
   for (const char* f : {"decomposition.json", "mesh.off", "patches.ply", "cycles.obj"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   const nlohmann::json j = read_json(dir / "out" / "decomposition.json");
-  for (const char* key : {"mesh", "genus", "boundaries", "cycles", "cycle_costs", "total_cost", "criterion",
-                          "pants", "refined_vertices", "timings"})
+  for (const char* key : {"mesh", "genus", "boundaries", "cycles", "cycle_costs", "total_cost",
+                          "criterion", "pants", "refined_vertices", "timings"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["genus"], 3);
   EXPECT_EQ(j["cycles"].size(), 6u);
@@ -48,7 +48,8 @@ TEST(DecomposeCli, ValidateRecomputesInsteadOfTrusting) {
   const fs::path dir = scratch_dir("tamper");
   const fs::path mesh = dir / "g2.off";
   ASSERT_EQ(run_cli("generate --genus 2 --vertices 2000 --out " + mesh.string()).exit_code, 0);
-  ASSERT_EQ(run_cli("decompose -q " + mesh.string() + " --out " + (dir / "out").string()).exit_code, 0);
+  ASSERT_EQ(run_cli("decompose -q " + mesh.string() + " --out " + (dir / "out").string()).exit_code,
+            0);
   const fs::path json_path = dir / "out" / "decomposition.json";
   const nlohmann::json good = read_json(json_path);
   auto validate_with = [&](const nlohmann::json& j) {
@@ -92,7 +93,8 @@ TEST(DecomposeCli, SurfacesWithoutDecompositionLeaveNoOutput) {
   EXPECT_NE(r.output.find("(genus 1, 0 boundaries)"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
   // Unreadable input: exit 1, no output.
-  const auto missing = run_cli("decompose " + (dir / "missing.off").string() + " --out " + (dir / "out").string());
+  const auto missing =
+      run_cli("decompose " + (dir / "missing.off").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_FALSE(fs::exists(dir / "out"));
 }

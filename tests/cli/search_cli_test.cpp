@@ -34,8 +34,9 @@ TEST(SearchCli, GreedyRunLogsValidSteps) {
   EXPECT_LE(j["total_cost"].get<double>(), j["search"]["initial_cost"].get<double>());
   EXPECT_EQ(j["search"]["strategy"], "greedy");
   if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib' > /dev/null 2>&1") == 0) {
-    const std::string cmd = std::string("/usr/bin/python3 ") + TAILOR_SOURCE_DIR + "/results/plot_trajectory.py " +
-                            log.string() + " --out " + (dir / "plot").string() + " > /dev/null 2>&1";
+    const std::string cmd = std::string("/usr/bin/python3 ") + TAILOR_SOURCE_DIR +
+                            "/results/plot_trajectory.py " + log.string() + " --out " +
+                            (dir / "plot").string() + " > /dev/null 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     EXPECT_TRUE(fs::exists(dir / "plot_cost.png"));
   }
@@ -58,10 +59,12 @@ TEST(SearchCli, BadOptionsFailBeforeWork) {
   const fs::path dir = scratch_dir("bad");
   const fs::path mesh = dir / "g2.off";
   ASSERT_EQ(run_cli("generate --genus 2 --vertices 2000 --out " + mesh.string()).exit_code, 0);
-  for (const char* opts : {"--search annealing", "--beam-width 0", "--max-steps -2", "--criterion curvy",
-                           "--symmetry-plane 0,0,0,0,0,0 --criterion symmetry", "--lookahead-depth 0"}) {
+  for (const char* opts :
+       {"--search annealing", "--beam-width 0", "--max-steps -2", "--criterion curvy",
+        "--symmetry-plane 0,0,0,0,0,0 --criterion symmetry", "--lookahead-depth 0"}) {
     SCOPED_TRACE(opts);
-    const auto r = run_cli("decompose " + mesh.string() + " " + opts + " --out " + (dir / "out").string());
+    const auto r =
+        run_cli("decompose " + mesh.string() + " " + opts + " --out " + (dir / "out").string());
     EXPECT_NE(r.exit_code, 0);
     EXPECT_FALSE(fs::exists(dir / "out")) << "no output folder for rejected options";
   }

@@ -18,7 +18,8 @@ namespace tailor::criteria {
 namespace {
 
 // Initial decomposition plus greedy search under the named criterion.
-pd::Decomposition decompose(const mesh::TriangleMesh& m, const std::string& name, const CriterionOptions& o = {}) {
+pd::Decomposition decompose(const mesh::TriangleMesh& m, const std::string& name,
+                            const CriterionOptions& o = {}) {
   const auto criterion = make_criterion(name, o);
   const pd::Decomposition initial = pd::initial_decomposition(m, *criterion);
   return search::make_strategy("greedy")->run(initial, *criterion, {}, nullptr).best;
@@ -47,8 +48,8 @@ TEST(CriteriaEffect, MinimaCyclesAreMoreConcave) {
     const PrincipalCurvatures k = principal_curvatures(m);
     const double along_length = mean_over_cycles(decompose(m, "length"), k.k_min);
     const double along_minima = mean_over_cycles(decompose(m, "minima"), k.k_min);
-    std::cout << name << ": mean k_min along cycles: length " << along_length << ", minima " << along_minima
-              << "\n";
+    std::cout << name << ": mean k_min along cycles: length " << along_length << ", minima "
+              << along_minima << "\n";
     EXPECT_LT(along_minima, along_length);
   }
 }
@@ -68,8 +69,8 @@ TEST(CriteriaEffect, SymmetryCyclesAreNearerThePlane) {
                                              plane.normal.x(), plane.normal.y(), plane.normal.z()};
     const double along_length = mean_over_cycles(decompose(m, "length"), distance);
     const double along_symmetry = mean_over_cycles(decompose(m, "symmetry", o), distance);
-    std::cout << name << ": mean distance to the plane along cycles: length " << along_length << ", symmetry "
-              << along_symmetry << "\n";
+    std::cout << name << ": mean distance to the plane along cycles: length " << along_length
+              << ", symmetry " << along_symmetry << "\n";
     EXPECT_LT(along_symmetry, along_length);
   }
 }

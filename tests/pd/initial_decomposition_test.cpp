@@ -70,7 +70,8 @@ TEST(InitialDecomposition, ThreeHoledSphereIsItsOwnPants) {
 
 TEST(InitialDecomposition, OneHoledTorusHasOneSelfLoop) {
   criteria::LengthCriterion length;
-  const Decomposition dec = initial_decomposition(with_holes(generated_surface(1, 2000), 1), length);
+  const Decomposition dec =
+      initial_decomposition(with_holes(generated_surface(1, 2000), 1), length);
   ASSERT_EQ(dec.cycles.size(), 1u);
   const PdGraph graph = build_pd_graph(dec.pants, 1, 1);
   EXPECT_EQ(graph.n_self_loops(), 1);
@@ -80,7 +81,8 @@ TEST(InitialDecomposition, AllPairingsAndKernels) {
   const mesh::TriangleMesh m = generated_surface(4, 3000);
   for (Pairing p : {Pairing::Order, Pairing::Nearest, Pairing::Cheapest})
     for (KernelKind k : {KernelKind::Fast, KernelKind::Reference}) {
-      SCOPED_TRACE(::testing::Message() << "pairing " << static_cast<int>(p) << " kernel " << kernel_name(k));
+      SCOPED_TRACE(::testing::Message()
+                   << "pairing " << static_cast<int>(p) << " kernel " << kernel_name(k));
       expect_valid(m, {.kernel = k, .pairing = p});
     }
 }
@@ -122,7 +124,9 @@ TEST(InitialDecomposition, GivenLoopsAreUsedAndChecked) {
   const Decomposition again = initial_decomposition(refined, length, {.given_loops = loops});
   EXPECT_EQ(again.cycles[0], loops[0]);
   EXPECT_EQ(again.cycles[1], loops[1]);
-  EXPECT_TRUE(validate_decomposition(mesh::TriangleMesh(again.positions, again.triangles), again.cycles).valid);
+  EXPECT_TRUE(
+      validate_decomposition(mesh::TriangleMesh(again.positions, again.triangles), again.cycles)
+          .valid);
 
   auto error_for = [&](std::vector<std::vector<Index>> given) {
     try {

@@ -26,7 +26,8 @@ int compare_kernels_on(const mesh::TriangleMesh& m) {
     const AcrossCutResult fast = shortest_across_cut_fast(g);
     ASSERT_TRUE(ref.found);
     ASSERT_TRUE(fast.found);
-    EXPECT_NEAR(fast.length, ref.length, 1e-9 * ref.length) << "region with " << g.n_nodes() << " nodes";
+    EXPECT_NEAR(fast.length, ref.length, 1e-9 * ref.length)
+        << "region with " << g.n_nodes() << " nodes";
     // The fast kernel's cycle has the length it claims.
     EXPECT_GE(fast.cycle.size(), 3u);
     {
@@ -53,8 +54,9 @@ TEST(Kernel, FastEqualsReferenceOnRealModels) {
   const auto dir = testing::shared_models_dir();
   if (!dir) GTEST_SKIP() << "../shared/models not found";
   int total = 0;
-  for (const char* name : {"3torus.off", "eight.off", "double_torus_3holes.off", "anchor.off", "helmet.off",
-                           "couplingdown.off", "hand_868_holes2.off", "fertility.off", "sy.off", "joint.off"}) {
+  for (const char* name :
+       {"3torus.off", "eight.off", "double_torus_3holes.off", "anchor.off", "helmet.off",
+        "couplingdown.off", "hand_868_holes2.off", "fertility.off", "sy.off", "joint.off"}) {
     SCOPED_TRACE(name);
     const mesh::TriangleMesh m = mesh::load_mesh((*dir / name).string());
     total += compare_kernels_on(m);

@@ -50,8 +50,8 @@ TEST(ModelsDecompose, EveryModelThatAdmitsADecomposition) {
     if (!t.type.admits_pants_decomposition()) continue;
     criteria::LengthCriterion length;
     const Decomposition dec = initial_decomposition(m, length);
-    const ValidationReport r =
-        validate_decomposition(mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles, &dec.pants);
+    const ValidationReport r = validate_decomposition(
+        mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles, &dec.pants);
     EXPECT_TRUE(r.valid) << r.reason;
     EXPECT_EQ(r.n_patches, t.type.n_pants());
     ++decomposed;

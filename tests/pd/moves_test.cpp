@@ -39,12 +39,14 @@ int check_all_moves(const mesh::TriangleMesh& m) {
   const Decomposition copy = dec;
   int checked = 0, s_moves = 0;
   for (const MoveSpec& mv : available_moves(dec)) {
-    SCOPED_TRACE(::testing::Message() << mv.code() << " on cycle " << mv.cycle << " alt " << mv.alternative);
+    SCOPED_TRACE(::testing::Message()
+                 << mv.code() << " on cycle " << mv.cycle << " alt " << mv.alternative);
     const MoveResult r = apply_move(dec, mv, length);
     EXPECT_TRUE(r.ok) << r.failure;
     if (!r.ok) continue;
     const Decomposition& out = r.result;
-    const ValidationReport v = validate_decomposition(mesh::TriangleMesh(out.positions, out.triangles), out.cycles, &out.pants);
+    const ValidationReport v = validate_decomposition(
+        mesh::TriangleMesh(out.positions, out.triangles), out.cycles, &out.pants);
     EXPECT_TRUE(v.valid) << v.reason;
     // Vertex ids of the input state stay valid: its positions are a prefix.
     EXPECT_GE(out.positions.size(), dec.positions.size());
@@ -56,7 +58,10 @@ int check_all_moves(const mesh::TriangleMesh& m) {
       }
     }
     EXPECT_NE(out.cycles[mv.cycle], dec.cycles[mv.cycle]);
-    EXPECT_NEAR(out.total_cost, length.cycle_cost(out.positions, out.fields, out.cycles[mv.cycle]) - dec.cycle_costs[mv.cycle] + dec.total_cost, 1e-9 * dec.total_cost);
+    EXPECT_NEAR(out.total_cost,
+                length.cycle_cost(out.positions, out.fields, out.cycles[mv.cycle]) -
+                    dec.cycle_costs[mv.cycle] + dec.total_cost,
+                1e-9 * dec.total_cost);
     if (mv.type == MoveType::A) {
       EXPECT_NE(partition(out, mv.cycle), partition(dec, mv.cycle));
     } else {
@@ -66,7 +71,8 @@ int check_all_moves(const mesh::TriangleMesh& m) {
       bool meet = false;
       for (Index x : b) meet = meet || std::find(a.begin(), a.end(), x) != a.end();
       EXPECT_TRUE(meet) << "an S-move's cycle crosses the old one";
-      const PdGraph g = build_pd_graph(out.pants, static_cast<int>(out.cycles.size()), out.boundaries);
+      const PdGraph g =
+          build_pd_graph(out.pants, static_cast<int>(out.cycles.size()), out.boundaries);
       EXPECT_TRUE(g.edges[mv.cycle].is_self_loop());
     }
     ++checked;
@@ -85,7 +91,8 @@ TEST(Moves, AllMovesOnGeneratedSurfaces) {
 TEST(Moves, AllMovesOnRealModels) {
   const auto dir = testing::shared_models_dir();
   if (!dir) GTEST_SKIP() << "../shared/models not found";
-  for (const char* name : {"3torus.off", "eight.off", "double_torus_3holes.off", "helmet.off", "hand_868_holes2.off"}) {
+  for (const char* name : {"3torus.off", "eight.off", "double_torus_3holes.off", "helmet.off",
+                           "hand_868_holes2.off"}) {
     SCOPED_TRACE(name);
     EXPECT_GT(check_all_moves(mesh::load_mesh((*dir / name).string())), 0);
   }

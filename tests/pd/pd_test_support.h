@@ -52,7 +52,8 @@ inline mesh::TriangleMesh with_holes(const mesh::TriangleMesh& m, int holes) {
 /// give one, so use an octahedron subdivided `levels` times, projected to
 /// the unit sphere.
 inline mesh::TriangleMesh sphere(int levels) {
-  std::vector<Eigen::Vector3d> p = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Eigen::Vector3d> p = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   std::vector<std::array<mesh::Index, 3>> t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                                                {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int l = 0; l < levels; ++l) {

@@ -32,8 +32,8 @@ void expect_valid(const pd::Decomposition& d) {
   EXPECT_TRUE(r.valid) << r.reason;
 }
 
-SearchResult run(const std::string& strategy, const pd::Decomposition& initial, const SearchOptions& options,
-                 Recorder* rec = nullptr) {
+SearchResult run(const std::string& strategy, const pd::Decomposition& initial,
+                 const SearchOptions& options, Recorder* rec = nullptr) {
   criteria::LengthCriterion length;
   return make_strategy(strategy)->run(initial, length, options, rec);
 }
@@ -95,8 +95,7 @@ TEST(Search, StrategiesOnRealModels) {
   }
 }
 
-TEST(Search, SameResultForAnyThreadCount) {
-  const pd::Decomposition initial = initial_of(testing::generated_surface(4, 4000));
+void expect_thread_independent(const pd::Decomposition& initial) {
   for (const char* strategy : {"greedy", "beam"}) {
     SCOPED_TRACE(strategy);
     SearchResult one, two;
@@ -112,6 +111,13 @@ TEST(Search, SameResultForAnyThreadCount) {
     EXPECT_EQ(one.best.total_cost, two.best.total_cost);
     EXPECT_EQ(one.best_step, two.best_step);
   }
+}
+
+TEST(Search, SameResultForAnyThreadCount) {
+  expect_thread_independent(initial_of(testing::generated_surface(4, 4000)));
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found (generated surface checked)";
+  expect_thread_independent(initial_of(mesh::load_mesh((*dir / "fertility.off").string())));
 }
 
 TEST(Search, LimitsAreHonoured) {
