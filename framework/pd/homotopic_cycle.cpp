@@ -1,6 +1,7 @@
 // Region loops and the homotopic-cycle construction (see homotopic_cycle.h).
 #include "framework/pd/homotopic_cycle.h"
 
+#include <algorithm>
 #include <set>
 
 #include "framework/core/error.h"
@@ -75,30 +76,75 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
     return out;
   };
   // Connect the other boundaries by a tree of shortest paths (Prim-like).
-  while (true) {
+  // Paths are marked as walls instead of being cut one at a time (a cut is a
+  // pass over the whole mesh, and high genus needs many paths); edges joining
+  // a new path to other walls are split locally, which keeps the walls a full
+  // subcomplex, and the finished tree is cut open once.
+  {
     auto loops = region_level2_loops();
-    if (loops.size() == 2) break;
     if (loops.size() < 2) throw AlgorithmError("homotopic cycle: region lost a boundary");
-    int src = -1, best_member = n_loops;
-    for (int k = 0; k < static_cast<int>(loops.size()); ++k) {
-      if (loops[k].second.count(i)) continue;
-      const int m = *loops[k].second.begin();
-      if (m < best_member) {
-        best_member = m;
-        src = k;
+    if (loops.size() > 2) {
+      const int n_l = static_cast<int>(loops.size());
+      const Index n2 = lm.level(2).n_vertices();
+      std::vector<int> loop_id(n2, -1);
+      for (int k = 0; k < n_l; ++k)
+        for (Index v : loops[k].first) loop_id[v] = k;
+      int a = -1, src = -1, best_member = n_loops;
+      for (int k = 0; k < n_l; ++k) {
+        if (loops[k].second.count(i)) {
+          a = k;
+          continue;
+        }
+        const int m = *loops[k].second.begin();
+        if (m < best_member) {
+          best_member = m;
+          src = k;
+        }
       }
+      std::vector<char> connected(n_l, 0);
+      connected[src] = 1;
+      std::vector<char> marked;  // interior vertices of tree paths (level-2 ids; grows with splits)
+      auto is_marked = [&](Index v) { return v < static_cast<Index>(marked.size()) && marked[v]; };
+      std::vector<Index> sources = loops[src].first;
+      std::vector<std::pair<Index, Index>> tree_edges;
+      for (int remaining = n_l - 2; remaining > 0; --remaining) {
+        const TriangleMesh& m2 = lm.level(2);
+        const std::vector<Index> path = shortest_wall_path(
+            lm, 2, sources, [&](Index v) { return !m2.is_boundary_vertex(v) && !is_marked(v); },
+            [&](Index v) {
+              return v < n2 && loop_id[v] >= 0 && loop_id[v] != a && !connected[loop_id[v]];
+            },
+            d);
+        if (path.empty())
+          throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
+        marked.resize(m2.n_vertices(), 0);
+        for (std::size_t q = 1; q + 1 < path.size(); ++q) {
+          marked[path[q]] = 1;
+          sources.push_back(path[q]);
+        }
+        const int reached = loop_id[path.back()];
+        connected[reached] = 1;
+        sources.insert(sources.end(), loops[reached].first.begin(), loops[reached].first.end());
+        const auto e = edges_of(path, false);
+        tree_edges.insert(tree_edges.end(), e.begin(), e.end());
+        // Split edges from the new path's interior to other walls.
+        std::vector<std::pair<Index, Index>> to_split;
+        for (std::size_t q = 1; q + 1 < path.size(); ++q)
+          m2.for_each_neighbor(path[q], [&](Index u) {
+            if (u == path[q - 1] || u == path[q + 1]) return;
+            if (m2.is_boundary_vertex(u) || is_marked(u))
+              to_split.push_back(std::minmax(path[q], u));
+          });
+        std::sort(to_split.begin(), to_split.end());
+        to_split.erase(std::unique(to_split.begin(), to_split.end()), to_split.end());
+        for (const auto& [x, y] : to_split) {
+          const Index h = lm.top().find_edge(x, y);
+          if (h != mesh::kInvalid) lm.split_edge(h);
+        }
+      }
+      lm.cut_top(tree_edges);
+      refine_region();
     }
-    std::vector<char> is_target(lm.level(2).n_vertices(), 0);
-    for (int k = 0; k < static_cast<int>(loops.size()); ++k)
-      if (k != src && !loops[k].second.count(i))
-        for (Index v : loops[k].first) is_target[v] = 1;
-    const TriangleMesh& m2 = lm.level(2);
-    const std::vector<Index> path = shortest_wall_path(
-        lm, 2, loops[src].first, [&](Index v) { return !m2.is_boundary_vertex(v); },
-        [&](Index v) { return is_target[v] != 0; }, d);
-    if (path.empty()) throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
-    lm.cut_top(edges_of(path, false));
-    refine_region();
   }
   auto loops = region_level2_loops();
   const int a_loop = loops[0].second.count(i) ? 0 : 1;
