@@ -1,5 +1,5 @@
-// Beam search with the greedy chain kept inside the beam, so the result is
-// never worse than greedy's (within the depth limit).
+// Beam search with the greedy chain kept inside the beam (and continued
+// alone past the depth limit), so the result is never worse than greedy's.
 #include <algorithm>
 
 #include "search/strategies.h"
@@ -67,6 +67,23 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
       break;
     }
     beam = std::move(next);
+  }
+  // Past the depth limit, the greedy chain runs on alone until it
+  // converges, so the result is never worse than greedy's.
+  while (r.status == "depth_limit" && greedy_alive && d.n_steps() - 1 < options.max_steps * options.beam_width) {
+    if (d.out_of_time()) {
+      r.status = "time_limit";
+      break;
+    }
+    std::vector<Candidate> cands = d.expand(greedy);
+    auto* c = const_cast<Candidate*>(best_candidate(cands, false));
+    if (!c || !improves(c->cost, d.state(greedy)->total_cost)) {
+      d.report(cands);
+      break;
+    }
+    c->outcome = "accepted";
+    d.report(cands);
+    greedy = d.accept(*c);
   }
   int best = 0;
   for (int s = 0; s < d.n_steps(); ++s)

@@ -36,7 +36,8 @@ class LookaheadSearch final : public SearchStrategy {
 };
 
 /// Keeps the `beam_width` cheapest new states per depth (always including
-/// the greedy chain's next state) up to `beam_depth`; returns the best seen.
+/// the greedy chain's next state) up to `beam_depth`, then lets the greedy
+/// chain finish alone; returns the best state seen.
 class BeamSearch final : public SearchStrategy {
  public:
   std::string name() const override { return "beam"; }
