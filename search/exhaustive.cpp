@@ -71,8 +71,9 @@ std::unique_ptr<SearchStrategy> make_strategy(const std::string& name) {
   if (name == "lookahead") return std::make_unique<LookaheadSearch>();
   if (name == "beam") return std::make_unique<BeamSearch>();
   if (name == "exhaustive") return std::make_unique<ExhaustiveSearch>();
-  throw InvalidInput(fmt::format("unknown search strategy '{}' (known: {})", name,
-                                 fmt::join(strategy_names(), ", ")));
+  std::string known;  // a manual join: fmt::join trips a false GCC 12 -Wstringop-overflow
+  for (const auto& n : strategy_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InvalidInput(fmt::format("unknown search strategy '{}' (known: {})", name, known));
 }
 
 }  // namespace tailor::search

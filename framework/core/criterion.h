@@ -41,6 +41,15 @@ class Criterion {
   /// fields (zero when the criterion has none).
   virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
                              const VertexField& fa, const VertexField& fb) const = 0;
+  /// Optional cost of the patches themselves (shape, area balance,
+  /// flattening distortion, ...), added to the sum of cycle costs to give a
+  /// decomposition's total cost. `face_patch` is each face's pants index.
+  /// Default: 0 (cycle costs only).
+  virtual double patch_cost(const std::vector<Eigen::Vector3d>& /*positions*/,
+                            const std::vector<std::array<Index, 3>>& /*triangles*/,
+                            const std::vector<int>& /*face_patch*/, int /*n_patches*/) const {
+    return 0;
+  }
   /// The configuration as JSON text (for logs); default: just the name.
   virtual std::string config_json() const { return "{\"name\": \"" + name() + "\"}"; }
 

@@ -48,6 +48,8 @@ class TriangleMesh {
   Index head(Index h) const { return triangles_[h / 3][(h % 3 + 1) % 3]; }
   /// The twin halfedge, or kInvalid on a boundary edge.
   Index opposite(Index h) const { return opposite_[h]; }
+  /// The whole twin table (for building a copy without re-pairing).
+  const std::vector<Index>& opposite_table() const { return opposite_; }
   bool is_boundary_halfedge(Index h) const { return opposite_[h] == kInvalid; }
 
   /// An outgoing halfedge of v. For a boundary vertex it is the outgoing

@@ -45,6 +45,9 @@ struct Decomposition {
   std::string criterion;
   std::vector<Pants> pants;
   std::vector<int> face_patch;                          // pants index of every face
+  /// Cached twin table of (positions, triangles) so moves can rebuild the
+  /// mesh without re-pairing halfedges; empty = not cached.
+  std::vector<Index> opposite;
   std::vector<std::pair<std::string, double>> timings;  // seconds per phase
 
   Index refined_vertices() const { return static_cast<Index>(positions.size()) - input_vertices; }

@@ -292,6 +292,7 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
   dec.positions = lm.base().positions();
   dec.triangles = lm.base().triangles();
   dec.fields = lm.fields();
+  dec.opposite = lm.base().opposite_table();
   dec.cycles = ident.cycles();
   dec.total_cost = 0;
   for (const auto& cyc : dec.cycles) {
@@ -319,6 +320,8 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
   dec.face_patch.resize(face_comp.size());
   for (std::size_t f = 0; f < face_comp.size(); ++f)
     dec.face_patch[f] = pants_of_comp[face_comp[f]];
+  dec.total_cost += criterion.patch_cost(dec.positions, dec.triangles, dec.face_patch,
+                                         static_cast<int>(dec.pants.size()));
   dec.timings.push_back({"labeling", seconds_since(t2)});
   if (stats) {
     stats->kernel_searches = searches;

@@ -19,7 +19,10 @@ namespace {
 // Level 1 = the base cut along every cycle but `skip`; cycle `skip`'s
 // vertices are then free inside the region it separated.
 LayeredMesh cut_all_but(const Decomposition& dec, const criteria::Criterion& criterion, int skip) {
-  LayeredMesh lm(TriangleMesh(dec.positions, dec.triangles), &criterion, dec.fields);
+  TriangleMesh base = dec.opposite.size() == 3 * dec.triangles.size()
+                          ? TriangleMesh(dec.positions, dec.triangles, dec.opposite)
+                          : TriangleMesh(dec.positions, dec.triangles);
+  LayeredMesh lm(std::move(base), &criterion, dec.fields);
   std::vector<std::pair<Index, Index>> edges;
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
     if (c == skip) continue;
@@ -207,9 +210,18 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
       }
     if (side_a.cycle != c || side_b.cycle != c)
       throw AlgorithmError("move: the new cycle has a side missing");
-    Decomposition out = dec;
+    Decomposition out;  // the small parts of `dec`, the mesh from lm (no copy of dec's mesh)
+    out.input_vertices = dec.input_vertices;
+    out.genus = dec.genus;
+    out.boundaries = dec.boundaries;
+    out.boundary_loops = dec.boundary_loops;
+    out.criterion = dec.criterion;
+    out.pants = dec.pants;
+    out.cycle_costs = dec.cycle_costs;
+    out.timings = dec.timings;
     out.positions = lm.base().positions();
     out.triangles = lm.base().triangles();
+    out.opposite = lm.base().opposite_table();
     out.fields = lm.fields();
     out.cycles = std::move(new_cycles);
     if (move.type == MoveType::A) {
@@ -227,6 +239,8 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
     for (double x : out.cycle_costs) out.total_cost += x;
     // Level 1 is now cut along every cycle of `out`: label its patches.
     out.face_patch = labels_from_cut(out, lm, id_new);
+    out.total_cost += criterion.patch_cost(out.positions, out.triangles, out.face_patch,
+                                           static_cast<int>(out.pants.size()));
     result.result = std::move(out);
     result.ok = true;
   } catch (const AlgorithmError& e) {
