@@ -70,7 +70,8 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
   }
   // Past the depth limit, the greedy chain runs on alone until it
   // converges, so the result is never worse than greedy's.
-  while (r.status == "depth_limit" && greedy_alive && d.n_steps() - 1 < options.max_steps * options.beam_width) {
+  while (r.status == "depth_limit" && greedy_alive &&
+         d.n_steps() - 1 < options.max_steps * options.beam_width) {
     if (d.out_of_time()) {
       r.status = "time_limit";
       break;
@@ -85,14 +86,7 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
     d.report(cands);
     greedy = d.accept(*c);
   }
-  int best = 0;
-  for (int s = 0; s < d.n_steps(); ++s)
-    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
-  r.best = *d.state(best);
-  r.best_step = best;
-  r.accepted_steps = d.n_steps() - 1;
-  r.evaluated = d.evaluated();
-  r.seconds = d.elapsed();
+  d.finish(r);
   return r;
 }
 

@@ -39,14 +39,7 @@ SearchResult ExhaustiveSearch::run(const pd::Decomposition& initial,
     }
     d.report(cands);
   }
-  int best = 0;
-  for (int s = 0; s < d.n_steps(); ++s)
-    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
-  r.best = *d.state(best);
-  r.best_step = best;
-  r.accepted_steps = d.n_steps() - 1;
-  r.evaluated = d.evaluated();
-  r.seconds = d.elapsed();
+  d.finish(r);
   return r;
 }
 

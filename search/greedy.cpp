@@ -37,10 +37,7 @@ SearchResult GreedySearch::run(const pd::Decomposition& initial,
     cur = d.accept(*best);
     ++r.accepted_steps;
   }
-  r.best = *d.state(cur);
-  r.best_step = cur;
-  r.evaluated = d.evaluated();
-  r.seconds = d.elapsed();
+  d.finish(r);  // the last accepted state: costs strictly decrease
   return r;
 }
 

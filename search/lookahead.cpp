@@ -57,14 +57,7 @@ SearchResult LookaheadSearch::run(const pd::Decomposition& initial,
     cur = d.accept(*first);
     ++r.accepted_steps;
   }
-  // The best state accepted (a lookahead step may go uphill on the way).
-  int best = 0;
-  for (int s = 0; s < d.n_steps(); ++s)
-    if (d.state(s)->total_cost < d.state(best)->total_cost) best = s;
-  r.best = *d.state(best);
-  r.best_step = best;
-  r.evaluated = d.evaluated();
-  r.seconds = d.elapsed();
+  d.finish(r);  // the best state accepted (a lookahead step may go uphill on the way)
   return r;
 }
 

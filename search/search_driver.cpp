@@ -125,6 +125,17 @@ int SearchDriver::accept(const Candidate& c) {
   return s.index;
 }
 
+void SearchDriver::finish(SearchResult& r) const {
+  int best = 0;
+  for (int s = 0; s < n_steps(); ++s)
+    if (steps_[s].state->total_cost < steps_[best].state->total_cost) best = s;
+  r.best = *steps_[best].state;
+  r.best_step = best;
+  r.accepted_steps = n_steps() - 1;
+  r.evaluated = evaluated_;
+  r.seconds = elapsed();
+}
+
 void SearchDriver::report(const std::vector<Candidate>& rows) {
   if (observer_ && !rows.empty()) observer_->on_candidates(rows);
 }

@@ -54,6 +54,9 @@ class SearchDriver {
     if (options_.progress) options_.progress(line);
   }
   const SearchOptions& options() const { return options_; }
+  /// Fills `r` from the lowest-cost accepted state (ties: the earliest),
+  /// with counts and time.
+  void finish(SearchResult& r) const;
 
  private:
   const criteria::Criterion& criterion_;

@@ -44,7 +44,7 @@ struct Decomposition {
   double total_cost = 0;
   std::string criterion;
   std::vector<Pants> pants;
-  std::vector<int> face_patch;                          // pants index of every face
+  std::vector<int> face_patch;  // pants index of every face
   /// Cached twin table of (positions, triangles) so moves can rebuild the
   /// mesh without re-pairing halfedges; empty = not cached.
   std::vector<Index> opposite;

@@ -2,7 +2,10 @@
 #include "framework/pd/homotopic_cycle.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
+
+#include <fmt/format.h>
 
 #include "framework/core/error.h"
 #include "framework/pd/cut_system.h"
@@ -10,6 +13,30 @@
 #include "framework/topology/topology.h"
 
 namespace tailor::pd {
+
+std::vector<int> label_patches_from_cut(const std::vector<Pants>& pants, const LayeredMesh& lm,
+                                        const LoopIdentifier& id) {
+  int comps = 0;
+  const std::vector<int> face_comp = face_components(lm.level(1), &comps);
+  if (comps != static_cast<int>(pants.size()))
+    throw AlgorithmError(
+        fmt::format("labeling: the cycles cut {} patches, not {}", comps, pants.size()));
+  std::vector<std::set<BoundaryRef>> comp_slots(comps);
+  for (const auto& l : loops_of_level(lm, 1, id, face_comp)) comp_slots[l.component].insert(l.ref);
+  std::map<std::set<BoundaryRef>, int> pants_of_slots;
+  for (std::size_t p = 0; p < pants.size(); ++p)
+    pants_of_slots[{pants[p].slots.begin(), pants[p].slots.end()}] = static_cast<int>(p);
+  std::vector<int> pants_of_comp(comps);
+  for (int k = 0; k < comps; ++k) {
+    const auto it = pants_of_slots.find(comp_slots[k]);
+    if (it == pants_of_slots.end())
+      throw AlgorithmError("labeling: a patch matches no recorded pants");
+    pants_of_comp[k] = it->second;
+  }
+  std::vector<int> labels(face_comp.size());
+  for (std::size_t f = 0; f < face_comp.size(); ++f) labels[f] = pants_of_comp[face_comp[f]];
+  return labels;
+}
 
 std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const LoopIdentifier& id,
                                       const std::vector<int>& face_comp) {

@@ -71,6 +71,12 @@ struct LevelLoop {
   int component = -1;
 };
 
+/// The pants index of every face, from a level 1 cut along all cycles:
+/// each patch's boundary loops must be exactly one recorded pants' slots.
+/// \throw AlgorithmError otherwise.
+std::vector<int> label_patches_from_cut(const std::vector<Pants>& pants, const LayeredMesh& lm,
+                                        const LoopIdentifier& id);
+
 /// The boundary loops of a level with their identity and face component.
 std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const LoopIdentifier& id,
                                       const std::vector<int>& face_comp);

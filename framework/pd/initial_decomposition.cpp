@@ -299,27 +299,7 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
     dec.cycle_costs.push_back(criterion.cycle_cost(dec.positions, dec.fields, cyc));
     dec.total_cost += dec.cycle_costs.back();
   }
-  int comps = 0;
-  const std::vector<int> face_comp = face_components(lm.level(1), &comps);
-  if (comps != static_cast<int>(dec.pants.size()))
-    throw AlgorithmError(
-        fmt::format("initial decomposition: {} patches for {} pants", comps, dec.pants.size()));
-  std::map<std::set<BoundaryRef>, int> pants_of_slots;
-  for (std::size_t p = 0; p < dec.pants.size(); ++p)
-    pants_of_slots[{dec.pants[p].slots.begin(), dec.pants[p].slots.end()}] = static_cast<int>(p);
-  std::vector<std::set<BoundaryRef>> comp_slots(comps);
-  for (const auto& l : loops_of_level(lm, 1, ident, face_comp))
-    comp_slots[l.component].insert(l.ref);
-  std::vector<int> pants_of_comp(comps, -1);
-  for (int k = 0; k < comps; ++k) {
-    const auto it = pants_of_slots.find(comp_slots[k]);
-    if (it == pants_of_slots.end())
-      throw AlgorithmError("initial decomposition: a patch is not a recorded pants");
-    pants_of_comp[k] = it->second;
-  }
-  dec.face_patch.resize(face_comp.size());
-  for (std::size_t f = 0; f < face_comp.size(); ++f)
-    dec.face_patch[f] = pants_of_comp[face_comp[f]];
+  dec.face_patch = label_patches_from_cut(dec.pants, lm, ident);
   dec.total_cost += criterion.patch_cost(dec.positions, dec.triangles, dec.face_patch,
                                          static_cast<int>(dec.pants.size()));
   dec.timings.push_back({"labeling", seconds_since(t2)});

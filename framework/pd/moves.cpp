@@ -64,31 +64,6 @@ std::vector<MoveSpec> available_moves(const Decomposition& dec) {
   return moves;
 }
 
-// Patch labels from a level-1 mesh cut along all of `dec`'s cycles.
-static std::vector<int> labels_from_cut(const Decomposition& dec, const LayeredMesh& lm,
-                                        const LoopIdentifier& id) {
-  int comps = 0;
-  const std::vector<int> face_comp = face_components(lm.level(1), &comps);
-  if (comps != static_cast<int>(dec.pants.size()))
-    throw AlgorithmError(
-        fmt::format("labeling: the cycles cut {} patches, not {}", comps, dec.pants.size()));
-  std::vector<std::set<BoundaryRef>> comp_slots(comps);
-  for (const auto& l : loops_of_level(lm, 1, id, face_comp)) comp_slots[l.component].insert(l.ref);
-  std::map<std::set<BoundaryRef>, int> pants_of_slots;
-  for (std::size_t p = 0; p < dec.pants.size(); ++p)
-    pants_of_slots[{dec.pants[p].slots.begin(), dec.pants[p].slots.end()}] = static_cast<int>(p);
-  std::vector<int> pants_of_comp(comps);
-  for (int k = 0; k < comps; ++k) {
-    const auto it = pants_of_slots.find(comp_slots[k]);
-    if (it == pants_of_slots.end())
-      throw AlgorithmError("labeling: a patch matches no recorded pants");
-    pants_of_comp[k] = it->second;
-  }
-  std::vector<int> labels(face_comp.size());
-  for (std::size_t f = 0; f < face_comp.size(); ++f) labels[f] = pants_of_comp[face_comp[f]];
-  return labels;
-}
-
 std::vector<int> label_patches(const Decomposition& dec) {
   const TriangleMesh base(dec.positions, dec.triangles);
   LayeredMesh lm(base, nullptr);
@@ -98,7 +73,7 @@ std::vector<int> label_patches(const Decomposition& dec) {
     edges.insert(edges.end(), e.begin(), e.end());
   }
   lm.push_cut(edges);
-  return labels_from_cut(dec, lm, identifier_for(dec, dec.cycles, base.n_vertices()));
+  return label_patches_from_cut(dec.pants, lm, identifier_for(dec, dec.cycles, base.n_vertices()));
 }
 
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
@@ -238,7 +213,7 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
     out.total_cost = 0;
     for (double x : out.cycle_costs) out.total_cost += x;
     // Level 1 is now cut along every cycle of `out`: label its patches.
-    out.face_patch = labels_from_cut(out, lm, id_new);
+    out.face_patch = label_patches_from_cut(out.pants, lm, id_new);
     out.total_cost += criterion.patch_cost(out.positions, out.triangles, out.face_patch,
                                            static_cast<int>(out.pants.size()));
     result.result = std::move(out);
