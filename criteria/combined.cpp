@@ -1,4 +1,4 @@
-// The combined criterion (paper eq. (1)).
+// The field-based criteria (see combined.h).
 #include "criteria/combined.h"
 
 #include <cmath>
@@ -9,21 +9,34 @@
 #include "framework/core/error.h"
 
 namespace tailor::criteria {
+namespace {
 
-CombinedCriterion::CombinedCriterion(const CriterionOptions& options)
-    : options_(options), plane_([&] {
+// ((fa + fb) / 2)^alpha of one slot, fields clamped so weights stay positive.
+double term(const VertexField& fa, const VertexField& fb, int slot, double alpha, double floor) {
+  const double m = 0.5 * (clamp_field(fa[slot], floor) + clamp_field(fb[slot], floor));
+  return alpha == 1 ? m : std::pow(m, alpha);
+}
+
+}  // namespace
+
+FieldCriterion::FieldCriterion(std::string name, double alpha_m, double alpha_s,
+                               const CriterionOptions& options)
+    : name_(std::move(name)), alpha_m_(alpha_m), alpha_s_(alpha_s), options_(options), plane_([&] {
         std::string why;
         if (!options.is_valid(&why)) throw InvalidInput("invalid criterion options: " + why);
         return options.symmetry_plane;
       }()) {}
 
-std::vector<VertexField> CombinedCriterion::vertex_fields(const mesh::TriangleMesh& input) const {
+std::vector<VertexField> FieldCriterion::vertex_fields(const mesh::TriangleMesh& input) const {
   std::vector<VertexField> fields(input.n_vertices(), VertexField{1.0, 1.0});
-  if (options_.alpha_m != 0) {
-    const MinimaField r = minima_field(principal_curvatures(input).k_min, options_.field_floor);
+  if (alpha_m_ != 0) {
+    MinimaField r = minima_field(principal_curvatures(input).k_min, options_.field_floor);
     for (std::size_t v = 0; v < fields.size(); ++v) fields[v][kMinimaSlot] = r.r[v];
+    r.r.clear();
+    std::lock_guard lock(mutex_);
+    curvature_stats_ = std::move(r);
   }
-  if (options_.alpha_s != 0) {
+  if (alpha_s_ != 0) {
     const std::vector<double> d =
         symmetry_field(input, plane_.resolve(input), options_.field_floor);
     for (std::size_t v = 0; v < fields.size(); ++v) fields[v][kSymmetrySlot] = d[v];
@@ -31,26 +44,23 @@ std::vector<VertexField> CombinedCriterion::vertex_fields(const mesh::TriangleMe
   return fields;
 }
 
-double CombinedCriterion::edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
-                                      const VertexField& fa, const VertexField& fb) const {
-  const double floor = options_.field_floor;
+double FieldCriterion::edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
+                                   const VertexField& fa, const VertexField& fb) const {
   double w = (pa - pb).norm();
-  if (options_.alpha_m != 0) {
-    const double m =
-        0.5 * (clamp_field(fa[kMinimaSlot], floor) + clamp_field(fb[kMinimaSlot], floor));
-    w *= options_.alpha_m == 1 ? m : std::pow(m, options_.alpha_m);
-  }
-  if (options_.alpha_s != 0) {
-    const double s =
-        0.5 * (clamp_field(fa[kSymmetrySlot], floor) + clamp_field(fb[kSymmetrySlot], floor));
-    w *= options_.alpha_s == 1 ? s : std::pow(s, options_.alpha_s);
-  }
+  if (alpha_m_ != 0) w *= term(fa, fb, kMinimaSlot, alpha_m_, options_.field_floor);
+  if (alpha_s_ != 0) w *= term(fa, fb, kSymmetrySlot, alpha_s_, options_.field_floor);
   return w;
 }
 
-std::string CombinedCriterion::config_json() const {
-  nlohmann::json j{{"name", name()}, {"options", options_.to_json()}, {"plane", nullptr}};
-  if (options_.alpha_s != 0) j["plane"] = plane_.to_json();
+std::string FieldCriterion::config_json() const {
+  nlohmann::json j{
+      {"name", name_}, {"options", options_.to_json()}, {"curvature", nullptr}, {"plane", nullptr}};
+  {
+    std::lock_guard lock(mutex_);
+    if (curvature_stats_)
+      j["curvature"] = {{"mean", curvature_stats_->mean}, {"stddev", curvature_stats_->stddev}};
+  }
+  if (alpha_s_ != 0) j["plane"] = plane_.to_json();
   return j.dump();
 }
 

@@ -1,7 +1,10 @@
-// The combined criterion, paper eq. (1): length times the minima-rule and
-// symmetry terms raised to their importance exponents.
+// The field-based criteria: paper eq. (1), length times the minima-rule and
+// symmetry terms raised to their importance exponents. `minima` (exponents
+// 1, 0), `symmetry` (0, 1) and `combined` (alpha_m, alpha_s) are one class.
 #pragma once
 
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,27 +18,52 @@ namespace tailor::criteria {
 /// Weight of edge (a, b):
 ///   sigma = |p_a - p_b| * ((r_a + r_b) / 2)^alpha_m * ((d_a + d_b) / 2)^alpha_s
 /// with r the minima field (slot kMinimaSlot) and d the symmetry field (slot
-/// kSymmetrySlot). A term with alpha = 0 is skipped entirely (its field is
-/// not computed, its slot holds 1), so alpha_m = alpha_s = 0 is exactly
-/// `length`. Paper eq. (1) with sigma_l the Euclidean (not squared) length,
-/// so that all criteria are length-like.
-class CombinedCriterion final : public Criterion {
+/// kSymmetrySlot), each clamped to [field_floor, 1]. A term with alpha = 0 is
+/// skipped entirely (its field is not computed, its slot holds 1), so
+/// exponents (0, 0) give exactly `length`. Paper eq. (1) with sigma_l the
+/// Euclidean (not squared) length, so that all criteria are length-like.
+class FieldCriterion : public Criterion {
  public:
   /// \throw InvalidInput when !options.is_valid().
-  explicit CombinedCriterion(const CriterionOptions& options = {});
-  std::string name() const override { return "combined"; }
+  FieldCriterion(std::string name, double alpha_m, double alpha_s, const CriterionOptions& options);
+  std::string name() const override { return name_; }
   /// {r, d} per vertex (1 in the slot of a disabled term).
   std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& input) const override;
-  /// Fields are clamped again to [field_floor, 1].
   double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
                      const VertexField& fb) const override;
-  /// {"name", "options", "plane": the symmetry plane used (null when
-  /// alpha_s = 0 or before vertex_fields() estimated it)}.
+  /// {"name", "options", "curvature": {"mean", "stddev"} of k_min (null when
+  /// the minima term is off or before vertex_fields()), "plane": the symmetry
+  /// plane used (null when the symmetry term is off or not yet estimated)}.
   std::string config_json() const override;
 
  private:
+  std::string name_;
+  double alpha_m_, alpha_s_;
   CriterionOptions options_;
   SymmetryPlaneChoice plane_;
+  mutable std::mutex mutex_;
+  mutable std::optional<MinimaField> curvature_stats_;  // mean/stddev only
+};
+
+/// The minima rule: exponents (1, 0).
+class MinimaCriterion final : public FieldCriterion {
+ public:
+  explicit MinimaCriterion(const CriterionOptions& options = {})
+      : FieldCriterion("minima", 1, 0, options) {}
+};
+
+/// Distance to the symmetry plane (given or estimated): exponents (0, 1).
+class SymmetryCriterion final : public FieldCriterion {
+ public:
+  explicit SymmetryCriterion(const CriterionOptions& options = {})
+      : FieldCriterion("symmetry", 0, 1, options) {}
+};
+
+/// Eq. (1) with the options' exponents alpha_m, alpha_s.
+class CombinedCriterion final : public FieldCriterion {
+ public:
+  explicit CombinedCriterion(const CriterionOptions& options = {})
+      : FieldCriterion("combined", options.alpha_m, options.alpha_s, options) {}
 };
 
 }  // namespace tailor::criteria

@@ -1,10 +1,8 @@
-// The minima-rule field (normalized minimal curvature) and criterion.
+// The minima-rule field (normalized minimal curvature).
 #include "criteria/minima.h"
 
 #include <algorithm>
 #include <cmath>
-
-#include <nlohmann/json.hpp>
 
 #include "criteria/curvature.h"
 #include "framework/core/error.h"
@@ -34,38 +32,6 @@ MinimaField minima_field(const std::vector<double>& k_min, double floor) {
     f.r[v] = clamp_field(1.0 / (1.0 + std::exp(-z)), floor);
   }
   return f;
-}
-
-MinimaCriterion::MinimaCriterion(const CriterionOptions& options) : options_(options) {
-  std::string why;
-  if (!options_.is_valid(&why)) throw InvalidInput("invalid criterion options: " + why);
-}
-
-std::vector<VertexField> MinimaCriterion::vertex_fields(const mesh::TriangleMesh& input) const {
-  MinimaField f = minima_field(principal_curvatures(input).k_min, options_.field_floor);
-  std::vector<VertexField> fields(f.r.size());
-  for (std::size_t v = 0; v < fields.size(); ++v) {
-    fields[v][kMinimaSlot] = f.r[v];
-    fields[v][1 - kMinimaSlot] = 1.0;
-  }
-  f.r.clear();
-  std::lock_guard lock(mutex_);
-  last_ = std::move(f);
-  return fields;
-}
-
-double MinimaCriterion::edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
-                                    const VertexField& fa, const VertexField& fb) const {
-  const double floor = options_.field_floor;
-  return (pa - pb).norm() *
-         (0.5 * (clamp_field(fa[kMinimaSlot], floor) + clamp_field(fb[kMinimaSlot], floor)));
-}
-
-std::string MinimaCriterion::config_json() const {
-  nlohmann::json j{{"name", name()}, {"options", options_.to_json()}, {"curvature", nullptr}};
-  std::lock_guard lock(mutex_);
-  if (last_) j["curvature"] = {{"mean", last_->mean}, {"stddev", last_->stddev}};
-  return j.dump();
 }
 
 }  // namespace tailor::criteria

@@ -3,8 +3,6 @@
 // negative. Field and weight formulas below and in docs/criteria.md.
 #pragma once
 
-#include <mutex>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,28 +29,7 @@ struct MinimaField {
 /// MinimaField::r). \pre 0 < floor <= 1.
 MinimaField minima_field(const std::vector<double>& k_min, double floor);
 
-/// Weight of edge (a, b): |p_a - p_b| * (r_a + r_b) / 2, with r from
-/// minima_field(principal_curvatures(mesh).k_min, options.field_floor). A
-/// length-like quantity, at most the length, at least field_floor times it.
-class MinimaCriterion final : public Criterion {
- public:
-  /// \throw InvalidInput when !options.is_valid().
-  explicit MinimaCriterion(const CriterionOptions& options = {});
-  std::string name() const override { return "minima"; }
-  /// {r, 1} per vertex.
-  std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& input) const override;
-  /// Fields are clamped again to [field_floor, 1], so missing (zero) fields
-  /// still give positive weights.
-  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
-                     const VertexField& fb) const override;
-  /// {"name", "options", "curvature": {"mean", "stddev"} of k_min on the mesh
-  /// of the last vertex_fields() call, or null before}.
-  std::string config_json() const override;
-
- private:
-  CriterionOptions options_;
-  mutable std::mutex mutex_;
-  mutable std::optional<MinimaField> last_;  // only mean/stddev kept
-};
+/// The `minima` criterion itself is FieldCriterion with exponents (1, 0),
+/// declared in criteria/combined.h.
 
 }  // namespace tailor::criteria

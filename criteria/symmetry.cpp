@@ -1,5 +1,5 @@
 // Symmetry-plane estimation (PCA candidates, mirror scores on a CGAL AABB
-// tree, mirror-ICP refinement), the symmetry field and criterion.
+// tree, mirror-ICP refinement) and the symmetry field.
 #include "criteria/symmetry.h"
 
 #include <algorithm>
@@ -269,36 +269,6 @@ nlohmann::json SymmetryPlaneChoice::to_json() const {
   if (given_) return given_->to_json();
   std::lock_guard lock(mutex_);
   return last_ ? last_->to_json() : nlohmann::json(nullptr);
-}
-
-SymmetryCriterion::SymmetryCriterion(const CriterionOptions& options)
-    : options_(options), plane_([&] {
-        std::string why;
-        if (!options.is_valid(&why)) throw InvalidInput("invalid criterion options: " + why);
-        return options.symmetry_plane;
-      }()) {}
-
-std::vector<VertexField> SymmetryCriterion::vertex_fields(const TriangleMesh& input) const {
-  const std::vector<double> d = symmetry_field(input, plane_.resolve(input), options_.field_floor);
-  std::vector<VertexField> fields(d.size());
-  for (std::size_t v = 0; v < d.size(); ++v) {
-    fields[v][kSymmetrySlot] = d[v];
-    fields[v][1 - kSymmetrySlot] = 1.0;
-  }
-  return fields;
-}
-
-double SymmetryCriterion::edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
-                                      const VertexField& fa, const VertexField& fb) const {
-  const double floor = options_.field_floor;
-  return (pa - pb).norm() *
-         (0.5 * (clamp_field(fa[kSymmetrySlot], floor) + clamp_field(fb[kSymmetrySlot], floor)));
-}
-
-std::string SymmetryCriterion::config_json() const {
-  return nlohmann::json{
-      {"name", name()}, {"options", options_.to_json()}, {"plane", plane_.to_json()}}
-      .dump();
 }
 
 }  // namespace tailor::criteria

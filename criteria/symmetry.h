@@ -97,24 +97,7 @@ class SymmetryPlaneChoice {
   mutable std::optional<SymmetryPlane> last_;
 };
 
-/// Weight of edge (a, b): |p_a - p_b| * (d_a + d_b) / 2 with d from
-/// symmetry_field(mesh, plane, options.field_floor).
-class SymmetryCriterion final : public Criterion {
- public:
-  /// \throw InvalidInput when !options.is_valid().
-  explicit SymmetryCriterion(const CriterionOptions& options = {});
-  std::string name() const override { return "symmetry"; }
-  /// {1, d} per vertex; estimates the plane when none was given.
-  std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& input) const override;
-  /// Fields are clamped again to [field_floor, 1].
-  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
-                     const VertexField& fb) const override;
-  /// {"name", "options", "plane": SymmetryPlaneChoice::to_json()}.
-  std::string config_json() const override;
-
- private:
-  CriterionOptions options_;
-  SymmetryPlaneChoice plane_;
-};
+/// The `symmetry` criterion itself is FieldCriterion with exponents (0, 1),
+/// declared in criteria/combined.h.
 
 }  // namespace tailor::criteria
