@@ -70,21 +70,16 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
   }
   // Past the depth limit, the greedy chain runs on alone until it
   // converges, so the result is never worse than greedy's.
-  while (r.status == "depth_limit" && greedy_alive &&
-         d.n_steps() - 1 < options.max_steps * options.beam_width) {
-    if (d.out_of_time()) {
-      r.status = "time_limit";
-      break;
-    }
-    std::vector<Candidate> cands = d.expand(greedy);
-    auto* c = const_cast<Candidate*>(best_candidate(cands, false));
-    if (!c || !improves(c->cost, d.state(greedy)->total_cost)) {
-      d.report(cands);
-      break;
-    }
-    c->outcome = "accepted";
-    d.report(cands);
-    greedy = d.accept(*c);
+  if (r.status == "depth_limit" && greedy_alive) {
+    std::string tail_status;
+    run_chain(
+        d, greedy, options.max_steps,
+        [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
+          auto* c = const_cast<Candidate*>(best_candidate(cands, false));
+          return c && improves(c->cost, d.state(cur)->total_cost) ? c : nullptr;
+        },
+        tail_status);
+    if (tail_status == "time_limit") r.status = "time_limit";
   }
   d.finish(r);
   return r;

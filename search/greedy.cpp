@@ -13,30 +13,38 @@ const Candidate* best_candidate(const std::vector<Candidate>& cands, bool includ
   return best;
 }
 
+int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, std::string& status) {
+  status = "max_steps";
+  for (int k = 0; k < max_steps; ++k) {
+    if (d.out_of_time()) {
+      status = "time_limit";
+      break;
+    }
+    std::vector<Candidate> cands = d.expand(cur);
+    Candidate* pick = choose(cands, cur);
+    if (pick) pick->outcome = "accepted";
+    d.report(cands);
+    if (!pick) {
+      status = "converged";
+      break;
+    }
+    cur = d.accept(*pick);
+  }
+  return cur;
+}
+
 SearchResult GreedySearch::run(const pd::Decomposition& initial,
                                const criteria::Criterion& criterion, const SearchOptions& options,
                                SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
-  int cur = d.start(initial);
   SearchResult r;
-  r.status = "max_steps";
-  for (int k = 0; k < options.max_steps; ++k) {
-    if (d.out_of_time()) {
-      r.status = "time_limit";
-      break;
-    }
-    std::vector<Candidate> cands = d.expand(cur);
-    Candidate* best = const_cast<Candidate*>(best_candidate(cands, false));
-    if (!best || !improves(best->cost, d.state(cur)->total_cost)) {
-      d.report(cands);
-      r.status = "converged";
-      break;
-    }
-    best->outcome = "accepted";
-    d.report(cands);
-    cur = d.accept(*best);
-    ++r.accepted_steps;
-  }
+  run_chain(
+      d, d.start(initial), options.max_steps,
+      [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
+        auto* best = const_cast<Candidate*>(best_candidate(cands, false));
+        return best && improves(best->cost, d.state(cur)->total_cost) ? best : nullptr;
+      },
+      r.status);
   d.finish(r);  // the last accepted state: costs strictly decrease
   return r;
 }

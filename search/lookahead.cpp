@@ -28,35 +28,23 @@ SearchResult LookaheadSearch::run(const pd::Decomposition& initial,
                                   const criteria::Criterion& criterion,
                                   const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
-  int cur = d.start(initial);
   SearchResult r;
-  r.status = "max_steps";
-  for (int k = 0; k < options.max_steps; ++k) {
-    if (d.out_of_time()) {
-      r.status = "time_limit";
-      break;
-    }
-    std::vector<Candidate> cands = d.expand(cur);
-    double best_seq = std::numeric_limits<double>::infinity();
-    Candidate* first = nullptr;
-    for (Candidate& c : cands) {
-      if (!c.ok || c.outcome == "visited") continue;
-      const double v = min_reachable(d, c.state, options.lookahead_depth - 1, cur);
-      if (v < best_seq) {  // ties: the earlier first move
-        best_seq = v;
-        first = &c;
-      }
-    }
-    if (!first || !improves(best_seq, d.state(cur)->total_cost)) {
-      d.report(cands);
-      r.status = "converged";
-      break;
-    }
-    first->outcome = "accepted";
-    d.report(cands);
-    cur = d.accept(*first);
-    ++r.accepted_steps;
-  }
+  run_chain(
+      d, d.start(initial), options.max_steps,
+      [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
+        double best_seq = std::numeric_limits<double>::infinity();
+        Candidate* first = nullptr;
+        for (Candidate& c : cands) {
+          if (!c.ok || c.outcome == "visited") continue;
+          const double v = min_reachable(d, c.state, options.lookahead_depth - 1, cur);
+          if (v < best_seq) {  // ties: the earlier first move
+            best_seq = v;
+            first = &c;
+          }
+        }
+        return first && improves(best_seq, d.state(cur)->total_cost) ? first : nullptr;
+      },
+      r.status);
   d.finish(r);  // the best state accepted (a lookahead step may go uphill on the way)
   return r;
 }

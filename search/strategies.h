@@ -4,6 +4,9 @@
 // reached; all give the same result for any thread count).
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include "search/search.h"
 #include "search/search_driver.h"
 
@@ -11,6 +14,17 @@ namespace tailor::search {
 
 /// The lowest-cost successful candidate (ties: the earliest move), or null.
 const Candidate* best_candidate(const std::vector<Candidate>& cands, bool include_visited);
+
+/// Picks the candidate to accept from state `cur`, or null to stop.
+using Chooser = std::function<Candidate*(std::vector<Candidate>& cands, int cur)>;
+/// The chain shared by greedy, lookahead and beam's tail: from step `cur`,
+/// expand, let `choose` pick, accept, until it declines ("converged"), the
+/// step budget runs out ("max_steps") or the time limit ("time_limit").
+/// Returns the last accepted step and sets `status`.
+/// Greedy's choice: the cheapest candidate if it lowers the cost.
+Chooser greedy_choice(const SearchDriver& d);
+
+int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, std::string& status);
 
 class NoSearch final : public SearchStrategy {
  public:
