@@ -72,13 +72,7 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
   // converges, so the result is never worse than greedy's.
   if (r.status == "depth_limit" && greedy_alive) {
     std::string tail_status;
-    run_chain(
-        d, greedy, options.max_steps,
-        [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
-          auto* c = const_cast<Candidate*>(best_candidate(cands, false));
-          return c && improves(c->cost, d.state(cur)->total_cost) ? c : nullptr;
-        },
-        tail_status);
+    run_chain(d, greedy, options.max_steps, greedy_choice(d), tail_status);
     if (tail_status == "time_limit") r.status = "time_limit";
   }
   d.finish(r);

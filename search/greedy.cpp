@@ -33,18 +33,19 @@ int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, st
   return cur;
 }
 
+Chooser greedy_choice(const SearchDriver& d) {
+  return [&d](std::vector<Candidate>& cands, int cur) -> Candidate* {
+    auto* best = const_cast<Candidate*>(best_candidate(cands, false));
+    return best && improves(best->cost, d.state(cur)->total_cost) ? best : nullptr;
+  };
+}
+
 SearchResult GreedySearch::run(const pd::Decomposition& initial,
                                const criteria::Criterion& criterion, const SearchOptions& options,
                                SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   SearchResult r;
-  run_chain(
-      d, d.start(initial), options.max_steps,
-      [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
-        auto* best = const_cast<Candidate*>(best_candidate(cands, false));
-        return best && improves(best->cost, d.state(cur)->total_cost) ? best : nullptr;
-      },
-      r.status);
+  run_chain(d, d.start(initial), options.max_steps, greedy_choice(d), r.status);
   d.finish(r);  // the last accepted state: costs strictly decrease
   return r;
 }
