@@ -157,8 +157,9 @@ TEST(InitialDecomposition, GivenLoopsAreUsedAndChecked) {
   std::vector<Index> link;
   refined.for_each_neighbor(center, [&](Index u) { link.push_back(u); });
   EXPECT_NE(error_for({loops[0], link}).find("separating"), std::string::npos);
-  std::vector<Index> not_along_edges = {loops[0][0], loops[1][0], loops[0][2]};
-  EXPECT_NE(error_for({not_along_edges, loops[1]}).find("not"), std::string::npos);
+  const std::size_t n0 = loops[0].size();
+  std::vector<Index> not_along_edges = {loops[0][0], loops[0][n0 / 3], loops[0][2 * n0 / 3]};
+  EXPECT_NE(error_for({not_along_edges, loops[1]}).find("not along mesh edges"), std::string::npos);
 }
 
 }  // namespace
