@@ -5,10 +5,13 @@
 // into the shortest simple cycle of the region crossing gamma once.
 //
 // Two exact implementations share one interface: the paper's reference (one
-// full Dijkstra per vertex of gamma) and a fast one (bidirectional searches,
-// pruned by the best cycle found so far, run in parallel with TBB). Both
-// return the same length; ties are broken by the lower gamma index so the
-// result is independent of the thread count.
+// Dijkstra per cut point, each stopped when it reaches its target) and a fast
+// one (docs/kernel.md): for an open gamma the sliced region is a disk, so the
+// cycles of the two outermost cut points, found by bidirectional searches,
+// fence in a strip that holds an optimal cycle of every other cut point; the
+// strip is searched with landmark bounds and A*. Both return the same
+// length; ties go to the lower gamma index, so the result does not depend on
+// the thread count.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +37,13 @@ struct SlicedGraph {
   std::vector<Index> node_vertex;  // mesh vertex of each node
   /// (left copy, right copy) for each interior vertex of gamma, in order.
   std::vector<std::pair<Index, Index>> terminals;
+  /// Whether gamma is a closed loop (S-moves) rather than a wall-to-wall path.
+  bool closed = false;
+  // Arc order (the fast kernel reads sides of paths from it): each node's
+  // arcs follow the counter-clockwise rotation around its vertex. A left copy
+  // lists its arcs from gamma's next vertex round to the previous one, a
+  // right copy from the previous round to the next, so the cut itself lies
+  // between a copy's last arc and its first. Arc weights are symmetric.
   Index n_nodes() const { return static_cast<Index>(node_vertex.size()); }
 };
 
@@ -42,7 +52,8 @@ struct SlicedGraph {
 /// Closed gamma (a cycle, used by S-moves): every vertex is a cut point. The
 /// graph holds the free vertices connected to the first cut point, with the
 /// cut points doubled. `is_free(v)` says whether a vertex may be used;
-/// `weight(a, b)` gives positive edge weights.
+/// `weight(a, b)` gives positive edge weights (called with a < b, so the
+/// graph is symmetric even for a criterion that is not).
 /// \pre every free vertex is an interior vertex of `mesh`.
 SlicedGraph build_sliced_graph(const mesh::TriangleMesh& mesh, const std::vector<Index>& gamma,
                                const std::function<bool(Index)>& is_free,
