@@ -75,6 +75,7 @@ class BidirectionalBuffers {
     ++n_settled;
     return v;
   }
+  std::size_t queued(int side) const { return heap_[side].size(); }
   std::int64_t n_settled = 0;
 
  private:
