@@ -60,6 +60,16 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& mesh, const std::vector
                                const std::function<double(Index, Index)>& weight,
                                bool closed = false);
 
+/// Which way the fast kernel went (see across_cut_fast.cpp); for tests and
+/// benchmarks.
+enum class FastRoute {
+  None,           // the reference kernel, or no cut point
+  Meet,           // the meet stage found the answer
+  MeetThenStrip,  // the meet stage did not settle it; the strip did
+  Strip,          // many cut points: the strip directly
+  Closed,         // closed gamma
+};
+
 struct AcrossCutResult {
   bool found = false;
   double length = 0;
@@ -67,6 +77,7 @@ struct AcrossCutResult {
   int terminal = -1;          // index into terminals of the winning pair
   std::int64_t searches = 0;  // searches started
   std::int64_t settled = 0;   // nodes settled over all searches
+  FastRoute route = FastRoute::None;
 };
 
 AcrossCutResult shortest_across_cut(const SlicedGraph& graph, KernelKind kind);

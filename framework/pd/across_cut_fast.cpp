@@ -41,8 +41,8 @@ using namespace detail;
 // stage that does not settle the question would only add to it.
 constexpr int kMeetMaxCutPoints = 24;
 
-void solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t>& settled,
-                std::atomic<std::int64_t>& searches) {
+FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t>& settled,
+                     std::atomic<std::int64_t>& searches) {
   const int k = static_cast<int>(g.terminals.size());
   MeetStage meet;
   const bool use_meet = k <= kMeetMaxCutPoints;
@@ -53,9 +53,9 @@ void solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t
     searches += 1;
     if (meet.cycle.found) {
       best.offer(meet.cycle, meet.terminal);
-      return;
+      return FastRoute::Meet;
     }
-    if (meet.M == kInf) return;  // no left copy reaches a right copy
+    if (meet.M == kInf) return FastRoute::Meet;  // no left copy reaches a right copy
   }
   // The outermost cycles P_0 and P_k-1: by A* under the meet stage's labels
   // when there are some (P_0 from R_0 back to L_0 under D, P_k-1 forwards
@@ -103,6 +103,7 @@ void solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t
   if (last != 0) best.offer(second, last);
   for (int i = 1; i < last; ++i) rest.push_back(i);
   landmark_stage(g, filter, rest, best, settled, searches);
+  return use_meet ? FastRoute::MeetThenStrip : FastRoute::Strip;
 }
 
 // Closed gamma: two bidirectional searches far apart, then the landmark stage.
@@ -135,13 +136,17 @@ void solve_closed(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64
 AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
   SharedBest best;
   std::atomic<std::int64_t> settled{0}, searches{0};
+  FastRoute route = FastRoute::None;
   if (!g.terminals.empty()) {
-    if (g.closed)
+    if (g.closed) {
       solve_closed(g, best, settled, searches);
-    else
-      solve_open(g, best, settled, searches);
+      route = FastRoute::Closed;
+    } else {
+      route = solve_open(g, best, settled, searches);
+    }
   }
   AcrossCutResult r = best.result(g);
+  r.route = route;
   r.searches = searches.load();
   r.settled = settled.load();
   return r;

@@ -5,16 +5,22 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <map>
+
 #include "criteria/builtin.h"
 #include "framework/io/read_mesh.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/across_cut.h"
 #include "framework/pd/initial_decomposition.h"
+#include "framework/pd/moves.h"
 #include "pd/pd_test_support.h"
 #include "test_support.h"
 
 namespace tailor::pd {
 namespace {
+
+// How often each route of the fast kernel was taken (see FastRoute).
+std::map<FastRoute, int> routes;
 
 // Runs a decomposition and checks both kernels on each of its regions.
 int compare_kernels_on(const mesh::TriangleMesh& m) {
@@ -26,9 +32,11 @@ int compare_kernels_on(const mesh::TriangleMesh& m) {
     const AcrossCutResult fast = shortest_across_cut_fast(g);
     ASSERT_TRUE(ref.found);
     ASSERT_TRUE(fast.found);
+    ++routes[fast.route];
     EXPECT_NEAR(fast.length, ref.length, 1e-9 * ref.length)
         << "region with " << g.n_nodes() << " nodes";
-    // The fast kernel's cycle has the length it claims.
+    // The fast kernel's cycle is a closed walk of the region of the length it
+    // claims (every step an edge of the mesh).
     EXPECT_GE(fast.cycle.size(), 3u);
     {
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
@@ -48,6 +56,10 @@ TEST(Kernel, FastEqualsReferenceOnGeneratedSurfaces) {
     total += compare_kernels_on(testing::generated_surface(g, n));
   total += compare_kernels_on(testing::with_holes(testing::generated_surface(2, 4000), 3));
   EXPECT_GE(total, 20);
+  // Every route of the fast kernel on open gamma was taken.
+  EXPECT_GT(routes[FastRoute::Meet], 0);
+  EXPECT_GT(routes[FastRoute::MeetThenStrip], 0);
+  EXPECT_GT(routes[FastRoute::Strip], 0);
 }
 
 TEST(Kernel, FastEqualsReferenceOnRealModels) {
@@ -62,6 +74,36 @@ TEST(Kernel, FastEqualsReferenceOnRealModels) {
     total += compare_kernels_on(m);
   }
   EXPECT_GE(total, 30);
+}
+
+}  // namespace
+}  // namespace tailor::pd
+
+namespace tailor::pd {
+namespace {
+
+// A-moves (open gamma) and S-moves (closed gamma) give equally long cycles
+// with either kernel.
+TEST(Kernel, MovesAgreeBetweenKernels) {
+  criteria::LengthCriterion length;
+  int compared = 0, s_moves = 0;
+  for (const mesh::TriangleMesh& m :
+       {testing::generated_surface(2, 2500), testing::generated_surface(3, 4000)}) {
+    const Decomposition dec = initial_decomposition(m, length);
+    for (const MoveSpec& mv : available_moves(dec)) {
+      const MoveResult fast = apply_move(dec, mv, length, KernelKind::Fast);
+      const MoveResult ref = apply_move(dec, mv, length, KernelKind::Reference);
+      ASSERT_EQ(fast.ok, ref.ok) << fast.failure << ref.failure;
+      if (!fast.ok) continue;
+      EXPECT_NEAR(fast.result.cycle_costs[mv.cycle], ref.result.cycle_costs[mv.cycle],
+                  1e-9 * ref.result.cycle_costs[mv.cycle])
+          << mv.code() << " on cycle " << mv.cycle;
+      s_moves += mv.type == MoveType::S;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 8);
+  EXPECT_GT(s_moves, 0);
 }
 
 }  // namespace
