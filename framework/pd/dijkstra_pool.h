@@ -3,6 +3,8 @@
 // allocating and clearing them on every call. A lease is exclusive to its
 // holder, which keeps this safe under nested TBB parallelism (a
 // thread_local buffer is not: a waiting task's thread may run another task).
+// At most kMaxIdle items of each type are kept, each as large as the largest
+// graph it served (about 20-32 bytes per node).
 #pragma once
 
 #include <memory>
@@ -42,7 +44,7 @@ class Pooled {
   const T* operator->() const { return item_.get(); }
 
  private:
-  static constexpr std::size_t kMaxIdle = 32;  // more idle items are freed
+  static constexpr std::size_t kMaxIdle = 16;  // more idle items are freed
   static std::mutex& mutex() {
     static std::mutex m;
     return m;

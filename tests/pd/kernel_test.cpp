@@ -1,9 +1,12 @@
 // The fast across-a-cut kernel against the paper's reference (one Dijkstra
 // per point of the cut) on every region the initial decomposition hands to
-// the kernel, on generated and real meshes: same lengths, and the fast
-// kernel's answer does not depend on the thread count.
+// the kernel, on generated and real meshes: same lengths, the fast kernel's
+// answer does not depend on the thread count, and every route it can take
+// (meet stage, meet stage then strip, strip) is exercised. A- and S-moves
+// (open and closed gamma) give equally long cycles with either kernel.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <map>
 
@@ -81,6 +84,34 @@ TEST(Kernel, FastEqualsReferenceOnRealModels) {
 
 namespace tailor::pd {
 namespace {
+
+// Many kernel calls at once (as when a search evaluates moves in parallel,
+// each kernel itself parallel) give the answers of one call at a time.
+TEST(Kernel, ConcurrentCallsAgreeWithSerialOnes) {
+  criteria::LengthCriterion length;
+  std::vector<SlicedGraph> regions;
+  InitialDecompositionOptions options;
+  options.on_sliced_graph = [&](const SlicedGraph& g) { regions.push_back(g); };
+  initial_decomposition(testing::generated_surface(3, 8000), length, options);
+  initial_decomposition(testing::generated_surface(5, 5000), length, options);
+  ASSERT_GE(regions.size(), 8u);
+  std::vector<AcrossCutResult> serial;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    for (const auto& g : regions) serial.push_back(shortest_across_cut_fast(g));
+  }
+  constexpr int kRounds = 6;
+  std::vector<AcrossCutResult> got(regions.size() * kRounds);
+  tbb::parallel_for(std::size_t{0}, got.size(), [&](std::size_t i) {
+    got[i] = shortest_across_cut_fast(regions[i % regions.size()]);
+  });
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const AcrossCutResult& want = serial[i % regions.size()];
+    EXPECT_EQ(got[i].terminal, want.terminal) << "region " << i % regions.size();
+    EXPECT_EQ(got[i].cycle, want.cycle) << "region " << i % regions.size();
+    EXPECT_EQ(got[i].length, want.length) << "region " << i % regions.size();
+  }
+}
 
 // A-moves (open gamma) and S-moves (closed gamma) give equally long cycles
 // with either kernel.
