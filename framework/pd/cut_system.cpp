@@ -47,35 +47,55 @@ CappedMesh cap_boundaries(const TriangleMesh& m) {
   return c;
 }
 
-// Bridges of an undirected multigraph (iterative Tarjan; edges by id).
-std::vector<char> find_bridges(Index n_nodes, const std::vector<std::pair<Index, Index>>& edges) {
-  std::vector<Index> deg(n_nodes + 1, 0);
+// Work arrays of the per-root loop search, kept across roots and handles:
+// allocating them afresh cost as much in page faults as the search itself.
+struct LoopWorkspace {
+  std::vector<Index> parent, settled_order, queue;
+  std::vector<std::pair<Index, Index>> dual_edges;
+  std::vector<Index> dual_halfedge;
+  // find_bridges
+  std::vector<Index> deg, fill, disc, low;
+  std::vector<std::pair<Index, Index>> adj;
+  std::vector<char> bridge;
+  struct Frame {
+    Index node, parent_edge, next;
+  };
+  std::vector<Frame> stack;
+};
+
+// Bridges of an undirected multigraph (iterative Tarjan; edges by id), in
+// ws.bridge.
+const std::vector<char>& find_bridges(Index n_nodes,
+                                      const std::vector<std::pair<Index, Index>>& edges,
+                                      LoopWorkspace& ws) {
+  auto& deg = ws.deg;
+  deg.assign(n_nodes + 1, 0);
   for (const auto& [a, b] : edges) {
     ++deg[a + 1];
     ++deg[b + 1];
   }
   for (Index i = 0; i < n_nodes; ++i) deg[i + 1] += deg[i];
-  std::vector<std::pair<Index, Index>> adj(deg[n_nodes]);  // (neighbour, edge id)
-  {
-    std::vector<Index> fill(deg.begin(), deg.end() - 1);
-    for (Index e = 0; e < static_cast<Index>(edges.size()); ++e) {
-      adj[fill[edges[e].first]++] = {edges[e].second, e};
-      adj[fill[edges[e].second]++] = {edges[e].first, e};
-    }
+  auto& adj = ws.adj;  // (neighbour, edge id)
+  adj.resize(deg[n_nodes]);
+  ws.fill.assign(deg.begin(), deg.end() - 1);
+  for (Index e = 0; e < static_cast<Index>(edges.size()); ++e) {
+    adj[ws.fill[edges[e].first]++] = {edges[e].second, e};
+    adj[ws.fill[edges[e].second]++] = {edges[e].first, e};
   }
-  std::vector<char> bridge(edges.size(), 0);
-  std::vector<Index> disc(n_nodes, -1), low(n_nodes, 0);
-  struct Frame {
-    Index node, parent_edge, next;
-  };
-  std::vector<Frame> stack;
+  auto& bridge = ws.bridge;
+  bridge.assign(edges.size(), 0);
+  auto &disc = ws.disc, &low = ws.low;
+  disc.assign(n_nodes, -1);
+  low.assign(n_nodes, 0);
+  auto& stack = ws.stack;
+  stack.clear();
   Index time = 0;
   for (Index root = 0; root < n_nodes; ++root) {
     if (disc[root] >= 0) continue;
     disc[root] = low[root] = time++;
     stack.push_back({root, -1, deg[root]});
     while (!stack.empty()) {
-      Frame& fr = stack.back();
+      LoopWorkspace::Frame& fr = stack.back();
       if (fr.next < deg[fr.node + 1]) {
         const auto [u, e] = adj[fr.next++];
         if (e == fr.parent_edge) continue;
@@ -99,6 +119,33 @@ std::vector<char> find_bridges(Index n_nodes, const std::vector<std::pair<Index,
   return bridge;
 }
 
+// The free (interior, non-cone) vertices of the capped mesh as a weighted
+// graph in CSR form, neighbours in for_each_neighbor order: built once per
+// handle, so the criterion is asked once per edge, not once per root.
+struct FreeGraph {
+  std::vector<Index> offsets, target;
+  std::vector<double> weight;
+};
+
+FreeGraph build_free_graph(const LayeredMesh& lm, const CappedMesh& cm) {
+  const TriangleMesh& m = cm.mesh;
+  const TriangleMesh& top = lm.top();
+  const int level = lm.n_levels() - 1;
+  auto is_free = [&](Index v) { return v < cm.n_original && !top.is_boundary_vertex(v); };
+  FreeGraph fg;
+  fg.offsets.assign(m.n_vertices() + 1, 0);
+  for (Index v = 0; v < m.n_vertices(); ++v) {
+    if (is_free(v))
+      m.for_each_neighbor(v, [&](Index u) {
+        if (!is_free(u)) return;
+        fg.target.push_back(u);
+        fg.weight.push_back(lm.weight(level, v, u));
+      });
+    fg.offsets[v + 1] = static_cast<Index>(fg.target.size());
+  }
+  return fg;
+}
+
 struct LoopCandidate {
   double length = DijkstraBuffers::kInf;
   std::vector<Index> cycle;
@@ -106,8 +153,9 @@ struct LoopCandidate {
 
 // Best non-separating tree-cotree loop rooted at r. `bound` prunes the
 // search (a loop through r shorter than bound stays within bound/2 of r).
-LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, Index root,
-                                  double bound, DijkstraBuffers& d, std::vector<double>* dist_out) {
+LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, const FreeGraph& fg,
+                                  Index root, double bound, DijkstraBuffers& d, LoopWorkspace& ws,
+                                  std::vector<double>* dist_out) {
   const TriangleMesh& m = cm.mesh;
   const int level = lm.n_levels() - 1;
   const TriangleMesh& top = lm.top();
@@ -115,17 +163,20 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
   const Index n = m.n_vertices();
   d.reset(n);
   d.relax(root, 0.0, mesh::kInvalid);
-  std::vector<Index> parent(n, -2);  // -2: not in tree yet
-  std::vector<Index> settled_order;
+  std::vector<Index>& parent = ws.parent;
+  parent.assign(n, -2);  // -2: not in tree yet
+  std::vector<Index>& settled_order = ws.settled_order;
+  settled_order.clear();
   for (Index v; (v = d.pop()) != mesh::kInvalid;) {
     d.settle(v);
     const double dv = d.dist(v);
     if (dv > bound / 2 && !dist_out) break;
     parent[v] = d.pred(v);
     settled_order.push_back(v);
-    m.for_each_neighbor(v, [&](Index u) {
-      if (!d.settled(u) && is_free(u)) d.relax(u, dv + lm.weight(level, v, u), v);
-    });
+    for (Index a = fg.offsets[v]; a < fg.offsets[v + 1]; ++a) {
+      const Index u = fg.target[a];
+      if (!d.settled(u)) d.relax(u, dv + fg.weight[a], v);
+    }
   }
   if (dist_out) {
     dist_out->assign(n, DijkstraBuffers::kInf);
@@ -133,7 +184,8 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
   }
   // Extend to a spanning tree by BFS over all edges (non-free vertices and
   // unsettled free ones hang below the shortest-path tree).
-  std::vector<Index> queue = settled_order;
+  std::vector<Index>& queue = ws.queue;
+  queue.assign(settled_order.begin(), settled_order.end());
   for (std::size_t qi = 0; qi < queue.size(); ++qi) {
     const Index v = queue[qi];
     m.for_each_neighbor(v, [&](Index u) {
@@ -144,8 +196,10 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
     });
   }
   // Dual graph of non-tree edges.
-  std::vector<std::pair<Index, Index>> dual_edges;
-  std::vector<Index> dual_halfedge;
+  auto& dual_edges = ws.dual_edges;
+  auto& dual_halfedge = ws.dual_halfedge;
+  dual_edges.clear();
+  dual_halfedge.clear();
   for (Index h = 0; h < m.n_halfedges(); ++h) {
     const Index o = m.opposite(h);
     if (o < h) continue;
@@ -154,7 +208,7 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, I
     dual_edges.push_back({TriangleMesh::face(h), TriangleMesh::face(o)});
     dual_halfedge.push_back(h);
   }
-  const std::vector<char> bridge = find_bridges(m.n_faces(), dual_edges);
+  const std::vector<char>& bridge = find_bridges(m.n_faces(), dual_edges, ws);
   LoopCandidate best;
   Index best_a = mesh::kInvalid, best_b = mesh::kInvalid;
   for (std::size_t e = 0; e < dual_edges.size(); ++e) {
@@ -218,6 +272,8 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
     if (!top.is_boundary_vertex(v)) free_vertices.push_back(v);
   if (free_vertices.empty()) return {};
   DijkstraBuffers d;
+  LoopWorkspace ws;
+  const FreeGraph fg = build_free_graph(lm, cm);
   LoopCandidate best;
   const int n_roots = options.roots <= 0 ? static_cast<int>(free_vertices.size())
                                          : std::min<int>(options.roots, free_vertices.size());
@@ -228,7 +284,8 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
   for (int k = 0; k < n_roots; ++k) {
     std::vector<double> dist;
     const bool sampling = options.roots > 0 && k + 1 < n_roots;
-    LoopCandidate c = best_loop_from_root(lm, cm, root, best.length, d, sampling ? &dist : nullptr);
+    LoopCandidate c =
+        best_loop_from_root(lm, cm, fg, root, best.length, d, ws, sampling ? &dist : nullptr);
     if (c.length < best.length) best = std::move(c);
     if (options.roots <= 0) {
       if (k + 1 < n_roots) root = free_vertices[k + 1];
