@@ -8,9 +8,11 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
+#include "framework/core/allocator_tuning.h"
 #include "framework/core/error.h"
 
 int main(int argc, char** argv) {
+  tailor::tune_allocator_for_batch_runs();
   CLI::App app{"tailor: geometry-aware pants decomposition of triangle-mesh surfaces"};
   app.require_subcommand(1);
   std::map<std::string, tailor::apps::Runner> runners;
