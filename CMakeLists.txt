@@ -63,6 +63,7 @@ target_compile_definitions(tailor_core PUBLIC
   TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TAILOR_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(apps)
+add_subdirectory(experiments)
 if(TAILOR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -65,6 +65,7 @@ SlicedGraph build_sliced_graph(const mesh::TriangleMesh& mesh, const std::vector
 /// benchmarks.
 enum class FastRoute {
   None,           // the reference kernel, or no cut point
+  Single,         // one cut point: one bidirectional search
   Meet,           // the meet stage found the answer
   MeetThenStrip,  // the meet stage did not settle it; the strip did
   Strip,          // many cut points: the strip directly

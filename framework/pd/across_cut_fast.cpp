@@ -3,8 +3,8 @@
 //
 // Open gamma (the homotopic-cycle step, A-moves): slicing the annulus along
 // gamma leaves a disk whose boundary runs L_0 .. L_k-1, the B wall,
-// R_k-1 .. R_0, the A wall.
-//  1. Meet stage: two threads grow searches from all left copies and from
+// R_k-1 .. R_0, the A wall. One cut point is one bidirectional search.
+//  1. Meet stage (2 to 24 cut points): two threads grow searches from all left copies and from
 //     all right copies until they meet, which gives M, the shortest path
 //     from any left copy to any right copy, at about the cost of one
 //     bidirectional search. Every cycle is at least M long, so when a path of
@@ -21,8 +21,9 @@
 // first bound, then the landmark stage runs on the whole region.
 //
 // Results do not depend on the thread count: every search whose outcome is
-// used is sequential, and the meet stage only uses labels that every run
-// computes alike. Ties between cut points are broken deterministically.
+// used is sequential, and the meet stage only uses labels up to a threshold
+// that every run settles alike. Ties between cut points are broken
+// deterministically.
 #include <tbb/parallel_invoke.h>
 
 #include "framework/pd/across_cut.h"
@@ -44,6 +45,14 @@ constexpr int kMeetMaxCutPoints = 24;
 FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t>& settled,
                      std::atomic<std::int64_t>& searches) {
   const int k = static_cast<int>(g.terminals.size());
+  if (k == 1) {
+    std::int64_t count = 0;
+    best.offer(bidirectional(g, g.terminals[0].first, g.terminals[0].second, ArcFilter(g), &count),
+               0);
+    settled += count;
+    searches += 1;
+    return FastRoute::Single;
+  }
   MeetStage meet;
   const bool use_meet = k <= kMeetMaxCutPoints;
   if (use_meet) {

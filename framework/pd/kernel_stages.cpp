@@ -2,6 +2,8 @@
 // across-a-cut kernel (see kernel_stages.h).
 #include "framework/pd/kernel_stages.h"
 
+#include <cmath>
+
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
@@ -57,6 +59,17 @@ PathResult bidirectional(const SlicedGraph& g, Index s, Index t, const ArcFilter
 }
 
 namespace {
+
+// Regions smaller than this run the meet stage on one thread.
+constexpr Index kMeetParallelNodes = 8000;
+
+// x rounded up to 20 significant bits.
+double round_up_20_bits(double x) {
+  int e = 0;
+  std::frexp(x, &e);
+  const double q = std::ldexp(1.0, e - 20);
+  return std::ceil(x / q) * q;
+}
 
 // Distances from a set of sources, settled only up to `cap`; every node left
 // unsettled is at least floor() away.
@@ -218,24 +231,54 @@ void meet_stage(const SlicedGraph& g, MeetStage& out, std::int64_t* settled) {
       if (!worked) return;  // the other worker holds every unfinished side
     }
   };
-  tbb::parallel_invoke(worker, worker);
+  // Small regions: thread hand-offs would cost more than the search.
+  if (g.n_nodes() < kMeetParallelNodes)
+    worker();
+  else
+    tbb::parallel_invoke(worker, worker);
+  // From here on only labels up to H are used, and every run settles all of
+  // them: the workers' stopping points depend on timing (and so can M,
+  // computed over whatever they settled, by an ulp), H does not, being M/2
+  // rounded up to 20 significant bits and both searches extended to it.
+  double M_seen = kInf;
+  for (Index x : D.order())
+    for (Index a = g.offsets[x]; a < g.offsets[x + 1]; ++a)
+      if (E.is_settled(g.arc_target[a]))
+        M_seen = std::min(M_seen, D.dist(x) + g.arc_weight[a] + E.dist(g.arc_target[a]));
+  if (M_seen == kInf) {
+    *settled += static_cast<std::int64_t>(D.order().size() + E.order().size());
+    return;
+  }
+  const double H = round_up_20_bits(M_seen / 2);
+  for (SharedSearch* side : {&D, &E})
+    for (double key; (key = side->top_key()) <= H;) {
+      const Index v = side->settle_top();
+      for (Index a = g.offsets[v]; a < g.offsets[v + 1]; ++a)
+        side->relax(g.arc_target[a], side->dist(v) + g.arc_weight[a], v, side->source(v));
+    }
   *settled += static_cast<std::int64_t>(D.order().size() + E.order().size());
-  // M, then the canonical shortest pair among the arcs whose two labels are
-  // at most M/2 (every shortest path has such an arc, whatever the timing).
-  double M = kInf;
+  out.H = H;
+  // M over the arcs whose two labels are at most H (every shortest
+  // left-to-right path has one), then the canonical cut point whose own
+  // copies are that close: the lowest, then the lowest arc.
   auto for_each_meeting = [&](auto&& f) {
-    for (Index x : D.order())
-      for (Index a = g.offsets[x]; a < g.offsets[x + 1]; ++a)
-        if (E.is_settled(g.arc_target[a]))
-          f(x, a, D.dist(x) + g.arc_weight[a] + E.dist(g.arc_target[a]));
+    for (Index x : D.order()) {
+      if (D.dist(x) > H) continue;
+      for (Index a = g.offsets[x]; a < g.offsets[x + 1]; ++a) {
+        const Index y = g.arc_target[a];
+        if (E.is_settled(y) && E.dist(y) <= H) f(x, y, D.dist(x) + g.arc_weight[a] + E.dist(y));
+      }
+    }
   };
+  double M = kInf;
   for_each_meeting([&](Index, Index, double len) { M = std::min(M, len); });
   out.M = M;
   if (M == kInf) return;
+  // Sums along one path differ in the last bits with where the path is split.
+  const double M_tolerant = M * (1 + 1e-12);
   Index best_x = mesh::kInvalid, best_y = mesh::kInvalid;
-  for_each_meeting([&](Index x, Index a, double len) {
-    const Index y = g.arc_target[a];
-    if (len != M || D.dist(x) > M / 2 || E.dist(y) > M / 2 || D.source(x) != E.source(y)) return;
+  for_each_meeting([&](Index x, Index y, double len) {
+    if (len > M_tolerant || D.source(x) != E.source(y)) return;
     const int i = D.source(x);
     if (out.terminal < 0 || i < out.terminal ||
         (i == out.terminal && std::pair(x, y) < std::pair(best_x, best_y))) {

@@ -111,26 +111,26 @@ PathResult astar(const SlicedGraph& g, Index s, Index t, const Potential& potent
   return r;
 }
 
-// The meet-in-the-middle stage of an open gamma. Two threads grow D (from
-// every left copy) and E (from every right copy) at once, each node tagged
-// with its nearest source, until both have passed half the shortest left-to-
-// right path seen; a pass over the arcs between the two settled sets then
-// gives M, the length of the shortest path from any left copy to any right
-// copy (the threads' stopping points depend on timing, everything computed
-// from labels up to M/2 does not). M <= every cycle; if some path of length
-// M joins a cut point's two copies, that cycle is optimal.
+// The meet-in-the-middle stage. Two workers grow D (from every left copy)
+// and E (from every right copy) at once, each node tagged with its nearest
+// source, until both have passed half the shortest left-to-right path seen;
+// both are then extended to H (about M/2, see meet_stage), and a pass over
+// the arcs between labels <= H gives M, the length of the shortest path from
+// any left copy to any right copy. M <= every cycle; if a path of length M
+// joins a cut point's own two copies, that cycle is optimal. Everything kept
+// depends only on labels <= H, so it does not depend on timing.
 struct MeetStage {
-  double M = kInf;
+  double M = kInf, H = kInf;
   PathResult cycle;  // found when a cut point's own copies are M apart
   int terminal = -1;
   Pooled<SharedSearch> D, E;
-  /// min(D, M/2): a consistent lower bound of the distance from every left copy.
+  /// min(D, H): a consistent lower bound of the distance from every left copy.
   double floor_d(Index v) const { return capped(*D, v); }
   double floor_e(Index v) const { return capped(*E, v); }
 
  private:
   double capped(const SharedSearch& s, Index v) const {
-    return s.is_settled(v) ? std::min(s.dist(v), M / 2) : M / 2;
+    return s.is_settled(v) ? std::min(s.dist(v), H) : H;
   }
 };
 

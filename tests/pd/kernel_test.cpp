@@ -2,7 +2,7 @@
 // per point of the cut) on every region the initial decomposition hands to
 // the kernel, on generated and real meshes: same lengths, the fast kernel's
 // answer does not depend on the thread count, and every route it can take
-// (meet stage, meet stage then strip, strip) is exercised. A- and S-moves
+// (one cut point, meet stage, meet stage then strip, strip) is exercised. A- and S-moves
 // (open and closed gamma) give equally long cycles with either kernel.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -60,6 +60,7 @@ TEST(Kernel, FastEqualsReferenceOnGeneratedSurfaces) {
   total += compare_kernels_on(testing::with_holes(testing::generated_surface(2, 4000), 3));
   EXPECT_GE(total, 20);
   // Every route of the fast kernel on open gamma was taken.
+  EXPECT_GT(routes[FastRoute::Single], 0);
   EXPECT_GT(routes[FastRoute::Meet], 0);
   EXPECT_GT(routes[FastRoute::MeetThenStrip], 0);
   EXPECT_GT(routes[FastRoute::Strip], 0);
