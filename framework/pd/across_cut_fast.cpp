@@ -34,14 +34,14 @@ namespace {
 
 using namespace detail;
 
-// Open gamma: the meet stage, and when it does not settle the question, the
-// strip between the cycles of the outermost cut points.
 // The meet stage pays when gamma has few cut points: it costs about one
 // bidirectional search, the strip at least two, the reference one search per
 // cut point; with many cut points the strip alone is far ahead and a meet
 // stage that does not settle the question would only add to it.
 constexpr int kMeetMaxCutPoints = 24;
 
+// Open gamma: the meet stage, and when it does not settle the question, the
+// strip between the cycles of the outermost cut points.
 FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t>& settled,
                      std::atomic<std::int64_t>& searches) {
   const int k = static_cast<int>(g.terminals.size());
@@ -88,14 +88,9 @@ FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::in
   };
   PathResult first, second;
   std::int64_t count_a = 0, count_b = 0;
-  if (last == 0) {
-    first = solve_first(&count_a);
-  } else {
-    tbb::parallel_invoke([&] { first = solve_first(&count_a); },
-                         [&] { second = solve_last(&count_b); });
-  }
-  searches += last == 0 ? 1 : 2;
-  std::vector<int> rest;
+  tbb::parallel_invoke([&] { first = solve_first(&count_a); },
+                       [&] { second = solve_last(&count_b); });
+  searches += 2;
   if (k > 2 && first.found && second.found) {
     // Fence the strip between P_0 (keep its right: L_1.. lie there) and
     // P_k-1 (keep its left). P_k-1 must not cross P_0; if this one does,
@@ -109,7 +104,8 @@ FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::in
   }
   settled += count_a + count_b;
   best.offer(first, 0);
-  if (last != 0) best.offer(second, last);
+  best.offer(second, last);
+  std::vector<int> rest;
   for (int i = 1; i < last; ++i) rest.push_back(i);
   landmark_stage(g, filter, rest, best, settled, searches);
   return use_meet ? FastRoute::MeetThenStrip : FastRoute::Strip;
