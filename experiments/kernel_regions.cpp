@@ -5,7 +5,9 @@
 // route; it writes one TSV row per region and prints a summary per route.
 //
 //   build/tailor_kernel_regions [--models DIR] [--out FILE.tsv] [--repeat N]
-//                               [--min-nodes N]
+//                               [--min-nodes N] [--meet-max-cut-points K]
+//                               [--meet-min-nodes N]
+// (the last two set the fast kernel's FastKernelOptions, for ablations).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -73,7 +75,7 @@ double best_ms(int repeat, F&& f) {
 }
 
 void measure(const std::string& name, const mesh::TriangleMesh& m, int repeat, int min_nodes,
-             std::vector<Row>& rows) {
+             const pd::FastKernelOptions& kernel, std::vector<Row>& rows) {
   criteria::LengthCriterion length;
   std::vector<pd::SlicedGraph> regions;
   pd::InitialDecompositionOptions options;
@@ -85,7 +87,7 @@ void measure(const std::string& name, const mesh::TriangleMesh& m, int repeat, i
     Row row{name, g.n_nodes(), g.terminals.size()};
     pd::AcrossCutResult ref, fast;
     row.reference_ms = best_ms(repeat, [&] { ref = pd::shortest_across_cut_reference(g); });
-    row.fast_ms = best_ms(repeat, [&] { fast = pd::shortest_across_cut_fast(g); });
+    row.fast_ms = best_ms(repeat, [&] { fast = pd::shortest_across_cut_fast(g, kernel); });
     if (std::abs(ref.length - fast.length) > 1e-9 * ref.length)
       throw AlgorithmError(
           fmt::format("{}: kernels disagree ({} vs {})", name, ref.length, fast.length));
@@ -112,12 +114,19 @@ int main(int argc, char** argv) {
   std::string out =
       (std::filesystem::path(TAILOR_SOURCE_DIR) / "results" / "kernel_regions.tsv").string();
   int repeat = 3, min_nodes = 2000;
+  pd::FastKernelOptions kernel;
   app.add_option("--models", models, "folder of real models (skipped when absent)");
   app.add_option("--out", out, "TSV to write");
   app.add_option("--repeat", repeat, "runs per kernel and region (the best is kept)")
       ->check(CLI::Range(1, 100));
   app.add_option("--min-nodes", min_nodes, "smallest region measured")
       ->check(CLI::Range(1, 100000000));
+  app.add_option("--meet-max-cut-points", kernel.meet_max_cut_points,
+                 "fast kernel: try the meet stage up to this many cut points")
+      ->capture_default_str();
+  app.add_option("--meet-min-nodes", kernel.meet_min_nodes,
+                 "fast kernel: try the meet stage on regions of at least this many nodes")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     std::vector<Row> rows;
@@ -125,7 +134,7 @@ int main(int argc, char** argv) {
       auto s = generate::generate_genus_surface({.genus = genus, .target_vertices = n});
       measure(fmt::format("generated_g{}_{}k", genus, n / 1000),
               mesh::TriangleMesh(std::move(s.positions), std::move(s.triangles)), repeat, min_nodes,
-              rows);
+              kernel, rows);
     }
     if (std::filesystem::is_directory(models)) {
       std::vector<std::filesystem::path> files;
@@ -135,7 +144,7 @@ int main(int argc, char** argv) {
       for (const auto& f : files) {
         const mesh::TriangleMesh m = mesh::load_mesh(f.string());
         if (!topology::compute_topology(m).type.admits_pants_decomposition()) continue;
-        measure(f.filename().string(), m, repeat, min_nodes, rows);
+        measure(f.filename().string(), m, repeat, min_nodes, kernel, rows);
       }
     } else {
       std::cerr << models << ": not found, real models skipped\n";

@@ -84,6 +84,16 @@ struct AcrossCutResult {
 
 AcrossCutResult shortest_across_cut(const SlicedGraph& graph, KernelKind kind);
 AcrossCutResult shortest_across_cut_reference(const SlicedGraph& graph);
-AcrossCutResult shortest_across_cut_fast(const SlicedGraph& graph);
+/// When the fast kernel tries the meet stage first (see docs/kernel.md); the
+/// defaults come from tailor_kernel_regions: the stage pays on large regions
+/// (where it settles most cases) and costs more than it saves on small ones.
+/// For ablation studies and tests.
+struct FastKernelOptions {
+  int meet_max_cut_points = 24;  // with more cut points the strip alone is far ahead
+  Index meet_min_nodes = 10000;  // smaller regions go straight to the strip
+};
+
+AcrossCutResult shortest_across_cut_fast(const SlicedGraph& graph,
+                                         const FastKernelOptions& options = {});
 
 }  // namespace tailor::pd

@@ -4,7 +4,8 @@
 // Open gamma (the homotopic-cycle step, A-moves): slicing the annulus along
 // gamma leaves a disk whose boundary runs L_0 .. L_k-1, the B wall,
 // R_k-1 .. R_0, the A wall. One cut point is one bidirectional search.
-//  1. Meet stage (2 to 24 cut points): two threads grow searches from all left copies and from
+//  1. Meet stage (2 to 24 cut points, regions of 10K+ nodes): two threads grow searches from all
+//  left copies and from
 //     all right copies until they meet, which gives M, the shortest path
 //     from any left copy to any right copy, at about the cost of one
 //     bidirectional search. Every cycle is at least M long, so when a path of
@@ -34,16 +35,14 @@ namespace {
 
 using namespace detail;
 
-// The meet stage pays when gamma has few cut points: it costs about one
-// bidirectional search, the strip at least two, the reference one search per
-// cut point; with many cut points the strip alone is far ahead and a meet
-// stage that does not settle the question would only add to it.
-constexpr int kMeetMaxCutPoints = 24;
-
 // Open gamma: the meet stage, and when it does not settle the question, the
 // strip between the cycles of the outermost cut points.
-FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64_t>& settled,
-                     std::atomic<std::int64_t>& searches) {
+// The meet stage costs about one bidirectional search, the strip at least
+// two, the reference one search per cut point: with many cut points the
+// strip alone is far ahead, and a meet stage that does not settle the
+// question only adds to it (FastKernelOptions says when to try it).
+FastRoute solve_open(const SlicedGraph& g, const FastKernelOptions& options, SharedBest& best,
+                     std::atomic<std::int64_t>& settled, std::atomic<std::int64_t>& searches) {
   const int k = static_cast<int>(g.terminals.size());
   if (k == 1) {
     std::int64_t count = 0;
@@ -54,7 +53,7 @@ FastRoute solve_open(const SlicedGraph& g, SharedBest& best, std::atomic<std::in
     return FastRoute::Single;
   }
   MeetStage meet;
-  const bool use_meet = k <= kMeetMaxCutPoints;
+  const bool use_meet = k <= options.meet_max_cut_points && g.n_nodes() >= options.meet_min_nodes;
   if (use_meet) {
     std::int64_t count = 0;
     meet_stage(g, meet, &count);
@@ -138,7 +137,7 @@ void solve_closed(const SlicedGraph& g, SharedBest& best, std::atomic<std::int64
 
 }  // namespace
 
-AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
+AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g, const FastKernelOptions& options) {
   SharedBest best;
   std::atomic<std::int64_t> settled{0}, searches{0};
   FastRoute route = FastRoute::None;
@@ -147,7 +146,7 @@ AcrossCutResult shortest_across_cut_fast(const SlicedGraph& g) {
       solve_closed(g, best, settled, searches);
       route = FastRoute::Closed;
     } else {
-      route = solve_open(g, best, settled, searches);
+      route = solve_open(g, options, best, settled, searches);
     }
   }
   AcrossCutResult r = best.result(g);

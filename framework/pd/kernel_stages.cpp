@@ -60,8 +60,9 @@ PathResult bidirectional(const SlicedGraph& g, Index s, Index t, const ArcFilter
 
 namespace {
 
-// Regions smaller than this run the meet stage on one thread.
-constexpr Index kMeetParallelNodes = 8000;
+// Regions smaller than this run the meet stage on one thread (thread
+// hand-offs would cost more than the search).
+constexpr Index kMeetParallelNodes = 2000;
 
 // x rounded up to 20 significant bits.
 double round_up_20_bits(double x) {
@@ -128,7 +129,7 @@ void landmark_stage(const SlicedGraph& g, const ArcFilter& filter, const std::ve
     DijkstraBuffers& d = *lease;
     for (std::size_t idx = range.begin(); idx != range.end(); ++idx) {
       const int i = order[idx];
-      if (!best.can_win(bound[i], i)) continue;
+      if (!best.can_win(bound[i])) continue;
       const auto [s, t] = g.terminals[i];
       searches.fetch_add(1, std::memory_order_relaxed);
       // A* on reduced keys: key(v) = dist(v) + E(v); E is a consistent lower
@@ -140,7 +141,7 @@ void landmark_stage(const SlicedGraph& g, const ArcFilter& filter, const std::ve
       for (Index v; (v = d.pop()) != mesh::kInvalid;) {
         d.settle(v);
         const double key = d.dist(v);
-        if ((++popped & 63) == 0 && !best.can_win(key, i)) break;
+        if ((++popped & 63) == 0 && !best.can_win(key)) break;
         if (v == t) {
           reached = true;
           break;
@@ -231,7 +232,6 @@ void meet_stage(const SlicedGraph& g, MeetStage& out, std::int64_t* settled) {
       if (!worked) return;  // the other worker holds every unfinished side
     }
   };
-  // Small regions: thread hand-offs would cost more than the search.
   if (g.n_nodes() < kMeetParallelNodes)
     worker();
   else

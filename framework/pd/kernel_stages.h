@@ -41,9 +41,14 @@ PathResult bidirectional(const SlicedGraph& g, Index s, Index t, const ArcFilter
 // The best (length, cut point) so far, shared by parallel searches.
 class SharedBest {
  public:
-  bool can_win(double len, int i) {
+  /// Whether a cut point whose cycle is at least `bound` may still win. The
+  /// bounds come from floating-point sums in another order than the final
+  /// lengths and can exceed them in the last bits, so only bounds clearly
+  /// above the best are turned down; otherwise which of two cycles equal up
+  /// to the last bits wins would depend on which was searched first.
+  bool can_win(double bound) {
     std::lock_guard<std::mutex> lock(mutex_);
-    return beats(len, i);
+    return bound <= length_ * (1 + 1e-12);
   }
   void offer(double len, int i, std::vector<Index> nodes) {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -25,6 +25,12 @@ namespace {
 // How often each route of the fast kernel was taken (see FastRoute).
 std::map<FastRoute, int> routes;
 
+// The fast kernel as configured by default, with the meet stage tried on
+// every region of 2 to 24 cut points, and with the strip only: each against
+// the reference, and each giving the same cycle on one thread.
+const FastKernelOptions kVariants[] = {
+    {}, {.meet_max_cut_points = 24, .meet_min_nodes = 0}, {.meet_max_cut_points = 0}};
+
 // Runs a decomposition and checks both kernels on each of its regions.
 int compare_kernels_on(const mesh::TriangleMesh& m) {
   criteria::LengthCriterion length;
@@ -32,19 +38,21 @@ int compare_kernels_on(const mesh::TriangleMesh& m) {
   InitialDecompositionOptions options;
   options.on_sliced_graph = [&](const SlicedGraph& g) {
     const AcrossCutResult ref = shortest_across_cut_reference(g);
-    const AcrossCutResult fast = shortest_across_cut_fast(g);
     ASSERT_TRUE(ref.found);
-    ASSERT_TRUE(fast.found);
-    ++routes[fast.route];
-    EXPECT_NEAR(fast.length, ref.length, 1e-9 * ref.length)
-        << "region with " << g.n_nodes() << " nodes";
-    // The fast kernel's cycle is a closed walk of the region of the length it
-    // claims (every step an edge of the mesh).
-    EXPECT_GE(fast.cycle.size(), 3u);
-    {
+    for (const FastKernelOptions& variant : kVariants) {
+      const AcrossCutResult fast = shortest_across_cut_fast(g, variant);
+      ASSERT_TRUE(fast.found);
+      ++routes[fast.route];
+      EXPECT_NEAR(fast.length, ref.length, 1e-9 * ref.length)
+          << "region with " << g.n_nodes() << " nodes, " << g.terminals.size()
+          << " cut points, route " << static_cast<int>(fast.route);
+      EXPECT_GE(fast.cycle.size(), 3u);
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-      const AcrossCutResult serial = shortest_across_cut_fast(g);
-      EXPECT_EQ(serial.terminal, fast.terminal);
+      const AcrossCutResult serial = shortest_across_cut_fast(g, variant);
+      EXPECT_EQ(serial.terminal, fast.terminal)
+          << "route " << static_cast<int>(fast.route) << " / " << static_cast<int>(serial.route)
+          << ", " << g.n_nodes() << " nodes, " << g.terminals.size() << " cut points, length "
+          << fast.length << " / " << serial.length;
       EXPECT_EQ(serial.cycle, fast.cycle);
     }
     ++compared;
