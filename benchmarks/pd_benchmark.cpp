@@ -99,7 +99,8 @@ void run_kernel(benchmark::State& state, const pd::SlicedGraph& g, pd::KernelKin
   state.counters["cut_points"] = static_cast<double>(g.terminals.size());
   state.counters["settled"] = static_cast<double>(r.settled);
   state.counters["length"] = r.length;
-  // 0 reference, 1 meet stage, 2 meet stage then strip, 3 strip, 4 closed gamma
+  // pd::FastRoute: 0 reference, 1 one cut point, 2 meet stage, 3 meet stage
+  // then strip, 4 strip, 5 closed gamma
   state.counters["route"] = static_cast<double>(r.route);
 }
 

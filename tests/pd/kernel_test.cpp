@@ -104,22 +104,33 @@ TEST(Kernel, ConcurrentCallsAgreeWithSerialOnes) {
   initial_decomposition(testing::generated_surface(3, 8000), length, options);
   initial_decomposition(testing::generated_surface(5, 5000), length, options);
   ASSERT_GE(regions.size(), 8u);
+  // Every variant, so that the meet stage's two workers run while other
+  // kernel calls (and their workers) compete for the threads.
+  const std::size_t n = regions.size();
   std::vector<AcrossCutResult> serial;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    for (const auto& g : regions) serial.push_back(shortest_across_cut_fast(g));
+    for (const auto& variant : kVariants)
+      for (const auto& g : regions) serial.push_back(shortest_across_cut_fast(g, variant));
   }
-  constexpr int kRounds = 6;
-  std::vector<AcrossCutResult> got(regions.size() * kRounds);
+  constexpr std::size_t kRounds = 4;
+  std::vector<AcrossCutResult> got(serial.size() * kRounds);
   tbb::parallel_for(std::size_t{0}, got.size(), [&](std::size_t i) {
-    got[i] = shortest_across_cut_fast(regions[i % regions.size()]);
+    const std::size_t j = i % serial.size();
+    got[i] = shortest_across_cut_fast(regions[j % n], kVariants[j / n]);
   });
+  std::map<FastRoute, int> seen;
   for (std::size_t i = 0; i < got.size(); ++i) {
-    const AcrossCutResult& want = serial[i % regions.size()];
-    EXPECT_EQ(got[i].terminal, want.terminal) << "region " << i % regions.size();
-    EXPECT_EQ(got[i].cycle, want.cycle) << "region " << i % regions.size();
-    EXPECT_EQ(got[i].length, want.length) << "region " << i % regions.size();
+    const std::size_t j = i % serial.size();
+    const AcrossCutResult& want = serial[j];
+    ++seen[got[i].route];
+    EXPECT_EQ(got[i].route, want.route) << "region " << j % n << ", variant " << j / n;
+    EXPECT_EQ(got[i].terminal, want.terminal) << "region " << j % n << ", variant " << j / n;
+    EXPECT_EQ(got[i].cycle, want.cycle) << "region " << j % n << ", variant " << j / n;
+    EXPECT_EQ(got[i].length, want.length) << "region " << j % n << ", variant " << j / n;
   }
+  EXPECT_GT(seen[FastRoute::Meet] + seen[FastRoute::MeetThenStrip], 0);
+  EXPECT_GT(seen[FastRoute::Strip], 0);
 }
 
 // A-moves (open gamma) and S-moves (closed gamma) give equally long cycles
