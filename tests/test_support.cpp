@@ -34,10 +34,9 @@ std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
-CommandResult run_cli(const std::string& args) {
+CommandResult run_shell(const std::string& command) {
   CommandResult result;
-  const std::string command = std::string(TAILOR_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   size_t n;
@@ -46,6 +45,10 @@ CommandResult run_cli(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+CommandResult run_cli(const std::string& args) {
+  return run_shell(std::string(TAILOR_CLI) + " " + args);
 }
 
 void write_text(const std::filesystem::path& path, const std::string& text) {

@@ -19,6 +19,8 @@ struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr, interleaved
 };
+/// Runs a shell command and captures its output (stdout and stderr).
+CommandResult run_shell(const std::string& command);
 /// Runs `tailor <args>` and captures its output.
 CommandResult run_cli(const std::string& args);
 

@@ -2,7 +2,6 @@
 // makes both plots and the summary CSV, reads an unfinished log, and fails
 // with a one-line message on a missing or corrupt file. Skipped when Debian's
 // /usr/bin/python3 lacks h5py, numpy or matplotlib.
-#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -27,22 +26,8 @@ using tailor::testing::write_text;
 
 constexpr const char* kPython = "/usr/bin/python3";
 
-struct ScriptRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-ScriptRun run_shell(const std::string& command) {
-  ScriptRun r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ScriptRun = tailor::testing::CommandResult;
+using tailor::testing::run_shell;
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
