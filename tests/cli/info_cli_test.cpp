@@ -234,18 +234,33 @@ TEST(InfoCli, ReorientTurnsExit2Into0) {
   EXPECT_EQ(r.output.find("error"), std::string::npos) << r.output;
 }
 
-TEST(InfoCli, ReorientOpenMesh) {
-  // A 2 x 2 square of quads split into 8 triangles, one of them flipped.
+// A flat square of 2 x 2 unit cells (3 x 3 points), as quads or split into
+// two triangles each, all counter-clockwise.
+std::vector<Point> square_points() {
   std::vector<Point> pts;
   for (int j = 0; j <= 2; ++j)
     for (int i = 0; i <= 2; ++i) pts.push_back({double(i), double(j), 0});
+  return pts;
+}
+std::vector<Face> square_faces(bool triangles) {
   std::vector<Face> faces;
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i < 2; ++i) {
       const std::int64_t a = j * 3 + i;
-      faces.push_back({a, a + 1, a + 4});
-      faces.push_back({a, a + 4, a + 3});
+      if (triangles) {
+        faces.push_back({a, a + 1, a + 4});
+        faces.push_back({a, a + 4, a + 3});
+      } else {
+        faces.push_back({a, a + 1, a + 4, a + 3});
+      }
     }
+  return faces;
+}
+
+TEST(InfoCli, ReorientOpenMesh) {
+  // The square split into 8 triangles, one of them flipped.
+  const std::vector<Point> pts = square_points();
+  std::vector<Face> faces = square_faces(/*triangles=*/true);
   std::swap(faces[2][1], faces[2][2]);
   const fs::path f = scratch_dir("reorient_open") / "square.off";
   write_text(f, off_text(pts, faces));
@@ -327,16 +342,9 @@ TEST(InfoCli, SphereJsonHasNoDecomposition) {
 }
 
 TEST(InfoCli, BoundaryReportInJsonAndText) {
-  // A square of 2 x 2 quads: one boundary loop of 8 edges, length 8.
-  std::vector<Point> pts;
-  for (int j = 0; j <= 2; ++j)
-    for (int i = 0; i <= 2; ++i) pts.push_back({double(i), double(j), 0});
-  std::vector<Face> faces;
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 2; ++i) {
-      const std::int64_t a = j * 3 + i;
-      faces.push_back({a, a + 1, a + 4, a + 3});
-    }
+  // The square of 2 x 2 quads: one boundary loop of 8 edges, length 8.
+  const std::vector<Point> pts = square_points();
+  const std::vector<Face> faces = square_faces(/*triangles=*/false);
   const fs::path f = scratch_dir("boundary") / "square.off";
   write_text(f, off_text(pts, faces));
   const CommandResult r = run_cli("info --json '" + f.string() + "'");
