@@ -7,12 +7,11 @@
 // Two exact implementations share one interface: the paper's reference (one
 // Dijkstra per cut point, each stopped when it reaches its target) and a fast
 // one (docs/kernel.md): a two-thread meet-in-the-middle search from all left
-// and all right copies, which settles about half of all regions at the
-// cost of one bidirectional search; otherwise (for an open gamma the sliced
-// region is a disk) the cycles of the two outermost cut points fence in a
-// strip that holds an optimal cycle of every other cut point, searched with
-// landmark bounds and A*. Both return the same length; the fast kernel's
-// answer does not depend on the thread count.
+// and all right copies, which on large regions with few cut points mostly
+// settles the question at the cost of one bidirectional search; otherwise (for an open gamma the
+// sliced region is a disk) the cycles of the two outermost cut points fence in a strip that holds
+// an optimal cycle of every other cut point, searched with landmark bounds and A*. Both return the
+// same length; the fast kernel's answer does not depend on the thread count.
 #pragma once
 
 #include <cstdint>
