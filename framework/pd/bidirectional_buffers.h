@@ -41,16 +41,15 @@ class BidirectionalBuffers {
     return (l.stamp[side] >> 1) == generation_ ? l.pred[side] : mesh::kInvalid;
   }
   bool settled(int side, Index v) const { return labels_[v].stamp[side] == 2 * generation_ + 1; }
-  /// Lowers v's label on `side` to d via p; returns true if it improved.
-  bool relax(int side, Index v, double d, Index p) {
+  /// Lowers v's label on `side` to d via p (if that improves it).
+  void relax(int side, Index v, double d, Index p) {
     Label& l = labels_[v];
-    if ((l.stamp[side] >> 1) == generation_ && l.dist[side] <= d) return false;
+    if ((l.stamp[side] >> 1) == generation_ && l.dist[side] <= d) return;
     l.stamp[side] = 2 * generation_;
     l.dist[side] = d;
     l.pred[side] = p;
     heap_[side].push_back({d, v});
     std::push_heap(heap_[side].begin(), heap_[side].end(), std::greater<Entry>());
-    return true;
   }
   /// The smallest key of `side`'s queue after dropping stale entries
   /// (infinity when the queue is empty).

@@ -51,8 +51,6 @@ class DijkstraBuffers {
     std::push_heap(heap_.begin(), heap_.end(), std::greater<Entry>());
     return true;
   }
-  bool empty() const { return heap_.empty(); }
-  double top_key() const { return heap_.empty() ? kInf : heap_.front().first; }
   /// Pops the next unsettled node, or kInvalid when the heap runs dry.
   Index pop() {
     while (!heap_.empty()) {
@@ -60,22 +58,9 @@ class DijkstraBuffers {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<Entry>());
       heap_.pop_back();
       if (settled(e.second) || e.first > dist_[e.second]) continue;
-      const Index v = e.second;
-      return v;
+      return e.second;
     }
     return mesh::kInvalid;
-  }
-  /// Removes stale entries so top_key() is the true next key.
-  void prune_top() {
-    while (!heap_.empty()) {
-      const Entry e = heap_.front();
-      if (settled(e.second) || e.first > dist_[e.second]) {
-        std::pop_heap(heap_.begin(), heap_.end(), std::greater<Entry>());
-        heap_.pop_back();
-        continue;
-      }
-      break;
-    }
   }
   std::int64_t n_settled = 0;
 
