@@ -76,35 +76,66 @@ pd::ValidationReport validate_logged_step(const search::TrajectoryContents& log,
   return pd::validate_decomposition(*check.mesh, cycles, &pants);
 }
 
+// Whether two surfaces' logged states have the same PD-graph under the
+// correspondence (cycle c <-> c, pants p <-> p, slots with their sides).
+std::string consistency_problem(const search::LoggedStep& a, const search::LoggedStep& b) {
+  if (a.cycles.size() != b.cycles.size())
+    return fmt::format("{} cycles against {} on surface 0", b.cycles.size(), a.cycles.size());
+  if (a.pants.size() != b.pants.size())
+    return fmt::format("{} pants against {} on surface 0", b.pants.size(), a.pants.size());
+  for (std::size_t p = 0; p < a.pants.size(); ++p)
+    if (a.pants[p] != b.pants[p])
+      return fmt::format("pants {} has other boundary slots than on surface 0", p);
+  return {};
+}
+
 int run_validate_log(const ValidateOptions& o) {
-  search::TrajectoryContents log;
+  std::vector<search::TrajectoryContents> logs;
   try {
-    log = search::read_trajectory_mesh(o.input);
+    logs.push_back(search::read_trajectory_mesh(o.input, 0));
+    for (int s = 1; s < logs[0].n_surfaces; ++s)
+      logs.push_back(search::read_trajectory_mesh(o.input, s));
   } catch (const std::exception& e) {
     std::cerr << "invalid: " << e.what() << "\n";
     return 1;
   }
-  if (o.step >= log.n_steps) {
+  const int n_steps = logs[0].n_steps, n_surfaces = logs[0].n_surfaces;
+  if (o.step >= n_steps) {
     std::cerr << fmt::format("invalid: {}: no step {} (the log has {} steps)\n", o.input, o.step,
-                             log.n_steps);
+                             n_steps);
     return 1;
   }
-  const int first = o.step >= 0 ? o.step : 0, last = o.step >= 0 ? o.step : log.n_steps - 1;
+  const int first = o.step >= 0 ? o.step : 0, last = o.step >= 0 ? o.step : n_steps - 1;
   for (int k = first; k <= last; ++k) {
-    pd::ValidationReport r;
-    try {
-      r = validate_logged_step(log, search::read_trajectory_step(o.input, k));
-    } catch (const std::exception& e) {
-      std::cerr << fmt::format("invalid: {}: step {}: {}\n", o.input, k, e.what());
-      return 1;
+    std::vector<search::LoggedStep> states;
+    for (int s = 0; s < n_surfaces; ++s) {
+      const std::string where =
+          n_surfaces > 1 ? fmt::format("step {}, surface {}", k, s) : fmt::format("step {}", k);
+      pd::ValidationReport r;
+      try {
+        states.push_back(search::read_trajectory_step(o.input, k, s));
+        r = validate_logged_step(logs[s], states.back());
+      } catch (const std::exception& e) {
+        std::cerr << fmt::format("invalid: {}: {}: {}\n", o.input, where, e.what());
+        return 1;
+      }
+      if (!r.valid) {
+        std::cerr << fmt::format("invalid: {}: {}: {}\n", o.input, where, r.reason);
+        return 1;
+      }
+      if (s > 0) {
+        const std::string problem = consistency_problem(states[0], states[s]);
+        if (!problem.empty()) {
+          std::cerr << fmt::format("invalid: {}: {}: not consistent: {}\n", o.input, where,
+                                   problem);
+          return 1;
+        }
+      }
+      if (!o.quiet)
+        std::cout << fmt::format("valid: {}: {}: genus {}, {} boundaries, {} cycles, {} pants{}\n",
+                                 o.input, where, r.genus, r.boundaries, r.n_cycles, r.n_patches,
+                                 s > 0 ? " (same PD-graph as surface 0)" : "");
     }
-    if (!r.valid) {
-      std::cerr << fmt::format("invalid: {}: step {}: {}\n", o.input, k, r.reason);
-      return 1;
-    }
-    if (!o.quiet)
-      std::cout << fmt::format("valid: {}: step {}: genus {}, {} boundaries, {} cycles, {} pants\n",
-                               o.input, k, r.genus, r.boundaries, r.n_cycles, r.n_patches);
   }
   return 0;
 }

@@ -23,7 +23,7 @@ import sys
 
 PROG = "plot_trajectory"
 MOVE_COLORS = {"init": "black", "A": "tab:blue", "S": "tab:orange"}
-DEFAULT_OUTCOMES = {"accepted": 0, "rejected": 1, "failed": 2, "visited": 3}
+DEFAULT_OUTCOMES = {"accepted": 0, "rejected": 1, "failed": 2, "visited": 3, "lookahead": 4}
 
 
 class LogError(Exception):

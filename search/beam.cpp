@@ -6,17 +6,17 @@
 
 namespace tailor::search {
 
-SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                              const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   std::vector<int> beam{d.start(initial)};
   int greedy = 0;
   bool greedy_alive = true;
   SearchResult r;
-  r.status = "depth_limit";
+  r.status = SearchStatus::DepthLimit;
   for (int depth = 1; depth <= options.beam_depth; ++depth) {
     if (d.out_of_time()) {
-      r.status = "time_limit";
+      r.status = SearchStatus::TimeLimit;
       break;
     }
     std::vector<std::vector<Candidate>> per_state;
@@ -34,7 +34,7 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
     std::vector<Candidate*> pool;
     for (auto& cands : per_state)
       for (Candidate& c : cands)
-        if (c.ok && c.outcome != "visited") pool.push_back(&c);
+        if (c.ok && c.outcome != Outcome::Visited) pool.push_back(&c);
     std::stable_sort(pool.begin(), pool.end(),
                      [](const Candidate* a, const Candidate* b) { return a->cost < b->cost; });
     std::vector<int> next;
@@ -44,7 +44,7 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
         greedy = existing;
         if (std::find(beam.begin(), beam.end(), existing) != beam.end()) next.push_back(existing);
       } else {
-        greedy_child->outcome = "accepted";
+        greedy_child->outcome = Outcome::Accepted;
         greedy = d.accept(*greedy_child);
         next.push_back(greedy);
       }
@@ -53,27 +53,27 @@ SearchResult BeamSearch::run(const pd::Decomposition& initial, const criteria::C
       if (static_cast<int>(next.size()) >= options.beam_width) break;
       if (c == greedy_child) continue;
       if (d.visited(*c->state)) {  // reached twice within this depth
-        c->outcome = "visited";
+        c->outcome = Outcome::Visited;
         continue;
       }
-      c->outcome = "accepted";
+      c->outcome = Outcome::Accepted;
       next.push_back(d.accept(*c));
     }
     for (const auto& cands : per_state) d.report(cands);
     std::sort(next.begin(), next.end());
     next.erase(std::unique(next.begin(), next.end()), next.end());
     if (next.empty()) {
-      r.status = "exhausted";
+      r.status = SearchStatus::Exhausted;
       break;
     }
     beam = std::move(next);
   }
   // Past the depth limit, the greedy chain runs on alone until it
   // converges, so the result is never worse than greedy's.
-  if (r.status == "depth_limit" && greedy_alive) {
-    std::string tail_status;
+  if (r.status == SearchStatus::DepthLimit && greedy_alive) {
+    SearchStatus tail_status = SearchStatus::Converged;
     run_chain(d, greedy, options.max_steps, greedy_choice(d), tail_status);
-    if (tail_status == "time_limit") r.status = "time_limit";
+    if (tail_status == SearchStatus::TimeLimit) r.status = SearchStatus::TimeLimit;
   }
   d.finish(r);
   return r;

@@ -9,20 +9,19 @@
 
 namespace tailor::search {
 
-SearchResult ExhaustiveSearch::run(const pd::Decomposition& initial,
-                                   const criteria::Criterion& criterion,
+SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                                    const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   std::deque<int> queue{d.start(initial)};
   SearchResult r;
-  r.status = "exhausted";
+  r.status = SearchStatus::Exhausted;
   while (!queue.empty()) {
     if (d.n_steps() >= options.max_states) {
-      r.status = "max_states";
+      r.status = SearchStatus::MaxStates;
       break;
     }
     if (d.out_of_time()) {
-      r.status = "time_limit";
+      r.status = SearchStatus::TimeLimit;
       break;
     }
     const int s = queue.front();
@@ -30,11 +29,11 @@ SearchResult ExhaustiveSearch::run(const pd::Decomposition& initial,
     std::vector<Candidate> cands = d.expand(s);
     for (Candidate& c : cands) {
       if (!c.ok || d.visited(*c.state)) {
-        if (c.ok) c.outcome = "visited";
+        if (c.ok) c.outcome = Outcome::Visited;
         continue;
       }
       if (d.n_steps() >= options.max_states) break;
-      c.outcome = "accepted";
+      c.outcome = Outcome::Accepted;
       queue.push_back(d.accept(c));
     }
     d.report(cands);
@@ -43,13 +42,13 @@ SearchResult ExhaustiveSearch::run(const pd::Decomposition& initial,
   return r;
 }
 
-SearchResult NoSearch::run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+SearchResult NoSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                            const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   d.start(initial);
   SearchResult r;
   r.best = initial;
-  r.status = "none";
+  r.status = SearchStatus::None;
   r.seconds = d.elapsed();
   return r;
 }

@@ -7,25 +7,26 @@ namespace tailor::search {
 const Candidate* best_candidate(const std::vector<Candidate>& cands, bool include_visited) {
   const Candidate* best = nullptr;
   for (const Candidate& c : cands) {
-    if (!c.ok || (!include_visited && c.outcome == "visited")) continue;
+    if (!c.ok || (!include_visited && c.outcome == Outcome::Visited)) continue;
     if (!best || c.cost < best->cost) best = &c;  // ties: the earlier move
   }
   return best;
 }
 
-int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, std::string& status) {
-  status = "max_steps";
+int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose,
+              SearchStatus& status) {
+  status = SearchStatus::MaxSteps;
   for (int k = 0; k < max_steps; ++k) {
     if (d.out_of_time()) {
-      status = "time_limit";
+      status = SearchStatus::TimeLimit;
       break;
     }
     std::vector<Candidate> cands = d.expand(cur);
     Candidate* pick = choose(cands, cur);
-    if (pick) pick->outcome = "accepted";
+    if (pick) pick->outcome = Outcome::Accepted;
     d.report(cands);
     if (!pick) {
-      status = "converged";
+      status = SearchStatus::Converged;
       break;
     }
     cur = d.accept(*pick);
@@ -40,9 +41,8 @@ Chooser greedy_choice(const SearchDriver& d) {
   };
 }
 
-SearchResult GreedySearch::run(const pd::Decomposition& initial,
-                               const criteria::Criterion& criterion, const SearchOptions& options,
-                               SearchObserver* observer) const {
+SearchResult GreedySearch::run(const SearchState& initial, const criteria::Criterion& criterion,
+                               const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   SearchResult r;
   run_chain(d, d.start(initial), options.max_steps, greedy_choice(d), r.status);

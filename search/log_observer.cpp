@@ -1,26 +1,40 @@
 // Trajectory logging of a search (see log_observer.h).
 #include "search/log_observer.h"
 
+#include <cmath>
 #include <cstring>
+
+#include <fmt/format.h>
 
 namespace tailor::search {
 
-LoggingObserver::LoggingObserver(TrajectoryLog& log, const pd::Decomposition& initial)
-    : log_(log), n_input_(initial.input_vertices) {
-  vertices_.assign(initial.positions.begin(), initial.positions.begin() + initial.input_vertices);
+LoggingObserver::LoggingObserver(TrajectoryLog& log, const SearchState& initial) : log_(log) {
+  if (log.n_surfaces() != initial.n_surfaces())
+    throw std::invalid_argument(fmt::format("a log of {} surfaces for a state of {}",
+                                            log.n_surfaces(), initial.n_surfaces()));
+  for (const auto& dec : initial.surfaces) {
+    SurfaceIds s;
+    s.n_input = dec->input_vertices;
+    s.vertices.assign(dec->positions.begin(), dec->positions.begin() + dec->input_vertices);
+    surfaces_.push_back(std::move(s));
+  }
 }
 
-std::vector<int> LoggingObserver::global_ids(const pd::Decomposition& state) {
+LoggingObserver::LoggingObserver(TrajectoryLog& log, const pd::Decomposition& initial)
+    : LoggingObserver(log, make_state({initial})) {}
+
+std::vector<int> LoggingObserver::global_ids(const pd::Decomposition& state, int surface) {
+  SurfaceIds& s = surfaces_.at(surface);
   std::vector<int> ids(state.positions.size());
   for (Index v = 0; v < static_cast<Index>(state.positions.size()); ++v) {
-    if (v < n_input_) {
+    if (v < s.n_input) {
       ids[v] = v;
       continue;
     }
     std::string key(sizeof(double) * 3, '\0');
     std::memcpy(key.data(), state.positions[v].data(), sizeof(double) * 3);
-    auto [it, inserted] = id_of_position_.try_emplace(key, static_cast<int>(vertices_.size()));
-    if (inserted) vertices_.push_back(state.positions[v]);
+    auto [it, inserted] = s.id_of_position.try_emplace(key, static_cast<int>(s.vertices.size()));
+    if (inserted) s.vertices.push_back(state.positions[v]);
     ids[v] = it->second;
   }
   return ids;
@@ -45,32 +59,64 @@ StepRecord step_record(const pd::Decomposition& dec, const std::vector<int>& ids
 }
 
 void LoggingObserver::on_step(const SearchStep& step) {
-  const std::vector<int> ids = global_ids(*step.state);
-  StepRecord r = step_record(*step.state, ids);
-  r.index = step.index;
-  r.parent = step.parent;
-  r.move = step.is_initial ? "init" : std::string(1, step.move.code());
-  r.moved_cycle = step.is_initial ? -1 : step.move.cycle;
-  r.alternative = step.is_initial || step.move.type == pd::MoveType::S ? -1 : step.move.alternative;
-  r.seconds = step.seconds;
-  r.elapsed = step.elapsed;
-  log_.write_mesh(vertices_, r.faces);  // keeps /mesh covering every step so far
-  log_.append_step(r);
+  const SearchState& state = *step.state;
+  std::vector<StepRecord> per_surface;
+  for (int k = 0; k < state.n_surfaces(); ++k)
+    per_surface.push_back(step_record(state.surface(k), global_ids(state.surface(k), k)));
+  StepRecord move = state.n_surfaces() == 1 ? per_surface[0] : StepRecord{};
+  move.index = step.index;
+  move.parent = step.parent;
+  move.move = step.is_initial                     ? StepKind::Init
+              : step.move.type == pd::MoveType::A ? StepKind::A
+                                                  : StepKind::S;
+  move.moved_cycle = step.is_initial ? -1 : step.move.cycle;
+  move.alternative =
+      step.is_initial || step.move.type == pd::MoveType::S ? -1 : step.move.alternative;
+  move.seconds = step.seconds;
+  move.elapsed = step.elapsed;
+  move.total_cost = state.total_cost;
+  // Keeps every /mesh covering every step so far.
+  for (int k = 0; k < state.n_surfaces(); ++k)
+    log_.write_mesh(k, surfaces_[k].vertices, per_surface[k].faces);
+  if (state.n_surfaces() == 1)
+    log_.append_step(move);
+  else
+    log_.append_step(move, per_surface);
 }
 
 void LoggingObserver::on_candidates(const std::vector<Candidate>& rows) {
   std::vector<CandidateRecord> out;
-  for (const Candidate& c : rows)
-    out.push_back({c.from_step, c.move.cycle, c.move.code(), c.move.alternative,
-                   c.ok ? c.cost : std::nan(""), c.seconds, c.outcome});
+  for (const Candidate& c : rows) {
+    CandidateRecord r{.step = c.from_step,
+                      .cycle = c.move.cycle,
+                      .move = c.move.type == pd::MoveType::A ? StepKind::A : StepKind::S,
+                      .alternative = c.move.alternative,
+                      .cost = c.ok ? c.cost : std::nan(""),
+                      .seconds = c.seconds,
+                      .outcome = c.outcome};
+    if (surfaces_.size() > 1) {
+      if (c.ok)
+        r.surface_costs = c.state->surface_costs();
+      else
+        r.surface_costs.assign(surfaces_.size(), std::nan(""));
+    }
+    out.push_back(std::move(r));
+  }
   log_.append_candidates(out);
 }
 
+void LoggingObserver::write_final_mesh(const SearchState& state) {
+  for (int k = 0; k < state.n_surfaces(); ++k) {
+    const pd::Decomposition& dec = state.surface(k);
+    const std::vector<int> ids = global_ids(dec, k);
+    std::vector<std::array<int, 3>> faces;
+    for (const auto& t : dec.triangles) faces.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
+    log_.write_mesh(k, surfaces_[k].vertices, faces);
+  }
+}
+
 void LoggingObserver::write_final_mesh(const pd::Decomposition& state) {
-  const std::vector<int> ids = global_ids(state);
-  std::vector<std::array<int, 3>> faces;
-  for (const auto& t : state.triangles) faces.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
-  log_.write_mesh(vertices_, faces);
+  write_final_mesh(make_state({state}));
 }
 
 }  // namespace tailor::search

@@ -1,9 +1,11 @@
 // Writes a search's trajectory to the HDF5 log: every accepted state as a
-// step and every evaluated candidate as a row. States on different branches
-// (beam, exhaustive) refine the mesh independently, so refined vertices are
-// given run-wide ids: a refined vertex is identified by its position (edge
+// step and every evaluated candidate as a row, for one surface or for every
+// surface of a joint search. States on different branches (beam, exhaustive)
+// refine a mesh independently, so refined vertices are given run-wide ids
+// per surface: a refined vertex is identified by its position (edge
 // midpoints are bitwise reproducible), which makes every step's cycles index
-// into one vertex table, /mesh/vertices.
+// into one vertex table per surface (/mesh/vertices, or
+// /surfaces/NNN/mesh/vertices).
 #pragma once
 
 #include <unordered_map>
@@ -17,19 +19,26 @@ using mesh::Index;
 
 class LoggingObserver final : public SearchObserver {
  public:
+  /// `log` must have as many surfaces as `initial`.
+  LoggingObserver(TrajectoryLog& log, const SearchState& initial);
+  /// Single-surface convenience.
   LoggingObserver(TrajectoryLog& log, const pd::Decomposition& initial);
   void on_step(const SearchStep& step) override;
   void on_candidates(const std::vector<Candidate>& rows) override;
-  /// Writes /mesh with the run-wide vertices and the faces of `state`.
+  /// Writes each surface's /mesh with its run-wide vertices and the faces of `state`.
+  void write_final_mesh(const SearchState& state);
   void write_final_mesh(const pd::Decomposition& state);
-  /// Run-wide ids of a state's vertices.
-  std::vector<int> global_ids(const pd::Decomposition& state);
+  /// Run-wide ids of a state's vertices on surface `surface`.
+  std::vector<int> global_ids(const pd::Decomposition& state, int surface = 0);
 
  private:
+  struct SurfaceIds {
+    Index n_input = 0;
+    std::vector<Eigen::Vector3d> vertices;
+    std::unordered_map<std::string, int> id_of_position;
+  };
   TrajectoryLog& log_;
-  Index n_input_;
-  std::vector<Eigen::Vector3d> vertices_;
-  std::unordered_map<std::string, int> id_of_position_;
+  std::vector<SurfaceIds> surfaces_;
 };
 
 /// The log's view of a decomposition: cycles/pants/faces in run-wide ids.

@@ -8,14 +8,14 @@ namespace {
 
 // The lowest cost reachable from `state` within `depth` more moves
 // (including the state itself). Every evaluation is reported.
-double min_reachable(SearchDriver& d, const std::shared_ptr<const pd::Decomposition>& state,
-                     int depth, int from_step) {
+double min_reachable(SearchDriver& d, const std::shared_ptr<const SearchState>& state, int depth,
+                     int from_step) {
   double best = state->total_cost;
   if (depth == 0 || d.out_of_time()) return best;
   std::vector<Candidate> cands = d.evaluate(state, from_step);
   for (Candidate& c : cands) {
-    if (c.outcome == "rejected") c.outcome = "lookahead";
-    if (c.ok && c.outcome != "visited")
+    if (c.outcome == Outcome::Rejected) c.outcome = Outcome::Lookahead;
+    if (c.ok && c.outcome != Outcome::Visited)
       best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
   }
   d.report(cands);
@@ -24,8 +24,7 @@ double min_reachable(SearchDriver& d, const std::shared_ptr<const pd::Decomposit
 
 }  // namespace
 
-SearchResult LookaheadSearch::run(const pd::Decomposition& initial,
-                                  const criteria::Criterion& criterion,
+SearchResult LookaheadSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                                   const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
   SearchResult r;
@@ -35,7 +34,7 @@ SearchResult LookaheadSearch::run(const pd::Decomposition& initial,
         double best_seq = std::numeric_limits<double>::infinity();
         Candidate* first = nullptr;
         for (Candidate& c : cands) {
-          if (!c.ok || c.outcome == "visited") continue;
+          if (!c.ok || c.outcome == Outcome::Visited) continue;
           const double v = min_reachable(d, c.state, options.lookahead_depth - 1, cur);
           if (v < best_seq) {  // ties: the earlier first move
             best_seq = v;

@@ -1,8 +1,11 @@
-// Search over isotopy classes of pants decompositions (paper §3.2): the
-// SearchStrategy plugin interface, its options and result, the observer that
-// receives every evaluated candidate and accepted state (for the trajectory
-// log), and the registry of built-in strategies (greedy, lookahead, beam,
-// exhaustive, none).
+// Search over isotopy classes of pants decompositions (paper §3.2, and §4.2
+// for several surfaces at once): the SearchState a search moves through (one
+// decomposition per surface), the SearchStrategy plugin interface, its
+// options and result, the observer that receives every evaluated candidate
+// and accepted state (for the trajectory log), and the registry of built-in
+// strategies (greedy, lookahead, beam, exhaustive, none). Strategies never
+// learn how many surfaces a state holds: a move is applied to every surface
+// and the state's cost is the weighted sum of theirs.
 #pragma once
 
 #include <functional>
@@ -13,6 +16,7 @@
 #include "framework/core/criterion.h"
 #include "framework/pd/decomposition.h"
 #include "framework/pd/moves.h"
+#include "search/vocabulary.h"
 
 namespace tailor::search {
 
@@ -24,21 +28,42 @@ struct SearchOptions {
   int beam_depth = 20;      // beam: depth limit, >= 1
   int max_states = 200;     // exhaustive: states evaluated at most, >= 1
   pd::KernelKind kernel = pd::KernelKind::Fast;
+  /// Weight of each surface's cost in a joint state's total (§4.2); empty =
+  /// 1 for every surface. Otherwise one positive weight per surface.
+  std::vector<double> surface_weights;
   /// One line per step for long runs; may be empty.
   std::function<void(const std::string&)> progress;
   bool is_valid(std::string* why) const;
 };
+
+/// What a search moves through: one decomposition per surface, with
+/// isomorphic PD-graphs (cycle c, pants p and slot (c, side) correspond), so
+/// the same move applies to every surface. A single-surface search holds one.
+struct SearchState {
+  std::vector<std::shared_ptr<const pd::Decomposition>> surfaces;
+  double total_cost = 0;  // sum over surfaces of weight * that surface's total cost
+
+  int n_surfaces() const { return static_cast<int>(surfaces.size()); }
+  const pd::Decomposition& surface(int k) const { return *surfaces[k]; }
+  std::vector<double> surface_costs() const;
+};
+
+/// A state of the given decompositions (copied), with total cost under `weights`
+/// (empty = all 1). \throw InvalidInput when the decompositions are not
+/// consistent (different cycle counts or pants slots) or weights are bad.
+SearchState make_state(std::vector<pd::Decomposition> surfaces,
+                       const std::vector<double>& weights = {});
 
 /// A move evaluated from an accepted state.
 struct Candidate {
   int from_step = 0;  // index of the accepted state it was evaluated from
   pd::MoveSpec move;
   bool ok = false;
-  std::string failure;
-  double cost = 0;  // total cost of the resulting decomposition (when ok)
-  double seconds = 0;
-  std::string outcome;  // "accepted", "rejected", "visited" or "failed"
-  std::shared_ptr<const pd::Decomposition> state;
+  std::string failure;  // why it failed (which surface, what went wrong)
+  double cost = 0;      // total cost of the resulting state (when ok)
+  double seconds = 0;   // evaluation time, summed over surfaces
+  Outcome outcome = Outcome::Rejected;
+  std::shared_ptr<const SearchState> state;
 };
 
 /// A state the search accepted (kept): the initial one is step 0.
@@ -47,7 +72,7 @@ struct SearchStep {
   int parent = -1;
   bool is_initial = true;
   pd::MoveSpec move;
-  std::shared_ptr<const pd::Decomposition> state;
+  std::shared_ptr<const SearchState> state;
   double seconds = 0;  // time spent producing it
   double elapsed = 0;  // since the search started
 };
@@ -60,12 +85,14 @@ class SearchObserver {
 };
 
 struct SearchResult {
-  pd::Decomposition best;
+  SearchState best;
   int best_step = 0;
   int accepted_steps = 0;  // states accepted after the initial one
   int evaluated = 0;       // candidates evaluated
-  std::string status;      // "converged", "max_steps", "time_limit", "max_states", "exhausted"
+  SearchStatus status = SearchStatus::None;
   double seconds = 0;
+  /// The best state's decomposition of surface k.
+  const pd::Decomposition& best_surface(int k = 0) const { return best.surface(k); }
 };
 
 class SearchStrategy {
@@ -75,8 +102,14 @@ class SearchStrategy {
   SearchStrategy& operator=(const SearchStrategy&) = delete;
   virtual ~SearchStrategy() = default;
   virtual std::string name() const = 0;
-  virtual SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  /// Searches from `initial` (one or more surfaces).
+  virtual SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                            const SearchOptions& options, SearchObserver* observer) const = 0;
+  /// Single-surface convenience: searches from one decomposition.
+  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+                   const SearchOptions& options, SearchObserver* observer) const {
+    return run(make_state({initial}, options.surface_weights), criterion, options, observer);
+  }
 };
 
 /// \throw InvalidInput for unknown names.

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <functional>
-#include <string>
 
 #include "search/search.h"
 #include "search/search_driver.h"
@@ -18,25 +17,27 @@ const Candidate* best_candidate(const std::vector<Candidate>& cands, bool includ
 /// Picks the candidate to accept from state `cur`, or null to stop.
 using Chooser = std::function<Candidate*(std::vector<Candidate>& cands, int cur)>;
 /// The chain shared by greedy, lookahead and beam's tail: from step `cur`,
-/// expand, let `choose` pick, accept, until it declines ("converged"), the
-/// step budget runs out ("max_steps") or the time limit ("time_limit").
+/// expand, let `choose` pick, accept, until it declines (SearchStatus::Converged), the
+/// step budget runs out (SearchStatus::MaxSteps) or the time limit (SearchStatus::TimeLimit).
 /// Returns the last accepted step and sets `status`.
 /// Greedy's choice: the cheapest candidate if it lowers the cost.
 Chooser greedy_choice(const SearchDriver& d);
 
-int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, std::string& status);
+int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose, SearchStatus& status);
 
 class NoSearch final : public SearchStrategy {
  public:
   std::string name() const override { return "none"; }
-  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  using SearchStrategy::run;
+  SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
 };
 
 class GreedySearch final : public SearchStrategy {
  public:
   std::string name() const override { return "greedy"; }
-  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  using SearchStrategy::run;
+  SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
 };
 
@@ -45,7 +46,8 @@ class GreedySearch final : public SearchStrategy {
 class LookaheadSearch final : public SearchStrategy {
  public:
   std::string name() const override { return "lookahead"; }
-  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  using SearchStrategy::run;
+  SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
 };
 
@@ -55,7 +57,8 @@ class LookaheadSearch final : public SearchStrategy {
 class BeamSearch final : public SearchStrategy {
  public:
   std::string name() const override { return "beam"; }
-  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  using SearchStrategy::run;
+  SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
 };
 
@@ -65,7 +68,8 @@ class BeamSearch final : public SearchStrategy {
 class ExhaustiveSearch final : public SearchStrategy {
  public:
   std::string name() const override { return "exhaustive"; }
-  SearchResult run(const pd::Decomposition& initial, const criteria::Criterion& criterion,
+  using SearchStrategy::run;
+  SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
 };
 

@@ -245,10 +245,8 @@ struct CandidateRow {
   std::int32_t alternative;
   double cost;
   double seconds;
-  std::int8_t outcome;  // enum: accepted 0, rejected 1, failed 2, visited 3
+  std::int8_t outcome;  // enum: the numeric values of search::Outcome
 };
-
-constexpr std::array<const char*, 4> kOutcomes = {"accepted", "rejected", "failed", "visited"};
 
 Hid move_enum(hid_t base) {
   Hid type = own(H5Tenum_create(base), H5Tclose, "cannot make the move enum");
@@ -261,9 +259,10 @@ Hid move_enum(hid_t base) {
 
 Hid outcome_enum(hid_t base) {
   Hid type = own(H5Tenum_create(base), H5Tclose, "cannot make the outcome enum");
-  for (std::size_t i = 0; i < kOutcomes.size(); ++i) {
-    const std::int8_t code = static_cast<std::int8_t>(i);
-    ok(H5Tenum_insert(type, kOutcomes[i], &code), "cannot make the outcome enum");
+  for (Outcome o : kAllOutcomes) {
+    const std::int8_t code = static_cast<std::int8_t>(o);
+    const std::string name(to_string(o));
+    ok(H5Tenum_insert(type, name.c_str(), &code), "cannot make the outcome enum");
   }
   return type;
 }
@@ -437,6 +436,21 @@ int count_steps(hid_t file) {
   return n;
 }
 
+// The group holding one surface's mesh and steps: the root of a
+// single-surface log, /surfaces/NNN of a joint one.
+Hid open_surface(hid_t file, int surface, int* n_surfaces) {
+  const bool joint = has_link(file, "surfaces");
+  const int n = joint ? (has_attr(file, "n_surfaces") ? read_attr_i32(file, "n_surfaces") : 0) : 1;
+  if (n_surfaces) *n_surfaces = n;
+  if (surface < 0 || surface >= n)
+    throw Failure(n == 1
+                      ? fmt::format("no surface {} (the log has one surface)", surface)
+                      : fmt::format("no surface {} (the log has surfaces 0..{})", surface, n - 1));
+  const std::string name = joint ? fmt::format("surfaces/{:03d}", surface) : std::string(".");
+  return own(H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose,
+             fmt::format("cannot open /{}", name));
+}
+
 // Runs a reader body, turning every failure into ReadError("<path>: ...").
 template <typename F>
 auto reading(const std::string& path, F&& body) {
@@ -452,22 +466,135 @@ auto reading(const std::string& path, F&& body) {
 
 // ---- Writer ----
 
+namespace {
+
+// Where one surface's mesh and per-step datasets live: the file's root for a
+// single-surface log, /surfaces/NNN for a joint one.
+struct SurfaceGroup {
+  Hid group;  // /surfaces/NNN (unset for a single-surface log: the file is the root)
+  Hid mesh;
+  Hid steps;
+  std::string prefix;  // "" or "/surfaces/NNN"
+  // The last step's faces as stored, and the step that holds the dataset.
+  std::vector<std::array<int, 3>> last_faces;
+  int last_faces_step = -1;
+};
+
+void write_surface_attrs(hid_t loc, const RunInfo& info) {
+  attr_string(loc, "input_path", info.input_path);
+  attr_string(loc, "input_sha256", info.input_sha256);
+  attr_i64(loc, "input_vertices", info.input_vertices);
+  attr_i64(loc, "input_faces", info.input_faces);
+  attr_i32(loc, "genus", info.genus);
+  attr_i32(loc, "boundaries", info.boundaries);
+}
+
+// Checks one surface's part of a step record.
+void check_surface_step(const StepRecord& step) {
+  const std::size_t k = step.cycles.size();
+  if (step.cycle_costs.size() != k)
+    throw Failure(fmt::format("step {}: {} cycles but {} cycle costs", step.index, k,
+                              step.cycle_costs.size()));
+  for (std::size_t p = 0; p < step.pants.size(); ++p)
+    for (const SlotRecord& s : step.pants[p]) {
+      const bool is_cycle = s.cycle >= 0, is_boundary = s.boundary >= 0;
+      if (is_cycle == is_boundary || s.cycle >= static_cast<int>(k) || s.cycle < -1 ||
+          s.boundary < -1)
+        throw Failure(
+            fmt::format("step {}: pants {} has a slot (cycle {}, side {}, boundary {}) that is "
+                        "neither a cycle side nor a boundary",
+                        step.index, p, s.cycle, s.side, s.boundary));
+    }
+  for (std::size_t f = 0; f < step.faces.size(); ++f)
+    for (int v : step.faces[f])
+      if (v < 0) throw Failure(fmt::format("step {}: face {} has vertex {}", step.index, f, v));
+}
+
+// Writes one surface's datasets of a step into `g` (its /steps/NNNNNN group).
+void write_surface_step(hid_t file, SurfaceGroup& s, hid_t g, const StepRecord& step) {
+  std::vector<std::int32_t> vertices;
+  std::vector<std::int64_t> offsets = {0};
+  for (const auto& cycle : step.cycles) {
+    vertices.insert(vertices.end(), cycle.begin(), cycle.end());
+    offsets.push_back(static_cast<std::int64_t>(vertices.size()));
+  }
+  std::vector<std::int32_t> slots;
+  slots.reserve(step.pants.size() * 9);
+  for (const auto& p : step.pants)
+    for (const SlotRecord& r : p) slots.insert(slots.end(), {r.cycle, r.side, r.boundary});
+  write_dataset(g, "cycle_vertices", H5T_STD_I32LE, H5T_NATIVE_INT32, {vertices.size()},
+                vertices.data());
+  write_dataset(g, "cycle_offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, {offsets.size()},
+                offsets.data());
+  write_dataset(g, "cycle_costs", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {step.cycles.size()},
+                step.cycle_costs.data());
+  write_dataset(g, "pants_slots", H5T_STD_I32LE, H5T_NATIVE_INT32, {step.pants.size(), 3, 3},
+                slots.data());
+  const bool new_faces =
+      !step.faces.empty() && (s.last_faces_step < 0 || step.faces != s.last_faces);
+  if (new_faces) {
+    std::vector<std::int32_t> tri;
+    tri.reserve(step.faces.size() * 3);
+    for (const auto& f : step.faces) tri.insert(tri.end(), f.begin(), f.end());
+    write_dataset(g, "faces", H5T_STD_I32LE, H5T_NATIVE_INT32, {step.faces.size(), 3}, tri.data());
+    s.last_faces = step.faces;
+    s.last_faces_step = step.index;
+  } else if (!step.faces.empty()) {
+    const std::string target = s.prefix + "/steps/" + step_name(s.last_faces_step) + "/faces";
+    ok(H5Lcreate_hard(file, target.c_str(), g, "faces", H5P_DEFAULT, H5P_DEFAULT),
+       fmt::format("cannot link {}", target));
+  }
+  attr_f64(g, "total_cost", step.total_cost);
+}
+
+// The attributes of a step that describe the move (shared by all surfaces).
+void write_move_attrs(hid_t g, const StepRecord& step) {
+  attr_f64(g, "total_cost", step.total_cost);
+  attr_string(g, "move", std::string(to_string(step.move)));
+  attr_i32(g, "moved_cycle", step.moved_cycle);
+  attr_i32(g, "alternative", step.alternative);
+  attr_i32(g, "parent", step.parent);
+  attr_f64(g, "seconds", step.seconds);
+  attr_f64(g, "elapsed", step.elapsed);
+}
+
+Hid new_group(hid_t loc, const std::string& name) {
+  return own(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+             fmt::format("cannot create group '{}'", name));
+}
+
+// A chunked, deflated, growable dataset of `cols` float64 per row.
+Hid growable_rows(hid_t loc, const std::string& name, hid_t file_type, int rank, hsize_t cols) {
+  const hsize_t dims[2] = {0, cols}, maxdims[2] = {H5S_UNLIMITED, cols},
+                chunk[2] = {kCandidateChunkRows, std::max<hsize_t>(cols, 1)};
+  Hid space = own(H5Screate_simple(rank, dims, maxdims), H5Sclose, "cannot make a dataspace");
+  Hid dcpl = own(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot make dataset properties");
+  ok(H5Pset_chunk(dcpl, rank, chunk), "cannot set chunking");
+  if (deflate_available()) {
+    ok(H5Pset_shuffle(dcpl), "cannot set the shuffle filter");
+    ok(H5Pset_deflate(dcpl, 4), "cannot set the deflate filter");
+  }
+  return own(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+             H5Dclose, fmt::format("cannot create /{}", name));
+}
+
+}  // namespace
+
 struct TrajectoryLog::Impl {
   // Declared first so it is closed last.
   Hid file;
-  Hid mesh;
-  Hid steps;
+  std::vector<SurfaceGroup> surfaces;
+  Hid shared_steps;  // /steps (a joint log's shared step attributes)
   Hid candidates;
+  Hid candidate_costs;  // /candidate_surface_costs (joint logs only)
   Hid candidate_mem_type;
   std::string path;
   int n_steps = 0;
   long long n_candidates = 0;
-  // The last step's faces as stored, and the step that holds the dataset.
-  std::vector<std::array<int, 3>> last_faces;
-  int last_faces_step = -1;
   bool finished = false;
   std::mutex mutex;
 
+  bool joint() const { return surfaces.size() > 1; }
   void flush() { ok(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush"); }
 
   // Runs a writer body, turning failures into std::runtime_error("<path>: <op>: ...").
@@ -484,48 +611,55 @@ struct TrajectoryLog::Impl {
 };
 
 TrajectoryLog::TrajectoryLog(const std::string& path, const RunInfo& info)
+    : TrajectoryLog(path, std::vector<RunInfo>{info}) {}
+
+TrajectoryLog::TrajectoryLog(const std::string& path, const std::vector<RunInfo>& surfaces)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
   m.writing("cannot create the trajectory log", [&] {
+    if (surfaces.empty()) throw Failure("a log needs at least one surface");
     Hid fapl = unlocked_access();
     m.file = own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
                  "cannot create the HDF5 file");
+    const RunInfo& first = surfaces.front();
     attr_string(m.file, "schema", kSchema);
     attr_i32(m.file, "schema_version", kSchemaVersion);
-    attr_string(m.file, "input_path", info.input_path);
-    attr_string(m.file, "input_sha256", info.input_sha256);
-    attr_i64(m.file, "input_vertices", info.input_vertices);
-    attr_i64(m.file, "input_faces", info.input_faces);
-    attr_i32(m.file, "genus", info.genus);
-    attr_i32(m.file, "boundaries", info.boundaries);
-    attr_string(m.file, "config", info.config_json);
+    attr_i32(m.file, "n_surfaces", static_cast<int>(surfaces.size()));
+    if (surfaces.size() == 1) write_surface_attrs(m.file, first);
+    attr_string(m.file, "config", first.config_json);
     attr_string(m.file, "tailor_version",
-                info.tailor_version.empty() ? kBuiltVersion : info.tailor_version);
+                first.tailor_version.empty() ? kBuiltVersion : first.tailor_version);
     unsigned major = 0, minor = 0, release = 0;
     H5get_libversion(&major, &minor, &release);
     attr_string(m.file, "hdf5_version", fmt::format("{}.{}.{}", major, minor, release));
     attr_string(m.file, "created", iso_time_now());
     attr_string(m.file, "status", "running");
 
-    m.mesh = own(H5Gcreate2(m.file, "mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                 "cannot create /mesh");
-    m.steps = own(H5Gcreate2(m.file, "steps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                  "cannot create /steps");
+    m.surfaces.resize(surfaces.size());
+    if (surfaces.size() == 1) {
+      SurfaceGroup& s = m.surfaces[0];
+      s.mesh = new_group(m.file, "mesh");
+      s.steps = new_group(m.file, "steps");
+    } else {
+      Hid all = new_group(m.file, "surfaces");
+      for (std::size_t k = 0; k < surfaces.size(); ++k) {
+        SurfaceGroup& s = m.surfaces[k];
+        const std::string name = fmt::format("{:03d}", k);
+        s.prefix = "/surfaces/" + name;
+        s.group = new_group(all, name);
+        write_surface_attrs(s.group, surfaces[k]);
+        s.mesh = new_group(s.group, "mesh");
+        s.steps = new_group(s.group, "steps");
+      }
+      m.shared_steps = new_group(m.file, "steps");
+      m.candidate_costs = growable_rows(m.file, "candidate_surface_costs", H5T_IEEE_F64LE, 2,
+                                        static_cast<hsize_t>(surfaces.size()));
+    }
 
     Hid file_type = candidate_type(true);
     m.candidate_mem_type = candidate_type(false);
-    const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {kCandidateChunkRows};
-    Hid space = own(H5Screate_simple(1, dims, maxdims), H5Sclose, "cannot make a dataspace");
-    Hid dcpl = own(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot make dataset properties");
-    ok(H5Pset_chunk(dcpl, 1, chunk), "cannot set chunking");
-    if (deflate_available()) {
-      ok(H5Pset_shuffle(dcpl), "cannot set the shuffle filter");
-      ok(H5Pset_deflate(dcpl, 4), "cannot set the deflate filter");
-    }
-    m.candidates =
-        own(H5Dcreate2(m.file, "candidates", file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
-            H5Dclose, "cannot create /candidates");
+    m.candidates = growable_rows(m.file, "candidates", file_type, 1, 1);
     m.flush();
   });
 }
@@ -548,11 +682,20 @@ TrajectoryLog::~TrajectoryLog() {
 const std::string& TrajectoryLog::path() const { return impl_->path; }
 int TrajectoryLog::steps_written() const { return impl_->n_steps; }
 long long TrajectoryLog::candidates_written() const { return impl_->n_candidates; }
+int TrajectoryLog::n_surfaces() const { return static_cast<int>(impl_->surfaces.size()); }
 
 void TrajectoryLog::write_mesh(const std::vector<Eigen::Vector3d>& positions,
                                const std::vector<std::array<int, 3>>& faces) {
+  write_mesh(0, positions, faces);
+}
+
+void TrajectoryLog::write_mesh(int surface, const std::vector<Eigen::Vector3d>& positions,
+                               const std::vector<std::array<int, 3>>& faces) {
   Impl& m = *impl_;
   m.writing("cannot write the mesh", [&] {
+    if (surface < 0 || surface >= static_cast<int>(m.surfaces.size()))
+      throw Failure(fmt::format("no surface {} (the log has {})", surface, m.surfaces.size()));
+    SurfaceGroup& s = m.surfaces[surface];
     const long long n = static_cast<long long>(positions.size());
     std::vector<double> xyz;
     xyz.reserve(positions.size() * 3);
@@ -565,85 +708,53 @@ void TrajectoryLog::write_mesh(const std::vector<Eigen::Vector3d>& positions,
           throw Failure(fmt::format("face {} references vertex {} of {}", f, v, n));
         tri.push_back(v);
       }
-    write_rows3(m.mesh, "vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, positions.size(),
+    write_rows3(s.mesh, "vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, positions.size(),
                 xyz.data());
-    write_rows3(m.mesh, "faces", H5T_STD_I32LE, H5T_NATIVE_INT32, faces.size(), tri.data());
-    attr_i32(m.mesh, "steps_written", m.n_steps);
+    write_rows3(s.mesh, "faces", H5T_STD_I32LE, H5T_NATIVE_INT32, faces.size(), tri.data());
+    attr_i32(s.mesh, "steps_written", m.n_steps);
     m.flush();
   });
 }
 
 void TrajectoryLog::append_step(const StepRecord& step) {
+  append_step(step, std::vector<StepRecord>{});
+}
+
+void TrajectoryLog::append_step(const StepRecord& move, const std::vector<StepRecord>& surfaces) {
   Impl& m = *impl_;
   m.writing("cannot append a step", [&] {
-    if (step.index != m.n_steps)
-      throw Failure(fmt::format("step index {} out of order (expected {})", step.index, m.n_steps));
-    const std::size_t k = step.cycles.size();
-    if (step.cycle_costs.size() != k)
-      throw Failure(fmt::format("step {}: {} cycles but {} cycle costs", step.index, k,
-                                step.cycle_costs.size()));
-    if (step.move != "init" && step.move != "A" && step.move != "S")
-      throw Failure(fmt::format("step {}: move '{}' is not init, A or S", step.index, step.move));
-    std::vector<std::int32_t> vertices;
-    std::vector<std::int64_t> offsets = {0};
-    for (const auto& cycle : step.cycles) {
-      vertices.insert(vertices.end(), cycle.begin(), cycle.end());
-      offsets.push_back(static_cast<std::int64_t>(vertices.size()));
-    }
-    std::vector<std::int32_t> slots;
-    slots.reserve(step.pants.size() * 9);
-    for (std::size_t p = 0; p < step.pants.size(); ++p)
-      for (const SlotRecord& s : step.pants[p]) {
-        const bool is_cycle = s.cycle >= 0, is_boundary = s.boundary >= 0;
-        if (is_cycle == is_boundary || s.cycle >= static_cast<int>(k) || s.cycle < -1 ||
-            s.boundary < -1)
-          throw Failure(
-              fmt::format("step {}: pants {} has a slot (cycle {}, side {}, boundary {}) that is "
-                          "neither a cycle side nor a boundary",
-                          step.index, p, s.cycle, s.side, s.boundary));
-        slots.insert(slots.end(), {s.cycle, s.side, s.boundary});
+    if (move.index != m.n_steps)
+      throw Failure(fmt::format("step index {} out of order (expected {})", move.index, m.n_steps));
+    const std::string name = step_name(move.index);
+    if (!m.joint()) {
+      if (!surfaces.empty()) throw Failure("a single-surface log takes one record per step");
+      check_surface_step(move);
+      Hid g = new_group(m.surfaces[0].steps, name);
+      write_surface_step(m.file, m.surfaces[0], g, move);
+      write_move_attrs(g, move);
+    } else {
+      if (surfaces.size() != m.surfaces.size())
+        throw Failure(fmt::format("step {}: {} surface records for {} surfaces", move.index,
+                                  surfaces.size(), m.surfaces.size()));
+      std::vector<double> costs;
+      for (std::size_t k = 0; k < surfaces.size(); ++k) {
+        StepRecord r = surfaces[k];
+        r.index = move.index;
+        check_surface_step(r);
+        if (k > 0 && (r.cycles.size() != surfaces[0].cycles.size() ||
+                      r.pants.size() != surfaces[0].pants.size()))
+          throw Failure(fmt::format("step {}: surface {} has another number of cycles or pants",
+                                    move.index, k));
+        Hid g = new_group(m.surfaces[k].steps, name);
+        write_surface_step(m.file, m.surfaces[k], g, r);
+        costs.push_back(r.total_cost);
       }
-    for (std::size_t f = 0; f < step.faces.size(); ++f)
-      for (int v : step.faces[f])
-        if (v < 0) throw Failure(fmt::format("step {}: face {} has vertex {}", step.index, f, v));
-
-    const std::string name = step_name(step.index);
-    Hid g = own(H5Gcreate2(m.steps, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                fmt::format("cannot create /steps/{}", name));
-    write_dataset(g, "cycle_vertices", H5T_STD_I32LE, H5T_NATIVE_INT32, {vertices.size()},
-                  vertices.data());
-    write_dataset(g, "cycle_offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, {offsets.size()},
-                  offsets.data());
-    write_dataset(g, "cycle_costs", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {k},
-                  step.cycle_costs.data());
-    write_dataset(g, "pants_slots", H5T_STD_I32LE, H5T_NATIVE_INT32, {step.pants.size(), 3, 3},
-                  slots.data());
-    const bool new_faces =
-        !step.faces.empty() && (m.last_faces_step < 0 || step.faces != m.last_faces);
-    if (new_faces) {
-      std::vector<std::int32_t> tri;
-      tri.reserve(step.faces.size() * 3);
-      for (const auto& f : step.faces) tri.insert(tri.end(), f.begin(), f.end());
-      write_dataset(g, "faces", H5T_STD_I32LE, H5T_NATIVE_INT32, {step.faces.size(), 3},
-                    tri.data());
-    } else if (!step.faces.empty()) {
-      const std::string target = "/steps/" + step_name(m.last_faces_step) + "/faces";
-      ok(H5Lcreate_hard(m.file, target.c_str(), g, "faces", H5P_DEFAULT, H5P_DEFAULT),
-         fmt::format("cannot link {}", target));
+      Hid g = new_group(m.shared_steps, name);
+      write_dataset(g, "surface_costs", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {costs.size()},
+                    costs.data());
+      write_move_attrs(g, move);
     }
-    attr_f64(g, "total_cost", step.total_cost);
-    attr_string(g, "move", step.move);
-    attr_i32(g, "moved_cycle", step.moved_cycle);
-    attr_i32(g, "alternative", step.alternative);
-    attr_i32(g, "parent", step.parent);
-    attr_f64(g, "seconds", step.seconds);
-    attr_f64(g, "elapsed", step.elapsed);
-    g.reset();
     m.flush();
-    if (new_faces) {
-      m.last_faces = step.faces;
-      m.last_faces_step = step.index;
-    }
     ++m.n_steps;
   });
 }
@@ -653,45 +764,54 @@ void TrajectoryLog::append_candidates(const std::vector<CandidateRecord>& rows) 
   if (rows.empty()) return;
   m.writing("cannot append candidates", [&] {
     std::vector<CandidateRow> buf;
+    std::vector<double> costs;
     buf.reserve(rows.size());
+    const std::size_t n_surfaces = m.surfaces.size();
     for (const CandidateRecord& r : rows) {
-      if (r.move != 'A' && r.move != 'S')
-        throw Failure(fmt::format("candidate move '{}' is not A or S", r.move));
-      const auto it = std::find(kOutcomes.begin(), kOutcomes.end(), r.outcome);
-      if (it == kOutcomes.end())
-        throw Failure(
-            fmt::format("candidate outcome '{}' is not accepted, rejected, failed or "
-                        "visited",
-                        r.outcome));
+      if (r.move != StepKind::A && r.move != StepKind::S)
+        throw Failure("a candidate's move must be A or S");
+      if (!parse_outcome(to_string(r.outcome)))
+        throw Failure(fmt::format("candidate outcome code {} is unknown", int(r.outcome)));
+      if (m.joint()) {
+        if (r.surface_costs.size() != n_surfaces)
+          throw Failure(fmt::format("a candidate has {} surface costs for {} surfaces",
+                                    r.surface_costs.size(), n_surfaces));
+        costs.insert(costs.end(), r.surface_costs.begin(), r.surface_costs.end());
+      }
       buf.push_back({.step = r.step,
                      .cycle = r.cycle,
-                     .move = static_cast<std::int8_t>(r.move),
+                     .move = static_cast<std::int8_t>(r.move == StepKind::A ? 'A' : 'S'),
                      .alternative = r.alternative,
                      .cost = r.cost,
                      .seconds = r.seconds,
-                     .outcome = static_cast<std::int8_t>(it - kOutcomes.begin())});
+                     .outcome = static_cast<std::int8_t>(r.outcome)});
     }
-    const hsize_t start[1] = {static_cast<hsize_t>(m.n_candidates)};
-    const hsize_t count[1] = {buf.size()};
-    const hsize_t total[1] = {start[0] + count[0]};
-    ok(H5Dset_extent(m.candidates, total), "cannot grow /candidates");
-    Hid fspace = own(H5Dget_space(m.candidates), H5Sclose, "cannot get the /candidates space");
-    ok(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr),
-       "cannot select rows");
-    Hid mspace = own(H5Screate_simple(1, count, nullptr), H5Sclose, "cannot make a dataspace");
-    ok(H5Dwrite(m.candidates, m.candidate_mem_type, mspace, fspace, H5P_DEFAULT, buf.data()),
-       "cannot write /candidates");
+    const hsize_t start[2] = {static_cast<hsize_t>(m.n_candidates), 0};
+    const hsize_t count[2] = {buf.size(), n_surfaces};
+    const hsize_t total[2] = {start[0] + count[0], n_surfaces};
+    auto append = [&](hid_t ds, int rank, hid_t mem_type, const void* data, const char* what) {
+      ok(H5Dset_extent(ds, total), fmt::format("cannot grow /{}", what));
+      Hid fspace = own(H5Dget_space(ds), H5Sclose, fmt::format("cannot get the /{} space", what));
+      ok(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr),
+         "cannot select rows");
+      Hid mspace = own(H5Screate_simple(rank, count, nullptr), H5Sclose, "cannot make a dataspace");
+      ok(H5Dwrite(ds, mem_type, mspace, fspace, H5P_DEFAULT, data),
+         fmt::format("cannot write /{}", what));
+    };
+    append(m.candidates, 1, m.candidate_mem_type, buf.data(), "candidates");
+    if (m.joint())
+      append(m.candidate_costs, 2, H5T_NATIVE_DOUBLE, costs.data(), "candidate_surface_costs");
     m.flush();
     m.n_candidates = static_cast<long long>(total[0]);
   });
 }
 
-void TrajectoryLog::finish(int final_step, double final_cost, const std::string& status) {
+void TrajectoryLog::finish(int final_step, double final_cost, SearchStatus status) {
   Impl& m = *impl_;
   m.writing("cannot finish the trajectory log", [&] {
     attr_i32(m.file, "final_step", final_step);
     attr_f64(m.file, "final_cost", final_cost);
-    attr_string(m.file, "status", status);
+    attr_string(m.file, "status", std::string(to_string(status)));
     attr_string(m.file, "finished", iso_time_now());
     m.flush();
     m.finished = true;
@@ -700,17 +820,18 @@ void TrajectoryLog::finish(int final_step, double final_cost, const std::string&
 
 // ---- Reader ----
 
-TrajectoryContents read_trajectory_mesh(const std::string& path) {
+TrajectoryContents read_trajectory_mesh(const std::string& path, int surface) {
   return reading(path, [&] {
     Hid file = open_log(path);
     TrajectoryContents c;
-    if (!has_link(file, "mesh")) throw Failure("no /mesh group");
-    if (!has_link(file, "mesh/vertices"))
+    Hid base = open_surface(file, surface, &c.n_surfaces);
+    if (!has_link(base, "mesh")) throw Failure("no /mesh group");
+    if (!has_link(base, "mesh/vertices"))
       throw Failure("no /mesh/vertices (the run wrote no mesh)");
     const auto xyz =
-        read_dataset<double>(file, "mesh/vertices", H5T_NATIVE_DOUBLE, H5T_FLOAT, {3}, nullptr);
+        read_dataset<double>(base, "mesh/vertices", H5T_NATIVE_DOUBLE, H5T_FLOAT, {3}, nullptr);
     const auto tri =
-        read_dataset<std::int32_t>(file, "mesh/faces", H5T_NATIVE_INT32, H5T_INTEGER, {3}, nullptr);
+        read_dataset<std::int32_t>(base, "mesh/faces", H5T_NATIVE_INT32, H5T_INTEGER, {3}, nullptr);
     c.positions.resize(xyz.size() / 3);
     for (std::size_t i = 0; i < c.positions.size(); ++i)
       c.positions[i] = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
@@ -725,10 +846,10 @@ TrajectoryContents read_trajectory_mesh(const std::string& path) {
       }
     c.n_steps = count_steps(file);
     c.config_json = read_attr_string(file, "config");
-    c.genus = read_attr_i32(file, "genus");
-    c.boundaries = read_attr_i32(file, "boundaries");
-    c.input_path = read_attr_string(file, "input_path");
-    c.input_sha256 = read_attr_string(file, "input_sha256");
+    c.genus = read_attr_i32(base, "genus");
+    c.boundaries = read_attr_i32(base, "boundaries");
+    c.input_path = read_attr_string(base, "input_path");
+    c.input_sha256 = read_attr_string(base, "input_sha256");
     c.status = has_attr(file, "status") ? read_attr_string(file, "status") : "";
     if (has_link(file, "candidates")) {
       Hid ds = own(H5Dopen2(file, "candidates", H5P_DEFAULT), H5Dclose, "cannot open /candidates");
@@ -739,16 +860,23 @@ TrajectoryContents read_trajectory_mesh(const std::string& path) {
   });
 }
 
-LoggedStep read_trajectory_step(const std::string& path, int step) {
+LoggedStep read_trajectory_step(const std::string& path, int step, int surface) {
   return reading(path, [&] {
     Hid file = open_log(path);
     const int n = count_steps(file);
     if (step < 0 || step >= n)
       throw Failure(n == 0 ? fmt::format("no step {} (the log has no steps)", step)
                            : fmt::format("no step {} (the log has steps 0..{})", step, n - 1));
-    const std::string where = "/steps/" + step_name(step);
+    int n_surfaces = 1;
+    Hid base = open_surface(file, surface, &n_surfaces);
+    const std::string where = (n_surfaces > 1 ? fmt::format("/surfaces/{:03d}", surface) : "") +
+                              "/steps/" + step_name(step);
     Hid g = own(H5Gopen2(file, where.c_str(), H5P_DEFAULT), H5Gclose,
                 fmt::format("cannot open {}", where));
+    // The move's attributes: the step group itself, or the shared /steps/NNNNNN.
+    const std::string shared_where = "/steps/" + step_name(step);
+    Hid shared = own(H5Gopen2(file, shared_where.c_str(), H5P_DEFAULT), H5Gclose,
+                     fmt::format("cannot open {}", shared_where));
     try {
       LoggedStep s;
       const auto vertices = read_dataset<std::int32_t>(g, "cycle_vertices", H5T_NATIVE_INT32,
@@ -766,8 +894,8 @@ LoggedStep read_trajectory_step(const std::string& path, int step) {
       if (offsets.front() != 0 || offsets.back() != static_cast<std::int64_t>(vertices.size()))
         throw Failure("cycle_offsets do not span cycle_vertices");
       long long n_vertices = -1;
-      if (has_link(file, "mesh") && has_link(file, "mesh/vertices")) {
-        Hid ds = own(H5Dopen2(file, "mesh/vertices", H5P_DEFAULT), H5Dclose,
+      if (has_link(base, "mesh") && has_link(base, "mesh/vertices")) {
+        Hid ds = own(H5Dopen2(base, "mesh/vertices", H5P_DEFAULT), H5Dclose,
                      "cannot open /mesh/vertices");
         const auto dims = dims_of(ds, "mesh/vertices");
         if (!dims.empty()) n_vertices = static_cast<long long>(dims[0]);
@@ -806,12 +934,19 @@ LoggedStep read_trajectory_step(const std::string& path, int step) {
           }
       }
       s.total_cost = read_attr_f64(g, "total_cost");
-      s.move = read_attr_string(g, "move");
-      s.moved_cycle = read_attr_i32(g, "moved_cycle");
-      s.alternative = read_attr_i32(g, "alternative");
-      s.parent = read_attr_i32(g, "parent");
-      s.seconds = read_attr_f64(g, "seconds");
-      s.elapsed = read_attr_f64(g, "elapsed");
+      s.joint_total_cost = read_attr_f64(shared, "total_cost");
+      if (n_surfaces > 1)
+        s.surface_costs = read_dataset<double>(shared, "surface_costs", H5T_NATIVE_DOUBLE,
+                                               H5T_FLOAT, {}, nullptr);
+      const std::string move = read_attr_string(shared, "move");
+      const auto kind = parse_step_kind(move);
+      if (!kind) throw Failure(fmt::format("move '{}' is not init, A or S", move));
+      s.move = *kind;
+      s.moved_cycle = read_attr_i32(shared, "moved_cycle");
+      s.alternative = read_attr_i32(shared, "alternative");
+      s.parent = read_attr_i32(shared, "parent");
+      s.seconds = read_attr_f64(shared, "seconds");
+      s.elapsed = read_attr_f64(shared, "elapsed");
       return s;
     } catch (const Failure& e) {
       throw Failure(fmt::format("{}: {}", where, e.what()));
@@ -833,15 +968,29 @@ std::vector<CandidateRecord> read_trajectory_candidates(const std::string& path)
     std::vector<CandidateRecord> out;
     out.reserve(rows.size());
     for (const CandidateRow& r : rows) {
-      if (r.outcome < 0 || r.outcome >= static_cast<int>(kOutcomes.size()))
+      const Outcome outcome = static_cast<Outcome>(r.outcome);
+      if (to_string(outcome) == "unknown")
         throw Failure(fmt::format("/candidates: outcome code {} is unknown", r.outcome));
+      if (r.move != 'A' && r.move != 'S')
+        throw Failure(fmt::format("/candidates: move code {} is not A or S", r.move));
       out.push_back({.step = r.step,
                      .cycle = r.cycle,
-                     .move = static_cast<char>(r.move),
+                     .move = r.move == 'A' ? StepKind::A : StepKind::S,
                      .alternative = r.alternative,
                      .cost = r.cost,
                      .seconds = r.seconds,
-                     .outcome = kOutcomes[static_cast<std::size_t>(r.outcome)]});
+                     .outcome = outcome});
+    }
+    if (has_link(file, "candidate_surface_costs")) {
+      std::vector<hsize_t> cdims;
+      const auto costs = read_dataset<double>(file, "candidate_surface_costs", H5T_NATIVE_DOUBLE,
+                                              H5T_FLOAT, {0}, &cdims);
+      if (cdims[0] != out.size())
+        throw Failure(fmt::format("/candidate_surface_costs has {} rows for {} candidates",
+                                  cdims[0], out.size()));
+      for (std::size_t i = 0; i < out.size(); ++i)
+        out[i].surface_costs.assign(costs.begin() + i * cdims[1],
+                                    costs.begin() + (i + 1) * cdims[1]);
     }
     return out;
   });

@@ -1,6 +1,8 @@
 // The trajectory log of a decomposition search: an HDF5 file holding the final
 // mesh, every accepted state (cycles, costs, pants) and every evaluated
 // candidate, flushed after each step so that a killed run keeps its history.
+// A joint search of several surfaces (consistent decomposition) writes one
+// file with a group per surface and shared steps and candidates.
 // The schema is documented in docs/trajectory-log.md. This header is free of
 // HDF5 (the writer is a pimpl); the reader backs `tailor validate FILE.h5`.
 #pragma once
@@ -13,10 +15,11 @@
 #include <Eigen/Core>
 
 #include "search/sha256.h"
+#include "search/vocabulary.h"
 
 namespace tailor::search {
 
-/// What the log records about the run in its root attributes.
+/// What the log records about the run (per surface) and its configuration.
 struct RunInfo {
   std::string input_path;
   std::string input_sha256;  // hex, see sha256_of_file()
@@ -42,12 +45,12 @@ struct StepRecord {
   std::vector<std::vector<int>> cycles;  // vertex ids into the final /mesh/vertices
   std::vector<double> cycle_costs;       // one per cycle
   double total_cost = 0;
-  std::string move = "init";  // "init", "A" or "S"
-  int moved_cycle = -1;       // -1 for init
-  int alternative = -1;       // -1 if none
-  int parent = -1;            // step this one was produced from, -1 for init
-  double seconds = 0;         // time spent producing this step
-  double elapsed = 0;         // seconds since the run started
+  StepKind move = StepKind::Init;
+  int moved_cycle = -1;  // -1 for init
+  int alternative = -1;  // -1 if none
+  int parent = -1;       // step this one was produced from, -1 for init
+  double seconds = 0;    // time spent producing this step
+  double elapsed = 0;    // seconds since the run started
   std::vector<std::array<SlotRecord, 3>> pants;
   /// Optional: the faces of this step's mesh (ids into /mesh/vertices). When
   /// given they are stored as /steps/NNNNNN/faces, a hard link to the
@@ -58,13 +61,15 @@ struct StepRecord {
 
 /// One evaluated candidate move.
 struct CandidateRecord {
-  int step = 0;         // the step the candidate was evaluated from
-  int cycle = 0;        // the cycle moved
-  char move = 'A';      // 'A' or 'S'
-  int alternative = 0;  // which alternative of the move
-  double cost = 0;      // total cost of the resulting decomposition, NaN if it failed
-  double seconds = 0;   // evaluation time
-  std::string outcome;  // "accepted", "rejected", "failed" or "visited"
+  int step = 0;                 // the step the candidate was evaluated from
+  int cycle = 0;                // the cycle moved
+  StepKind move = StepKind::A;  // A or S
+  int alternative = 0;          // which alternative of the move
+  double cost = 0;              // total cost of the resulting decomposition, NaN if it failed
+  double seconds = 0;           // evaluation time
+  Outcome outcome = Outcome::Rejected;
+  /// Joint logs: each surface's total cost (NaN where the move failed); empty otherwise.
+  std::vector<double> surface_costs;
 };
 
 /// Writes a trajectory log. Not safe to call from several threads at once
@@ -76,6 +81,9 @@ class TrajectoryLog {
   /// Creates (or truncates) the log at `path` and writes the run's root
   /// attributes, with status "running".
   TrajectoryLog(const std::string& path, const RunInfo& info);
+  /// A joint log of several surfaces (one RunInfo each; the first one's
+  /// config_json is the run's). With one surface it is a single-surface log.
+  TrajectoryLog(const std::string& path, const std::vector<RunInfo>& surfaces);
   /// Closes the file. Without a finish() before, sets status "aborted".
   ~TrajectoryLog();
   TrajectoryLog(const TrajectoryLog&) = delete;
@@ -85,16 +93,25 @@ class TrajectoryLog {
   /// whose mesh grew, and at the end), then flushes.
   void write_mesh(const std::vector<Eigen::Vector3d>& positions,
                   const std::vector<std::array<int, 3>>& faces);
-  /// Adds /steps/NNNNNN for `step` (its index must be steps_written()), then flushes.
+  /// The same for one surface of a joint log.
+  void write_mesh(int surface, const std::vector<Eigen::Vector3d>& positions,
+                  const std::vector<std::array<int, 3>>& faces);
+  /// Adds /steps/NNNNNN for `step` (its index must be steps_written()), then
+  /// flushes. Single-surface logs only.
   void append_step(const StepRecord& step);
-  /// Appends rows to /candidates, then flushes.
+  /// Joint logs: `move` gives the shared part (index, move, parent, times,
+  /// the joint total cost), `surfaces` each surface's cycles, pants, faces and
+  /// total cost. With one surface and `surfaces` empty, the same as above.
+  void append_step(const StepRecord& move, const std::vector<StepRecord>& surfaces);
+  /// Appends rows to /candidates (and, in a joint log, their surface costs to
+  /// /candidate_surface_costs), then flushes.
   void append_candidates(const std::vector<CandidateRecord>& rows);
-  /// Records final_step, final_cost and status (e.g. "converged",
-  /// "max_steps", "time_limit", "interrupted"), then flushes.
-  void finish(int final_step, double final_cost, const std::string& status);
+  /// Records final_step, final_cost and the search's status, then flushes.
+  void finish(int final_step, double final_cost, SearchStatus status);
 
   const std::string& path() const;
   int steps_written() const;
+  int n_surfaces() const;
   long long candidates_written() const;
 
  private:
@@ -104,35 +121,42 @@ class TrajectoryLog {
 
 // ---- Reading (for `tailor validate FILE.h5 --step K` and tests) ----
 
-/// One logged state, as read back.
+/// One logged state (of one surface, for a joint log), as read back.
 struct LoggedStep {
   std::vector<std::vector<int>> cycles;
   std::vector<std::array<SlotRecord, 3>> pants;
-  double total_cost = 0;
-  std::string move;
+  double total_cost = 0;              // this surface's total cost
+  double joint_total_cost = 0;        // the state's (weighted) total; = total_cost for one surface
+  std::vector<double> surface_costs;  // joint logs: every surface's total cost
+  StepKind move = StepKind::Init;
   std::vector<double> cycle_costs;
   int moved_cycle = -1, alternative = -1, parent = -1;
   double seconds = 0, elapsed = 0;
   std::vector<std::array<int, 3>> faces;  // empty if the step stored none (use /mesh/faces)
 };
 
-/// The log's mesh and run description.
+/// The log's mesh (of one surface) and run description.
 struct TrajectoryContents {
+  int n_surfaces = 1;
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<int, 3>> faces;
   int n_steps = 0;
   std::string config_json;
   int genus = 0, boundaries = 0;
   std::string input_path, input_sha256;
-  std::string status;  // "running" while a writer is live (or was killed)
+  /// A SearchStatus spelling once finished; "running" while a writer is live
+  /// (or was killed), "aborted" when it was closed without finishing.
+  std::string status;
   long long n_candidates = 0;
 };
 
-/// Reads /mesh and the root attributes. Throws tailor::ReadError
-/// ("<path>: <problem>") when the file is missing, not HDF5, or not a log.
-TrajectoryContents read_trajectory_mesh(const std::string& path);
-/// Reads /steps/NNNNNN. Throws tailor::ReadError when it is missing or malformed.
-LoggedStep read_trajectory_step(const std::string& path, int step);
+/// Reads /mesh (of `surface` in a joint log) and the run's attributes. Throws
+/// tailor::ReadError ("<path>: <problem>") when the file is missing, not
+/// HDF5, not a log, or has no such surface.
+TrajectoryContents read_trajectory_mesh(const std::string& path, int surface = 0);
+/// Reads /steps/NNNNNN (of `surface`). Throws tailor::ReadError when it is
+/// missing or malformed.
+LoggedStep read_trajectory_step(const std::string& path, int step, int surface = 0);
 /// Reads every /candidates row. Throws tailor::ReadError like the others.
 std::vector<CandidateRecord> read_trajectory_candidates(const std::string& path);
 

@@ -27,6 +27,7 @@ struct BoundaryRef {
 
 struct Pants {
   std::array<BoundaryRef, 3> slots;
+  bool operator==(const Pants&) const = default;
 };
 
 struct Decomposition {

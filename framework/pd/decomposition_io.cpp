@@ -71,7 +71,7 @@ void prepare_output_folder(const std::string& dir) {
   if (fs::exists(target)) {
     const bool ok = fs::is_directory(target) &&
                     (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
-                     fs::exists(target / "trajectory.h5"));
+                     fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json"));
     if (!ok)
       throw InvalidInput(
           fmt::format("{}: exists and is not a previous tailor output folder; refusing to "

@@ -4,6 +4,7 @@
 // inside a genus-0 region (paper §2.3), traced with the across-a-cut kernel.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -30,6 +31,12 @@ class LoopIdentifier {
       cycle_of_[cycle[p]] = c;
       pos_[cycle[p]] = static_cast<int>(p);
     }
+  }
+  /// Reverses cycle c's direction (its +1 and -1 sides swap).
+  void reverse_cycle(int c) {
+    std::vector<Index>& cyc = cycles_[c];
+    std::reverse(cyc.begin(), cyc.end());
+    for (std::size_t p = 0; p < cyc.size(); ++p) pos_[cyc[p]] = static_cast<int>(p);
   }
   const std::vector<std::vector<Index>>& cycles() const { return cycles_; }
   /// Identifies a loop given by base ids of two consecutive vertices.

@@ -150,58 +150,145 @@ std::pair<int, int> nearest_pair(const LayeredMesh& lm,
 
 }  // namespace
 
-Decomposition initial_decomposition(const mesh::TriangleMesh& input,
-                                    const criteria::Criterion& criterion,
-                                    const InitialDecompositionOptions& options,
-                                    InitialDecompositionStats* stats) {
+struct InitialDecomposer::Impl {
+  const criteria::Criterion& criterion;
+  InitialDecompositionOptions options;
+  topology::SurfaceType type;
+  Decomposition dec;
+  LayeredMesh lm;
+  LoopIdentifier ident;
+  std::vector<BoundaryRef> W;
+  std::int64_t searches = 0, settled = 0;
+  enum class Phase { Created, CutSystem, Pants, Finished } phase = Phase::Created;
+
+  Impl(const mesh::TriangleMesh& input, const criteria::Criterion& c,
+       const InitialDecompositionOptions& o, const topology::Topology& topo)
+      : criterion(c),
+        options(o),
+        type(topo.type),
+        lm(input, &c, c.vertex_fields(input)),
+        ident(topo.boundary_loops, input.n_vertices()) {}
+
+  void progress(const std::string& s) const {
+    if (options.progress) options.progress(s);
+  }
+};
+
+InitialDecomposer::InitialDecomposer(const mesh::TriangleMesh& input,
+                                     const criteria::Criterion& criterion,
+                                     const InitialDecompositionOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(why);
-  auto progress = [&](const std::string& s) {
-    if (options.progress) options.progress(s);
-  };
   const topology::Topology topo = topology::compute_topology(input);
-  const topology::SurfaceType type = topo.type;
-  if (!type.admits_pants_decomposition()) throw InvalidInput(type.why_no_decomposition());
-
-  Decomposition dec;
-  dec.genus = type.genus;
-  dec.boundaries = type.boundaries;
+  if (!topo.type.admits_pants_decomposition()) throw InvalidInput(topo.type.why_no_decomposition());
+  impl_ = std::make_unique<Impl>(input, criterion, options, topo);
+  Decomposition& dec = impl_->dec;
+  dec.genus = topo.type.genus;
+  dec.boundaries = topo.type.boundaries;
   dec.boundary_loops = topo.boundary_loops;
   dec.input_vertices = input.n_vertices();
   dec.criterion = criterion.name();
+}
 
-  LayeredMesh lm(input, &criterion, criterion.vertex_fields(input));
-  LoopIdentifier ident(topo.boundary_loops, input.n_vertices());
+InitialDecomposer::~InitialDecomposer() = default;
 
-  // 1. Cut system.
-  auto t0 = Clock::now();
-  if (!options.given_loops.empty() || type.genus == 0) {
-    if (type.genus > 0) {
-      apply_given_cut_system(lm, type.genus, type.boundaries, options.given_loops);
-      for (const auto& c : options.given_loops) ident.add_cycle(c);
+int InitialDecomposer::genus() const { return impl_->type.genus; }
+int InitialDecomposer::boundaries() const { return impl_->type.boundaries; }
+const std::vector<Eigen::Vector3d>& InitialDecomposer::positions() const {
+  return impl_->lm.base().positions();
+}
+const std::vector<std::vector<Index>>& InitialDecomposer::boundary_loops() const {
+  return impl_->dec.boundary_loops;
+}
+const std::vector<std::vector<Index>>& InitialDecomposer::cut_loops() const {
+  return impl_->ident.cycles();
+}
+
+const std::vector<std::vector<Index>>& InitialDecomposer::compute_cut_system() {
+  Impl& m = *impl_;
+  if (m.phase != Impl::Phase::Created)
+    throw std::logic_error("InitialDecomposer: the cut system is computed once, first");
+  const auto t0 = Clock::now();
+  const InitialDecompositionOptions& options = m.options;
+  if (!options.given_loops.empty() || m.type.genus == 0) {
+    if (m.type.genus > 0) {
+      apply_given_cut_system(m.lm, m.type.genus, m.type.boundaries, options.given_loops);
+      for (const auto& c : options.given_loops) m.ident.add_cycle(c);
     } else {
       if (!options.given_loops.empty())
         throw InvalidInput("--loops: a genus-0 surface needs no loops");
-      lm.push_cut({});
-      refine_boundary_full(lm);
+      m.lm.push_cut({});
+      refine_boundary_full(m.lm);
     }
   } else {
-    progress(fmt::format("cut system: {} non-separating cycles", type.genus));
-    for (const auto& c : compute_cut_system(lm, type.genus, options.cut_system)) ident.add_cycle(c);
+    m.progress(fmt::format("cut system: {} non-separating cycles", m.type.genus));
+    for (const auto& c : pd::compute_cut_system(m.lm, m.type.genus, options.cut_system))
+      m.ident.add_cycle(c);
   }
-  dec.timings.push_back({"cut_system", seconds_since(t0)});
+  m.dec.timings.push_back({"cut_system", seconds_since(t0)});
+  m.phase = Impl::Phase::CutSystem;
+  return m.ident.cycles();
+}
 
-  // 2. Algorithm 1: boundaries W in a fixed order: both sides of each cut
+void InitialDecomposer::reorder_initial_boundaries(const std::vector<int>& loop_order,
+                                                   const std::vector<bool>& reverse,
+                                                   const std::vector<int>& boundary_order) {
+  Impl& m = *impl_;
+  if (m.phase != Impl::Phase::CutSystem)
+    throw std::logic_error("InitialDecomposer: reorder after the cut system, before Algorithm 1");
+  auto is_permutation = [](const std::vector<int>& p, int n) {
+    if (static_cast<int>(p.size()) != n) return false;
+    std::vector<char> seen(n, 0);
+    for (int x : p) {
+      if (x < 0 || x >= n || seen[x]) return false;
+      seen[x] = 1;
+    }
+    return true;
+  };
+  const int g = m.type.genus, b = m.type.boundaries;
+  if (!is_permutation(loop_order, g) || static_cast<int>(reverse.size()) != g)
+    throw InvalidInput(fmt::format("the loop order must be a permutation of the {} cut loops", g));
+  if (!is_permutation(boundary_order, b))
+    throw InvalidInput(
+        fmt::format("the boundary order must be a permutation of the {} boundary loops", b));
+  const std::vector<std::vector<Index>> old_cycles = m.ident.cycles();
+  std::vector<std::vector<Index>> loops;
+  for (int i = 0; i < b; ++i) loops.push_back(m.dec.boundary_loops[boundary_order[i]]);
+  m.dec.boundary_loops = loops;
+  LoopIdentifier ident(m.dec.boundary_loops, m.lm.base().n_vertices());
+  for (int i = 0; i < g; ++i) {
+    std::vector<Index> c = old_cycles[loop_order[i]];
+    if (reverse[i]) std::reverse(c.begin(), c.end());
+    ident.add_cycle(c);
+  }
+  m.ident = std::move(ident);
+}
+
+std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
+    const std::vector<std::pair<int, int>>& replay) {
+  Impl& m = *impl_;
+  if (m.phase == Impl::Phase::Created) compute_cut_system();
+  if (m.phase != Impl::Phase::CutSystem)
+    throw std::logic_error("InitialDecomposer: Algorithm 1 runs once, after the cut system");
+  const InitialDecompositionOptions& options = m.options;
+  LayeredMesh& lm = m.lm;
+  LoopIdentifier& ident = m.ident;
+  Decomposition& dec = m.dec;
+  // Algorithm 1: boundaries W in a fixed order: both sides of each cut
   // cycle, then the original boundaries.
   auto t1 = Clock::now();
-  std::vector<BoundaryRef> W;
-  for (int c = 0; c < type.genus; ++c) {
+  std::vector<BoundaryRef>& W = m.W;
+  W.clear();
+  for (int c = 0; c < m.type.genus; ++c) {
     W.push_back({c, +1, -1});
     W.push_back({c, -1, -1});
   }
-  for (int b = 0; b < type.boundaries; ++b) W.push_back({-1, 0, b});
-  std::int64_t searches = 0, settled = 0;
+  for (int b = 0; b < m.type.boundaries; ++b) W.push_back({-1, 0, b});
   const int n_steps = static_cast<int>(W.size()) - 3;
+  if (!replay.empty() && static_cast<int>(replay.size()) != n_steps)
+    throw InvalidInput(fmt::format("a pairing sequence of {} steps for a surface that needs {}",
+                                   replay.size(), n_steps));
+  std::vector<std::pair<int, int>> used;
   for (int step = 0; static_cast<int>(W.size()) > 3; ++step) {
     int comps = 0;
     const std::vector<int> face_comp = face_components(lm.level(1), &comps);
@@ -216,7 +303,14 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
     }
     int bi = 0, bj = 1;
     TraceResult tr;
-    if (options.pairing == Pairing::Order) {
+    if (!replay.empty()) {
+      std::tie(bi, bj) = replay[step];
+      if (bi < 0 || bj <= bi || bj >= static_cast<int>(W.size()))
+        throw InvalidInput(
+            fmt::format("pairing step {}: ({}, {}) is not a pair of the {} boundaries", step, bi,
+                        bj, W.size()));
+      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph);
+    } else if (options.pairing == Pairing::Order) {
       tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel, options.on_sliced_graph);
     } else if (options.pairing == Pairing::Nearest) {
       std::tie(bi, bj) = nearest_pair(lm, region_loops);
@@ -245,8 +339,9 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
       lm = std::move(*best_mesh);
       tr = std::move(best_tr);
     }
-    searches += tr.searches;
-    settled += tr.settled;
+    used.push_back({bi, bj});
+    m.searches += tr.searches;
+    m.settled += tr.settled;
     // Cut along the new cycle and make its two sides full subcomplexes.
     std::vector<Index> base_cycle;
     for (Index v : tr.cycle) base_cycle.push_back(lm.to_base(1, v));
@@ -271,6 +366,13 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
       }
     if (pants_side.cycle != c || region_side.cycle != c)
       throw AlgorithmError("initial decomposition: the new cycle does not separate a pants");
+    // Canonical direction: the new pants lies on the cycle's left (+1) side,
+    // so slot sides are combinatorial and correspond across surfaces.
+    if (pants_side.side < 0) {
+      ident.reverse_cycle(c);
+      pants_side.side = +1;
+      region_side.side = -1;
+    }
     // Only the remaining region needs room for further cycles; the pants is done.
     const int splits_before = lm.splits();
     if (W.size() > 4) refine_boundary_full(lm, comp_after, region_comp);
@@ -279,36 +381,56 @@ Decomposition initial_decomposition(const mesh::TriangleMesh& input,
     W.erase(W.begin() + bj);
     W.erase(W.begin() + bi);
     W.push_back(region_side);
-    progress(fmt::format(
+    m.progress(fmt::format(
         "pants {}/{}: cycle {} ({} vertices, cost {:.6g}; refinement: {} splits for "
         "paths, {} for the cycle)",
         step + 1, n_steps + 1, c, base_cycle.size(), tr.length, tr.splits, cycle_splits));
   }
   dec.pants.push_back({{W[0], W[1], W[2]}});
   dec.timings.push_back({"pants_cycles", seconds_since(t1)});
+  m.phase = Impl::Phase::Pants;
+  return used;
+}
 
-  // 3. Outputs: the refined mesh, cycles and costs, and the patch of every face.
+Decomposition InitialDecomposer::finish(InitialDecompositionStats* stats) {
+  Impl& m = *impl_;
+  if (m.phase != Impl::Phase::Pants)
+    throw std::logic_error("InitialDecomposer: finish() after Algorithm 1, once");
+  Decomposition& dec = m.dec;
+  LayeredMesh& lm = m.lm;
+  // Outputs: the refined mesh, cycles and costs, and the patch of every face.
   auto t2 = Clock::now();
   dec.positions = lm.base().positions();
   dec.triangles = lm.base().triangles();
   dec.fields = lm.fields();
   dec.opposite = lm.base().opposite_table();
-  dec.cycles = ident.cycles();
+  dec.cycles = m.ident.cycles();
   dec.total_cost = 0;
   for (const auto& cyc : dec.cycles) {
-    dec.cycle_costs.push_back(criterion.cycle_cost(dec.positions, dec.fields, cyc));
+    dec.cycle_costs.push_back(m.criterion.cycle_cost(dec.positions, dec.fields, cyc));
     dec.total_cost += dec.cycle_costs.back();
   }
-  dec.face_patch = label_patches_from_cut(dec.pants, lm, ident);
-  dec.total_cost += criterion.patch_cost(dec.positions, dec.triangles, dec.face_patch,
-                                         static_cast<int>(dec.pants.size()));
+  dec.face_patch = label_patches_from_cut(dec.pants, lm, m.ident);
+  dec.total_cost += m.criterion.patch_cost(dec.positions, dec.triangles, dec.face_patch,
+                                           static_cast<int>(dec.pants.size()));
   dec.timings.push_back({"labeling", seconds_since(t2)});
   if (stats) {
-    stats->kernel_searches = searches;
-    stats->kernel_settled = settled;
+    stats->kernel_searches = m.searches;
+    stats->kernel_settled = m.settled;
     stats->refinement_splits = lm.splits();
   }
-  return dec;
+  m.phase = Impl::Phase::Finished;
+  return std::move(dec);
+}
+
+Decomposition initial_decomposition(const mesh::TriangleMesh& input,
+                                    const criteria::Criterion& criterion,
+                                    const InitialDecompositionOptions& options,
+                                    InitialDecompositionStats* stats) {
+  InitialDecomposer d(input, criterion, options);
+  d.compute_cut_system();
+  d.cut_pants();
+  return d.finish(stats);
 }
 
 }  // namespace tailor::pd

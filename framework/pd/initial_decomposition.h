@@ -4,7 +4,9 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/core/criterion.h"
@@ -43,6 +45,52 @@ struct InitialDecompositionStats {
   std::int64_t kernel_searches = 0;
   std::int64_t kernel_settled = 0;
   int refinement_splits = 0;
+};
+
+/// Algorithm 1 in phases, so that several surfaces can be decomposed
+/// consistently (paper §4.1): compute (or take) the cut system, renumber the
+/// 2g+b initial boundaries to a correspondence, then cut the pants, choosing
+/// pairs or replaying another surface's pairing sequence.
+/// initial_decomposition() below runs the three phases in order.
+class InitialDecomposer {
+ public:
+  /// \throw InvalidInput when the surface admits no pants decomposition or
+  /// the options are invalid.
+  InitialDecomposer(const mesh::TriangleMesh& mesh, const criteria::Criterion& criterion,
+                    const InitialDecompositionOptions& options = {});
+  ~InitialDecomposer();
+  InitialDecomposer(const InitialDecomposer&) = delete;
+  InitialDecomposer& operator=(const InitialDecomposer&) = delete;
+
+  int genus() const;
+  int boundaries() const;
+  /// Phase 1: the g cut loops (given or computed), in base ids of positions().
+  /// \throw InvalidInput for invalid given loops.
+  const std::vector<std::vector<Index>>& compute_cut_system();
+  /// The cut loops in their current order and direction.
+  const std::vector<std::vector<Index>>& cut_loops() const;
+  /// The original boundary loops in their current order (base ids).
+  const std::vector<std::vector<Index>>& boundary_loops() const;
+  /// Base positions: the input plus any vertices refinement added so far.
+  const std::vector<Eigen::Vector3d>& positions() const;
+  /// Phase 1b (optional): cut loop i becomes old loop loop_order[i] (reversed
+  /// where reverse[i], which swaps its two sides), boundary i becomes old
+  /// boundary boundary_order[i]. \throw InvalidInput for non-permutations.
+  void reorder_initial_boundaries(const std::vector<int>& loop_order,
+                                  const std::vector<bool>& reverse,
+                                  const std::vector<int>& boundary_order);
+  /// Phase 2: Algorithm 1 over W = (cut loop 0 left, right, loop 1 left, ...,
+  /// boundary 0, ...); each step joins W[i], W[j] (i < j), removes them and
+  /// appends the new cycle's far side. With `replay` empty the pairing option
+  /// chooses (i, j); otherwise step k uses replay[k]. Returns the pairs used.
+  /// \throw InvalidInput for a replay of the wrong length or with bad pairs.
+  std::vector<std::pair<int, int>> cut_pants(const std::vector<std::pair<int, int>>& replay = {});
+  /// Phase 3: the decomposition (mesh, cycles, costs, pants, face labels).
+  Decomposition finish(InitialDecompositionStats* stats = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Computes a pants decomposition of `mesh` (connected, manifold, oriented).

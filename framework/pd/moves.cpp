@@ -185,6 +185,16 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
       }
     if (side_a.cycle != c || side_b.cycle != c)
       throw AlgorithmError("move: the new cycle has a side missing");
+    // Canonical direction for A-moves: the first new pants lies on the
+    // cycle's left (+1), so slot sides are combinatorial and the same on every
+    // surface of a joint search. (S-moves are canonical by construction.)
+    LoopIdentifier id_final = id_new;
+    if (move.type == MoveType::A && side_a.side < 0) {
+      std::reverse(new_cycles[c].begin(), new_cycles[c].end());
+      id_final = identifier_for(dec, new_cycles, lm.base().n_vertices());
+      side_a.side = +1;
+      side_b.side = -1;
+    }
     Decomposition out;  // the small parts of `dec`, the mesh from lm (no copy of dec's mesh)
     out.input_vertices = dec.input_vertices;
     out.genus = dec.genus;
@@ -213,7 +223,7 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
     out.total_cost = 0;
     for (double x : out.cycle_costs) out.total_cost += x;
     // Level 1 is now cut along every cycle of `out`: label its patches.
-    out.face_patch = label_patches_from_cut(out.pants, lm, id_new);
+    out.face_patch = label_patches_from_cut(out.pants, lm, id_final);
     out.total_cost += criterion.patch_cost(out.positions, out.triangles, out.face_patch,
                                            static_cast<int>(out.pants.size()));
     result.result = std::move(out);

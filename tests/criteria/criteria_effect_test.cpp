@@ -22,7 +22,7 @@ pd::Decomposition decompose(const mesh::TriangleMesh& m, const std::string& name
                             const CriterionOptions& o = {}) {
   const auto criterion = make_criterion(name, o);
   const pd::Decomposition initial = pd::initial_decomposition(m, *criterion);
-  return search::make_strategy("greedy")->run(initial, *criterion, {}, nullptr).best;
+  return search::make_strategy("greedy")->run(initial, *criterion, {}, nullptr).best_surface();
 }
 
 // Mean of a per-input-vertex value over the cycles' vertices (vertices added

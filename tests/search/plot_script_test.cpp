@@ -78,12 +78,15 @@ FakeRun write_run(const std::string& path, int n_steps, bool finish) {
       std::vector<CandidateRecord> rows;
       for (int c = 0; c < 9; ++c) {
         const bool failed = (c + s) % 7 == 0;
-        const char* outcome =
-            failed ? "failed" : (c == 4 ? "accepted" : (c % 5 == 1 ? "visited" : "rejected"));
+        const Outcome outcome =
+            failed ? Outcome::Failed
+                   : (c == 4 ? Outcome::Accepted
+                             : (c % 5 == 1 ? Outcome::Visited
+                                           : (c == 8 ? Outcome::Lookahead : Outcome::Rejected)));
         rows.push_back(
             {.step = s - 1,
              .cycle = c % 3,
-             .move = c % 2 ? 'S' : 'A',
+             .move = c % 2 ? StepKind::S : StepKind::A,
              .alternative = c / 3,
              .cost = failed ? std::numeric_limits<double>::quiet_NaN() : cost - 1.0 + 0.75 * c,
              .seconds = 0.002 * (c + 1) * (c % 2 ? 3 : 1),
@@ -103,7 +106,7 @@ FakeRun write_run(const std::string& path, int n_steps, bool finish) {
     st.cycles = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 4, 6, 2 + s % 2}};
     st.cycle_costs = {cost / 3, cost / 3, cost / 3};
     st.total_cost = cost;
-    st.move = s == 0 ? "init" : (s % 2 ? "A" : "S");
+    st.move = s == 0 ? StepKind::Init : (s % 2 ? StepKind::A : StepKind::S);
     st.moved_cycle = s == 0 ? -1 : s % 3;
     st.alternative = s == 0 ? -1 : s % 2;
     st.parent = s - 1;
@@ -117,7 +120,7 @@ FakeRun write_run(const std::string& path, int n_steps, bool finish) {
     log.append_step(st);
     ++run.steps;
   }
-  if (finish) log.finish(n_steps - 1, cost, "converged");
+  if (finish) log.finish(n_steps - 1, cost, SearchStatus::Converged);
   return run;
 }
 

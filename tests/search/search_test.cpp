@@ -26,7 +26,9 @@ struct Recorder : SearchObserver {
   }
 };
 
-void expect_valid(const pd::Decomposition& d) {
+void expect_valid(const SearchState& s) {
+  ASSERT_EQ(s.n_surfaces(), 1);
+  const pd::Decomposition& d = s.surface(0);
   const pd::ValidationReport r =
       pd::validate_decomposition(mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants);
   EXPECT_TRUE(r.valid) << r.reason;
@@ -55,10 +57,10 @@ void check_strategies(const pd::Decomposition& initial) {
     }
   }
   EXPECT_LE(greedy.best.total_cost, initial.total_cost);
-  EXPECT_EQ(greedy.status, "converged");
+  EXPECT_EQ(greedy.status, SearchStatus::Converged);
   // Every candidate is logged with an outcome; exactly one accepted per step.
   int accepted = 0;
-  for (const Candidate& c : greedy_rec.candidates) accepted += c.outcome == "accepted";
+  for (const Candidate& c : greedy_rec.candidates) accepted += c.outcome == Outcome::Accepted;
   EXPECT_EQ(accepted, greedy.accepted_steps);
 
   Recorder beam_rec;
@@ -78,6 +80,7 @@ void check_strategies(const pd::Decomposition& initial) {
 
   const SearchResult look = run("lookahead", initial, {.max_steps = 5, .lookahead_depth = 2});
   expect_valid(look.best);
+  EXPECT_EQ(look.best.surface(0).total_cost, look.best.total_cost);
   EXPECT_LE(look.best.total_cost, initial.total_cost);
 }
 
@@ -107,7 +110,7 @@ void expect_thread_independent(const pd::Decomposition& initial) {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
       two = run(strategy, initial, {.beam_width = 2, .beam_depth = 6});
     }
-    EXPECT_EQ(one.best.cycles, two.best.cycles);
+    EXPECT_EQ(one.best_surface().cycles, two.best_surface().cycles);
     EXPECT_EQ(one.best.total_cost, two.best.total_cost);
     EXPECT_EQ(one.best_step, two.best_step);
   }
@@ -127,7 +130,7 @@ TEST(Search, LimitsAreHonoured) {
   EXPECT_LE(r.accepted_steps, 1);
   EXPECT_LE(rec.steps.size(), 2u);
   const SearchResult none = run("none", initial, {});
-  EXPECT_EQ(none.best.cycles, initial.cycles);
+  EXPECT_EQ(none.best_surface().cycles, initial.cycles);
   EXPECT_THROW(run("greedy", initial, {.max_steps = -1}), tailor::InvalidInput);
   EXPECT_THROW(make_strategy("simulated-annealing"), tailor::InvalidInput);
 }

@@ -59,7 +59,7 @@ StepRecord step(int index, int salt) {
   s.cycles = {{0, 2, 4}, {1, 3, 5, 0 + salt % 2}, {4, 5, 2, 3, 1}};
   s.cycle_costs = {1.5 + salt, 2.25, 3.0 / (1 + salt)};
   s.total_cost = s.cycle_costs[0] + s.cycle_costs[1] + s.cycle_costs[2];
-  s.move = index == 0 ? "init" : (index % 2 ? "A" : "S");
+  s.move = index == 0 ? StepKind::Init : (index % 2 ? StepKind::A : StepKind::S);
   s.moved_cycle = index == 0 ? -1 : index % 3;
   s.alternative = index == 0 ? -1 : salt;
   s.parent = index - 1;
@@ -73,15 +73,16 @@ StepRecord step(int index, int salt) {
 }
 
 std::vector<CandidateRecord> candidates(int from_step, int n) {
-  static const char* outcomes[] = {"rejected", "failed", "visited", "accepted"};
+  static const Outcome outcomes[] = {Outcome::Rejected, Outcome::Failed, Outcome::Visited,
+                                     Outcome::Accepted, Outcome::Lookahead};
   std::vector<CandidateRecord> rows;
   for (int i = 0; i < n; ++i) {
-    const std::string outcome = outcomes[i % 4];
+    const Outcome outcome = outcomes[i % 5];
     rows.push_back({.step = from_step,
                     .cycle = i % 3,
-                    .move = i % 2 ? 'S' : 'A',
+                    .move = i % 2 ? StepKind::S : StepKind::A,
                     .alternative = i,
-                    .cost = outcome == "failed" ? kNaN : 10.0 - 0.5 * i,
+                    .cost = outcome == Outcome::Failed ? kNaN : 10.0 - 0.5 * i,
                     .seconds = 0.01 * (i + 1),
                     .outcome = outcome});
   }
@@ -150,7 +151,7 @@ TEST(TrajectoryLog, RoundTripsMeshStepsAndCandidates) {
     log.append_candidates({});  // no-op
     EXPECT_EQ(log.steps_written(), 3);
     EXPECT_EQ(log.candidates_written(), static_cast<long long>(all.size()));
-    log.finish(2, steps[2].total_cost, "converged");
+    log.finish(2, steps[2].total_cost, SearchStatus::Converged);
   }
   const TrajectoryContents c = read_trajectory_mesh(path);
   EXPECT_EQ(c.positions, positions(2));
@@ -208,7 +209,7 @@ TEST(TrajectoryLog, StepsWithoutCyclesAndLargeSteps) {
   EXPECT_TRUE(e.cycles.empty());
   EXPECT_TRUE(e.cycle_costs.empty());
   EXPECT_EQ(e.pants, empty.pants);
-  EXPECT_EQ(e.move, "init");
+  EXPECT_EQ(e.move, StepKind::Init);
   expect_step_eq(read_trajectory_step(path, 1), large);
   EXPECT_EQ(read_trajectory_mesh(path).status, "aborted");  // destroyed without finish()
 }
@@ -230,7 +231,7 @@ TEST(TrajectoryLog, StepFacesAreStoredAndSharedWhileUnchanged) {
     size_after_step1 = fs::file_size(path);
     log.append_step(steps[2]);
     log.append_step(steps[3]);
-    log.finish(3, steps[3].total_cost, "converged");
+    log.finish(3, steps[3].total_cost, SearchStatus::Converged);
   }
   EXPECT_LT(size_after_step1 - size_after_step0, 4000u);  // far less than 406 faces
   for (int s = 0; s < 4; ++s) {
@@ -373,7 +374,7 @@ TEST(TrajectoryLog, ReaderErrors) {
     log.write_mesh(positions(), faces());
     log.append_step(step(0, 0));
     log.append_step(step(1, 1));
-    log.finish(1, 3.0, "max_steps");
+    log.finish(1, 3.0, SearchStatus::MaxSteps);
   }
   expect_read_error([&] { read_trajectory_step(path, 2); }, {path, "no step 2", "0..1"});
   expect_read_error([&] { read_trajectory_step(path, -1); }, {path, "no step -1"});
@@ -399,9 +400,6 @@ TEST(TrajectoryLog, WriterErrorsNameTheProblemAndKeepTheLogUsable) {
   TrajectoryLog log(path, run_info());
   EXPECT_THROW(log.write_mesh(positions(), {{0, 1, 6}}), std::runtime_error);
   EXPECT_THROW(log.append_step(step(1, 1)), std::runtime_error);  // out of order
-  StepRecord bad_move = step(0, 0);
-  bad_move.move = "X";
-  EXPECT_THROW(log.append_step(bad_move), std::runtime_error);
   StepRecord bad_costs = step(0, 0);
   bad_costs.cycle_costs.pop_back();
   EXPECT_THROW(log.append_step(bad_costs), std::runtime_error);
@@ -409,17 +407,17 @@ TEST(TrajectoryLog, WriterErrorsNameTheProblemAndKeepTheLogUsable) {
   bad_slot.pants[0][1] = SlotRecord{.cycle = 7, .side = 1};
   EXPECT_THROW(log.append_step(bad_slot), std::runtime_error);
   auto rows = candidates(0, 2);
-  rows[1].outcome = "maybe";
+  rows[1].outcome = static_cast<Outcome>(42);
   EXPECT_THROW(log.append_candidates(rows), std::runtime_error);
-  rows[1].outcome = "accepted";
-  rows[0].move = 'Q';
+  rows[1].outcome = Outcome::Accepted;
+  rows[0].move = StepKind::Init;
   EXPECT_THROW(log.append_candidates(rows), std::runtime_error);
 
   // None of that was written; the log goes on.
   log.write_mesh(positions(), faces());
   log.append_step(step(0, 0));
   log.append_candidates(candidates(0, 3));
-  log.finish(0, step(0, 0).total_cost, "converged");
+  log.finish(0, step(0, 0).total_cost, SearchStatus::Converged);
   EXPECT_EQ(read_trajectory_mesh(path).n_steps, 1);
   EXPECT_EQ(read_trajectory_candidates(path).size(), 3u);
 }
