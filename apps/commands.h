@@ -14,5 +14,6 @@ Runner add_info_command(CLI::App& app);
 Runner add_generate_command(CLI::App& app);
 Runner add_decompose_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
+Runner add_consistent_command(CLI::App& app);
 
 }  // namespace tailor::apps

@@ -11,10 +11,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include "framework/core/error.h"
 #include "framework/pd/dijkstra.h"
@@ -127,11 +130,15 @@ struct FreeGraph {
   std::vector<double> weight;
 };
 
-FreeGraph build_free_graph(const LayeredMesh& lm, const CappedMesh& cm) {
+FreeGraph build_free_graph(const LayeredMesh& lm, const CappedMesh& cm,
+                           const std::vector<char>* allowed,
+                           const std::vector<double>* factor = nullptr) {
   const TriangleMesh& m = cm.mesh;
   const TriangleMesh& top = lm.top();
   const int level = lm.n_levels() - 1;
-  auto is_free = [&](Index v) { return v < cm.n_original && !top.is_boundary_vertex(v); };
+  auto is_free = [&](Index v) {
+    return v < cm.n_original && !top.is_boundary_vertex(v) && (!allowed || (*allowed)[v]);
+  };
   FreeGraph fg;
   fg.offsets.assign(m.n_vertices() + 1, 0);
   for (Index v = 0; v < m.n_vertices(); ++v) {
@@ -139,7 +146,8 @@ FreeGraph build_free_graph(const LayeredMesh& lm, const CappedMesh& cm) {
       m.for_each_neighbor(v, [&](Index u) {
         if (!is_free(u)) return;
         fg.target.push_back(u);
-        fg.weight.push_back(lm.weight(level, v, u));
+        fg.weight.push_back(lm.weight(level, v, u) *
+                            (factor ? 0.5 * ((*factor)[v] + (*factor)[u]) : 1.0));
       });
     fg.offsets[v + 1] = static_cast<Index>(fg.target.size());
   }
@@ -155,11 +163,13 @@ struct LoopCandidate {
 // search (a loop through r shorter than bound stays within bound/2 of r).
 LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, const FreeGraph& fg,
                                   Index root, double bound, DijkstraBuffers& d, LoopWorkspace& ws,
-                                  std::vector<double>* dist_out) {
+                                  std::vector<double>* dist_out, const std::vector<char>* allowed) {
   const TriangleMesh& m = cm.mesh;
   const int level = lm.n_levels() - 1;
   const TriangleMesh& top = lm.top();
-  auto is_free = [&](Index v) { return v < cm.n_original && !top.is_boundary_vertex(v); };
+  auto is_free = [&](Index v) {
+    return v < cm.n_original && !top.is_boundary_vertex(v) && (!allowed || (*allowed)[v]);
+  };
   const Index n = m.n_vertices();
   d.reset(n);
   d.relax(root, 0.0, mesh::kInvalid);
@@ -168,9 +178,11 @@ LoopCandidate best_loop_from_root(const LayeredMesh& lm, const CappedMesh& cm, c
   std::vector<Index>& settled_order = ws.settled_order;
   settled_order.clear();
   for (Index v; (v = d.pop()) != mesh::kInvalid;) {
-    d.settle(v);
     const double dv = d.dist(v);
+    // Stop before settling: a settled vertex must have its tree parent, or
+    // a loop through it would be closed along a path the tree does not hold.
     if (dv > bound / 2 && !dist_out) break;
+    d.settle(v);
     parent[v] = d.pred(v);
     settled_order.push_back(v);
     for (Index a = fg.offsets[v]; a < fg.offsets[v + 1]; ++a) {
@@ -273,7 +285,7 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
   if (free_vertices.empty()) return {};
   DijkstraBuffers d;
   LoopWorkspace ws;
-  const FreeGraph fg = build_free_graph(lm, cm);
+  const FreeGraph fg = build_free_graph(lm, cm, nullptr);
   LoopCandidate best;
   const int n_roots = options.roots <= 0 ? static_cast<int>(free_vertices.size())
                                          : std::min<int>(options.roots, free_vertices.size());
@@ -284,8 +296,8 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
   for (int k = 0; k < n_roots; ++k) {
     std::vector<double> dist;
     const bool sampling = options.roots > 0 && k + 1 < n_roots;
-    LoopCandidate c =
-        best_loop_from_root(lm, cm, fg, root, best.length, d, ws, sampling ? &dist : nullptr);
+    LoopCandidate c = best_loop_from_root(lm, cm, fg, root, best.length, d, ws,
+                                          sampling ? &dist : nullptr, nullptr);
     if (c.length < best.length) best = std::move(c);
     if (options.roots <= 0) {
       if (k + 1 < n_roots) root = free_vertices[k + 1];
@@ -307,15 +319,188 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
   return best.cycle;
 }
 
+namespace {
+
+std::vector<Index> restricted_cycle(const LayeredMesh& lm, const CutSystemOptions& options,
+                                    const std::vector<char>& allowed,
+                                    const std::vector<Index>& roots,
+                                    const std::vector<double>* factor) {
+  const TriangleMesh& top = lm.top();
+  const CappedMesh cm = cap_boundaries(top);
+  DijkstraBuffers d;
+  LoopWorkspace ws;
+  const FreeGraph fg = build_free_graph(lm, cm, &allowed, factor);
+  LoopCandidate best;
+  for (Index root : roots) {
+    if (root < 0 || root >= top.n_vertices() || !allowed[root] || top.is_boundary_vertex(root))
+      continue;
+    LoopCandidate c = best_loop_from_root(lm, cm, fg, root, best.length, d, ws, nullptr, &allowed);
+    if (c.length < best.length) best = std::move(c);
+  }
+  (void)options;
+  return best.cycle;
+}
+
+}  // namespace
+
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
+                                                const CutSystemOptions& options,
+                                                const std::vector<char>& allowed,
+                                                const std::vector<Index>& roots) {
+  const TriangleMesh& top = lm.top();
+  if (roots.empty()) {
+    // Farthest-point roots are not restricted; the tube is: pick the first
+    // allowed free vertex as the only root.
+    for (Index v = 0; v < top.n_vertices(); ++v)
+      if (allowed[v] && !top.is_boundary_vertex(v))
+        return shortest_nonseparating_cycle(lm, options, allowed, {v});
+    return {};
+  }
+  return restricted_cycle(lm, options, allowed, roots, nullptr);
+}
+
+namespace {
+
+// The cycle of the top level that follows `guide`: the shortest
+// non-separating cycle among the free vertices within a tube around it,
+// widening the tube until one exists. Empty when none does even at 8x.
+std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& options,
+                                const std::vector<Eigen::Vector3d>& guide) {
+  const TriangleMesh& top = lm.top();
+  const Index n = top.n_vertices();
+  double length = 0;
+  for (std::size_t k = 0; k < guide.size(); ++k)
+    length += (guide[(k + 1) % guide.size()] - guide[k]).norm();
+  if (guide.size() < 3 || !(length > 0)) return {};
+  // The guide's trace on this mesh: the vertex nearest each guide point
+  // (data-parallel over vertices), then geodesic distances from that trace.
+  // Geodesic, not Euclidean: a Euclidean tube would also take in parts of
+  // the surface that are near in space but far along it (across a hole).
+  const std::vector<Eigen::Vector3d>& pos = top.positions();
+  std::vector<Index> trace(guide.size(), mesh::kInvalid);
+  for (std::size_t k = 0; k < guide.size(); ++k) {
+    double best = std::numeric_limits<double>::infinity();
+    Index best_v = mesh::kInvalid;
+#pragma omp parallel
+    {
+      double local = std::numeric_limits<double>::infinity();
+      Index local_v = mesh::kInvalid;
+#pragma omp for schedule(static) nowait
+      for (long long v = 0; v < static_cast<long long>(n); ++v) {
+        if (top.is_boundary_vertex(static_cast<Index>(v))) continue;
+        const double d = (pos[v] - guide[k]).squaredNorm();
+        if (d < local || (d == local && static_cast<Index>(v) < local_v)) {
+          local = d;
+          local_v = static_cast<Index>(v);
+        }
+      }
+#pragma omp critical
+      if (local < best || (local == best && local_v < best_v)) {
+        best = local;
+        best_v = local_v;
+      }
+    }
+    trace[k] = best_v;
+  }
+  std::vector<double> geo(n, std::numeric_limits<double>::infinity());
+  {
+    DijkstraBuffers d;
+    d.reset(n);
+    for (Index v : trace)
+      if (v != mesh::kInvalid) d.relax(v, 0.0, mesh::kInvalid);
+    for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+      d.settle(v);
+      geo[v] = d.dist(v);
+      if (geo[v] > length) break;  // no tube is wider than the guide is long
+      top.for_each_neighbor(v, [&](Index u) {
+        if (!d.settled(u) && !top.is_boundary_vertex(u))
+          d.relax(u, geo[v] + (pos[u] - pos[v]).norm(), v);
+      });
+    }
+  }
+  // Roots: the trace vertices at evenly spaced guide points.
+  const int n_roots = std::max(1, options.roots <= 0 ? 8 : options.roots);
+  std::vector<Index> roots;
+  for (int r = 0; r < n_roots; ++r) {
+    const Index v = trace[(guide.size() * r) / n_roots];
+    if (v != mesh::kInvalid) roots.push_back(v);
+  }
+  // Vector area of a closed polyline: the axis it winds around (right-hand rule).
+  auto vector_area = [](const std::vector<Eigen::Vector3d>& pts) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) c += p;
+    c /= static_cast<double>(pts.size());
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      a += 0.5 * (pts[k] - c).cross(pts[(k + 1) % pts.size()] - c);
+    return a;
+  };
+  const Eigen::Vector3d guide_area = vector_area(guide);
+  // Widen the tube until a cycle winds around the guide's axis (|cos| of
+  // the vector areas >= 0.7); edges are dearer away from the guide, so the
+  // cycle hugs it. Without such a cycle, the best-agreeing one found.
+  // The tube starts a few edges wide (so it holds only cycles parallel to
+  // the guide: a wide tube around a long loop would also hold the short
+  // loops around the handle's cross-section) and doubles up to the guide's length.
+  double edge_sum = 0;
+  std::size_t edges = 0;
+  for (Index v = 0; v < n; v += std::max<Index>(1, n / 2000))
+    top.for_each_neighbor(v, [&](Index u) {
+      edge_sum += (pos[u] - pos[v]).norm();
+      ++edges;
+    });
+  const double start = options.guide_radius * (edges ? edge_sum / edges : length / guide.size());
+  std::vector<Index> best;
+  double best_agreement = -1;
+  for (double radius = start; radius <= std::max(start, length); radius *= 2) {
+    std::vector<char> allowed(n, 0);
+    std::vector<double> factor(n, 1.0);
+    for (Index v = 0; v < n; ++v) {
+      allowed[v] = geo[v] <= radius;
+      factor[v] = 1.0 + 4.0 * geo[v] * geo[v] / (radius * radius);
+    }
+    std::vector<Index> cycle = restricted_cycle(lm, options, allowed, roots, &factor);
+    if (cycle.size() < 3) continue;
+    std::vector<Eigen::Vector3d> pts;
+    for (Index v : cycle) pts.push_back(pos[v]);
+    const Eigen::Vector3d a = vector_area(pts);
+    const double denom = a.norm() * guide_area.norm();
+    const double agreement = denom > 0 ? std::abs(a.dot(guide_area)) / denom : 0.0;
+    if (agreement > best_agreement) {
+      best_agreement = agreement;
+      best = std::move(cycle);
+    }
+    if (best_agreement >= 0.7) break;
+  }
+  return best;
+}
+
+}  // namespace
+
 std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
                                                    const CutSystemOptions& options) {
   std::vector<std::vector<Index>> cycles;
+  if (!options.guides.empty() && static_cast<int>(options.guides.size()) != genus)
+    throw InvalidInput(
+        fmt::format("cut system: {} guides for {} cycles", options.guides.size(), genus));
+  if (!(options.guide_radius > 0) || !std::isfinite(options.guide_radius))
+    throw InvalidInput("cut system: the guide radius must be a positive number of edge lengths");
   if (lm.n_levels() == 1) {
     lm.push_cut({});
   }
   refine_boundary_full(lm);
   for (int i = 0; i < genus; ++i) {
-    std::vector<Index> cycle = shortest_nonseparating_cycle(lm, options);
+    std::vector<Index> cycle;
+    if (!options.guides.empty()) {
+      cycle = guided_cycle(lm, options, options.guides[i]);
+      if (cycle.size() < 3)
+        throw AlgorithmError(fmt::format(
+            "cut system: no non-separating cycle follows guide {} of {} (the surfaces may not "
+            "correspond there)",
+            i + 1, genus));
+    } else {
+      cycle = shortest_nonseparating_cycle(lm, options);
+    }
     if (cycle.size() < 3)
       throw AlgorithmError(fmt::format(
           "cut system: no non-separating cycle found for handle {} of {}", i + 1, genus));

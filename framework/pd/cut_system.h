@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "framework/pd/layered_mesh.h"
 
 namespace tailor::pd {
@@ -16,6 +18,16 @@ struct CutSystemOptions {
   /// Tree-cotree roots tried per cycle (farthest-point samples); 0 = every
   /// free vertex (the exact shortest non-separating cycle; slow).
   int roots = 4;
+  /// Optional guides, one closed polyline per cycle, in this mesh's
+  /// coordinates (e.g. another surface's cut loops carried over by an
+  /// alignment). Cycle i is then the shortest non-separating cycle inside a
+  /// tube around guide i, so it goes around the same way as the guide. Empty
+  /// = unguided; otherwise one guide per cycle.
+  std::vector<std::vector<Eigen::Vector3d>> guides;
+  /// Initial tube radius in mean edge lengths; doubled (up to the guide's
+  /// length) until the tube holds a non-separating cycle that winds around
+  /// the guide's axis. > 0.
+  double guide_radius = 3.0;
 };
 
 /// Finds a short simple non-separating cycle among the interior vertices of
@@ -23,6 +35,12 @@ struct CutSystemOptions {
 /// level has genus 0.
 std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& mesh,
                                                 const CutSystemOptions& options);
+/// The same, restricted to the top-level vertices with allowed[v] != 0, with
+/// tree roots `roots` (top-level ids; empty = farthest-point samples).
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& mesh,
+                                                const CutSystemOptions& options,
+                                                const std::vector<char>& allowed,
+                                                const std::vector<Index>& roots);
 
 /// Computes g cycles on a mesh whose top level is level 0 or level 1; on
 /// return level 1 exists and is the input cut along all of them (refined so

@@ -29,7 +29,12 @@ constexpr const char* kPython = "/usr/bin/python3";
 using ScriptRun = tailor::testing::CommandResult;
 using tailor::testing::run_shell;
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) {
+  std::string s = p.string();  // appended, not `"'" + ...`: GCC 12 warns falsely on that
+  s.insert(s.begin(), '\'');
+  s.push_back('\'');
+  return s;
+}
 
 // Runs the plot script with a private matplotlib cache under `dir`.
 ScriptRun run_plot(const fs::path& dir, const std::string& args) {

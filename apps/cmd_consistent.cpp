@@ -1,0 +1,305 @@
+// `tailor consistent A B [C ...] --out DIR`: consistent pants decompositions
+// of N >= 2 surfaces of the same topology (paper §4): corresponding initial
+// boundaries (matched automatically, or from loops files / a correspondence
+// file), the same pairing sequence on every surface, then one search in
+// which every move is applied to all surfaces and the summed cost decides.
+// DIR gets a folder per surface (the files `decompose` writes, pants
+// coloured alike across surfaces), correspondence.json, consistent.json and
+// the shared trajectory.h5.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/run_options.h"
+#include "framework/consistent/consistent_decomposition.h"
+#include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/cut_system.h"
+#include "framework/pd/decomposition_io.h"
+#include "framework/pd/pd_graph.h"
+#include "framework/pd/validate.h"
+#include "framework/topology/topology.h"
+#include "search/log_observer.h"
+#include "search/search.h"
+#include "search/sha256.h"
+#include "search/trajectory_log.h"
+
+namespace tailor::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ConsistentCliOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  std::string correspondence_file;
+  std::vector<std::string> loops_files;
+  std::vector<double> weights;
+  std::string loop_transfer = "auto";
+  RunOptions run;
+};
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// "DIR/<k>-<stem>": one folder per surface, unique even for equal file names.
+std::string surface_folder(const std::string& out, int k, const std::string& input) {
+  return (fs::path(out) / fmt::format("{}-{}", k, fs::path(input).stem().string())).string();
+}
+
+consistent::Correspondence read_correspondence(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ReadError(fmt::format("{}: cannot open the correspondence file", path));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw ReadError(fmt::format("{}: not valid JSON ({})", path, e.what()));
+  }
+  try {
+    return consistent::Correspondence::from_json(j);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
+  const RunOptions& o = c.run;
+  const auto threads = limit_threads(o.threads);
+  auto log = [&](const std::string& s) {
+    if (!o.quiet) std::cerr << s << "\n";
+  };
+  const int n = static_cast<int>(c.inputs.size());
+  // Everything that can be checked before work starts is checked here.
+  if (n < 2) throw InvalidInput("consistent needs at least two surfaces");
+  std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search);
+  search::SearchOptions sopts = search_options(o);
+  sopts.surface_weights = c.weights;
+  if (!c.weights.empty() && static_cast<int>(c.weights.size()) != n)
+    throw InvalidInput(fmt::format("--weights: {} weights for {} surfaces", c.weights.size(), n));
+  std::string why;
+  if (!sopts.is_valid(&why)) throw InvalidInput(why);
+  const criteria::CriterionOptions copts = criterion_options(o, app);
+  consistent::ConsistentOptions copt;
+  copt.initial = initial_options(o);
+  copt.loop_transfer = consistent::parse_loop_transfer(c.loop_transfer);
+  if (!c.loops_files.empty()) {
+    if (static_cast<int>(c.loops_files.size()) != n)
+      throw InvalidInput(
+          fmt::format("--loops: {} files for {} surfaces (give one per surface, in "
+                      "the surfaces' order)",
+                      c.loops_files.size(), n));
+    for (const auto& f : c.loops_files) copt.given_loops.push_back(pd::read_loops_file(f));
+    for (int k = 1; k < n; ++k)
+      if (copt.given_loops[k].size() != copt.given_loops[0].size())
+        throw InvalidInput(
+            fmt::format("--loops: {} has {} loops but {} has {}: the loops files "
+                        "must list corresponding loops",
+                        c.loops_files[k], copt.given_loops[k].size(), c.loops_files[0],
+                        copt.given_loops[0].size()));
+  }
+  if (!c.correspondence_file.empty()) {
+    if (!c.loops_files.empty())
+      throw InvalidInput("--correspondence and --loops both give the loops: use one");
+    copt.correspondence = read_correspondence(c.correspondence_file);
+  }
+  if (!copt.is_valid(&why)) throw InvalidInput(why);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<mesh::TriangleMesh> meshes;
+  std::vector<topology::SurfaceType> types;
+  for (int k = 0; k < n; ++k) {
+    std::vector<mesh::MeshProblem> warnings;
+    meshes.push_back(mesh::load_mesh(
+        c.inputs[k], {.keep_largest_component = o.largest_component, .reorient = o.reorient},
+        &warnings));
+    for (const auto& w : warnings) log(fmt::format("warning: {}: {}", c.inputs[k], w.message));
+    const topology::Topology topo = topology::compute_topology(meshes.back());
+    if (!topo.type.admits_pants_decomposition())
+      throw InvalidInput(fmt::format("{}: {}", c.inputs[k], topo.type.why_no_decomposition()));
+    types.push_back(topo.type);
+    log(fmt::format("surface {}: {}: {} vertices, {} faces, genus {}, {} boundaries", k,
+                    c.inputs[k], meshes.back().n_vertices(), meshes.back().n_faces(),
+                    topo.type.genus, topo.type.boundaries));
+  }
+  const double read_seconds = since(t0);
+
+  std::unique_ptr<criteria::Criterion> criterion = criteria::make_criterion(o.criterion, copts);
+  copt.initial.progress = [&](const std::string& s) { log("  surface 0: " + s); };
+  std::vector<const mesh::TriangleMesh*> ptrs;
+  for (const auto& m : meshes) ptrs.push_back(&m);
+  consistent::ConsistentResult init =
+      consistent::consistent_initial_decomposition(ptrs, *criterion, copt);
+  for (const auto& w : init.correspondence.warnings) log("warning: " + w);
+  for (int k = 1; k < n; ++k)
+    if (init.correspondence.mode == "automatic")
+      log(fmt::format(
+          "surface {}: aligned to surface 0 (Chamfer {:.4f} of its radius); cut loops "
+          "{}",
+          k, init.correspondence.surfaces[k].chamfer, init.correspondence.surfaces[k].loops));
+  std::vector<double> initial_costs;
+  for (int k = 0; k < n; ++k) {
+    init.decompositions[k].timings.insert(init.decompositions[k].timings.begin(),
+                                          {"read", read_seconds});
+    initial_costs.push_back(init.decompositions[k].total_cost);
+  }
+  log(fmt::format("consistent initial decomposition: {} cycles and {} pants per surface, {:.2f} s",
+                  init.decompositions[0].cycles.size(), init.decompositions[0].pants.size(),
+                  init.seconds));
+
+  nlohmann::json config = run_config(o, *criterion, sopts);
+  config["surfaces"] = c.inputs;
+  config["weights"] = c.weights;
+  config["correspondence"] = c.correspondence_file;
+  config["loops"] = c.loops_files;
+  config["correspondence_mode"] = init.correspondence.mode;
+  config["loop_transfer"] = c.loop_transfer;
+
+  // The output folder exists from here on, so an interrupted run keeps its log.
+  pd::prepare_output_folder(c.out);
+  std::unique_ptr<search::TrajectoryLog> trajectory;
+  std::unique_ptr<search::LoggingObserver> observer;
+  const search::SearchState initial = search::make_state(init.decompositions, c.weights);
+  std::string log_path;
+  if (!o.no_log) {
+    log_path = o.log_path.empty() ? (fs::path(c.out) / "trajectory.h5").string() : o.log_path;
+    if (auto parent = fs::path(log_path).parent_path(); !parent.empty())
+      fs::create_directories(parent);
+    std::vector<search::RunInfo> infos;
+    for (int k = 0; k < n; ++k)
+      infos.push_back({.input_path = fs::absolute(c.inputs[k]).string(),
+                       .input_sha256 = search::sha256_of_file(c.inputs[k]),
+                       .input_vertices = meshes[k].n_vertices(),
+                       .input_faces = meshes[k].n_faces(),
+                       .genus = types[k].genus,
+                       .boundaries = types[k].boundaries,
+                       .config_json = config.dump()});
+    trajectory = std::make_unique<search::TrajectoryLog>(log_path, infos);
+    observer = std::make_unique<search::LoggingObserver>(*trajectory, initial);
+  }
+  sopts.progress = [&](const std::string& s) { log("  " + s); };
+  const auto ts = std::chrono::steady_clock::now();
+  const search::SearchResult sr = strategy->run(initial, *criterion, sopts, observer.get());
+  const double search_seconds = since(ts);
+  if (o.search != "none")
+    log(
+        fmt::format("search {}: {} after {} accepted steps, {} moves evaluated; best is step {} "
+                    "with summed total {:.6g} ({:.2f} s)",
+                    o.search, search::to_string(sr.status), sr.accepted_steps, sr.evaluated,
+                    sr.best_step, sr.best.total_cost, search_seconds));
+
+  // Self-check before the outputs are written: every surface valid, same PD-graph.
+  std::vector<pd::Decomposition> decs;
+  for (int k = 0; k < n; ++k) {
+    pd::Decomposition dec = sr.best_surface(k);
+    dec.timings = init.decompositions[k].timings;
+    dec.timings.push_back({"search", search_seconds});
+    const auto tv = std::chrono::steady_clock::now();
+    const pd::ValidationReport report = pd::validate_decomposition(
+        mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles, &dec.pants);
+    if (!report.valid)
+      throw AlgorithmError(
+          fmt::format("internal check failed on surface {}: {}", k, report.reason));
+    if (k > 0 && dec.pants != decs[0].pants)  // Pants compare slot by slot
+      throw AlgorithmError(fmt::format("internal check failed: surface {} is not consistent", k));
+    dec.timings.push_back({"self_check", since(tv)});
+    decs.push_back(std::move(dec));
+  }
+  if (trajectory) {
+    observer->write_final_mesh(sr.best);
+    trajectory->finish(sr.best_step, sr.best.total_cost, sr.status);
+  }
+
+  std::vector<std::string> folders, names;
+  for (int k = 0; k < n; ++k) {
+    folders.push_back(surface_folder(c.out, k, c.inputs[k]));
+    names.push_back(fs::path(folders[k]).filename().string());
+  }
+  nlohmann::json search_json = {{"strategy", o.search},
+                                {"status", search::to_string(sr.status)},
+                                {"accepted_steps", sr.accepted_steps},
+                                {"evaluated", sr.evaluated},
+                                {"best_step", sr.best_step},
+                                {"initial_cost", initial.total_cost},
+                                {"final_cost", sr.best.total_cost},
+                                {"seconds", search_seconds}};
+  for (int k = 0; k < n; ++k) {
+    const pd::PdGraph graph = pd::build_pd_graph(
+        decs[k].pants, static_cast<int>(decs[k].cycles.size()), decs[k].boundaries);
+    nlohmann::json extra;
+    extra["input"] = fs::absolute(c.inputs[k]).string();
+    extra["search"] = search_json;
+    extra["search"]["surface_initial_cost"] = initial_costs[k];
+    extra["consistent"] = {{"surface", k},
+                           {"surfaces", n},
+                           {"correspondence", "../correspondence.json"},
+                           {"summary", "../consistent.json"}};
+    extra["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
+    extra["pd_graph"] = graph.to_string();
+    extra["self_loops"] = graph.n_self_loops();
+    extra["options"] = config;
+    extra["stats"] = {{"kernel_searches", init.stats[k].kernel_searches},
+                      {"kernel_settled", init.stats[k].kernel_settled},
+                      {"refinement_splits", init.stats[k].refinement_splits}};
+    pd::write_decomposition_folder(folders[k], decs[k], extra);
+  }
+  io::write_text_atomically((fs::path(c.out) / "correspondence.json").string(),
+                            init.correspondence.to_json(names).dump(1) + "\n");
+  nlohmann::json summary;
+  summary["schema"] = "tailor-consistent";
+  summary["surfaces"] = nlohmann::json::array();
+  for (int k = 0; k < n; ++k)
+    summary["surfaces"].push_back({{"input", fs::absolute(c.inputs[k]).string()},
+                                   {"folder", names[k]},
+                                   {"decomposition", names[k] + "/decomposition.json"},
+                                   {"initial_cost", initial_costs[k]},
+                                   {"final_cost", decs[k].total_cost},
+                                   {"weight", c.weights.empty() ? 1.0 : c.weights[k]}});
+  summary["search"] = search_json;
+  summary["correspondence"] = "correspondence.json";
+  summary["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
+  summary["options"] = config;
+  io::write_text_atomically((fs::path(c.out) / "consistent.json").string(), summary.dump(1) + "\n");
+  log(
+      fmt::format("consistent decomposition of {} surfaces: summed total {:.6g} (initial {:.6g}); "
+                  "wrote {}/consistent.json, correspondence.json, one folder per surface{}",
+                  n, sr.best.total_cost, initial.total_cost, c.out,
+                  log_path.empty() ? "" : " and the trajectory " + log_path));
+  return 0;
+}
+
+}  // namespace
+
+Runner add_consistent_command(CLI::App& app) {
+  auto o = std::make_shared<ConsistentCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "consistent", "Consistent pants decompositions of two or more surfaces (paper §4)");
+  sub->add_option("meshes", o->inputs, "Input meshes (two or more, same genus and boundaries)")
+      ->required()
+      ->expected(2, 1 << 20);
+  sub->add_option("--out", o->out, "Output folder")->required();
+  sub->add_option("--correspondence", o->correspondence_file,
+                  "correspondence.json of an earlier run (or hand-written): loops, their order "
+                  "and direction, and the pairing sequence; overrides automatic matching");
+  sub->add_option("--loops", o->loops_files,
+                  "One loops file per surface, in the surfaces' order, listing corresponding "
+                  "cut loops in the same order (directions are matched after alignment)")
+      ->expected(1, 1 << 20);
+  sub->add_option("--loop-transfer", o->loop_transfer,
+                  "Automatic correspondence: trace the other surfaces' cut loops along surface "
+                  "0's: auto (where their own loops match badly) | always | never")
+      ->capture_default_str();
+  sub->add_option("--weights", o->weights,
+                  "Weight of each surface's cost in the summed cost (default 1 each)")
+      ->delimiter(',');
+  add_run_options(sub, o->run);
+  return [o, sub] { return run_consistent(*o, *sub); };
+}
+
+}  // namespace tailor::apps

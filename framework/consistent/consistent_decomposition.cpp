@@ -1,0 +1,403 @@
+// Consistent initial decompositions (see consistent_decomposition.h).
+#include "framework/consistent/consistent_decomposition.h"
+
+#include <chrono>
+#include <memory>
+#include <set>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/consistent/loop_matching.h"
+#include "framework/core/error.h"
+#include "framework/topology/topology.h"
+
+namespace tailor::consistent {
+namespace {
+
+std::vector<Eigen::Vector3d> points_of(const std::vector<Index>& loop,
+                                       const std::vector<Eigen::Vector3d>& positions,
+                                       const Similarity& map) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(loop.size());
+  for (Index v : loop) out.push_back(map.apply(positions[v]));
+  return out;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> points_of(const std::vector<std::vector<Index>>& loops,
+                                                    const std::vector<Eigen::Vector3d>& positions,
+                                                    const Similarity& map) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const auto& l : loops) out.push_back(points_of(l, positions, map));
+  return out;
+}
+
+// The index of the loop in `loops` with the same vertex set as `loop`, or -1.
+int same_loop(const std::vector<std::vector<Index>>& loops, const std::vector<Index>& loop) {
+  const std::set<Index> want(loop.begin(), loop.end());
+  for (std::size_t j = 0; j < loops.size(); ++j)
+    if (std::set<Index>(loops[j].begin(), loops[j].end()) == want) return static_cast<int>(j);
+  return -1;
+}
+
+nlohmann::json loops_json(const std::vector<std::vector<Index>>& loops) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& l : loops) a.push_back(l);
+  return a;
+}
+
+}  // namespace
+
+LoopTransfer parse_loop_transfer(const std::string& name) {
+  if (name == "auto") return LoopTransfer::Auto;
+  if (name == "always") return LoopTransfer::Always;
+  if (name == "never") return LoopTransfer::Never;
+  throw InvalidInput(fmt::format("unknown loop transfer '{}' (known: auto, always, never)", name));
+}
+
+std::string to_string(LoopTransfer t) {
+  switch (t) {
+    case LoopTransfer::Auto:
+      return "auto";
+    case LoopTransfer::Always:
+      return "always";
+    case LoopTransfer::Never:
+      return "never";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double polyline_length(const std::vector<Eigen::Vector3d>& loop) {
+  double l = 0;
+  for (std::size_t k = 0; k < loop.size(); ++k) l += (loop[(k + 1) % loop.size()] - loop[k]).norm();
+  return l;
+}
+
+}  // namespace
+
+bool ConsistentOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!initial.is_valid(why)) return false;
+  if (!alignment.is_valid(why)) return false;
+  if (!given_loops.empty()) {
+    std::size_t with = 0;
+    for (const auto& l : given_loops) with += !l.empty();
+    if (with != 0 && with != given_loops.size())
+      return fail("loops were given for some surfaces but not all: give a loops file per surface");
+  }
+  if (!initial.given_loops.empty())
+    return fail("per-surface loops go in ConsistentOptions::given_loops");
+  if (!(min_agreement >= 0 && min_agreement <= 1))
+    return fail("the minimum direction agreement must be in [0, 1]");
+  if (!(max_distance_in_sizes > 0)) return fail("the maximum loop distance must be positive");
+  return true;
+}
+
+nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_names) const {
+  nlohmann::json j;
+  j["schema"] = "tailor-correspondence";
+  j["schema_version"] = 1;
+  j["mode"] = mode;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& [a, b] : pairing) pairs.push_back({a, b});
+  j["pairing"] = pairs;
+  j["warnings"] = warnings;
+  nlohmann::json surfs = nlohmann::json::array();
+  for (std::size_t k = 0; k < surfaces.size(); ++k) {
+    const SurfaceCorrespondence& s = surfaces[k];
+    nlohmann::json e;
+    e["surface"] = k < surface_names.size() ? surface_names[k] : std::to_string(k);
+    // Every initial boundary with its id in W, the loop and its orientation.
+    nlohmann::json initial = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.cut_loops.size(); ++i)
+      for (int side : {+1, -1})
+        initial.push_back({{"id", 2 * i + (side > 0 ? 0 : 1)},
+                           {"kind", "cut_loop_side"},
+                           {"loop", i},
+                           {"side", side}});
+    for (std::size_t b = 0; b < s.boundary_loops.size(); ++b)
+      initial.push_back(
+          {{"id", 2 * s.cut_loops.size() + b}, {"kind", "boundary"}, {"boundary", b}});
+    e["initial_boundaries"] = initial;
+    e["cut_loops"] = loops_json(s.cut_loops);
+    e["boundary_loops"] = loops_json(s.boundary_loops);
+    e["to_first"] = {
+        {"scale", s.to_first.scale},
+        {"rotation",
+         {s.to_first.rotation(0, 0), s.to_first.rotation(0, 1), s.to_first.rotation(0, 2),
+          s.to_first.rotation(1, 0), s.to_first.rotation(1, 1), s.to_first.rotation(1, 2),
+          s.to_first.rotation(2, 0), s.to_first.rotation(2, 1), s.to_first.rotation(2, 2)}},
+        {"translation",
+         {s.to_first.translation.x(), s.to_first.translation.y(), s.to_first.translation.z()}}};
+    e["chamfer"] = s.chamfer;
+    e["runner_up_chamfer"] = s.runner_up_chamfer;
+    e["loop_centroid_distance"] = s.loop_distance;
+    e["loop_direction_agreement"] = s.loop_agreement;
+    e["boundary_centroid_distance"] = s.boundary_distance;
+    e["loops"] = s.loops;
+    surfs.push_back(e);
+  }
+  j["surfaces"] = surfs;
+  return j;
+}
+
+Correspondence Correspondence::from_json(const nlohmann::json& j) {
+  try {
+    if (!j.is_object()) throw InvalidInput("a correspondence must be a JSON object");
+    if (j.contains("schema") && j.at("schema") != "tailor-correspondence")
+      throw InvalidInput("not a Tailor correspondence (schema is not tailor-correspondence)");
+    Correspondence c;
+    c.mode = "given";
+    if (j.contains("pairing"))
+      for (const auto& p : j.at("pairing")) {
+        if (!p.is_array() || p.size() != 2)
+          throw InvalidInput("correspondence: every pairing step must be [i, j]");
+        c.pairing.push_back({p.at(0).get<int>(), p.at(1).get<int>()});
+      }
+    if (!j.contains("surfaces") || !j.at("surfaces").is_array())
+      throw InvalidInput("correspondence: no \"surfaces\" array");
+    for (const auto& e : j.at("surfaces")) {
+      SurfaceCorrespondence s;
+      if (!e.contains("cut_loops"))
+        throw InvalidInput("correspondence: a surface has no \"cut_loops\"");
+      for (const auto& l : e.at("cut_loops")) s.cut_loops.push_back(l.get<std::vector<Index>>());
+      if (e.contains("boundary_loops"))
+        for (const auto& l : e.at("boundary_loops"))
+          s.boundary_loops.push_back(l.get<std::vector<Index>>());
+      c.surfaces.push_back(std::move(s));
+    }
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(fmt::format("correspondence: {}", e.what()));
+  }
+}
+
+ConsistentResult consistent_initial_decomposition(
+    const std::vector<const mesh::TriangleMesh*>& meshes, const criteria::Criterion& criterion,
+    const ConsistentOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput(why);
+  const int n = static_cast<int>(meshes.size());
+  if (n < 2) throw InvalidInput("a consistent decomposition needs at least two surfaces");
+  if (!options.given_loops.empty() && static_cast<int>(options.given_loops.size()) != n)
+    throw InvalidInput(
+        fmt::format("{} loops files for {} surfaces", options.given_loops.size(), n));
+  const bool loops_given = !options.given_loops.empty() && !options.given_loops[0].empty();
+  const Correspondence* given = options.correspondence ? &*options.correspondence : nullptr;
+  if (given && static_cast<int>(given->surfaces.size()) != n)
+    throw InvalidInput(fmt::format("the correspondence describes {} surfaces, {} were given",
+                                   given->surfaces.size(), n));
+
+  // Same topology on every surface.
+  std::vector<topology::SurfaceType> types;
+  for (int k = 0; k < n; ++k) {
+    types.push_back(topology::compute_topology(*meshes[k]).type);
+    if (!types[k].admits_pants_decomposition())
+      throw InvalidInput(fmt::format("surface {} is a {}: it has no pants decomposition", k,
+                                     types[k].why_no_decomposition()));
+  }
+  for (int k = 1; k < n; ++k)
+    if (types[k].genus != types[0].genus || types[k].boundaries != types[0].boundaries)
+      throw InvalidInput(fmt::format(
+          "surface {} has genus {} and {} boundaries, surface 0 genus {} and {}: a consistent "
+          "decomposition needs the same topology ({} to match them)",
+          k, types[k].genus, types[k].boundaries, types[0].genus, types[0].boundaries,
+          types[k].genus != types[0].genus
+              ? fmt::format("surgery pairs on the lower-genus surface, one per missing handle, "
+                            "would be needed")
+              : fmt::format("surgery holes on the surface with fewer boundaries would be needed")));
+  const int g = types[0].genus, b = types[0].boundaries;
+
+  // Phase 1: cut systems (given or computed), in parallel over surfaces.
+  std::vector<std::unique_ptr<pd::InitialDecomposer>> dec(n);
+  tbb::parallel_for(0, n, [&](int k) {
+    pd::InitialDecompositionOptions o = options.initial;
+    if (given)
+      o.given_loops = given->surfaces[k].cut_loops;
+    else if (loops_given)
+      o.given_loops = options.given_loops[k];
+    if (k > 0) o.progress = nullptr;  // surface 0 speaks for all
+    dec[k] = std::make_unique<pd::InitialDecomposer>(*meshes[k], criterion, o);
+    try {
+      dec[k]->compute_cut_system();
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
+    }
+  });
+
+  // Phase 1b: correspondence of the initial boundaries.
+  ConsistentResult result;
+  Correspondence& corr = result.correspondence;
+  corr.mode = given || loops_given ? "given" : "automatic";
+  corr.surfaces.resize(n);
+  std::vector<AlignmentResult> align(n);
+  // Automatic: align, match the surfaces' own loops, and where a pair is
+  // doubtful (or always, by option) trace surface k's loops along surface 0's.
+  std::vector<char> transferred(n, 0);
+  std::vector<std::string> transfer_failure(n);
+  if (!given)
+    tbb::parallel_for(1, n, [&](int k) {
+      align[k] = align_surfaces(*meshes[0], *meshes[k], options.alignment);
+      if (loops_given || g == 0 || options.loop_transfer == LoopTransfer::Never) return;
+      const Similarity to_k = align[k].b_to_a.inverse();
+      const auto& p0 = dec[0]->positions();
+      bool transfer = options.loop_transfer == LoopTransfer::Always;
+      if (!transfer) {
+        const LoopMatch m =
+            match_loops(points_of(dec[0]->cut_loops(), p0, Similarity{}),
+                        points_of(dec[k]->cut_loops(), dec[k]->positions(), align[k].b_to_a),
+                        align[k].radius_a);
+        for (int i = 0; i < g; ++i) {
+          const double size = polyline_length(points_of(dec[0]->cut_loops()[i], p0, Similarity{})) /
+                              (2 * 3.14159265358979323846) / align[k].radius_a;
+          if (m.direction_agreement[i] < options.min_agreement ||
+              m.centroid_distance[i] > options.max_distance_in_sizes * size)
+            transfer = true;
+        }
+      }
+      if (!transfer) return;
+      pd::InitialDecompositionOptions o = options.initial;
+      o.progress = nullptr;
+      for (const auto& loop : dec[0]->cut_loops())
+        o.cut_system.guides.push_back(points_of(loop, p0, to_k));
+      auto guided = std::make_unique<pd::InitialDecomposer>(*meshes[k], criterion, o);
+      try {
+        guided->compute_cut_system();
+      } catch (const AlgorithmError& e) {
+        if (options.loop_transfer == LoopTransfer::Always)
+          throw AlgorithmError(
+              fmt::format("surface {}: cannot trace loops along surface 0's ({}); give the loops "
+                          "(--loops) or a correspondence",
+                          k, e.what()));
+        transfer_failure[k] = e.what();  // keep the surface's own, matched loops
+        return;
+      }
+      dec[k] = std::move(guided);
+      transferred[k] = 1;
+    });
+  const double unit = given ? 1.0 : align[1].radius_a;
+  for (int k = 1; k < n; ++k) {
+    SurfaceCorrespondence& s = corr.surfaces[k];
+    s.loops = given || loops_given ? "given" : transferred[k] ? "transferred" : "matched";
+    if (!transfer_failure[k].empty())
+      corr.warnings.push_back(fmt::format(
+          "surface {}: its own cut loops match surface 0's badly, but tracing them along surface "
+          "0's failed ({}); the matched loops are used: check the correspondence or give one",
+          k, transfer_failure[k]));
+    std::vector<int> loop_order(g), boundary_order(b);
+    std::vector<bool> reverse(g, false);
+    for (int i = 0; i < g; ++i) loop_order[i] = i;
+    for (int j = 0; j < b; ++j) boundary_order[j] = j;
+    if (given) {
+      const auto& want = given->surfaces[k].boundary_loops;
+      if (!want.empty() && static_cast<int>(want.size()) != b)
+        throw InvalidInput(
+            fmt::format("the correspondence lists {} boundary loops for surface {}, "
+                        "which has {}",
+                        want.size(), k, b));
+      for (int j = 0; j < b && !want.empty(); ++j) {
+        boundary_order[j] = same_loop(dec[k]->boundary_loops(), want[j]);
+        if (boundary_order[j] < 0)
+          throw InvalidInput(fmt::format(
+              "the correspondence's boundary loop {} of surface {} is not a boundary of it", j, k));
+      }
+    } else {
+      s.to_first = align[k].b_to_a;
+      s.chamfer = align[k].chamfer;
+      s.runner_up_chamfer = align[k].runner_up_chamfer;
+      if (align[k].runner_up_chamfer < 1.25 * align[k].chamfer)
+        corr.warnings.push_back(fmt::format(
+            "surface {}: alignment is ambiguous (Chamfer {:.4f}, next rotation {:.4f}): the "
+            "surface may be symmetric; check the correspondence or give one",
+            k, align[k].chamfer, align[k].runner_up_chamfer));
+      const auto& pa = dec[0]->positions();
+      const auto& pk = dec[k]->positions();
+      const auto loops_0 = points_of(dec[0]->cut_loops(), pa, Similarity{});
+      const auto loops_k = points_of(dec[k]->cut_loops(), pk, s.to_first);
+      if (g > 0 && s.loops == "matched") {
+        const LoopMatch lm = match_loops(loops_0, loops_k, unit);
+        for (int i = 0; i < g; ++i) {
+          loop_order[i] = lm.b_of_a[i];
+          reverse[i] = lm.reversed[i];
+          s.loop_distance.push_back(lm.centroid_distance[i]);
+          s.loop_agreement.push_back(lm.direction_agreement[i]);
+        }
+        for (const auto& w : lm.warnings)
+          corr.warnings.push_back(fmt::format("surface {}: cut loops: {}", k, w));
+      } else {
+        // Loop i already corresponds to loop i: only its direction is decided.
+        for (int i = 0; i < g; ++i) {
+          const Eigen::Vector3d a = loop_vector_area(loops_0[i]);
+          const Eigen::Vector3d c = loop_vector_area(loops_k[i]);
+          reverse[i] = a.dot(c) < 0;
+          const double denom = a.norm() * c.norm();
+          s.loop_agreement.push_back(denom > 0 ? std::abs(a.dot(c)) / denom : 0.0);
+          s.loop_distance.push_back((loop_centroid(loops_0[i]) - loop_centroid(loops_k[i])).norm() /
+                                    unit);
+          if (s.loop_agreement.back() < kMinDirectionAgreement)
+            corr.warnings.push_back(fmt::format(
+                "surface {}: {} loop {} winds another way than surface 0's (|cos| {:.2f}): its "
+                "direction is a guess",
+                k, s.loops, i, s.loop_agreement.back()));
+        }
+      }
+      if (b > 0) {
+        const LoopMatch bm = match_loops(points_of(dec[0]->boundary_loops(), pa, Similarity{}),
+                                         points_of(dec[k]->boundary_loops(), pk, s.to_first), unit);
+        for (int j = 0; j < b; ++j) {
+          boundary_order[j] = bm.b_of_a[j];
+          s.boundary_distance.push_back(bm.centroid_distance[j]);
+          if (bm.reversed[j])
+            corr.warnings.push_back(fmt::format(
+                "surface {}: boundary loop {} (matched to surface 0's {}) runs the other way after "
+                "alignment: the surfaces' orientations may disagree",
+                k, bm.b_of_a[j], j));
+        }
+        for (const auto& w : bm.warnings)
+          corr.warnings.push_back(fmt::format("surface {}: boundary loops: {}", k, w));
+      }
+    }
+    dec[k]->reorder_initial_boundaries(loop_order, reverse, boundary_order);
+  }
+  for (int k = 0; k < n; ++k) {
+    corr.surfaces[k].cut_loops = dec[k]->cut_loops();
+    corr.surfaces[k].boundary_loops = dec[k]->boundary_loops();
+  }
+
+  // Phase 2: surface 0 chooses the pairs (or the correspondence gives them),
+  // every other surface replays them.
+  try {
+    corr.pairing = dec[0]->cut_pants(given ? given->pairing : std::vector<std::pair<int, int>>{});
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("surface 0: {}", e.what()));
+  }
+  tbb::parallel_for(1, n, [&](int k) {
+    try {
+      dec[k]->cut_pants(corr.pairing);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
+    } catch (const AlgorithmError& e) {
+      throw AlgorithmError(
+          fmt::format("surface {}: cannot trace the pairing of surface 0: {}", k, e.what()));
+    }
+  });
+
+  result.stats.resize(n);
+  for (int k = 0; k < n; ++k) result.decompositions.push_back(dec[k]->finish(&result.stats[k]));
+  for (int k = 1; k < n; ++k)
+    for (std::size_t p = 0; p < result.decompositions[0].pants.size(); ++p)
+      if (result.decompositions[k].pants[p].slots != result.decompositions[0].pants[p].slots)
+        throw AlgorithmError(fmt::format(
+            "consistent decomposition: pants {} of surface {} does not match surface 0's", p, k));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace tailor::consistent

@@ -1,0 +1,112 @@
+// Consistent initial pants decompositions of N >= 2 surfaces of the same
+// topology (paper §4.1). The correspondence of the decompositions is fixed by
+// the indexing of the 2g+b initial boundaries (both sides of every cut loop,
+// plus the surfaces' own boundary loops) and by tracing the same pairing
+// sequence on every surface: w' ~ w_{T'_i} o w_{T'_j} on surface k iff
+// w ~ w_{T_i} o w_{T_j} on surface 0. The PD-graphs are then isomorphic by
+// construction: cycle c, pants p and slot (c, side) correspond.
+//
+// The initial boundaries are matched automatically (surfaces aligned by a
+// similarity, loops assigned optimally by centroid, oriented by their vector
+// areas; see alignment.h, loop_matching.h) or taken from a Correspondence
+// given by the user (e.g. the correspondence.json of an earlier run).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "framework/consistent/alignment.h"
+#include "framework/core/criterion.h"
+#include "framework/mesh/triangle_mesh.h"
+#include "framework/pd/decomposition.h"
+#include "framework/pd/initial_decomposition.h"
+
+namespace tailor::consistent {
+
+using mesh::Index;
+
+/// How surface k's initial boundaries were matched to surface 0's.
+struct SurfaceCorrespondence {
+  /// Cut loop i (its +1 side is initial boundary 2i, its -1 side 2i+1), in
+  /// corresponding order and direction; vertex ids of this surface's mesh.
+  std::vector<std::vector<Index>> cut_loops;
+  /// Original boundary loop j (initial boundary 2g+j), in corresponding order.
+  std::vector<std::vector<Index>> boundary_loops;
+  /// Maps this surface into surface 0's frame (identity for surface 0).
+  Similarity to_first;
+  double chamfer = 0;                     // alignment quality (in units of surface 0's RMS radius)
+  double runner_up_chamfer = 0;           // next best candidate rotation: close = ambiguous
+  std::vector<double> loop_distance;      // per cut loop: centroid distance after alignment
+  std::vector<double> loop_agreement;     // per cut loop: |cos| of the vector areas
+  std::vector<double> boundary_distance;  // per boundary loop
+  /// "reference" (surface 0), "given", "matched" (own loops, assigned) or
+  /// "transferred" (traced along surface 0's loops).
+  std::string loops = "reference";
+};
+
+struct Correspondence {
+  /// "automatic" (computed) or "given" (read from a file, or loops given in order).
+  std::string mode = "automatic";
+  std::vector<SurfaceCorrespondence> surfaces;
+  /// Algorithm 1's pairing sequence (positions in W per step), the same on every surface.
+  std::vector<std::pair<int, int>> pairing;
+  /// Cases the heuristic could not decide well (one line each).
+  std::vector<std::string> warnings;
+
+  /// The correspondence.json object (schema in docs/consistent.md).
+  nlohmann::json to_json(const std::vector<std::string>& surface_names) const;
+  /// Reads what to_json() wrote. \throw InvalidInput for a malformed object.
+  static Correspondence from_json(const nlohmann::json& j);
+};
+
+/// When surface k's cut loops are traced along surface 0's (carried over by
+/// the alignment) instead of being its own shortest loops matched by position.
+enum class LoopTransfer {
+  Auto,    // when a matched pair is doubtful (far apart, or winding another way)
+  Always,  // every surface follows surface 0's loops
+  Never,   // always the surfaces' own loops, matched by optimal assignment
+};
+LoopTransfer parse_loop_transfer(const std::string& name);  // "auto" | "always" | "never"
+std::string to_string(LoopTransfer t);
+
+struct ConsistentOptions {
+  /// Options of every surface's decomposition (kernel, cut roots). The
+  /// pairing rule chooses surface 0's pairs; the others replay them.
+  pd::InitialDecompositionOptions initial;
+  AlignmentOptions alignment;
+  LoopTransfer loop_transfer = LoopTransfer::Auto;
+  /// A matched pair of cut loops is doubtful when their direction agreement
+  /// is below this (|cos| of the vector areas) ...
+  double min_agreement = 0.7;
+  /// ... or their centroids are further apart than this many loop sizes
+  /// (length / 2 pi of surface 0's loop).
+  double max_distance_in_sizes = 1.0;
+  /// Per surface: the cut loops in corresponding order (e.g. --loops files),
+  /// or empty to compute them. Either all surfaces give loops or none does.
+  std::vector<std::vector<std::vector<Index>>> given_loops;
+  /// A full correspondence to use instead of matching (loops, order,
+  /// direction, optionally the pairing sequence).
+  std::optional<Correspondence> correspondence;
+  bool is_valid(std::string* why) const;
+};
+
+struct ConsistentResult {
+  std::vector<pd::Decomposition> decompositions;  // one per surface, consistent
+  Correspondence correspondence;
+  std::vector<pd::InitialDecompositionStats> stats;
+  double seconds = 0;
+};
+
+/// Consistent initial decompositions of `meshes` (N >= 2, same genus and
+/// number of boundaries).
+/// \throw InvalidInput when the topologies differ (naming what would be
+/// needed), a surface admits no decomposition, given loops or a given
+/// correspondence do not fit the surfaces.
+ConsistentResult consistent_initial_decomposition(
+    const std::vector<const mesh::TriangleMesh*>& meshes, const criteria::Criterion& criterion,
+    const ConsistentOptions& options = {});
+
+}  // namespace tailor::consistent

@@ -1,0 +1,189 @@
+// End-to-end `tailor consistent`: defaults first (two surfaces, automatic
+// correspondence, greedy search, the shared log on), every strategy with the
+// default log, a repeat run from the written correspondence.json, three
+// surfaces, the shared models the issue names, and bad inputs (one clear
+// line, non-zero exit, no output folder).
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "search/search.h"
+#include "test_support.h"
+
+namespace tailor::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+fs::path generated(const fs::path& dir, int genus, int vertices) {
+  const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
+  EXPECT_EQ(run_cli(fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices,
+                                p.string()))
+                .exit_code,
+            0);
+  return p;
+}
+
+// Checks a consistent output folder: a folder per surface that validates,
+// the shared log valid (every surface, same PD-graph), the summary files.
+void expect_valid_output(const fs::path& out, int n_surfaces) {
+  const auto v = run_cli("validate -q " + (out / "trajectory.h5").string());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  ASSERT_TRUE(fs::exists(out / "consistent.json"));
+  ASSERT_TRUE(fs::exists(out / "correspondence.json"));
+  const nlohmann::json summary = read_json(out / "consistent.json");
+  ASSERT_EQ(static_cast<int>(summary["surfaces"].size()), n_surfaces);
+  nlohmann::json first_pants;
+  for (const auto& s : summary["surfaces"]) {
+    const fs::path dec = out / s["decomposition"].get<std::string>();
+    for (const char* f : {"mesh.off", "patches.ply", "cycles.obj"})
+      EXPECT_TRUE(fs::exists(dec.parent_path() / f)) << f;
+    const auto r = run_cli("validate -q " + dec.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json j = read_json(dec);
+    if (first_pants.is_null())
+      first_pants = j["pants"];
+    else
+      EXPECT_EQ(j["pants"], first_pants) << "same PD-graph on every surface";
+  }
+  EXPECT_LE(summary["search"]["final_cost"].get<double>(),
+            summary["search"]["initial_cost"].get<double>() * (1 + 1e-12));
+}
+
+TEST(ConsistentCli, DefaultsOnTwoSurfacesAndARepeatFromTheCorrespondence) {
+  const fs::path dir = scratch_dir("consistent_defaults");
+  const fs::path a = generated(dir, 3, 2500), b = generated(dir, 3, 4000);
+  const fs::path out = dir / "out";
+  const auto r = run_cli("consistent " + a.string() + " " + b.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("consistent initial decomposition"), std::string::npos) << r.output;
+  expect_valid_output(out, 2);
+  const nlohmann::json corr = read_json(out / "correspondence.json");
+  EXPECT_EQ(corr["schema"], "tailor-correspondence");
+  EXPECT_EQ(corr["surfaces"].size(), 2u);
+  EXPECT_EQ(corr["surfaces"][0]["initial_boundaries"].size(), 6u) << "2g + b initial boundaries";
+
+  // The same run from the written correspondence gives the same decompositions.
+  const fs::path again = dir / "again";
+  const auto r2 =
+      run_cli("consistent -q " + a.string() + " " + b.string() + " --out " + again.string() +
+              " --correspondence " + (out / "correspondence.json").string());
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  const nlohmann::json s1 = read_json(out / "consistent.json"),
+                       s2 = read_json(again / "consistent.json");
+  for (int k = 0; k < 2; ++k) {
+    const auto d1 = read_json(out / s1["surfaces"][k]["decomposition"].get<std::string>());
+    const auto d2 = read_json(again / s2["surfaces"][k]["decomposition"].get<std::string>());
+    EXPECT_EQ(d1["cycles"], d2["cycles"]) << "surface " << k;
+  }
+}
+
+TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
+  const fs::path dir = scratch_dir("consistent_strategies");
+  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
+  for (const std::string& s : search::strategy_names()) {
+    SCOPED_TRACE(s);
+    const fs::path out = dir / ("out_" + s);
+    const auto r =
+        run_cli("consistent -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                " --search " + s + " --max-steps 3 --max-states 6 --beam-depth 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, 2);
+  }
+  for (const char* t : {"auto", "always", "never"}) {
+    const fs::path out = dir / (std::string("out_transfer_") + t);
+    const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
+                           out.string() + " --max-steps 2 --loop-transfer " + t);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, 2);
+  }
+}
+
+TEST(ConsistentCli, ThreeSurfacesWithWeights) {
+  const fs::path dir = scratch_dir("consistent_three");
+  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2500),
+                 c = generated(dir, 2, 3500);
+  const fs::path out = dir / "out";
+  const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " " + c.string() +
+                         " --out " + out.string() + " --weights 1,2,0.5 --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_output(out, 3);
+  const nlohmann::json s = read_json(out / "consistent.json");
+  double weighted = 0;
+  for (const auto& e : s["surfaces"])
+    weighted += e["weight"].get<double>() * e["final_cost"].get<double>();
+  EXPECT_NEAR(weighted, s["search"]["final_cost"].get<double>(), 1e-6 * weighted);
+}
+
+TEST(ConsistentCli, BadInputsGetOneLineAndNoOutput) {
+  const fs::path dir = scratch_dir("consistent_bad");
+  const fs::path g2 = generated(dir, 2, 1500), g3 = generated(dir, 3, 1500),
+                 g1 = generated(dir, 1, 1500);
+  write_text(dir / "one.loops", "0 1 2\n");
+  write_text(dir / "two.loops", "0 1 2\n3 4 5\n");
+  struct Case {
+    std::string args, fragment;
+    int exit_code;
+  };
+  const std::vector<Case> cases = {
+      {g2.string() + " " + g3.string(), "surgery", 2},
+      {g1.string() + " " + g1.string(), "torus", 2},
+      {g2.string() + " " + g2.string() + " --weights 1,2,3", "weights", 2},
+      {g2.string() + " " + g2.string() + " --loops " + (dir / "one.loops").string(), "--loops", 2},
+      {g2.string() + " " + g2.string() + " --loops " + (dir / "one.loops").string() + " " +
+           (dir / "two.loops").string(),
+       "must list corresponding loops", 2},
+      {g2.string() + " " + g2.string() + " --loop-transfer sometimes", "loop transfer", 2},
+      {g2.string() + " " + g2.string() + " --correspondence " + (dir / "none.json").string(),
+       "cannot open", 1},
+      {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const fs::path out = dir / "out";
+    const auto r = run_cli("consistent " + c.args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.output;
+    EXPECT_NE(r.output.find(c.fragment), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "no output folder for rejected input";
+  }
+  const auto one = run_cli("consistent " + g2.string() + " --out " + (dir / "out").string());
+  EXPECT_NE(one.exit_code, 0);
+}
+
+TEST(ConsistentCli, SharedModelPairsValidate) {
+  const auto models = shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models not found";
+  const fs::path dir = scratch_dir("consistent_models");
+  const std::vector<std::vector<std::string>> sets = {
+      {"fertility", "fertility_10k"}, {"eight", "eight_5k"},
+      {"anchor", "anchor_dense"},     {"3holes", "genus3"},
+      {"genus3", "3torus"},           {"double_torus", "double_torus_coarse"}};
+  for (const auto& set : sets) {
+    SCOPED_TRACE(set[0] + " / " + set[1]);
+    const fs::path out = dir / (set[0] + "_" + set[1]);
+    std::string args;
+    for (const auto& m : set) args += (*models / (m + ".off")).string() + " ";
+    const auto r = run_cli("consistent -q " + args + "--out " + out.string() + " --time-limit 20");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, static_cast<int>(set.size()));
+  }
+  // A triple: two real models and a generated surface of the same genus.
+  const fs::path g4 = generated(dir, 4, 4000);
+  const fs::path out = dir / "triple";
+  const auto r = run_cli("consistent -q " + (*models / "fertility.off").string() + " " +
+                         (*models / "fertility_10k.off").string() + " " + g4.string() + " --out " +
+                         out.string() + " --time-limit 20");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_output(out, 3);
+}
+
+}  // namespace
+}  // namespace tailor::testing

@@ -1,0 +1,256 @@
+// Consistent initial decompositions of several surfaces and the joint
+// search over them (paper §4): the correspondence is right where the answer
+// is known (a surface against a rigidly moved and rescaled copy), the
+// decompositions share their PD-graph by construction, a joint search keeps
+// them consistent and valid, never raises the summed cost (greedy), beam is
+// no worse than greedy, results do not depend on the thread count, and a
+// written correspondence reproduces the run.
+#include <random>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "criteria/builtin.h"
+#include "framework/consistent/consistent_decomposition.h"
+#include "framework/consistent/loop_matching.h"
+#include "framework/core/error.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/validate.h"
+#include "pd/pd_test_support.h"
+#include "search/search.h"
+#include "test_support.h"
+
+namespace tailor::consistent {
+namespace {
+
+using testing::generated_surface;
+
+// A generated surface bent so that it has no symmetry (the generator's chain
+// of tori is mirror-symmetric, which would make the alignment ambiguous).
+mesh::TriangleMesh asymmetric_surface(int genus, std::int64_t vertices) {
+  const mesh::TriangleMesh m = generated_surface(genus, vertices);
+  std::vector<Eigen::Vector3d> p = m.positions();
+  for (Eigen::Vector3d& x : p)
+    x = Eigen::Vector3d(x.x() + 0.08 * x.y() * x.y(), 1.3 * x.y() + 0.05 * x.x() * x.x(),
+                        x.z() * (1.0 + 0.15 * x.x()) + 0.1 * x.y());
+  return mesh::TriangleMesh(std::move(p), m.triangles());
+}
+
+Similarity random_similarity(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Similarity s;
+  s.rotation = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
+                   .toRotationMatrix();
+  s.scale = 2.7;
+  s.translation = Eigen::Vector3d(3.0, -1.5, 0.25);
+  return s;
+}
+
+mesh::TriangleMesh moved(const mesh::TriangleMesh& m, const Similarity& s) {
+  std::vector<Eigen::Vector3d> p = m.positions();
+  for (Eigen::Vector3d& x : p) x = s.apply(x);
+  return mesh::TriangleMesh(std::move(p), m.triangles());
+}
+
+std::vector<Eigen::Vector3d> loop_points(const pd::Decomposition& d, int cycle,
+                                         const Similarity& map = {}) {
+  std::vector<Eigen::Vector3d> out;
+  for (mesh::Index v : d.cycles[cycle]) out.push_back(map.apply(d.positions[v]));
+  return out;
+}
+
+void expect_valid(const pd::Decomposition& d) {
+  const pd::ValidationReport r =
+      pd::validate_decomposition(mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants);
+  EXPECT_TRUE(r.valid) << r.reason;
+}
+
+// Every cut loop of surface k, mapped back by the known transform, lies on
+// surface 0's loop i and winds the same way.
+void expect_loops_recovered(const ConsistentResult& r, int k, const Similarity& truth_k_to_0,
+                            double radius, double tolerance) {
+  const int g = r.decompositions[0].genus;
+  for (int i = 0; i < g; ++i) {
+    SCOPED_TRACE("cut loop " + std::to_string(i));
+    const auto a = loop_points(r.decompositions[0], i);
+    const auto b = loop_points(r.decompositions[k], i, truth_k_to_0);
+    EXPECT_LT((loop_centroid(a) - loop_centroid(b)).norm(), tolerance * radius);
+    const Eigen::Vector3d va = loop_vector_area(a), vb = loop_vector_area(b);
+    EXPECT_GT(va.dot(vb) / (va.norm() * vb.norm()), 0.9) << "same orientation";
+  }
+}
+
+TEST(Consistent, RigidlyMovedCopyMatchesEveryLoopWithItsOrientation) {
+  const mesh::TriangleMesh a = asymmetric_surface(3, 3000);
+  const Similarity s = random_similarity(7);
+  const mesh::TriangleMesh b = moved(a, s);
+  criteria::LengthCriterion length;
+  for (LoopTransfer t : {LoopTransfer::Auto, LoopTransfer::Always, LoopTransfer::Never}) {
+    SCOPED_TRACE(to_string(t));
+    ConsistentOptions o;
+    o.loop_transfer = t;
+    const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, o);
+    ASSERT_EQ(r.decompositions.size(), 2u);
+    EXPECT_EQ(r.correspondence.mode, "automatic");
+    EXPECT_EQ(r.decompositions[0].pants, r.decompositions[1].pants);
+    for (const auto& d : r.decompositions) expect_valid(d);
+    double radius = 0;
+    for (const auto& p : a.positions()) radius = std::max(radius, p.norm());
+    // Own loops are the same loops; a transferred loop follows its guide
+    // (the same loop, carried over) closely but may take a parallel path.
+    expect_loops_recovered(r, 1, s.inverse(), radius, t == LoopTransfer::Always ? 0.03 : 1e-6);
+    // Every cycle, not only the cut loops, is the moved copy of its counterpart
+    // (a transferred loop may take another of several equally short paths).
+    if (t == LoopTransfer::Always) continue;
+    for (std::size_t c = 0; c < r.decompositions[0].cycles.size(); ++c)
+      EXPECT_NEAR(r.decompositions[1].cycle_costs[c], s.scale * r.decompositions[0].cycle_costs[c],
+                  1e-6 * r.decompositions[1].cycle_costs[c])
+          << "cycle " << c;
+  }
+}
+
+TEST(Consistent, RemeshedCopyMatchesLoopsOnTheSameHandles) {
+  const mesh::TriangleMesh a = asymmetric_surface(3, 3000);
+  const Similarity s = random_similarity(11);
+  const mesh::TriangleMesh b = moved(asymmetric_surface(3, 7000), s);
+  criteria::LengthCriterion length;
+  const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, {});
+  EXPECT_EQ(r.decompositions[0].pants, r.decompositions[1].pants);
+  double radius = 0;
+  for (const auto& p : a.positions()) radius = std::max(radius, p.norm());
+  expect_loops_recovered(r, 1, s.inverse(), radius, 0.1);
+}
+
+TEST(Consistent, RealRemeshedPairMatchesItsLoops) {
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found";
+  const mesh::TriangleMesh a = mesh::load_mesh((*dir / "fertility.off").string());
+  const mesh::TriangleMesh b = mesh::load_mesh((*dir / "fertility_10k.off").string());
+  criteria::LengthCriterion length;
+  const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, {});
+  const SurfaceCorrespondence& s = r.correspondence.surfaces[1];
+  EXPECT_LT(s.chamfer, 0.01);
+  for (std::size_t i = 0; i < s.loop_distance.size(); ++i) {
+    EXPECT_LT(s.loop_distance[i], 0.2) << "loop " << i;
+    EXPECT_GT(s.loop_agreement[i], 0.8) << "loop " << i;
+  }
+}
+
+std::vector<const mesh::TriangleMesh*> ptrs(const std::vector<mesh::TriangleMesh>& ms) {
+  std::vector<const mesh::TriangleMesh*> out;
+  for (const auto& m : ms) out.push_back(&m);
+  return out;
+}
+
+struct Recorder : search::SearchObserver {
+  std::vector<search::SearchStep> steps;
+  void on_step(const search::SearchStep& s) override { steps.push_back(s); }
+};
+
+TEST(Consistent, ThreeSurfacesSearchedTogetherStayConsistent) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(asymmetric_surface(3, 2500));
+  ms.push_back(moved(asymmetric_surface(3, 2500), random_similarity(3)));
+  ms.push_back(moved(asymmetric_surface(3, 4000), random_similarity(5)));
+  criteria::LengthCriterion length;
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+  ASSERT_EQ(init.decompositions.size(), 3u);
+  const search::SearchState start = search::make_state(init.decompositions);
+  EXPECT_EQ(start.n_surfaces(), 3);
+
+  Recorder greedy_rec;
+  const search::SearchResult greedy =
+      search::make_strategy("greedy")->run(start, length, {.max_steps = 6}, &greedy_rec);
+  ASSERT_FALSE(greedy_rec.steps.empty());
+  for (std::size_t i = 0; i < greedy_rec.steps.size(); ++i) {
+    const search::SearchState& st = *greedy_rec.steps[i].state;
+    ASSERT_EQ(st.n_surfaces(), 3);
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      expect_valid(st.surface(k));
+      EXPECT_EQ(st.surface(k).pants, st.surface(0).pants) << "step " << i << " surface " << k;
+      sum += st.surface(k).total_cost;
+    }
+    EXPECT_NEAR(st.total_cost, sum, 1e-9 * sum);
+    if (i > 0) {
+      EXPECT_LT(st.total_cost, greedy_rec.steps[i - 1].state->total_cost);
+    }
+  }
+  const search::SearchResult beam = search::make_strategy("beam")->run(
+      start, length, {.max_steps = 6, .beam_width = 2, .beam_depth = 3}, nullptr);
+  EXPECT_LE(beam.best.total_cost, greedy.best.total_cost * (1 + 1e-12));
+}
+
+TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(asymmetric_surface(3, 2500));
+  ms.push_back(moved(asymmetric_surface(3, 3500), random_similarity(9)));
+  criteria::LengthCriterion length;
+  search::SearchResult one, two;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+    one = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length,
+                                               {.max_steps = 4}, nullptr);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+    two = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length,
+                                               {.max_steps = 4}, nullptr);
+  }
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(one.best_surface(k).cycles, two.best_surface(k).cycles);
+  EXPECT_EQ(one.best.total_cost, two.best.total_cost);
+  // Weights scale each surface's share of the summed cost.
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+  const search::SearchState w = search::make_state(init.decompositions, {1.0, 3.0});
+  EXPECT_NEAR(w.total_cost,
+              init.decompositions[0].total_cost + 3.0 * init.decompositions[1].total_cost, 1e-9);
+  EXPECT_THROW(search::make_state(init.decompositions, {1.0}), InvalidInput);
+  EXPECT_THROW(search::make_state(init.decompositions, {1.0, -2.0}), InvalidInput);
+}
+
+TEST(Consistent, WrittenCorrespondenceReproducesTheDecompositions) {
+  const mesh::TriangleMesh a = asymmetric_surface(2, 2500);
+  const mesh::TriangleMesh b = moved(asymmetric_surface(2, 3500), random_similarity(2));
+  criteria::LengthCriterion length;
+  const ConsistentResult first = consistent_initial_decomposition({&a, &b}, length, {});
+  const nlohmann::json j = first.correspondence.to_json({"a", "b"});
+  ConsistentOptions o;
+  o.correspondence = Correspondence::from_json(nlohmann::json::parse(j.dump()));
+  const ConsistentResult again = consistent_initial_decomposition({&a, &b}, length, o);
+  EXPECT_EQ(again.correspondence.mode, "given");
+  EXPECT_EQ(again.correspondence.pairing, first.correspondence.pairing);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(again.decompositions[k].cycles, first.decompositions[k].cycles) << "surface " << k;
+    EXPECT_EQ(again.decompositions[k].pants, first.decompositions[k].pants);
+  }
+}
+
+TEST(Consistent, BadInputsAreRejectedWithOneLine) {
+  const mesh::TriangleMesh g2 = generated_surface(2, 1500), g3 = generated_surface(3, 1500);
+  criteria::LengthCriterion length;
+  try {
+    consistent_initial_decomposition({&g2, &g3}, length, {});
+    ADD_FAILURE() << "no error for different genus";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("surgery"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(consistent_initial_decomposition({&g2}, length, {}), InvalidInput);
+  const mesh::TriangleMesh torus = generated_surface(1, 1500);
+  EXPECT_THROW(consistent_initial_decomposition({&torus, &torus}, length, {}), InvalidInput);
+  ConsistentOptions o;
+  o.given_loops = {{{0, 1, 2}}, {}};
+  EXPECT_THROW(consistent_initial_decomposition({&g2, &g2}, length, o), InvalidInput);
+  ConsistentOptions c;
+  c.correspondence = Correspondence{};
+  EXPECT_THROW(consistent_initial_decomposition({&g2, &g2}, length, c), InvalidInput);
+  EXPECT_THROW(Correspondence::from_json(nlohmann::json::array()), InvalidInput);
+  EXPECT_THROW(parse_loop_transfer("sometimes"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace tailor::consistent
