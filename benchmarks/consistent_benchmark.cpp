@@ -80,8 +80,8 @@ void BM_SimultaneousMoves(benchmark::State& state) {
   int moves = 0;
   for (auto _ : state) moves = evaluate_all(joint);
   state.counters["moves"] = moves;
-  state.counters["per_move_ms"] = benchmark::Counter(
-      moves * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["seconds_per_move"] = benchmark::Counter(
+      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SimultaneousMoves)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -92,8 +92,8 @@ void BM_TwoSingleSurfaceMovesInParallel(benchmark::State& state) {
   for (auto _ : state)
     tbb::parallel_invoke([&] { moves = evaluate_all(a); }, [&] { evaluate_all(b); });
   state.counters["moves"] = moves;
-  state.counters["per_move_ms"] = benchmark::Counter(
-      moves * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["seconds_per_move"] = benchmark::Counter(
+      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TwoSingleSurfaceMovesInParallel)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -106,8 +106,8 @@ void BM_TwoSingleSurfaceMovesInSequence(benchmark::State& state) {
     evaluate_all(b);
   }
   state.counters["moves"] = moves;
-  state.counters["per_move_ms"] = benchmark::Counter(
-      moves * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["seconds_per_move"] = benchmark::Counter(
+      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TwoSingleSurfaceMovesInSequence)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
