@@ -16,6 +16,7 @@
 #include "apps/commands.h"
 #include "apps/run_options.h"
 #include "framework/consistent/consistent_decomposition.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 #include "framework/mesh/mesh_check.h"
@@ -109,6 +110,7 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
       throw InvalidInput("--correspondence and --loops both give the loops: use one");
     copt.correspondence = read_correspondence(c.correspondence_file);
   }
+  if (!o.surgery_file.empty()) copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
   if (!copt.is_valid(&why)) throw InvalidInput(why);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -121,8 +123,10 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
         &warnings));
     for (const auto& w : warnings) log(fmt::format("warning: {}: {}", c.inputs[k], w.message));
     const topology::Topology topo = topology::compute_topology(meshes.back());
-    if (!topo.type.admits_pants_decomposition())
-      throw InvalidInput(fmt::format("{}: {}", c.inputs[k], topo.type.why_no_decomposition()));
+    if (copt.surgery.empty() && !topo.type.admits_pants_decomposition())
+      throw InvalidInput(
+          fmt::format("{}: {} (surgery points, --surgery, would make it decomposable)", c.inputs[k],
+                      topo.type.why_no_decomposition()));
     types.push_back(topo.type);
     log(fmt::format("surface {}: {}: {} vertices, {} faces, genus {}, {} boundaries", k,
                     c.inputs[k], meshes.back().n_vertices(), meshes.back().n_faces(),
@@ -166,6 +170,8 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
   std::unique_ptr<search::TrajectoryLog> trajectory;
   std::unique_ptr<search::LoggingObserver> observer;
   const search::SearchState initial = search::make_state(init.decompositions, c.weights);
+  if (!copt.surgery.empty())  // each surgery pair stays one pants with its two holes
+    sopts.frozen_cycles = init.correspondence.surfaces[0].pair_cycles;
   std::string log_path;
   if (!o.no_log) {
     log_path = o.log_path.empty() ? (fs::path(c.out) / "trajectory.h5").string() : o.log_path;
@@ -201,8 +207,9 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
     dec.timings = init.decompositions[k].timings;
     dec.timings.push_back({"search", search_seconds});
     const auto tv = std::chrono::steady_clock::now();
-    const pd::ValidationReport report = pd::validate_decomposition(
-        mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles, &dec.pants);
+    const pd::ValidationReport report =
+        pd::validate_decomposition(mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles,
+                                   &dec.pants, &dec.boundary_loops);
     if (!report.valid)
       throw AlgorithmError(
           fmt::format("internal check failed on surface {}: {}", k, report.reason));
@@ -241,6 +248,16 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
                            {"correspondence", "../correspondence.json"},
                            {"summary", "../consistent.json"}};
     extra["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
+    if (!copt.surgery.empty()) {
+      const consistent::SurfaceCorrespondence& sc = init.correspondence.surfaces[k];
+      extra["surgery"] = {{"plan", copt.surgery[k].to_json()},
+                          {"vertices", sc.surgery_vertices},
+                          {"snap_distance", init.surgery[k].snap_distance},
+                          {"rings_refined", init.surgery[k].rings_refined},
+                          {"hole_boundaries", sc.hole_boundaries},
+                          {"pairs", copt.surgery[k].to_json()["pairs"]},
+                          {"pair_cycles", sc.pair_cycles}};
+    }
     extra["pd_graph"] = graph.to_string();
     extra["self_loops"] = graph.n_self_loops();
     extra["options"] = config;

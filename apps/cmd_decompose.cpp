@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "apps/commands.h"
 #include "apps/run_options.h"
 #include "criteria/builtin.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
@@ -44,6 +46,8 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   const criteria::CriterionOptions copts = criterion_options(o, app);
   pd::InitialDecompositionOptions opts = initial_options(o);
   if (!d.loops_file.empty()) opts.given_loops = pd::read_loops_file(d.loops_file);
+  std::optional<consistent::SurgeryPlan> surgery;
+  if (!o.surgery_file.empty()) surgery = consistent::read_surgery_file(o.surgery_file, 1)[0];
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<mesh::MeshProblem> warnings;
@@ -51,11 +55,15 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
       d.input, {.keep_largest_component = o.largest_component, .reorient = o.reorient}, &warnings);
   for (const auto& w : warnings) log("warning: " + w.message);
   const topology::Topology topo = topology::compute_topology(m);
-  if (!topo.type.admits_pants_decomposition())
-    throw InvalidInput(fmt::format("{}: {}", d.input, topo.type.why_no_decomposition()));
-  log(fmt::format("{}: {} vertices, {} faces, genus {}, {} boundaries -> {} cycles, {} pants",
-                  d.input, m.n_vertices(), m.n_faces(), topo.type.genus, topo.type.boundaries,
-                  topo.type.n_cycles(), topo.type.n_pants()));
+  if (!surgery && !topo.type.admits_pants_decomposition())
+    throw InvalidInput(fmt::format("{}: {} (surgery points, --surgery, would make it decomposable)",
+                                   d.input, topo.type.why_no_decomposition()));
+  log(fmt::format(
+      "{}: {} vertices, {} faces, genus {}, {} boundaries{}", d.input, m.n_vertices(), m.n_faces(),
+      topo.type.genus, topo.type.boundaries,
+      surgery ? fmt::format(", {} surgery points ({} pairs)", surgery->points.size(),
+                            surgery->pairs.size())
+              : fmt::format(" -> {} cycles, {} pants", topo.type.n_cycles(), topo.type.n_pants())));
   const double read_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -65,7 +73,27 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   pd::InitialDecompositionStats stats;
   const double criterion_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
-  pd::Decomposition initial = pd::initial_decomposition(m, *criterion, opts, &stats);
+  pd::Decomposition initial;
+  nlohmann::json surgery_json;
+  if (surgery) {
+    consistent::SurgeryDecomposition sd;
+    try {
+      sd = consistent::decompose_with_surgery(m, *criterion, opts, *surgery, &stats);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(fmt::format("{}: {}", d.input, e.what()));
+    }
+    initial = std::move(sd.decomposition);
+    sopts.frozen_cycles = sd.pair_cycles;  // each pair stays one pants with its two holes
+    surgery_json = {{"plan", surgery->to_json()},
+                    {"vertices", sd.surgery.vertex_of_point},
+                    {"snap_distance", sd.surgery.snap_distance},
+                    {"rings_refined", sd.surgery.rings_refined},
+                    {"hole_boundaries", sd.hole_boundaries},
+                    {"pairs", surgery->to_json()["pairs"]},
+                    {"pair_cycles", sd.pair_cycles}};
+  } else {
+    initial = pd::initial_decomposition(m, *criterion, opts, &stats);
+  }
   initial.timings.insert(initial.timings.begin(), {"read", read_seconds});
   initial.timings.insert(initial.timings.begin() + 1, {"criterion_setup", criterion_seconds});
   log(fmt::format("initial decomposition: {} cycles, total {} {:.6g}", initial.cycles.size(),
@@ -115,7 +143,8 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   // Self-check before the outputs are written.
   const auto tv = std::chrono::steady_clock::now();
   const mesh::TriangleMesh refined(dec.positions, dec.triangles);
-  const pd::ValidationReport report = pd::validate_decomposition(refined, dec.cycles, &dec.pants);
+  const pd::ValidationReport report =
+      pd::validate_decomposition(refined, dec.cycles, &dec.pants, &dec.boundary_loops);
   if (!report.valid) throw AlgorithmError("internal check failed: " + report.reason);
   const pd::PdGraph graph =
       pd::build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
@@ -128,6 +157,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
 
   nlohmann::json extra;
   extra["input"] = std::filesystem::absolute(d.input).string();
+  if (!surgery_json.is_null()) extra["surgery"] = surgery_json;
   extra["search"] = {{"strategy", o.search},
                      {"status", search::to_string(sr.status)},
                      {"accepted_steps", sr.accepted_steps},

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
 #include "framework/core/error.h"
@@ -67,13 +68,21 @@ pd::ValidationReport validate_logged_step(const search::TrajectoryContents& log,
     }
     cycles.push_back(std::move(mapped));
   }
+  std::vector<std::vector<mesh::Index>> boundary_loops;
+  for (const auto& l : log.boundary_loops) {
+    std::vector<mesh::Index> mapped;
+    for (int v : l)
+      mapped.push_back(v >= 0 && v < static_cast<int>(new_id.size()) ? new_id[v] : mesh::kInvalid);
+    boundary_loops.push_back(std::move(mapped));
+  }
   std::vector<pd::Pants> pants;
   for (const auto& p : step.pants) {
     pd::Pants q;
     for (int k = 0; k < 3; ++k) q.slots[k] = {p[k].cycle, p[k].side, p[k].boundary};
     pants.push_back(q);
   }
-  return pd::validate_decomposition(*check.mesh, cycles, &pants);
+  return pd::validate_decomposition(*check.mesh, cycles, &pants,
+                                    boundary_loops.empty() ? nullptr : &boundary_loops);
 }
 
 // Whether two surfaces' logged states have the same PD-graph under the
@@ -140,6 +149,41 @@ int run_validate_log(const ValidateOptions& o) {
   return 0;
 }
 
+// Surgery recorded in a decomposition.json: every hole is a boundary of the
+// mesh, and every pair is one pants [hole a, hole b, its cycle].
+std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants>& pants,
+                            const pd::ValidationReport& r) {
+  try {
+    const auto holes = j.at("hole_boundaries").get<std::vector<int>>();
+    const auto pairs = j.at("pairs").get<std::vector<std::array<int, 2>>>();
+    const auto cycles = j.at("pair_cycles").get<std::vector<int>>();
+    for (int h : holes)
+      if (h < 0 || h >= r.boundaries)
+        return fmt::format("hole boundary {} is not a boundary of the mesh ({} boundaries)", h,
+                           r.boundaries);
+    if (pairs.size() != cycles.size()) return "one cycle per surgery pair is needed";
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const int a = pairs[q][0], b = pairs[q][1];
+      if (a < 0 || b < 0 || a >= static_cast<int>(holes.size()) ||
+          b >= static_cast<int>(holes.size()))
+        return fmt::format("pair {} names a point without a hole", q);
+      bool found = false;
+      for (const pd::Pants& p : pants) {
+        int hits = 0;
+        for (const auto& s : p.slots)
+          hits += s.boundary == holes[a] || s.boundary == holes[b] || s.cycle == cycles[q];
+        found = found || hits == 3;
+      }
+      if (!found)
+        return fmt::format("pair {} (holes {} and {}) is not one pants with cycle {}", q, holes[a],
+                           holes[b], cycles[q]);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return fmt::format("malformed surgery record ({})", e.what());
+  }
+  return {};
+}
+
 int run_validate(const ValidateOptions& o) {
   if (std::filesystem::path(o.input).extension() == ".h5") return run_validate_log(o);
   if (o.step >= 0) {
@@ -156,10 +200,18 @@ int run_validate(const ValidateOptions& o) {
     return 1;
   }
   const pd::ValidationReport r =
-      pd::validate_decomposition(m, file.cycles, file.pants.empty() ? nullptr : &file.pants);
+      pd::validate_decomposition(m, file.cycles, file.pants.empty() ? nullptr : &file.pants,
+                                 file.boundary_loops.empty() ? nullptr : &file.boundary_loops);
   if (!r.valid) {
     std::cerr << fmt::format("invalid: {}: {}\n", o.input, r.reason);
     return 1;
+  }
+  if (file.json.contains("surgery")) {
+    const std::string problem = surgery_problem(file.json.at("surgery"), file.pants, r);
+    if (!problem.empty()) {
+      std::cerr << fmt::format("invalid: {}: surgery: {}\n", o.input, problem);
+      return 1;
+    }
   }
   if (!o.quiet)
     std::cout << fmt::format(

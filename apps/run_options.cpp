@@ -63,6 +63,9 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
   sub->add_option("--cut-roots", o.cut_roots,
                   "Tree-cotree roots per cut-system cycle (0 = all vertices: exact shortest, slow)")
       ->capture_default_str();
+  sub->add_option("--surgery", o.surgery_file,
+                  "JSON surgery points (vertex ids or xyz) and pairs: punch holes, pair them "
+                  "(paper 2.5); see docs/consistent.md");
   sub->add_flag("--largest-component", o.largest_component,
                 "Keep only the largest connected component");
   sub->add_flag("--reorient", o.reorient, "Fix inconsistent face orientation");
@@ -132,6 +135,7 @@ nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criter
           {"pairing_candidates", o.pairing_candidates},
           {"cut_roots", o.cut_roots},
           {"threads", o.threads},
+          {"surgery", o.surgery_file},
           {"largest_component", o.largest_component},
           {"reorient", o.reorient}};
 }

@@ -31,6 +31,7 @@ struct RunOptions {
   std::string pairing = "nearest";
   int pairing_candidates = 3;
   int cut_roots = 4;
+  std::string surgery_file;  // JSON surgery plan(s), see framework/consistent/surgery.h
   bool largest_component = false;
   bool reorient = false;
   int threads = 0;

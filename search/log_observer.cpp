@@ -17,6 +17,9 @@ LoggingObserver::LoggingObserver(TrajectoryLog& log, const SearchState& initial)
     s.n_input = dec->input_vertices;
     s.vertices.assign(dec->positions.begin(), dec->positions.begin() + dec->input_vertices);
     surfaces_.push_back(std::move(s));
+    std::vector<std::vector<int>> loops;
+    for (const auto& l : dec->boundary_loops) loops.emplace_back(l.begin(), l.end());
+    log.write_boundary_loops(static_cast<int>(surfaces_.size()) - 1, loops);
   }
 }
 

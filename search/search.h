@@ -31,6 +31,9 @@ struct SearchOptions {
   /// Weight of each surface's cost in a joint state's total (§4.2); empty =
   /// 1 for every surface. Otherwise one positive weight per surface.
   std::vector<double> surface_weights;
+  /// Cycles no move may replace (e.g. the cycles bounding surgery pairs, so
+  /// each pair stays one pants with its two holes).
+  std::vector<int> frozen_cycles;
   /// One line per step for long runs; may be empty.
   std::function<void(const std::string&)> progress;
   bool is_valid(std::string* why) const;

@@ -1,6 +1,7 @@
 // Shared search machinery (see search_driver.h).
 #include "search/search_driver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -144,7 +145,12 @@ int SearchDriver::step_of(const SearchState& state) const {
 std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const SearchState>& from,
                                               int step) {
   // The PD-graphs of all surfaces are isomorphic, so surface 0's moves are everyone's.
-  const std::vector<pd::MoveSpec> moves = pd::available_moves(from->surface(0));
+  std::vector<pd::MoveSpec> moves = pd::available_moves(from->surface(0));
+  if (!options_.frozen_cycles.empty())
+    std::erase_if(moves, [&](const pd::MoveSpec& m) {
+      return std::find(options_.frozen_cycles.begin(), options_.frozen_cycles.end(), m.cycle) !=
+             options_.frozen_cycles.end();
+    });
   const int n_surfaces = from->n_surfaces();
   std::vector<pd::MoveResult> results(moves.size() * n_surfaces);
   tbb::parallel_for(std::size_t(0), results.size(), [&](std::size_t t) {

@@ -716,6 +716,26 @@ void TrajectoryLog::write_mesh(int surface, const std::vector<Eigen::Vector3d>& 
   });
 }
 
+void TrajectoryLog::write_boundary_loops(int surface, const std::vector<std::vector<int>>& loops) {
+  Impl& m = *impl_;
+  m.writing("cannot write the boundary loops", [&] {
+    if (surface < 0 || surface >= static_cast<int>(m.surfaces.size()))
+      throw Failure(fmt::format("no surface {} (the log has {})", surface, m.surfaces.size()));
+    std::vector<std::int32_t> vertices;
+    std::vector<std::int64_t> offsets = {0};
+    for (const auto& l : loops) {
+      vertices.insert(vertices.end(), l.begin(), l.end());
+      offsets.push_back(static_cast<std::int64_t>(vertices.size()));
+    }
+    const SurfaceGroup& s = m.surfaces[surface];
+    write_dataset(s.mesh, "boundary_vertices", H5T_STD_I32LE, H5T_NATIVE_INT32, {vertices.size()},
+                  vertices.data());
+    write_dataset(s.mesh, "boundary_offsets", H5T_STD_I64LE, H5T_NATIVE_INT64, {offsets.size()},
+                  offsets.data());
+    m.flush();
+  });
+}
+
 void TrajectoryLog::append_step(const StepRecord& step) {
   append_step(step, std::vector<StepRecord>{});
 }
@@ -844,6 +864,18 @@ TrajectoryContents read_trajectory_mesh(const std::string& path, int surface) {
           throw Failure(fmt::format("/mesh/faces: face {} references vertex {} of {}", f, v, n));
         c.faces[f][j] = v;
       }
+    if (has_link(base, "mesh/boundary_offsets")) {
+      const auto bv = read_dataset<std::int32_t>(base, "mesh/boundary_vertices", H5T_NATIVE_INT32,
+                                                 H5T_INTEGER, {}, nullptr);
+      const auto bo = read_dataset<std::int64_t>(base, "mesh/boundary_offsets", H5T_NATIVE_INT64,
+                                                 H5T_INTEGER, {}, nullptr);
+      if (bo.empty() || bo.front() != 0 || bo.back() != static_cast<std::int64_t>(bv.size()))
+        throw Failure("/mesh/boundary_offsets do not span /mesh/boundary_vertices");
+      for (std::size_t i = 0; i + 1 < bo.size(); ++i) {
+        if (bo[i + 1] < bo[i]) throw Failure("/mesh/boundary_offsets decrease");
+        c.boundary_loops.emplace_back(bv.begin() + bo[i], bv.begin() + bo[i + 1]);
+      }
+    }
     c.n_steps = count_steps(file);
     c.config_json = read_attr_string(file, "config");
     c.genus = read_attr_i32(base, "genus");

@@ -96,6 +96,10 @@ class TrajectoryLog {
   /// The same for one surface of a joint log.
   void write_mesh(int surface, const std::vector<Eigen::Vector3d>& positions,
                   const std::vector<std::array<int, 3>>& faces);
+  /// Records the order in which boundary slots index the surface's original
+  /// boundary loops (/mesh/boundary_vertices + boundary_offsets; vertex ids
+  /// of the input), then flushes. Once per surface.
+  void write_boundary_loops(int surface, const std::vector<std::vector<int>>& loops);
   /// Adds /steps/NNNNNN for `step` (its index must be steps_written()), then
   /// flushes. Single-surface logs only.
   void append_step(const StepRecord& step);
@@ -138,6 +142,9 @@ struct LoggedStep {
 /// The log's mesh (of one surface) and run description.
 struct TrajectoryContents {
   int n_surfaces = 1;
+  /// The boundary loops in slot order (empty: logs that did not record them;
+  /// then topological order).
+  std::vector<std::vector<int>> boundary_loops;
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<int, 3>> faces;
   int n_steps = 0;

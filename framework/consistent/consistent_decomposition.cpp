@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/consistent/loop_matching.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/topology/topology.h"
 
@@ -141,6 +142,11 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
     e["loop_direction_agreement"] = s.loop_agreement;
     e["boundary_centroid_distance"] = s.boundary_distance;
     e["loops"] = s.loops;
+    if (!s.surgery_vertices.empty()) {
+      e["surgery_vertices"] = s.surgery_vertices;
+      e["hole_boundaries"] = s.hole_boundaries;
+      e["pair_cycles"] = s.pair_cycles;
+    }
     surfs.push_back(e);
   }
   j["surfaces"] = surfs;
@@ -195,24 +201,60 @@ ConsistentResult consistent_initial_decomposition(
     throw InvalidInput(fmt::format("the correspondence describes {} surfaces, {} were given",
                                    given->surfaces.size(), n));
 
+  // Surgery first: the holes are boundaries of the surfaces decomposed.
+  ConsistentResult result;
+  std::vector<const mesh::TriangleMesh*> work = meshes;
+  const int n_points =
+      options.surgery.empty() ? 0 : static_cast<int>(options.surgery[0].points.size());
+  if (!options.surgery.empty()) {
+    if (static_cast<int>(options.surgery.size()) != n)
+      throw InvalidInput(
+          fmt::format("{} surgery plans for {} surfaces", options.surgery.size(), n));
+    for (int k = 1; k < n; ++k)
+      if (static_cast<int>(options.surgery[k].points.size()) != n_points ||
+          options.surgery[k].pairs != options.surgery[0].pairs)
+        throw InvalidInput(fmt::format(
+            "surface {} has {} surgery points, surface 0 has {} (or other pairs): corresponding "
+            "surfaces need corresponding points and the same pairs",
+            k, options.surgery[k].points.size(), n_points));
+    result.surgery.resize(n);
+    tbb::parallel_for(0, n, [&](int k) {
+      try {
+        result.surgery[k] = apply_surgery(*meshes[k], options.surgery[k]);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
+      }
+    });
+    for (int k = 0; k < n; ++k) work[k] = &result.surgery[k].mesh;
+  }
+
   // Same topology on every surface.
   std::vector<topology::SurfaceType> types;
   for (int k = 0; k < n; ++k) {
-    types.push_back(topology::compute_topology(*meshes[k]).type);
+    types.push_back(topology::compute_topology(*work[k]).type);
     if (!types[k].admits_pants_decomposition())
-      throw InvalidInput(fmt::format("surface {} is a {}: it has no pants decomposition", k,
-                                     types[k].why_no_decomposition()));
+      throw InvalidInput(
+          fmt::format("surface {} is a {}: it has no pants decomposition ({})", k,
+                      types[k].why_no_decomposition(),
+                      n_points > 0 ? "more surgery points are needed"
+                                   : "surgery points (--surgery) would make it decomposable"));
   }
   for (int k = 1; k < n; ++k)
     if (types[k].genus != types[0].genus || types[k].boundaries != types[0].boundaries)
       throw InvalidInput(fmt::format(
           "surface {} has genus {} and {} boundaries, surface 0 genus {} and {}: a consistent "
-          "decomposition needs the same topology ({} to match them)",
+          "decomposition needs the same topology: {}",
           k, types[k].genus, types[k].boundaries, types[0].genus, types[0].boundaries,
           types[k].genus != types[0].genus
-              ? fmt::format("surgery pairs on the lower-genus surface, one per missing handle, "
-                            "would be needed")
-              : fmt::format("surgery holes on the surface with fewer boundaries would be needed")));
+              ? fmt::format("the lower-genus surface would need {} surgery pair{} standing for the "
+                            "missing handle{}, which this version does not match to handles yet",
+                            std::abs(types[k].genus - types[0].genus),
+                            std::abs(types[k].genus - types[0].genus) == 1 ? "" : "s",
+                            std::abs(types[k].genus - types[0].genus) == 1 ? "" : "s")
+              : fmt::format("surface {} would need {} more boundaries: give both surfaces surgery "
+                            "points so that their boundary counts agree",
+                            types[k].boundaries < types[0].boundaries ? k : 0,
+                            std::abs(types[k].boundaries - types[0].boundaries))));
   const int g = types[0].genus, b = types[0].boundaries;
 
   // Phase 1: cut systems (given or computed), in parallel over surfaces.
@@ -224,7 +266,7 @@ ConsistentResult consistent_initial_decomposition(
     else if (loops_given)
       o.given_loops = options.given_loops[k];
     if (k > 0) o.progress = nullptr;  // surface 0 speaks for all
-    dec[k] = std::make_unique<pd::InitialDecomposer>(*meshes[k], criterion, o);
+    dec[k] = std::make_unique<pd::InitialDecomposer>(*work[k], criterion, o);
     try {
       dec[k]->compute_cut_system();
     } catch (const InvalidInput& e) {
@@ -232,8 +274,24 @@ ConsistentResult consistent_initial_decomposition(
     }
   });
 
-  // Phase 1b: correspondence of the initial boundaries.
-  ConsistentResult result;
+  // Phase 1b: correspondence of the initial boundaries. Surgery holes come
+  // last, in point order, on every surface; the original boundaries before
+  // them are matched.
+  auto hole_boundaries = [&](int k) {
+    std::vector<int> holes;
+    for (int p = 0; p < n_points; ++p) {
+      holes.push_back(same_loop(dec[k]->boundary_loops(), result.surgery[k].hole_loops[p]));
+      if (holes.back() < 0) throw AlgorithmError("surgery: a hole is not a boundary loop");
+    }
+    return holes;
+  };
+  auto originals_of = [&](int k) {
+    const std::vector<int> holes = n_points ? hole_boundaries(k) : std::vector<int>{};
+    std::vector<int> out;
+    for (int j = 0; j < static_cast<int>(dec[k]->boundary_loops().size()); ++j)
+      if (std::find(holes.begin(), holes.end(), j) == holes.end()) out.push_back(j);
+    return out;
+  };
   Correspondence& corr = result.correspondence;
   corr.mode = given || loops_given ? "given" : "automatic";
   corr.surfaces.resize(n);
@@ -244,7 +302,7 @@ ConsistentResult consistent_initial_decomposition(
   std::vector<std::string> transfer_failure(n);
   if (!given)
     tbb::parallel_for(1, n, [&](int k) {
-      align[k] = align_surfaces(*meshes[0], *meshes[k], options.alignment);
+      align[k] = align_surfaces(*work[0], *work[k], options.alignment);
       if (loops_given || g == 0 || options.loop_transfer == LoopTransfer::Never) return;
       const Similarity to_k = align[k].b_to_a.inverse();
       const auto& p0 = dec[0]->positions();
@@ -267,7 +325,7 @@ ConsistentResult consistent_initial_decomposition(
       o.progress = nullptr;
       for (const auto& loop : dec[0]->cut_loops())
         o.cut_system.guides.push_back(points_of(loop, p0, to_k));
-      auto guided = std::make_unique<pd::InitialDecomposer>(*meshes[k], criterion, o);
+      auto guided = std::make_unique<pd::InitialDecomposer>(*work[k], criterion, o);
       try {
         guided->compute_cut_system();
       } catch (const AlgorithmError& e) {
@@ -283,6 +341,28 @@ ConsistentResult consistent_initial_decomposition(
       transferred[k] = 1;
     });
   const double unit = given ? 1.0 : align[1].radius_a;
+  if (given && !given->surfaces[0].boundary_loops.empty()) {
+    const auto& want = given->surfaces[0].boundary_loops;
+    if (static_cast<int>(want.size()) != b)
+      throw InvalidInput(
+          fmt::format("the correspondence lists {} boundary loops for surface 0, which has {}",
+                      want.size(), b));
+    std::vector<int> order(b), ident(g);
+    for (int j = 0; j < b; ++j) {
+      order[j] = same_loop(dec[0]->boundary_loops(), want[j]);
+      if (order[j] < 0)
+        throw InvalidInput(fmt::format(
+            "the correspondence's boundary loop {} of surface 0 is not a boundary of it", j));
+    }
+    for (int i = 0; i < g; ++i) ident[i] = i;
+    dec[0]->reorder_initial_boundaries(ident, std::vector<bool>(g, false), order);
+  }
+  if (n_points > 0 && !given) {
+    std::vector<int> order = originals_of(0), holes = hole_boundaries(0), ident(g);
+    order.insert(order.end(), holes.begin(), holes.end());
+    for (int i = 0; i < g; ++i) ident[i] = i;
+    dec[0]->reorder_initial_boundaries(ident, std::vector<bool>(g, false), order);
+  }
   for (int k = 1; k < n; ++k) {
     SurfaceCorrespondence& s = corr.surfaces[k];
     s.loops = given || loops_given ? "given" : transferred[k] ? "transferred" : "matched";
@@ -348,11 +428,23 @@ ConsistentResult consistent_initial_decomposition(
                 k, s.loops, i, s.loop_agreement.back()));
         }
       }
-      if (b > 0) {
-        const LoopMatch bm = match_loops(points_of(dec[0]->boundary_loops(), pa, Similarity{}),
-                                         points_of(dec[k]->boundary_loops(), pk, s.to_first), unit);
-        for (int j = 0; j < b; ++j) {
-          boundary_order[j] = bm.b_of_a[j];
+      const int b_orig = b - n_points;
+      const std::vector<int> originals_k = originals_of(k);
+      if (n_points > 0) {
+        const std::vector<int> holes = hole_boundaries(k);
+        for (int p = 0; p < n_points; ++p) boundary_order[b_orig + p] = holes[p];
+        for (int j = 0; j < b_orig; ++j) boundary_order[j] = originals_k[j];
+      }
+      if (b_orig > 0) {
+        std::vector<std::vector<Index>> own_0, own_k;
+        for (int j = 0; j < b_orig; ++j) {
+          own_0.push_back(dec[0]->boundary_loops()[j]);  // surface 0 is already reordered
+          own_k.push_back(dec[k]->boundary_loops()[originals_k[j]]);
+        }
+        const LoopMatch bm =
+            match_loops(points_of(own_0, pa, Similarity{}), points_of(own_k, pk, s.to_first), unit);
+        for (int j = 0; j < b_orig; ++j) {
+          boundary_order[j] = originals_k[bm.b_of_a[j]];
           s.boundary_distance.push_back(bm.centroid_distance[j]);
           if (bm.reversed[j])
             corr.warnings.push_back(fmt::format(
@@ -371,10 +463,16 @@ ConsistentResult consistent_initial_decomposition(
     corr.surfaces[k].boundary_loops = dec[k]->boundary_loops();
   }
 
-  // Phase 2: surface 0 chooses the pairs (or the correspondence gives them),
-  // every other surface replays them.
+  // Phase 2: surface 0 chooses the pairs (or the correspondence gives them;
+  // surgery pairs are joined first), every other surface replays them.
   try {
-    corr.pairing = dec[0]->cut_pants(given ? given->pairing : std::vector<std::pair<int, int>>{});
+    if (given && !given->pairing.empty())
+      corr.pairing = dec[0]->cut_pants(given->pairing);
+    else
+      corr.pairing = dec[0]->cut_pants(
+          n_points ? surgery_pairing_prefix(g, b, n_points, options.surgery[0].pairs)
+                   : std::vector<std::pair<int, int>>{},
+          false);
   } catch (const InvalidInput& e) {
     throw InvalidInput(fmt::format("surface 0: {}", e.what()));
   }
@@ -389,6 +487,13 @@ ConsistentResult consistent_initial_decomposition(
     }
   });
 
+  for (int k = 0; k < n && n_points > 0; ++k) {
+    SurfaceCorrespondence& s = corr.surfaces[k];
+    s.surgery_vertices = result.surgery[k].vertex_of_point;
+    for (int p = 0; p < n_points; ++p) s.hole_boundaries.push_back(b - n_points + p);
+    for (std::size_t q = 0; q < options.surgery[0].pairs.size(); ++q)
+      s.pair_cycles.push_back(g + static_cast<int>(q));  // the cycle of Algorithm 1's step q
+  }
   result.stats.resize(n);
   for (int k = 0; k < n; ++k) result.decompositions.push_back(dec[k]->finish(&result.stats[k]));
   for (int k = 1; k < n; ++k)

@@ -19,6 +19,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "framework/consistent/alignment.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
 #include "framework/pd/decomposition.h"
@@ -45,6 +46,11 @@ struct SurfaceCorrespondence {
   /// "reference" (surface 0), "given", "matched" (own loops, assigned) or
   /// "transferred" (traced along surface 0's loops).
   std::string loops = "reference";
+  /// With surgery: the input vertex of every point, the boundary index of its
+  /// hole (holes come last, in point order) and the cycle w3 of every pair.
+  std::vector<Index> surgery_vertices;
+  std::vector<int> hole_boundaries;
+  std::vector<int> pair_cycles;
 };
 
 struct Correspondence {
@@ -90,11 +96,15 @@ struct ConsistentOptions {
   /// A full correspondence to use instead of matching (loops, order,
   /// direction, optionally the pairing sequence).
   std::optional<Correspondence> correspondence;
+  /// Surgery plans, one per surface in corresponding order (empty = none).
+  std::vector<SurgeryPlan> surgery;
   bool is_valid(std::string* why) const;
 };
 
 struct ConsistentResult {
   std::vector<pd::Decomposition> decompositions;  // one per surface, consistent
+  /// Per surface with surgery: the punched mesh the decomposition is of.
+  std::vector<SurgeryResult> surgery;
   Correspondence correspondence;
   std::vector<pd::InitialDecompositionStats> stats;
   double seconds = 0;

@@ -43,6 +43,7 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
   j["boundaries"] = dec.boundaries;
   j["criterion"] = dec.criterion;
   j["cycles"] = dec.cycles;
+  j["boundary_loops"] = dec.boundary_loops;  // the order boundary slots index
   j["cycle_costs"] = dec.cycle_costs;
   j["total_cost"] = dec.total_cost;
   nlohmann::json pants = nlohmann::json::array();
@@ -69,9 +70,10 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
 void prepare_output_folder(const std::string& dir) {
   const fs::path target = fs::absolute(dir).lexically_normal();
   if (fs::exists(target)) {
-    const bool ok = fs::is_directory(target) &&
-                    (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
-                     fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json"));
+    const bool ok =
+        fs::is_directory(target) &&
+        (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
+         fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json"));
     if (!ok)
       throw InvalidInput(
           fmt::format("{}: exists and is not a previous tailor output folder; refusing to "
@@ -106,6 +108,8 @@ DecompositionFile read_decomposition_json(const std::string& path) {
     const fs::path mesh_rel = f.json.at("mesh").get<std::string>();
     f.mesh_path = (fs::path(path).parent_path() / mesh_rel).string();
     f.cycles = f.json.at("cycles").get<std::vector<std::vector<Index>>>();
+    if (f.json.contains("boundary_loops"))
+      f.boundary_loops = f.json.at("boundary_loops").get<std::vector<std::vector<Index>>>();
     if (f.json.contains("pants"))
       for (const auto& p : f.json.at("pants")) {
         Pants pants;

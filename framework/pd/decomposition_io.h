@@ -31,6 +31,9 @@ void write_decomposition_folder(const std::string& dir, const Decomposition& dec
                                 const nlohmann::json& extra = {});
 
 struct DecompositionFile {
+  /// The boundary loops in the order boundary slots index (empty in files
+  /// written before they were recorded: then topological order).
+  std::vector<std::vector<Index>> boundary_loops;
   std::string mesh_path;  // resolved against the JSON's folder
   std::vector<std::vector<Index>> cycles;
   std::vector<Pants> pants;

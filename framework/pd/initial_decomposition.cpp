@@ -265,7 +265,7 @@ void InitialDecomposer::reorder_initial_boundaries(const std::vector<int>& loop_
 }
 
 std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
-    const std::vector<std::pair<int, int>>& replay) {
+    const std::vector<std::pair<int, int>>& replay, bool complete) {
   Impl& m = *impl_;
   if (m.phase == Impl::Phase::Created) compute_cut_system();
   if (m.phase != Impl::Phase::CutSystem)
@@ -285,7 +285,8 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
   }
   for (int b = 0; b < m.type.boundaries; ++b) W.push_back({-1, 0, b});
   const int n_steps = static_cast<int>(W.size()) - 3;
-  if (!replay.empty() && static_cast<int>(replay.size()) != n_steps)
+  if (complete ? !replay.empty() && static_cast<int>(replay.size()) != n_steps
+               : static_cast<int>(replay.size()) > n_steps)
     throw InvalidInput(fmt::format("a pairing sequence of {} steps for a surface that needs {}",
                                    replay.size(), n_steps));
   std::vector<std::pair<int, int>> used;
@@ -303,7 +304,7 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     }
     int bi = 0, bj = 1;
     TraceResult tr;
-    if (!replay.empty()) {
+    if (step < static_cast<int>(replay.size())) {
       std::tie(bi, bj) = replay[step];
       if (bi < 0 || bj <= bi || bj >= static_cast<int>(W.size()))
         throw InvalidInput(

@@ -82,9 +82,12 @@ class InitialDecomposer {
   /// Phase 2: Algorithm 1 over W = (cut loop 0 left, right, loop 1 left, ...,
   /// boundary 0, ...); each step joins W[i], W[j] (i < j), removes them and
   /// appends the new cycle's far side. With `replay` empty the pairing option
-  /// chooses (i, j); otherwise step k uses replay[k]. Returns the pairs used.
+  /// chooses (i, j); otherwise step k uses replay[k]. With `complete` false,
+  /// `replay` is only a prefix (e.g. surgery pairs joined first) and the
+  /// pairing option chooses the remaining steps. Returns the pairs used.
   /// \throw InvalidInput for a replay of the wrong length or with bad pairs.
-  std::vector<std::pair<int, int>> cut_pants(const std::vector<std::pair<int, int>>& replay = {});
+  std::vector<std::pair<int, int>> cut_pants(const std::vector<std::pair<int, int>>& replay = {},
+                                             bool complete = true);
   /// Phase 3: the decomposition (mesh, cycles, costs, pants, face labels).
   Decomposition finish(InitialDecompositionStats* stats = nullptr);
 

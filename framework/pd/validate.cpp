@@ -13,7 +13,8 @@ namespace tailor::pd {
 
 ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
                                         const std::vector<std::vector<Index>>& cycles,
-                                        const std::vector<Pants>* claimed) {
+                                        const std::vector<Pants>* claimed,
+                                        const std::vector<std::vector<Index>>* boundary_loops) {
   ValidationReport r;
   const topology::Topology topo = topology::compute_topology(m);
   r.genus = topo.type.genus;
@@ -90,6 +91,26 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
   std::vector<int> boundary_of(m.n_vertices(), -1);
   for (std::size_t b = 0; b < topo.boundary_loops.size(); ++b)
     for (Index v : topo.boundary_loops[b]) boundary_of[v] = static_cast<int>(b);
+  if (boundary_loops) {
+    // The given order must list exactly the mesh's boundary loops.
+    if (boundary_loops->size() != topo.boundary_loops.size())
+      return fail(fmt::format("{} boundary loops listed, the mesh has {}", boundary_loops->size(),
+                              topo.boundary_loops.size()));
+    std::vector<int> order(topo.boundary_loops.size(), -1);
+    for (std::size_t j = 0; j < boundary_loops->size(); ++j) {
+      const auto& loop = (*boundary_loops)[j];
+      const int b =
+          loop.empty() || loop[0] < 0 || loop[0] >= m.n_vertices() ? -1 : boundary_of[loop[0]];
+      if (b < 0 || order[b] >= 0 || loop.size() != topo.boundary_loops[b].size())
+        return fail(fmt::format("listed boundary loop {} is not a boundary loop of the mesh", j));
+      for (Index v : loop)
+        if (v < 0 || v >= m.n_vertices() || boundary_of[v] != b)
+          return fail(fmt::format("listed boundary loop {} is not a boundary loop of the mesh", j));
+      order[b] = static_cast<int>(j);
+    }
+    for (Index v = 0; v < m.n_vertices(); ++v)
+      if (boundary_of[v] >= 0) boundary_of[v] = order[boundary_of[v]];
+  }
   for (const auto& loop : topology::boundary_loops(cm)) {
     const int p = vertex_comp[loop[0]];
     ++n_loops[p];

@@ -25,8 +25,12 @@ struct ValidationReport {
 /// there are 3g+b-3 of them; cutting along them leaves 2g+b-2 patches, each
 /// with Euler characteristic -1 and 3 boundary loops. When `claimed` is
 /// given, its pants must match the recomputed patches' slots (as sets).
-ValidationReport validate_decomposition(const mesh::TriangleMesh& mesh,
-                                        const std::vector<std::vector<Index>>& cycles,
-                                        const std::vector<Pants>* claimed = nullptr);
+/// Boundary slots index the mesh's boundary loops in topological order, or in
+/// the order of `boundary_loops` when given (which must be exactly the mesh's
+/// boundary loops, e.g. reordered to correspond across surfaces).
+ValidationReport validate_decomposition(
+    const mesh::TriangleMesh& mesh, const std::vector<std::vector<Index>>& cycles,
+    const std::vector<Pants>* claimed = nullptr,
+    const std::vector<std::vector<Index>>* boundary_loops = nullptr);
 
 }  // namespace tailor::pd

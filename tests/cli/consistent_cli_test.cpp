@@ -10,6 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/io/write_mesh.h"
+#include "framework/mesh/mesh_check.h"
+#include "pd/pd_test_support.h"
 #include "search/search.h"
 #include "test_support.h"
 
@@ -183,6 +186,82 @@ TEST(ConsistentCli, SharedModelPairsValidate) {
                          out.string() + " --time-limit 20");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_valid_output(out, 3);
+}
+
+TEST(SurgeryCli, DecomposeAGenusZeroSurfaceWithSurgery) {
+  const fs::path dir = scratch_dir("surgery_decompose");
+  const mesh::TriangleMesh s = sphere(4);
+  io::write_off((dir / "sphere.off").string(), s.positions(), s.triangles());
+  const fs::path mesh = dir / "sphere.off";
+  // Without surgery a sphere has no decomposition; the message says what would help.
+  const auto none = run_cli("decompose " + mesh.string() + " --out " + (dir / "none").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("surgery"), std::string::npos) << none.output;
+  write_text(dir / "plan.json",
+             R"({"points": [{"vertex": 0}, {"vertex": 1}, {"xyz": [0, 0, 1]}, {"vertex": 3}],
+                 "pairs": [[0, 2]]})");
+  for (const std::string& strategy : search::strategy_names()) {
+    SCOPED_TRACE(strategy);
+    const fs::path out = dir / ("out_" + strategy);
+    const auto r = run_cli("decompose -q " + mesh.string() + " --out " + out.string() +
+                           " --surgery " + (dir / "plan.json").string() + " --search " + strategy +
+                           " --max-steps 3 --max-states 5 --beam-depth 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto v = run_cli("validate " + (out / "decomposition.json").string());
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+    EXPECT_NE(v.output.find("4 boundaries"), std::string::npos) << v.output;
+    EXPECT_EQ(run_cli("validate -q " + (out / "trajectory.h5").string()).exit_code, 0);
+    const nlohmann::json j = read_json(out / "decomposition.json");
+    EXPECT_EQ(j["surgery"]["pair_cycles"].size(), 1u);
+  }
+  // A tampered record is caught: the pair's pants must hold both holes.
+  nlohmann::json j = read_json(dir / "out_greedy" / "decomposition.json");
+  j["surgery"]["pairs"][0] = {0, 1};  // holes 0 and 1 lie in different pants
+  write_text(dir / "out_greedy" / "decomposition.json", j.dump());
+  const auto bad = run_cli("validate " + (dir / "out_greedy" / "decomposition.json").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("surgery"), std::string::npos) << bad.output;
+  // Bad plans: one line each, no output.
+  for (const char* plan : {R"({"points": [{"vertex": 999999}, 1, 2]})", R"({"points": [0, 0, 1]})",
+                           R"({"points": [0, 1, 2], "pairs": [[0, 5]]})",
+                           R"({"points": [{"xyz": [40, 40, 40]}, 1, 2]})", R"([1, 2)"}) {
+    SCOPED_TRACE(plan);
+    write_text(dir / "bad.json", plan);
+    const auto r = run_cli("decompose " + mesh.string() + " --out " + (dir / "bad").string() +
+                           " --surgery " + (dir / "bad.json").string());
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("error:"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
+TEST(SurgeryCli, ConsistentGenusOneSurfacesWithSurgery) {
+  const fs::path dir = scratch_dir("surgery_consistent");
+  const fs::path a = generated(dir, 1, 2000), b = generated(dir, 1, 3500);
+  // Positions on the generated torus (the same shape at both sizes): the
+  // outer equator at +x and -x.
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
+  Eigen::Vector3d hi = ma.position(0), lo = ma.position(0);
+  for (const auto& p : ma.positions()) {
+    if (p.x() > hi.x()) hi = p;
+    if (p.x() < lo.x()) lo = p;
+  }
+  write_text(dir / "plan.json",
+             fmt::format(R"({{"points": [{{"xyz": [{}, {}, {}]}}, {{"xyz": [{}, {}, {}]}}],
+                             "pairs": [[0, 1]]}})",
+                         hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
+  const fs::path out = dir / "out";
+  const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
+                         out.string() + " --surgery " + (dir / "plan.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_output(out, 2);
+  const nlohmann::json corr = read_json(out / "correspondence.json");
+  EXPECT_EQ(corr["surfaces"][1]["pair_cycles"].size(), 1u);
+  // Different boundary counts without surgery: the message says what is needed.
+  const auto mismatch =
+      run_cli("consistent " + a.string() + " " + b.string() + " --out " +
+              (dir / "mismatch").string() + " --surgery " + (dir / "missing.json").string());
+  EXPECT_EQ(mismatch.exit_code, 1);
 }
 
 }  // namespace
