@@ -1,6 +1,6 @@
 # Tailor: geometry-aware pants decomposition of triangle-mesh surfaces.
 cmake_minimum_required(VERSION 3.25)
-project(Tailor VERSION 0.1.0 LANGUAGES CXX)
+project(Tailor VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes the C API with a C compiler
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +13,20 @@ endif()
 option(TAILOR_ASSERTIONS "Keep assert() active in Release builds (used for tests/CI)" ON)
 option(TAILOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAILOR_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(TAILOR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TAILOR_FUZZ "Build the libFuzzer targets of the mesh readers (clang; implies TAILOR_SANITIZE)" OFF)
+if(TAILOR_SANITIZE OR TAILOR_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TAILOR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TAILOR_FUZZ needs clang (libFuzzer): configure with CXX=clang++ "
+                        "(Debian packages clang and libclang-rt-14-dev; scripts/fuzz.sh does it)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Designated initializers are our named parameters (STYLE.md): fields left
 # out take their defaults on purpose, so that -Wextra warning is off.
@@ -36,7 +50,8 @@ tailor_require(Eigen3 libeigen3-dev NO_MODULE)
 tailor_require(TBB libtbb-dev)
 tailor_require(OpenMP libgomp1)
 tailor_require(Ceres libceres-dev)
-tailor_require(HDF5 libhdf5-dev COMPONENTS CXX)
+tailor_require(HDF5 libhdf5-dev COMPONENTS C)  # the log uses the C API only
+tailor_require(OpenSSL libssl-dev)  # SHA-256 of inputs (libcrypto's EVP)
 tailor_require(CGAL libcgal-dev)
 tailor_require(CLI11 libcli11-dev)
 tailor_require(nlohmann_json nlohmann-json3-dev)
@@ -57,7 +72,7 @@ add_library(tailor_core STATIC ${TAILOR_SOURCES})
 target_include_directories(tailor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tailor_core PUBLIC
   Eigen3::Eigen TBB::tbb OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL ${HDF5_CXX_LIBRARIES})
+  PRIVATE CGAL::CGAL ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
 target_include_directories(tailor_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tailor_core PUBLIC
   TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TAILOR_VERSION="${PROJECT_VERSION}")
@@ -70,4 +85,7 @@ if(TAILOR_BUILD_TESTS)
 endif()
 if(TAILOR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(TAILOR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -106,9 +106,11 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
                         copt.given_loops[0].size()));
   }
   if (!c.correspondence_file.empty()) {
-    if (!c.loops_files.empty())
-      throw InvalidInput("--correspondence and --loops both give the loops: use one");
     copt.correspondence = read_correspondence(c.correspondence_file);
+    if (!c.loops_files.empty() && !copt.correspondence->surfaces.empty())
+      throw InvalidInput(
+          "--correspondence gives the loops and so does --loops: use one (a correspondence file "
+          "with landmarks only may be combined with --loops)");
   }
   if (!o.surgery_file.empty()) copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
   if (!copt.is_valid(&why)) throw InvalidInput(why);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "framework/core/error.h"
 
@@ -142,6 +143,7 @@ nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criter
 
 std::unique_ptr<tbb::global_control> limit_threads(int threads) {
   if (threads <= 0) return nullptr;
+  omp_set_num_threads(threads);  // the data-parallel (OpenMP) loops follow --threads too
   return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                threads);
 }

@@ -6,8 +6,6 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -200,16 +198,21 @@ PrincipalCurvatures principal_curvatures(const TriangleMesh& mesh,
   out.k_min.assign(nv, 0.0);
   out.k_max.assign(nv, 0.0);
   std::vector<FitKind> kinds(nv, FitKind::Degenerate);
-  tbb::parallel_for(tbb::blocked_range<Index>(0, nv, 256), [&](const tbb::blocked_range<Index>& r) {
+  // A data-parallel loop over vertices (OpenMP, as the project uses it):
+  // every vertex's fit is independent, so results do not depend on threads.
+#pragma omp parallel
+  {
     std::vector<Index> ring;
     std::vector<LocalPoint> local;
-    for (Index v = r.begin(); v != r.end(); ++v) {
+#pragma omp for schedule(dynamic, 256)
+    for (long long i = 0; i < static_cast<long long>(nv); ++i) {
+      const Index v = static_cast<Index>(i);
       const VertexCurvature k = vertex_curvature(mesh, normals, v, options.rings, ring, local);
       out.k_min[v] = k.k_min;
       out.k_max[v] = k.k_max;
       kinds[v] = k.kind;
     }
-  });
+  }
   for (FitKind kind : kinds) {
     if (kind == FitKind::Reduced) ++out.n_reduced;
     if (kind == FitKind::Degenerate) ++out.n_degenerate;

@@ -1,11 +1,13 @@
-// SHA-256 (FIPS 180-4) of byte strings and files, as lowercase hex. The
-// trajectory log records the input file's digest so a log can be matched to
-// the exact mesh it was computed from.
+// SHA-256 of byte strings and files, as lowercase hex, computed by OpenSSL's
+// EVP digest API (libcrypto, a maintained implementation with CPU-specific
+// code paths). The trajectory log records the input file's digest so a log
+// can be matched to the exact mesh it was computed from.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -15,6 +17,9 @@ namespace tailor::search {
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
   void update(const void* data, std::size_t size);
   void update(std::string_view bytes) { update(bytes.data(), bytes.size()); }
   /// The 32-byte digest. Finishes the hash: call update() no more afterwards.
@@ -23,11 +28,8 @@ class Sha256 {
   std::string hex_digest();
 
  private:
-  void compress(const std::uint8_t* block);
-  std::array<std::uint32_t, 8> state_;
-  std::array<std::uint8_t, 64> buffer_{};
-  std::size_t buffered_ = 0;
-  std::uint64_t total_bytes_ = 0;
+  struct Context;
+  std::unique_ptr<Context> ctx_;
   bool finished_ = false;
 };
 

@@ -2,11 +2,14 @@
 #include "framework/consistent/consistent_decomposition.h"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "framework/consistent/loop_matching.h"
@@ -94,6 +97,8 @@ bool ConsistentOptions::is_valid(std::string* why) const {
   }
   if (!initial.given_loops.empty())
     return fail("per-surface loops go in ConsistentOptions::given_loops");
+  if (correspondence && correspondence->surfaces.empty() && correspondence->landmarks.empty())
+    return fail("the correspondence gives neither loops (surfaces) nor landmarks");
   if (!(min_agreement >= 0 && min_agreement <= 1))
     return fail("the minimum direction agreement must be in [0, 1]");
   if (!(max_distance_in_sizes > 0)) return fail("the maximum loop distance must be positive");
@@ -109,6 +114,17 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
   for (const auto& [a, b] : pairing) pairs.push_back({a, b});
   j["pairing"] = pairs;
   j["warnings"] = warnings;
+  if (!landmarks.empty()) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& per_surface : landmarks) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const SurgeryPoint& p : per_surface)
+        pts.push_back(p.vertex ? nlohmann::json{{"vertex", *p.vertex}}
+                               : nlohmann::json{{"xyz", {p.xyz->x(), p.xyz->y(), p.xyz->z()}}});
+      all.push_back(pts);
+    }
+    j["landmarks"] = all;
+  }
   nlohmann::json surfs = nlohmann::json::array();
   for (std::size_t k = 0; k < surfaces.size(); ++k) {
     const SurfaceCorrespondence& s = surfaces[k];
@@ -136,6 +152,7 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
           s.to_first.rotation(2, 0), s.to_first.rotation(2, 1), s.to_first.rotation(2, 2)}},
         {"translation",
          {s.to_first.translation.x(), s.to_first.translation.y(), s.to_first.translation.z()}}};
+    e["alignment"] = s.alignment;
     e["chamfer"] = s.chamfer;
     e["runner_up_chamfer"] = s.runner_up_chamfer;
     e["loop_centroid_distance"] = s.loop_distance;
@@ -166,9 +183,27 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
           throw InvalidInput("correspondence: every pairing step must be [i, j]");
         c.pairing.push_back({p.at(0).get<int>(), p.at(1).get<int>()});
       }
-    if (!j.contains("surfaces") || !j.at("surfaces").is_array())
-      throw InvalidInput("correspondence: no \"surfaces\" array");
-    for (const auto& e : j.at("surfaces")) {
+    if (j.contains("landmarks")) {
+      if (!j.at("landmarks").is_array())
+        throw InvalidInput("correspondence: \"landmarks\" must be one array of points per surface");
+      for (const auto& per_surface : j.at("landmarks")) {
+        std::vector<SurgeryPoint> pts;
+        for (const auto& p : per_surface)
+          pts.push_back(point_from_json(p, fmt::format("correspondence: landmark {} of surface {}",
+                                                       pts.size(), c.landmarks.size())));
+        c.landmarks.push_back(std::move(pts));
+      }
+      for (const auto& l : c.landmarks)
+        if (l.size() < 3 || l.size() != c.landmarks[0].size())
+          throw InvalidInput(
+              "correspondence: every surface needs the same number of landmarks, at least 3");
+      if (!j.contains("surfaces")) c.mode = "automatic";
+    }
+    if (!j.contains("surfaces") && c.landmarks.empty())
+      throw InvalidInput("correspondence: no \"surfaces\" array and no \"landmarks\"");
+    if (j.contains("surfaces") && !j.at("surfaces").is_array())
+      throw InvalidInput("correspondence: \"surfaces\" must be an array");
+    for (const auto& e : j.contains("surfaces") ? j.at("surfaces") : nlohmann::json::array()) {
       SurfaceCorrespondence s;
       if (!e.contains("cut_loops"))
         throw InvalidInput("correspondence: a surface has no \"cut_loops\"");
@@ -184,6 +219,39 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
   }
 }
 
+namespace {
+
+// The least-squares similarity taking surface k's landmarks onto surface 0's
+// (Umeyama); `chamfer` is reused for the RMS landmark residual (in units of
+// surface 0's RMS radius), runner-up for the alignment by principal axes is not computed.
+AlignmentResult landmark_alignment(const mesh::TriangleMesh& m0, const mesh::TriangleMesh& mk,
+                                   const std::vector<SurgeryPoint>& l0,
+                                   const std::vector<SurgeryPoint>& lk, int k) {
+  const int m = static_cast<int>(l0.size());
+  Eigen::Matrix3Xd src(3, m), dst(3, m);
+  for (int i = 0; i < m; ++i) {
+    dst.col(i) = m0.position(snap_point(m0, l0[i], fmt::format("landmark {} of surface 0", i)));
+    src.col(i) = mk.position(snap_point(mk, lk[i], fmt::format("landmark {} of surface {}", i, k)));
+  }
+  const Eigen::Matrix4d t = Eigen::umeyama(src, dst, true);
+  AlignmentResult r;
+  const Eigen::Matrix3d sr = t.block<3, 3>(0, 0);
+  r.b_to_a.scale = std::cbrt(sr.determinant());
+  if (!(r.b_to_a.scale > 0) || !std::isfinite(r.b_to_a.scale))
+    throw InvalidInput(fmt::format(
+        "the landmarks of surface {} do not determine an alignment (collinear or coincident)", k));
+  r.b_to_a.rotation = sr / r.b_to_a.scale;
+  r.b_to_a.translation = t.block<3, 1>(0, 3);
+  const double radius = surface_frame(m0).rms_radius;
+  double residual = 0;
+  for (int i = 0; i < m; ++i) residual += (r.b_to_a.apply(src.col(i)) - dst.col(i)).squaredNorm();
+  r.chamfer = std::sqrt(residual / m) / radius;
+  r.runner_up_chamfer = std::numeric_limits<double>::infinity();
+  return r;
+}
+
+}  // namespace
+
 ConsistentResult consistent_initial_decomposition(
     const std::vector<const mesh::TriangleMesh*>& meshes, const criteria::Criterion& criterion,
     const ConsistentOptions& options) {
@@ -196,7 +264,16 @@ ConsistentResult consistent_initial_decomposition(
     throw InvalidInput(
         fmt::format("{} loops files for {} surfaces", options.given_loops.size(), n));
   const bool loops_given = !options.given_loops.empty() && !options.given_loops[0].empty();
-  const Correspondence* given = options.correspondence ? &*options.correspondence : nullptr;
+  const Correspondence* given = options.correspondence && !options.correspondence->surfaces.empty()
+                                    ? &*options.correspondence
+                                    : nullptr;
+  const std::vector<std::vector<SurgeryPoint>>* landmarks =
+      options.correspondence && !options.correspondence->landmarks.empty()
+          ? &options.correspondence->landmarks
+          : nullptr;
+  if (landmarks && static_cast<int>(landmarks->size()) != n)
+    throw InvalidInput(fmt::format(
+        "the correspondence gives landmarks for {} surfaces, {} were given", landmarks->size(), n));
   if (given && static_cast<int>(given->surfaces.size()) != n)
     throw InvalidInput(fmt::format("the correspondence describes {} surfaces, {} were given",
                                    given->surfaces.size(), n));
@@ -295,6 +372,7 @@ ConsistentResult consistent_initial_decomposition(
   Correspondence& corr = result.correspondence;
   corr.mode = given || loops_given ? "given" : "automatic";
   corr.surfaces.resize(n);
+  if (landmarks) corr.landmarks = *landmarks;
   std::vector<AlignmentResult> align(n);
   // Automatic: align, match the surfaces' own loops, and where a pair is
   // doubtful (or always, by option) trace surface k's loops along surface 0's.
@@ -302,7 +380,12 @@ ConsistentResult consistent_initial_decomposition(
   std::vector<std::string> transfer_failure(n);
   if (!given)
     tbb::parallel_for(1, n, [&](int k) {
-      align[k] = align_surfaces(*work[0], *work[k], options.alignment);
+      if (landmarks) {
+        align[k] = landmark_alignment(*meshes[0], *meshes[k], (*landmarks)[0], (*landmarks)[k], k);
+        align[k].radius_a = surface_frame(*work[0]).rms_radius;
+      } else {
+        align[k] = align_surfaces(*work[0], *work[k], options.alignment);
+      }
       if (loops_given || g == 0 || options.loop_transfer == LoopTransfer::Never) return;
       const Similarity to_k = align[k].b_to_a.inverse();
       const auto& p0 = dec[0]->positions();
@@ -390,9 +473,10 @@ ConsistentResult consistent_initial_decomposition(
       }
     } else {
       s.to_first = align[k].b_to_a;
+      if (landmarks) s.alignment = "landmarks";
       s.chamfer = align[k].chamfer;
       s.runner_up_chamfer = align[k].runner_up_chamfer;
-      if (align[k].runner_up_chamfer < 1.25 * align[k].chamfer)
+      if (!landmarks && align[k].runner_up_chamfer < 1.25 * align[k].chamfer)
         corr.warnings.push_back(fmt::format(
             "surface {}: alignment is ambiguous (Chamfer {:.4f}, next rotation {:.4f}): the "
             "surface may be symmetric; check the correspondence or give one",

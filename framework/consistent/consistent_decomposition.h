@@ -38,7 +38,12 @@ struct SurfaceCorrespondence {
   std::vector<std::vector<Index>> boundary_loops;
   /// Maps this surface into surface 0's frame (identity for surface 0).
   Similarity to_first;
-  double chamfer = 0;                     // alignment quality (in units of surface 0's RMS radius)
+  /// "principal axes" (24 candidates scored by Chamfer distance, then ICP) or
+  /// "landmarks" (Umeyama similarity of the given landmarks).
+  std::string alignment = "principal axes";
+  /// Alignment quality in units of surface 0's RMS radius: the symmetric
+  /// Chamfer distance, or with landmarks their RMS residual.
+  double chamfer = 0;
   double runner_up_chamfer = 0;           // next best candidate rotation: close = ambiguous
   std::vector<double> loop_distance;      // per cut loop: centroid distance after alignment
   std::vector<double> loop_agreement;     // per cut loop: |cos| of the vector areas
@@ -61,6 +66,12 @@ struct Correspondence {
   std::vector<std::pair<int, int>> pairing;
   /// Cases the heuristic could not decide well (one line each).
   std::vector<std::string> warnings;
+  /// Optional corresponding landmark points per surface (>= 3 each, the same
+  /// count): the alignment is then the least-squares similarity between them
+  /// (Umeyama) instead of principal axes and Chamfer, which decides symmetric
+  /// or differently shaped surfaces. Read from "landmarks"; a file may hold
+  /// landmarks only (automatic matching under that alignment).
+  std::vector<std::vector<SurgeryPoint>> landmarks;
 
   /// The correspondence.json object (schema in docs/consistent.md).
   nlohmann::json to_json(const std::vector<std::string>& surface_names) const;

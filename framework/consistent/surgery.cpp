@@ -28,6 +28,62 @@ nlohmann::json SurgeryPlan::to_json() const {
   return {{"points", pts}, {"pairs", prs}};
 }
 
+SurgeryPoint point_from_json(const nlohmann::json& p, const std::string& what) {
+  SurgeryPoint sp;
+  try {
+    if (p.is_number_integer()) {
+      sp.vertex = p.get<Index>();
+    } else if (p.is_object() && p.contains("vertex")) {
+      sp.vertex = p.at("vertex").get<Index>();
+    } else if (p.is_object() && p.contains("xyz")) {
+      const auto v = p.at("xyz").get<std::vector<double>>();
+      if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+        throw InvalidInput(fmt::format("{}: \"xyz\" must be three finite numbers", what));
+      sp.xyz = Eigen::Vector3d(v[0], v[1], v[2]);
+    } else {
+      throw InvalidInput(fmt::format(
+          "{}: a point is {{\"vertex\": id}}, {{\"xyz\": [x, y, z]}} or a vertex id", what));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(fmt::format("{}: {}", what, e.what()));
+  }
+  return sp;
+}
+
+Index snap_point(const mesh::TriangleMesh& input, const SurgeryPoint& p, const std::string& what,
+                 double* distance) {
+  const Index n_in = input.n_vertices();
+  if (p.vertex) {
+    const Index v = *p.vertex;
+    if (v < 0 || v >= n_in)
+      throw InvalidInput(fmt::format("{}: vertex {} is off the mesh (0..{})", what, v, n_in - 1));
+    if (distance) *distance = 0;
+    return v;
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& q : input.positions()) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  double dist = std::numeric_limits<double>::infinity();
+  Index v = mesh::kInvalid;
+  for (Index u = 0; u < n_in; ++u) {
+    const double d = (input.position(u) - *p.xyz).norm();
+    if (d < dist) {
+      dist = d;
+      v = u;
+    }
+  }
+  if (!(dist <= 0.15 * (hi - lo).norm()))
+    throw InvalidInput(fmt::format(
+        "{}: ({}, {}, {}) is off the mesh ({:.3g} from the nearest vertex, more than 15% of the "
+        "bounding box diagonal)",
+        what, p.xyz->x(), p.xyz->y(), p.xyz->z(), dist));
+  if (distance) *distance = dist;
+  return v;
+}
+
 SurgeryPlan SurgeryPlan::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw InvalidInput("surgery: a plan must be a JSON object");
   for (const auto& [key, value] : j.items())
@@ -37,23 +93,9 @@ SurgeryPlan SurgeryPlan::from_json(const nlohmann::json& j) {
   try {
     if (j.contains("points")) {
       if (!j.at("points").is_array()) throw InvalidInput("surgery: \"points\" must be an array");
-      for (const auto& p : j.at("points")) {
-        SurgeryPoint sp;
-        if (p.is_number_integer()) {
-          sp.vertex = p.get<Index>();
-        } else if (p.is_object() && p.contains("vertex")) {
-          sp.vertex = p.at("vertex").get<Index>();
-        } else if (p.is_object() && p.contains("xyz")) {
-          const auto v = p.at("xyz").get<std::vector<double>>();
-          if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-            throw InvalidInput("surgery: \"xyz\" must be three finite numbers");
-          sp.xyz = Eigen::Vector3d(v[0], v[1], v[2]);
-        } else {
-          throw InvalidInput(
-              "surgery: a point is {\"vertex\": id}, {\"xyz\": [x, y, z]} or a vertex id");
-        }
-        plan.points.push_back(sp);
-      }
+      for (const auto& p : j.at("points"))
+        plan.points.push_back(
+            point_from_json(p, fmt::format("surgery point {}", plan.points.size())));
     }
     if (j.contains("pairs"))
       for (const auto& p : j.at("pairs")) {
@@ -112,37 +154,9 @@ SurgeryResult apply_surgery(const mesh::TriangleMesh& input, const SurgeryPlan& 
   const int n_points = static_cast<int>(plan.points.size());
   SurgeryResult r;
   // 1. Snap every point to a vertex.
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const auto& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double diagonal = (hi - lo).norm();
   for (int k = 0; k < n_points; ++k) {
-    const SurgeryPoint& p = plan.points[k];
-    Index v = mesh::kInvalid;
     double dist = 0;
-    if (p.vertex) {
-      v = *p.vertex;
-      if (v < 0 || v >= n_in)
-        throw InvalidInput(
-            fmt::format("surgery point {}: vertex {} is off the mesh (0..{})", k, v, n_in - 1));
-    } else {
-      dist = std::numeric_limits<double>::infinity();
-      for (Index u = 0; u < n_in; ++u) {
-        const double d = (input.position(u) - *p.xyz).norm();
-        if (d < dist) {
-          dist = d;
-          v = u;
-        }
-      }
-      if (!(dist <= 0.15 * diagonal))
-        throw InvalidInput(fmt::format(
-            "surgery point {}: ({}, {}, {}) is off the mesh ({:.3g} from the nearest vertex, "
-            "more than 15% of the bounding box diagonal)",
-            k, p.xyz->x(), p.xyz->y(), p.xyz->z(), dist));
-    }
+    const Index v = snap_point(input, plan.points[k], fmt::format("surgery point {}", k), &dist);
     if (input.is_boundary_vertex(v))
       throw InvalidInput(fmt::format("surgery point {}: vertex {} is on a boundary", k, v));
     for (int j = 0; j < k; ++j)

@@ -40,6 +40,17 @@ struct SurgeryPlan {
   static SurgeryPlan from_json(const nlohmann::json& j);
 };
 
+/// The vertex a point names: its id (checked), or the vertex nearest its
+/// position. `what` names it in errors ("surgery point 2", "landmark 1").
+/// \throw InvalidInput when it is off the mesh (bad id, or farther than 15 %
+/// of the bounding-box diagonal from every vertex). `distance` (optional)
+/// receives the snap distance.
+Index snap_point(const mesh::TriangleMesh& mesh, const SurgeryPoint& point, const std::string& what,
+                 double* distance = nullptr);
+/// A point from JSON: a vertex id, {"vertex": id} or {"xyz": [x, y, z]}.
+/// \throw InvalidInput otherwise.
+SurgeryPoint point_from_json(const nlohmann::json& j, const std::string& what);
+
 /// Reads a surgery file: one plan (used for every surface) or {"surfaces":
 /// [...]} with one plan per surface. \throw ReadError / InvalidInput.
 std::vector<SurgeryPlan> read_surgery_file(const std::string& path, int n_surfaces);

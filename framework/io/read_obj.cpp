@@ -120,7 +120,7 @@ mesh::PolygonSoup parse_obj(const std::string& path, std::string_view data) {
                                  first_line, f));
         if (index < 0) {
           // Relative: -1 is the latest vertex defined so far.
-          if (-index > nv)
+          if (index < -nv)  // not -index > nv: negating INT64_MIN is undefined
             fail(path, fmt::format("line {}: face {} uses relative vertex index {} but only {} "
                                    "vertices precede it (out of range)",
                                    first_line, f, index, nv));

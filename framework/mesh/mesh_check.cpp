@@ -180,6 +180,28 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
       error("nan_coordinate",
             fmt::format("vertex {} has a NaN or infinite coordinate ({} such vertices)",
                         r.input_vertex_of[first], bad));
+    // Finite but extreme coordinates: squared lengths and areas (used by the
+    // criteria) overflow to infinity or underflow to zero, so no cycle cost
+    // would mean anything. Refuse them here, so that `info` and `decompose` agree.
+    if (!bad && nv > 0) {
+      Eigen::Vector3d lo = positions[0], hi = positions[0];
+      for (Index v = 1; v < nv; ++v) {
+        lo = lo.cwiseMin(positions[v]);
+        hi = hi.cwiseMax(positions[v]);
+      }
+      const double extent = (hi - lo).cwiseAbs().maxCoeff();
+      const double largest = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+      if (largest > 1e150)
+        error("huge_coordinates",
+              fmt::format("coordinates up to {:.3g} in magnitude: squared edge lengths and areas "
+                          "would overflow; rescale the mesh (|x| <= 1e150)",
+                          largest));
+      else if (extent > 0 && extent < 1e-150)
+        error("tiny_extent",
+              fmt::format("the mesh spans only {:.3g}: squared edge lengths and areas would "
+                          "underflow to 0; rescale the mesh",
+                          extent));
+    }
   }
 
   // Edges: sort halfedges by undirected key.

@@ -89,6 +89,32 @@ TEST(ConsistentCli, DefaultsOnTwoSurfacesAndARepeatFromTheCorrespondence) {
   }
 }
 
+TEST(ConsistentCli, LandmarksOnlyCorrespondence) {
+  const fs::path dir = scratch_dir("consistent_landmarks");
+  const fs::path a = generated(dir, 2, 2000), b = generated(dir, 2, 3000);
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
+  std::string pts;
+  for (mesh::Index v : {3, 700, 1400, 1900}) {
+    const Eigen::Vector3d& p = ma.position(v);
+    pts += fmt::format("{}{{\"xyz\": [{}, {}, {}]}}", pts.empty() ? "" : ", ", p.x(), p.y(), p.z());
+  }
+  write_text(dir / "landmarks.json", "{\"landmarks\": [[" + pts + "], [" + pts + "]]}");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
+                         out.string() + " --correspondence " + (dir / "landmarks.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_output(out, 2);
+  const nlohmann::json corr = read_json(out / "correspondence.json");
+  EXPECT_EQ(corr["surfaces"][1]["alignment"], "landmarks");
+  EXPECT_EQ(corr["landmarks"].size(), 2u);
+  write_text(dir / "bad.json", R"({"landmarks": [[1, 2], [1, 2]]})");
+  const auto bad =
+      run_cli("consistent " + a.string() + " " + b.string() + " --out " + (dir / "bad").string() +
+              " --correspondence " + (dir / "bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("at least 3"), std::string::npos) << bad.output;
+}
+
 TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
   const fs::path dir = scratch_dir("consistent_strategies");
   const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);

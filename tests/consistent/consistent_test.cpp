@@ -15,6 +15,7 @@
 #include "criteria/builtin.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/loop_matching.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/validate.h"
@@ -63,9 +64,8 @@ std::vector<Eigen::Vector3d> loop_points(const pd::Decomposition& d, int cycle,
 }
 
 void expect_valid(const pd::Decomposition& d) {
-  const pd::ValidationReport r =
-      pd::validate_decomposition(mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants,
-                                 &d.boundary_loops);
+  const pd::ValidationReport r = pd::validate_decomposition(
+      mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants, &d.boundary_loops);
   EXPECT_TRUE(r.valid) << r.reason;
 }
 
@@ -111,6 +111,40 @@ TEST(Consistent, RigidlyMovedCopyMatchesEveryLoopWithItsOrientation) {
                   1e-6 * r.decompositions[1].cycle_costs[c])
           << "cycle " << c;
   }
+}
+
+TEST(Consistent, LandmarksDecideASymmetricSurface) {
+  // The generated chain of tori is symmetric: principal axes and Chamfer
+  // distance cannot tell a copy from its symmetric images. Landmarks can.
+  const mesh::TriangleMesh a = generated_surface(3, 3000);
+  const Similarity s = random_similarity(13);
+  const mesh::TriangleMesh b = moved(a, s);
+  ConsistentOptions o;
+  Correspondence c;
+  c.mode = "automatic";
+  for (const auto* m : {&a, &b}) {
+    (void)m;
+    std::vector<SurgeryPoint> pts;
+    for (Index v : {Index(7), Index(900), Index(1800), Index(2600)}) pts.push_back({.vertex = v});
+    c.landmarks.push_back(pts);
+  }
+  o.correspondence = Correspondence::from_json(c.to_json({"a", "b"}));
+  ASSERT_EQ(o.correspondence->landmarks.size(), 2u);
+  o.loop_transfer = LoopTransfer::Always;  // follow surface 0's loops under the landmark alignment
+  criteria::LengthCriterion length;
+  const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, o);
+  EXPECT_EQ(r.correspondence.surfaces[1].alignment, "landmarks");
+  EXPECT_LT(r.correspondence.surfaces[1].chamfer, 1e-9) << "landmark residual";
+  double radius = 0;
+  for (const auto& p : a.positions()) radius = std::max(radius, p.norm());
+  const Similarity& found = r.correspondence.surfaces[1].to_first;
+  for (Index v = 0; v < a.n_vertices(); v += 97)
+    EXPECT_LT((found.apply(b.position(v)) - a.position(v)).norm(), 1e-9 * radius);
+  expect_loops_recovered(r, 1, s.inverse(), radius, 0.03);
+  // Too few or mismatched landmarks are rejected.
+  nlohmann::json bad = c.to_json({"a", "b"});
+  bad["landmarks"][1].erase(0);
+  EXPECT_THROW(Correspondence::from_json(bad), InvalidInput);
 }
 
 TEST(Consistent, RemeshedCopyMatchesLoopsOnTheSameHandles) {

@@ -168,6 +168,12 @@ TEST(ReadObj, RelativeIndexOutOfRange) {
                    {"line 3", "face 0", "-3", "out of range"});
 }
 
+TEST(ReadObj, MostNegativeRelativeIndexIsOutOfRangeNotUndefined) {
+  // -INT64_MIN would overflow; found by fuzzing (issue 11).
+  expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9223372036854775808\n",
+                   {"line 4", "out of range"});
+}
+
 TEST(ReadObj, BadVertexReference) {
   expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/x 3\n",
                    {"face 0", "vertex reference", "'2/x'"});

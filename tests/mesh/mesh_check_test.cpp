@@ -213,6 +213,28 @@ TEST(MeshCheck, FaceWithFewerThanThreeVertices) {
                       {"face 4", "2 vertices"});
 }
 
+TEST(MeshCheck, CoordinatesWhoseSquaresOverflowOrUnderflowAreErrors) {
+  // +-1e308 passed the checks and then made every length infinite (issue 11).
+  std::vector<Point> huge = kTetraPoints;
+  for (auto& p : huge)
+    for (double& x : p) x *= 1e308;
+  const MeshCheckResult h = check_mesh(make_soup(huge, kTetraFaces));
+  EXPECT_FALSE(h.ok());
+  ASSERT_TRUE(has_kind(h.errors, "huge_coordinates")) << kinds(h.errors);
+  EXPECT_TRUE(contains(find_kind(h.errors, "huge_coordinates")->message, "rescale"));
+  std::vector<Point> tiny = kTetraPoints;
+  for (auto& p : tiny)
+    for (double& x : p) x *= 1e-200;
+  const MeshCheckResult t = check_mesh(make_soup(tiny, kTetraFaces));
+  EXPECT_FALSE(t.ok());
+  EXPECT_TRUE(has_kind(t.errors, "tiny_extent")) << kinds(t.errors);
+  // Large but safe coordinates are fine.
+  std::vector<Point> big = kTetraPoints;
+  for (auto& p : big)
+    for (double& x : p) x *= 1e100;
+  EXPECT_FALSE(has_kind(check_mesh(make_soup(big, kTetraFaces)).errors, "huge_coordinates"));
+}
+
 TEST(MeshCheck, NanCoordinate) {
   std::vector<Point> pts = kTetraPoints;
   pts[2][1] = std::numeric_limits<double>::quiet_NaN();

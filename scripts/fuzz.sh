@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Builds the mesh readers' libFuzzer targets with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer into ./build-fuzz, makes a seed corpus per format
+# (generated surfaces, and small hand-written files with the formats'
+# variants), and runs every fuzzer for FUZZ_SECONDS (default 60) each. Exits
+# non-zero on the first crash, leak, hang (> 10 s per input) or sanitizer
+# report; the failing input is kept in build-fuzz/findings/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${FUZZ_SECONDS:-60}"
+bash scripts/install-deps.sh
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DTAILOR_FUZZ=ON -DTAILOR_BUILD_TESTS=OFF -DTAILOR_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build build-fuzz --target fuzz_off fuzz_obj fuzz_ply fuzz_stl tailor
+
+corpus=build-fuzz/corpus
+mkdir -p "$corpus"/{off,obj,ply,stl} build-fuzz/findings
+export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
+for ext in off obj ply; do
+  build-fuzz/tailor generate --genus 2 --vertices 300 --out "$corpus/$ext/g2.$ext" > /dev/null
+done
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' \
+  > "$corpus/off/tetra.off"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2/1 4/1\nf -4 -1 -2\nf 2 3 4\n' \
+  > "$corpus/obj/tetra.obj"
+printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' \
+  > "$corpus/ply/tetra.ply"
+printf 'solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nfacet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\nfacet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\nvertex 0 1 0\nendloop\nendfacet\nfacet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid t\n' \
+  > "$corpus/stl/tetra.stl"
+
+for ext in off obj ply stl; do
+  echo "fuzz: $ext for ${seconds} s"
+  build-fuzz/fuzz_$ext "$corpus/$ext" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix=build-fuzz/findings/$ext- 2>&1 |
+    grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' || true
+  if ls build-fuzz/findings/$ext-* > /dev/null 2>&1; then
+    echo "fuzz: $ext found a failing input: $(ls build-fuzz/findings/$ext-*)" >&2
+    exit 1
+  fi
+done
+echo "fuzz: no findings"
