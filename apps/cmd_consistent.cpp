@@ -19,6 +19,7 @@
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
+#include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/cut_system.h"
 #include "framework/pd/decomposition_io.h"
@@ -55,14 +56,7 @@ std::string surface_folder(const std::string& out, int k, const std::string& inp
 }
 
 consistent::Correspondence read_correspondence(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ReadError(fmt::format("{}: cannot open the correspondence file", path));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ReadError(fmt::format("{}: not valid JSON ({})", path, e.what()));
-  }
+  const nlohmann::json j = io::read_json_file(path, "correspondence file");
   try {
     return consistent::Correspondence::from_json(j);
   } catch (const InvalidInput& e) {

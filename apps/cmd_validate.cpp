@@ -3,6 +3,7 @@
 // pants decomposition of the mesh (for a trajectory log: of one step, or of
 // every step). Exit 0 valid, 1 invalid (or unreadable), with the reason.
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
 #include "framework/pd/validate.h"
@@ -184,16 +186,72 @@ std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants
   return {};
 }
 
+int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile* out);
+
+// A consistent output folder's consistent.json (or the folder): every
+// surface's decomposition valid, and all of them with the same PD-graph.
+int run_validate_consistent(const ValidateOptions& o, const std::filesystem::path& summary) {
+  nlohmann::json j;
+  try {
+    j = io::read_json_file(summary.string(), "consistent summary");
+    if (j.value("schema", "") != "tailor-consistent")
+      throw ReadError(fmt::format("{}: not a consistent.json (schema is not tailor-consistent)",
+                                  summary.string()));
+  } catch (const std::exception& e) {
+    std::cerr << "invalid: " << e.what() << "\n";
+    return 1;
+  }
+  std::vector<pd::DecompositionFile> files;
+  try {
+    for (const auto& s : j.at("surfaces")) {
+      const std::string dec =
+          (summary.parent_path() / s.at("decomposition").get<std::string>()).string();
+      files.emplace_back();
+      if (run_validate_one(dec, o.quiet, &files.back()) != 0) return 1;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << fmt::format("invalid: {}: malformed ({})\n", summary.string(), e.what());
+    return 1;
+  }
+  for (std::size_t k = 1; k < files.size(); ++k) {
+    std::string problem;
+    if (files[k].cycles.size() != files[0].cycles.size())
+      problem = fmt::format("{} cycles against {} on surface 0", files[k].cycles.size(),
+                            files[0].cycles.size());
+    else if (files[k].pants != files[0].pants)
+      problem = "its pants have other boundary slots than surface 0's (another PD-graph)";
+    if (!problem.empty()) {
+      std::cerr << fmt::format("invalid: {}: surface {} is not consistent: {}\n", summary.string(),
+                               k, problem);
+      return 1;
+    }
+  }
+  if (!o.quiet)
+    std::cout << fmt::format("valid: {}: {} consistent decompositions (same PD-graph)\n",
+                             summary.string(), files.size());
+  return 0;
+}
+
 int run_validate(const ValidateOptions& o) {
   if (std::filesystem::path(o.input).extension() == ".h5") return run_validate_log(o);
+  if (std::filesystem::is_directory(o.input) &&
+      std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json"))
+    return run_validate_consistent(o, std::filesystem::path(o.input) / "consistent.json");
+  if (std::filesystem::path(o.input).filename() == "consistent.json")
+    return run_validate_consistent(o, o.input);
   if (o.step >= 0) {
     std::cerr << "invalid: --step applies to trajectory logs (.h5)\n";
     return 1;
   }
-  pd::DecompositionFile file;
+  return run_validate_one(o.input, o.quiet, nullptr);
+}
+
+int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile* out) {
+  pd::DecompositionFile local;
+  pd::DecompositionFile& file = out ? *out : local;
   mesh::TriangleMesh m;
   try {
-    file = pd::read_decomposition_json(o.input);
+    file = pd::read_decomposition_json(path);
     m = mesh::load_mesh(file.mesh_path);
   } catch (const std::exception& e) {
     std::cerr << "invalid: " << e.what() << "\n";
@@ -203,21 +261,21 @@ int run_validate(const ValidateOptions& o) {
       pd::validate_decomposition(m, file.cycles, file.pants.empty() ? nullptr : &file.pants,
                                  file.boundary_loops.empty() ? nullptr : &file.boundary_loops);
   if (!r.valid) {
-    std::cerr << fmt::format("invalid: {}: {}\n", o.input, r.reason);
+    std::cerr << fmt::format("invalid: {}: {}\n", path, r.reason);
     return 1;
   }
   if (file.json.contains("surgery")) {
     const std::string problem = surgery_problem(file.json.at("surgery"), file.pants, r);
     if (!problem.empty()) {
-      std::cerr << fmt::format("invalid: {}: surgery: {}\n", o.input, problem);
+      std::cerr << fmt::format("invalid: {}: surgery: {}\n", path, problem);
       return 1;
     }
   }
-  if (!o.quiet)
+  if (!quiet)
     std::cout << fmt::format(
         "valid: {}: genus {}, {} boundaries, {} cycles, {} pants (each Euler "
         "characteristic -1 with 3 boundary loops)\n",
-        o.input, r.genus, r.boundaries, r.n_cycles, r.n_patches);
+        path, r.genus, r.boundaries, r.n_cycles, r.n_patches);
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 
 namespace tailor::apps {
 
@@ -76,16 +77,9 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
 
 criteria::CriterionOptions criterion_options(const RunOptions& o, const CLI::App& app) {
   criteria::CriterionOptions c;
-  if (!o.criterion_config.empty()) {
-    std::ifstream in(o.criterion_config);
-    if (!in)
-      throw ReadError(fmt::format("{}: cannot open criterion configuration", o.criterion_config));
-    try {
-      c = criteria::CriterionOptions::from_json(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::exception& e) {
-      throw ReadError(fmt::format("{}: not valid JSON ({})", o.criterion_config, e.what()));
-    }
-  }
+  if (!o.criterion_config.empty())
+    c = criteria::CriterionOptions::from_json(
+        io::read_json_file(o.criterion_config, "criterion configuration"));
   // Flags given on the command line override the file.
   if (app.count("--alpha-m")) c.alpha_m = o.alpha_m;
   if (app.count("--alpha-s")) c.alpha_s = o.alpha_s;

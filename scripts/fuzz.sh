@@ -17,7 +17,7 @@ corpus=build-fuzz/corpus
 mkdir -p "$corpus"/{off,obj,ply,stl} build-fuzz/findings
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 for ext in off obj ply; do
-  build-fuzz/tailor generate --genus 2 --vertices 300 --out "$corpus/$ext/g2.$ext" > /dev/null
+  build-fuzz/tailor generate --genus 2 --vertices 1000 --out "$corpus/$ext/g2.$ext" > /dev/null
 done
 printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' \
   > "$corpus/off/tetra.off"

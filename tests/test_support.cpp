@@ -57,4 +57,9 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   out << text;
 }
 
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
 }  // namespace tailor::testing

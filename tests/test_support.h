@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace tailor::testing {
 
 /// The folder of real test meshes (../shared/models next to the repository,
@@ -23,6 +25,9 @@ struct CommandResult {
 CommandResult run_shell(const std::string& command);
 /// Runs `tailor <args>` and captures its output.
 CommandResult run_cli(const std::string& args);
+
+/// Parses a JSON file (a test's output).
+nlohmann::json read_json(const std::filesystem::path& path);
 
 /// Writes text to a file (creating parent folders).
 void write_text(const std::filesystem::path& path, const std::string& text);

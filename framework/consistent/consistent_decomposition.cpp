@@ -545,6 +545,17 @@ ConsistentResult consistent_initial_decomposition(
   for (int k = 0; k < n; ++k) {
     corr.surfaces[k].cut_loops = dec[k]->cut_loops();
     corr.surfaces[k].boundary_loops = dec[k]->boundary_loops();
+    // Loops through vertices that refinement added cannot be given back for
+    // the input mesh: say so where a user would repeat the run.
+    Index largest = -1;
+    for (const auto& l : corr.surfaces[k].cut_loops)
+      for (Index v : l) largest = std::max(largest, v);
+    if (largest >= work[k]->n_vertices())
+      corr.warnings.push_back(fmt::format(
+          "surface {}: its cut loops use vertices added by refinement (id {} of an input with "
+          "{}): to repeat the run with this correspondence, give the output mesh of that surface "
+          "instead of its input",
+          k, largest, work[k]->n_vertices()));
   }
 
   // Phase 2: surface 0 chooses the pairs (or the correspondence gives them;

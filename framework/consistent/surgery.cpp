@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 #include "framework/topology/topology.h"
 
 namespace tailor::consistent {
@@ -119,14 +120,7 @@ SurgeryPlan SurgeryPlan::from_json(const nlohmann::json& j) {
 }
 
 std::vector<SurgeryPlan> read_surgery_file(const std::string& path, int n_surfaces) {
-  std::ifstream in(path);
-  if (!in) throw ReadError(fmt::format("{}: cannot open the surgery file", path));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ReadError(fmt::format("{}: not valid JSON ({})", path, e.what()));
-  }
+  const nlohmann::json j = io::read_json_file(path, "surgery file");
   try {
     std::vector<SurgeryPlan> plans;
     if (j.is_object() && j.contains("surfaces")) {

@@ -21,11 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 fs::path generated(const fs::path& dir, int genus, int vertices) {
   const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
   EXPECT_EQ(run_cli(fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices,
@@ -40,6 +35,9 @@ fs::path generated(const fs::path& dir, int genus, int vertices) {
 void expect_valid_output(const fs::path& out, int n_surfaces) {
   const auto v = run_cli("validate -q " + (out / "trajectory.h5").string());
   EXPECT_EQ(v.exit_code, 0) << v.output;
+  const auto folder = run_cli("validate " + out.string());
+  EXPECT_EQ(folder.exit_code, 0) << folder.output;
+  EXPECT_NE(folder.output.find("consistent decompositions"), std::string::npos) << folder.output;
   ASSERT_TRUE(fs::exists(out / "consistent.json"));
   ASSERT_TRUE(fs::exists(out / "correspondence.json"));
   const nlohmann::json summary = read_json(out / "consistent.json");
@@ -113,6 +111,25 @@ TEST(ConsistentCli, LandmarksOnlyCorrespondence) {
               " --correspondence " + (dir / "bad.json").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("at least 3"), std::string::npos) << bad.output;
+}
+
+TEST(ConsistentCli, ValidateRejectsAFolderWhoseSurfacesDisagree) {
+  const fs::path dir = scratch_dir("consistent_disagree");
+  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2000),
+                 c = generated(dir, 3, 1500);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(run_cli("consistent -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                    " --search none")
+                .exit_code,
+            0);
+  ASSERT_EQ(run_cli("decompose -q " + c.string() + " --out " + (dir / "other").string()).exit_code,
+            0);
+  nlohmann::json s = read_json(out / "consistent.json");
+  s["surfaces"][1]["decomposition"] = "../other/decomposition.json";
+  write_text(out / "consistent.json", s.dump());
+  const auto r = run_cli("validate " + out.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not consistent"), std::string::npos) << r.output;
 }
 
 TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {

@@ -14,11 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 TEST(DecomposeCli, WritesAllOutputsAndValidates) {
   const fs::path dir = scratch_dir("run");
   const fs::path mesh = dir / "g3.off";
