@@ -11,13 +11,20 @@ seconds="${FUZZ_SECONDS:-60}"
 bash scripts/install-deps.sh
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTAILOR_FUZZ=ON -DTAILOR_BUILD_TESTS=OFF -DTAILOR_BUILD_BENCHMARKS=OFF > /dev/null
-cmake --build build-fuzz --target fuzz_off fuzz_obj fuzz_ply fuzz_stl tailor
+cmake --build build-fuzz --target fuzz_off fuzz_obj fuzz_ply fuzz_stl
+# Seeds come from the regular CLI (built by scripts/build.sh); without one,
+# build it here too.
+tailor=build/tailor
+if [ ! -x "$tailor" ]; then
+  cmake --build build-fuzz --target tailor
+  tailor=build-fuzz/tailor
+fi
 
 corpus=build-fuzz/corpus
 mkdir -p "$corpus"/{off,obj,ply,stl} build-fuzz/findings
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 for ext in off obj ply; do
-  build-fuzz/tailor generate --genus 2 --vertices 1000 --out "$corpus/$ext/g2.$ext" > /dev/null
+  "$tailor" generate --genus 2 --vertices 1000 --out "$corpus/$ext/g2.$ext" > /dev/null
 done
 printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' \
   > "$corpus/off/tetra.off"

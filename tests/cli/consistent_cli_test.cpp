@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "criteria/builtin.h"
 #include "framework/io/write_mesh.h"
 #include "framework/mesh/mesh_check.h"
 #include "pd/pd_test_support.h"
@@ -148,6 +149,24 @@ TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
     const fs::path out = dir / (std::string("out_transfer_") + t);
     const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
                            out.string() + " --max-steps 2 --loop-transfer " + t);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, 2);
+  }
+}
+
+TEST(ConsistentCli, EveryCriterionPairingAndKernel) {
+  const fs::path dir = scratch_dir("consistent_choices");
+  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
+  std::vector<std::string> options;
+  for (const std::string& c : criteria::criterion_names()) options.push_back("--criterion " + c);
+  for (const char* p : {"nearest", "order", "cheapest"})
+    options.push_back(std::string("--pairing ") + p);
+  for (const char* k : {"fast", "reference"}) options.push_back(std::string("--kernel ") + k);
+  for (std::size_t i = 0; i < options.size(); ++i) {
+    SCOPED_TRACE(options[i]);
+    const fs::path out = dir / ("out" + std::to_string(i));
+    const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
+                           out.string() + " --max-steps 2 " + options[i]);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     expect_valid_output(out, 2);
   }
