@@ -90,10 +90,20 @@ def read_log(h5py, np, f):
                                 dtype=object),
         }
     root = f.attrs
+    # A joint log (tailor consistent) keeps each input's attributes in
+    # /surfaces/NNN; its steps and candidates are the shared, summed ones.
+    surface = root
+    inputs = None
+    if "surfaces" in f:
+        groups = [f["surfaces"][k] for k in sorted(f["surfaces"])]
+        if groups:
+            surface = groups[0].attrs
+            inputs = " + ".join(os.path.basename(text(g.attrs["input_path"]))
+                                for g in groups if "input_path" in g.attrs)
     info = {
-        "input_path": text(root["input_path"]) if "input_path" in root else "?",
-        "genus": int(root["genus"]) if "genus" in root else None,
-        "boundaries": int(root["boundaries"]) if "boundaries" in root else None,
+        "input_path": inputs or (text(surface["input_path"]) if "input_path" in surface else "?"),
+        "genus": int(surface["genus"]) if "genus" in surface else None,
+        "boundaries": int(surface["boundaries"]) if "boundaries" in surface else None,
         "status": text(root["status"]) if "status" in root else "unknown",
     }
     return info, steps, cands

@@ -73,6 +73,19 @@ TEST(ConsistentCli, DefaultsOnTwoSurfacesAndARepeatFromTheCorrespondence) {
   EXPECT_EQ(corr["surfaces"].size(), 2u);
   EXPECT_EQ(corr["surfaces"][0]["initial_boundaries"].size(), 6u) << "2g + b initial boundaries";
 
+  // The plot script reads the joint log (shared steps, the surfaces' inputs).
+  if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib' > /dev/null 2>&1") == 0) {
+    const auto p =
+        run_shell(std::string("MPLCONFIGDIR=") + (dir / "mpl").string() + " /usr/bin/python3 " +
+                  TAILOR_SOURCE_DIR + "/results/plot_trajectory.py " +
+                  (out / "trajectory.h5").string() + " --out " + (dir / "plot").string());
+    EXPECT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_NE(p.output.find(a.filename().string() + " + " + b.filename().string()),
+              std::string::npos)
+        << p.output;
+    EXPECT_TRUE(fs::exists(dir / "plot_cost.png"));
+  }
+
   // The same run from the written correspondence gives the same decompositions.
   const fs::path again = dir / "again";
   const auto r2 =
