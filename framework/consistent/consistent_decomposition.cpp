@@ -281,19 +281,29 @@ ConsistentResult consistent_initial_decomposition(
   // Surgery first: the holes are boundaries of the surfaces decomposed.
   ConsistentResult result;
   std::vector<const mesh::TriangleMesh*> work = meshes;
-  const int n_points =
-      options.surgery.empty() ? 0 : static_cast<int>(options.surgery[0].points.size());
+  // Plans with the same number of points correspond point by point (holes
+  // come last, in point order). Plans of different sizes are allowed without
+  // pairs, e.g. holes punched in one surface to match another's own
+  // boundaries: their holes are then matched like boundaries, by geometry.
+  bool points_correspond = true;
+  for (const SurgeryPlan& plan : options.surgery)
+    points_correspond = points_correspond &&
+                        plan.points.size() == options.surgery[0].points.size() &&
+                        plan.pairs == options.surgery[0].pairs;
+  const int n_points = options.surgery.empty() || !points_correspond
+                           ? 0
+                           : static_cast<int>(options.surgery[0].points.size());
   if (!options.surgery.empty()) {
     if (static_cast<int>(options.surgery.size()) != n)
       throw InvalidInput(
           fmt::format("{} surgery plans for {} surfaces", options.surgery.size(), n));
-    for (int k = 1; k < n; ++k)
-      if (static_cast<int>(options.surgery[k].points.size()) != n_points ||
-          options.surgery[k].pairs != options.surgery[0].pairs)
-        throw InvalidInput(fmt::format(
-            "surface {} has {} surgery points, surface 0 has {} (or other pairs): corresponding "
-            "surfaces need corresponding points and the same pairs",
-            k, options.surgery[k].points.size(), n_points));
+    if (!points_correspond)
+      for (int k = 0; k < n; ++k)
+        if (!options.surgery[k].pairs.empty())
+          throw InvalidInput(
+              fmt::format("surface {} has {} surgery points, surface 0 has {}: surgery pairs need "
+                          "corresponding points (the same number, the same pairs) on every surface",
+                          k, options.surgery[k].points.size(), options.surgery[0].points.size()));
     result.surgery.resize(n);
     tbb::parallel_for(0, n, [&](int k) {
       try {
@@ -582,11 +592,12 @@ ConsistentResult consistent_initial_decomposition(
     }
   });
 
-  for (int k = 0; k < n && n_points > 0; ++k) {
+  for (int k = 0; k < n && !options.surgery.empty(); ++k) {
     SurfaceCorrespondence& s = corr.surfaces[k];
     s.surgery_vertices = result.surgery[k].vertex_of_point;
-    for (int p = 0; p < n_points; ++p) s.hole_boundaries.push_back(b - n_points + p);
-    for (std::size_t q = 0; q < options.surgery[0].pairs.size(); ++q)
+    for (const auto& hole : result.surgery[k].hole_loops)
+      s.hole_boundaries.push_back(same_loop(dec[k]->boundary_loops(), hole));
+    for (std::size_t q = 0; q < options.surgery[k].pairs.size(); ++q)
       s.pair_cycles.push_back(g + static_cast<int>(q));  // the cycle of Algorithm 1's step q
   }
   result.stats.resize(n);

@@ -131,12 +131,8 @@ std::vector<SurgeryPlan> read_surgery_file(const std::string& path, int n_surfac
     } else {
       plans.assign(n_surfaces, SurgeryPlan::from_json(j));
     }
-    for (std::size_t k = 1; k < plans.size(); ++k)
-      if (plans[k].points.size() != plans[0].points.size() || plans[k].pairs != plans[0].pairs)
-        throw InvalidInput(fmt::format(
-            "surface {} has {} surgery points (pairs {}), surface 0 has {}: corresponding "
-            "surfaces need corresponding points and the same pairs",
-            k, plans[k].points.size(), plans[k].pairs.size(), plans[0].points.size()));
+    // Plans of different sizes are checked by the consistent decomposition
+    // (allowed without pairs: holes then match boundaries by geometry).
     return plans;
   } catch (const InvalidInput& e) {
     throw InvalidInput(fmt::format("{}: {}", path, e.what()));

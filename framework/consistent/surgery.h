@@ -52,7 +52,9 @@ Index snap_point(const mesh::TriangleMesh& mesh, const SurgeryPoint& point, cons
 SurgeryPoint point_from_json(const nlohmann::json& j, const std::string& what);
 
 /// Reads a surgery file: one plan (used for every surface) or {"surfaces":
-/// [...]} with one plan per surface. \throw ReadError / InvalidInput.
+/// [...]} with one plan per surface. Plans with the same points count and
+/// pairs correspond point by point; plans of different sizes (no pairs) punch
+/// holes that are matched like boundaries. \throw ReadError / InvalidInput.
 std::vector<SurgeryPlan> read_surgery_file(const std::string& path, int n_surfaces);
 
 struct SurgeryResult {

@@ -180,5 +180,34 @@ TEST(Surgery, GenusZeroAndOneModelsMatchWithSurgery) {
   }
 }
 
+TEST(Surgery, HolesOnOneSurfaceMatchTheOthersBoundaries) {
+  // A surface with boundaries against the closed original: holes punched at
+  // the boundaries' centroids are matched to them like boundaries.
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found";
+  const mesh::TriangleMesh closed = mesh::load_mesh((*dir / "hand_868.off").string());
+  const mesh::TriangleMesh holed = mesh::load_mesh((*dir / "hand_868_holes2.off").string());
+  const auto loops = topology::boundary_loops(holed);
+  ASSERT_EQ(loops.size(), 4u);
+  SurgeryPlan on_closed;
+  for (const auto& l : loops) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (Index v : l) c += holed.position(v);
+    on_closed.points.push_back({.xyz = c / static_cast<double>(l.size())});
+  }
+  ConsistentOptions o;
+  o.surgery = {on_closed, SurgeryPlan{}};
+  criteria::LengthCriterion length;
+  const ConsistentResult r = consistent_initial_decomposition({&closed, &holed}, length, o);
+  EXPECT_EQ(r.decompositions[0].pants, r.decompositions[1].pants);
+  for (const auto& d : r.decompositions) expect_valid(d);
+  EXPECT_EQ(r.correspondence.surfaces[0].hole_boundaries.size(), 4u);
+  EXPECT_TRUE(r.correspondence.surfaces[1].hole_boundaries.empty());
+  // Pairs need corresponding points on every surface.
+  on_closed.pairs = {{0, 1}};
+  o.surgery = {on_closed, SurgeryPlan{}};
+  EXPECT_THROW(consistent_initial_decomposition({&closed, &holed}, length, o), InvalidInput);
+}
+
 }  // namespace
 }  // namespace tailor::consistent
