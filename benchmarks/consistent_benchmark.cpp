@@ -75,13 +75,18 @@ int evaluate_all(const search::SearchState& s) {
   return static_cast<int>(d.expand(0).size());
 }
 
+// Moves per round, and seconds per move (summed over the surfaces' tasks).
+void report_moves(benchmark::State& state, int moves) {
+  state.counters["moves"] = moves;
+  state.counters["seconds_per_move"] = benchmark::Counter(
+      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void BM_SimultaneousMoves(benchmark::State& state) {
   const search::SearchState joint = search::make_state(initial().decompositions);
   int moves = 0;
   for (auto _ : state) moves = evaluate_all(joint);
-  state.counters["moves"] = moves;
-  state.counters["seconds_per_move"] = benchmark::Counter(
-      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  report_moves(state, moves);
 }
 BENCHMARK(BM_SimultaneousMoves)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -91,9 +96,7 @@ void BM_TwoSingleSurfaceMovesInParallel(benchmark::State& state) {
   int moves = 0;
   for (auto _ : state)
     tbb::parallel_invoke([&] { moves = evaluate_all(a); }, [&] { evaluate_all(b); });
-  state.counters["moves"] = moves;
-  state.counters["seconds_per_move"] = benchmark::Counter(
-      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  report_moves(state, moves);
 }
 BENCHMARK(BM_TwoSingleSurfaceMovesInParallel)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -105,9 +108,7 @@ void BM_TwoSingleSurfaceMovesInSequence(benchmark::State& state) {
     moves = evaluate_all(a);
     evaluate_all(b);
   }
-  state.counters["moves"] = moves;
-  state.counters["seconds_per_move"] = benchmark::Counter(
-      moves, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  report_moves(state, moves);
 }
 BENCHMARK(BM_TwoSingleSurfaceMovesInSequence)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
