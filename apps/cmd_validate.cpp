@@ -154,15 +154,22 @@ int run_validate_log(const ValidateOptions& o) {
 // Surgery recorded in a decomposition.json: every hole is a boundary of the
 // mesh, and every pair is one pants [hole a, hole b, its cycle].
 std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants>& pants,
-                            const pd::ValidationReport& r) {
+                            const pd::ValidationReport& r,
+                            const std::vector<std::vector<mesh::Index>>& boundary_loops) {
   try {
     const auto holes = j.at("hole_boundaries").get<std::vector<int>>();
     const auto pairs = j.at("pairs").get<std::vector<std::array<int, 2>>>();
     const auto cycles = j.at("pair_cycles").get<std::vector<int>>();
-    for (int h : holes)
+    for (int h : holes) {
       if (h < 0 || h >= r.boundaries)
         return fmt::format("hole boundary {} is not a boundary of the mesh ({} boundaries)", h,
                            r.boundaries);
+      // A hole is the one-ring of a removed vertex (or of its split edges):
+      // a short loop, never a large opening.
+      if (h < static_cast<int>(boundary_loops.size()) && boundary_loops[h].size() > 64)
+        return fmt::format("hole boundary {} has {} vertices: not a one-ring hole", h,
+                           boundary_loops[h].size());
+    }
     if (pairs.size() != cycles.size()) return "one cycle per surgery pair is needed";
     for (std::size_t q = 0; q < pairs.size(); ++q) {
       const int a = pairs[q][0], b = pairs[q][1];
@@ -265,7 +272,8 @@ int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile*
     return 1;
   }
   if (file.json.contains("surgery")) {
-    const std::string problem = surgery_problem(file.json.at("surgery"), file.pants, r);
+    const std::string problem =
+        surgery_problem(file.json.at("surgery"), file.pants, r, file.boundary_loops);
     if (!problem.empty()) {
       std::cerr << fmt::format("invalid: {}: surgery: {}\n", path, problem);
       return 1;
