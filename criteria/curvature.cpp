@@ -170,15 +170,28 @@ bool CurvatureOptions::is_valid(std::string* why) const {
 }
 
 std::vector<Eigen::Vector3d> vertex_normals(const TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3d> normals(mesh.n_vertices(), Eigen::Vector3d::Zero());
   const auto& p = mesh.positions();
-  for (const auto& t : mesh.triangles()) {
-    // The cross product's length is twice the area: area weighting for free.
-    const Eigen::Vector3d c = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
-    if (!c.allFinite()) continue;
-    for (Index v : t) normals[v] += c;
+  const auto& tris = mesh.triangles();
+  const long long nf = static_cast<long long>(tris.size());
+  // Per-face area vectors, a data-parallel loop (OpenMP). The cross
+  // product's length is twice the area: area weighting for free.
+  std::vector<Eigen::Vector3d> face(tris.size());
+#pragma omp parallel for schedule(static)
+  for (long long f = 0; f < nf; ++f) {
+    const auto& t = tris[f];
+    face[f] = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
   }
-  for (Eigen::Vector3d& n : normals) {
+  // Accumulated in face order on one thread, so the sums (and everything
+  // computed from the normals) are the same for any thread count.
+  std::vector<Eigen::Vector3d> normals(mesh.n_vertices(), Eigen::Vector3d::Zero());
+  for (long long f = 0; f < nf; ++f) {
+    if (!face[f].allFinite()) continue;
+    for (Index v : tris[f]) normals[v] += face[f];
+  }
+  const long long nv = static_cast<long long>(normals.size());
+#pragma omp parallel for schedule(static)
+  for (long long v = 0; v < nv; ++v) {
+    Eigen::Vector3d& n = normals[v];
     const double len = n.norm();
     if (len > 0 && std::isfinite(len))
       n /= len;
