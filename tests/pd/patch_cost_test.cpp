@@ -19,15 +19,17 @@ namespace {
 class AreaBalanceCriterion final : public criteria::Criterion {
  public:
   std::string name() const override { return "test-area-balance"; }
-  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const criteria::VertexField&,
-                     const criteria::VertexField&) const override {
+  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                     const criteria::VertexField&, const criteria::VertexField&) const override {
     return (a - b).norm();
   }
-  double patch_cost(const std::vector<Eigen::Vector3d>& p, const std::vector<std::array<Index, 3>>& t,
-                    const std::vector<int>& face_patch, int n) const override {
+  double patch_cost(const std::vector<Eigen::Vector3d>& p,
+                    const std::vector<std::array<Index, 3>>& t, const std::vector<int>& face_patch,
+                    int n) const override {
     return spread(p, t, face_patch, n);
   }
-  static double spread(const std::vector<Eigen::Vector3d>& p, const std::vector<std::array<Index, 3>>& t,
+  static double spread(const std::vector<Eigen::Vector3d>& p,
+                       const std::vector<std::array<Index, 3>>& t,
                        const std::vector<int>& face_patch, int n) {
     std::vector<double> area(n, 0.0);
     for (std::size_t f = 0; f < t.size(); ++f)
@@ -56,10 +58,11 @@ TEST(PatchCost, AddedToInitialMovesAndSearch) {
     const MoveResult r = apply_move(dec, mv, criterion);
     ASSERT_TRUE(r.ok) << r.failure;
     const Decomposition& o = r.result;
-    EXPECT_NEAR(o.total_cost,
-                cycles_only(o) + AreaBalanceCriterion::spread(o.positions, o.triangles, o.face_patch,
-                                                              static_cast<int>(o.pants.size())),
-                1e-9 * o.total_cost);
+    EXPECT_NEAR(
+        o.total_cost,
+        cycles_only(o) + AreaBalanceCriterion::spread(o.positions, o.triangles, o.face_patch,
+                                                      static_cast<int>(o.pants.size())),
+        1e-9 * o.total_cost);
   }
   const search::SearchResult s = search::make_strategy("greedy")->run(dec, criterion, {}, nullptr);
   EXPECT_LE(s.best.total_cost, dec.total_cost);
