@@ -165,7 +165,11 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
   pd::prepare_output_folder(c.out);
   std::unique_ptr<search::TrajectoryLog> trajectory;
   std::unique_ptr<search::LoggingObserver> observer;
-  const search::SearchState initial = search::make_state(init.decompositions, c.weights);
+  // The state takes the decompositions over (no copy of the meshes); their
+  // timings are kept for the outputs.
+  std::vector<std::vector<std::pair<std::string, double>>> initial_timings;
+  for (const auto& d : init.decompositions) initial_timings.push_back(d.timings);
+  const search::SearchState initial = search::make_state(std::move(init.decompositions), c.weights);
   if (!copt.surgery.empty())  // each surgery pair stays one pants with its two holes
     sopts.frozen_cycles = init.correspondence.surfaces[0].pair_cycles;
   std::string log_path;
@@ -200,7 +204,7 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
   std::vector<pd::Decomposition> decs;
   for (int k = 0; k < n; ++k) {
     pd::Decomposition dec = sr.best_surface(k);
-    dec.timings = init.decompositions[k].timings;
+    dec.timings = initial_timings[k];
     dec.timings.push_back({"search", search_seconds});
     const auto tv = std::chrono::steady_clock::now();
     const pd::ValidationReport report =

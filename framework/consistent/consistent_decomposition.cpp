@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <set>
 
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include "framework/consistent/loop_matching.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/mesh/polyline.h"
 #include "framework/topology/topology.h"
 
 namespace tailor::consistent {
@@ -35,14 +37,6 @@ std::vector<std::vector<Eigen::Vector3d>> points_of(const std::vector<std::vecto
   std::vector<std::vector<Eigen::Vector3d>> out;
   for (const auto& l : loops) out.push_back(points_of(l, positions, map));
   return out;
-}
-
-// The index of the loop in `loops` with the same vertex set as `loop`, or -1.
-int same_loop(const std::vector<std::vector<Index>>& loops, const std::vector<Index>& loop) {
-  const std::set<Index> want(loop.begin(), loop.end());
-  for (std::size_t j = 0; j < loops.size(); ++j)
-    if (std::set<Index>(loops[j].begin(), loops[j].end()) == want) return static_cast<int>(j);
-  return -1;
 }
 
 nlohmann::json loops_json(const std::vector<std::vector<Index>>& loops) {
@@ -71,16 +65,6 @@ std::string to_string(LoopTransfer t) {
   }
   return "unknown";
 }
-
-namespace {
-
-double polyline_length(const std::vector<Eigen::Vector3d>& loop) {
-  double l = 0;
-  for (std::size_t k = 0; k < loop.size(); ++k) l += (loop[(k + 1) % loop.size()] - loop[k]).norm();
-  return l;
-}
-
-}  // namespace
 
 bool ConsistentOptions::is_valid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -118,9 +102,7 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
     nlohmann::json all = nlohmann::json::array();
     for (const auto& per_surface : landmarks) {
       nlohmann::json pts = nlohmann::json::array();
-      for (const SurgeryPoint& p : per_surface)
-        pts.push_back(p.vertex ? nlohmann::json{{"vertex", *p.vertex}}
-                               : nlohmann::json{{"xyz", {p.xyz->x(), p.xyz->y(), p.xyz->z()}}});
+      for (const SurgeryPoint& p : per_surface) pts.push_back(point_to_json(p));
       all.push_back(pts);
     }
     j["landmarks"] = all;
@@ -364,20 +346,13 @@ ConsistentResult consistent_initial_decomposition(
   // Phase 1b: correspondence of the initial boundaries. Surgery holes come
   // last, in point order, on every surface; the original boundaries before
   // them are matched.
-  auto hole_boundaries = [&](int k) {
-    std::vector<int> holes;
-    for (int p = 0; p < n_points; ++p) {
-      holes.push_back(same_loop(dec[k]->boundary_loops(), result.surgery[k].hole_loops[p]));
-      if (holes.back() < 0) throw AlgorithmError("surgery: a hole is not a boundary loop");
-    }
-    return holes;
-  };
-  auto originals_of = [&](int k) {
-    const std::vector<int> holes = n_points ? hole_boundaries(k) : std::vector<int>{};
-    std::vector<int> out;
-    for (int j = 0; j < static_cast<int>(dec[k]->boundary_loops().size()); ++j)
-      if (std::find(holes.begin(), holes.end(), j) == holes.end()) out.push_back(j);
-    return out;
+  // Surface k's boundaries with the holes last (identity without surgery holes).
+  auto holes_last = [&](int k) {
+    if (n_points > 0)
+      return holes_last_order(dec[k]->boundary_loops(), result.surgery[k].hole_loops);
+    std::vector<int> order(dec[k]->boundary_loops().size());
+    for (std::size_t j = 0; j < order.size(); ++j) order[j] = static_cast<int>(j);
+    return order;
   };
   Correspondence& corr = result.correspondence;
   corr.mode = given || loops_given ? "given" : "automatic";
@@ -406,8 +381,9 @@ ConsistentResult consistent_initial_decomposition(
                         points_of(dec[k]->cut_loops(), dec[k]->positions(), align[k].b_to_a),
                         align[k].radius_a);
         for (int i = 0; i < g; ++i) {
-          const double size = polyline_length(points_of(dec[0]->cut_loops()[i], p0, Similarity{})) /
-                              (2 * 3.14159265358979323846) / align[k].radius_a;
+          const double size =
+              mesh::closed_polyline_length(points_of(dec[0]->cut_loops()[i], p0, Similarity{})) /
+              (2 * std::numbers::pi) / align[k].radius_a;
           if (m.direction_agreement[i] < options.min_agreement ||
               m.centroid_distance[i] > options.max_distance_in_sizes * size)
             transfer = true;
@@ -442,7 +418,7 @@ ConsistentResult consistent_initial_decomposition(
                       want.size(), b));
     std::vector<int> order(b), ident(g);
     for (int j = 0; j < b; ++j) {
-      order[j] = same_loop(dec[0]->boundary_loops(), want[j]);
+      order[j] = find_same_loop(dec[0]->boundary_loops(), want[j]);
       if (order[j] < 0)
         throw InvalidInput(fmt::format(
             "the correspondence's boundary loop {} of surface 0 is not a boundary of it", j));
@@ -451,8 +427,8 @@ ConsistentResult consistent_initial_decomposition(
     dec[0]->reorder_initial_boundaries(ident, std::vector<bool>(g, false), order);
   }
   if (n_points > 0 && !given) {
-    std::vector<int> order = originals_of(0), holes = hole_boundaries(0), ident(g);
-    order.insert(order.end(), holes.begin(), holes.end());
+    const std::vector<int> order = holes_last(0);
+    std::vector<int> ident(g);
     for (int i = 0; i < g; ++i) ident[i] = i;
     dec[0]->reorder_initial_boundaries(ident, std::vector<bool>(g, false), order);
   }
@@ -476,7 +452,7 @@ ConsistentResult consistent_initial_decomposition(
                         "which has {}",
                         want.size(), k, b));
       for (int j = 0; j < b && !want.empty(); ++j) {
-        boundary_order[j] = same_loop(dec[k]->boundary_loops(), want[j]);
+        boundary_order[j] = find_same_loop(dec[k]->boundary_loops(), want[j]);
         if (boundary_order[j] < 0)
           throw InvalidInput(fmt::format(
               "the correspondence's boundary loop {} of surface {} is not a boundary of it", j, k));
@@ -523,12 +499,8 @@ ConsistentResult consistent_initial_decomposition(
         }
       }
       const int b_orig = b - n_points;
-      const std::vector<int> originals_k = originals_of(k);
-      if (n_points > 0) {
-        const std::vector<int> holes = hole_boundaries(k);
-        for (int p = 0; p < n_points; ++p) boundary_order[b_orig + p] = holes[p];
-        for (int j = 0; j < b_orig; ++j) boundary_order[j] = originals_k[j];
-      }
+      const std::vector<int> originals_k = holes_last(k);  // its first b_orig are the originals
+      boundary_order = originals_k;
       if (b_orig > 0) {
         std::vector<std::vector<Index>> own_0, own_k;
         for (int j = 0; j < b_orig; ++j) {
@@ -596,7 +568,7 @@ ConsistentResult consistent_initial_decomposition(
     SurfaceCorrespondence& s = corr.surfaces[k];
     s.surgery_vertices = result.surgery[k].vertex_of_point;
     for (const auto& hole : result.surgery[k].hole_loops)
-      s.hole_boundaries.push_back(same_loop(dec[k]->boundary_loops(), hole));
+      s.hole_boundaries.push_back(find_same_loop(dec[k]->boundary_loops(), hole));
     for (std::size_t q = 0; q < options.surgery[k].pairs.size(); ++q)
       s.pair_cycles.push_back(g + static_cast<int>(q));  // the cycle of Algorithm 1's step q
   }

@@ -12,6 +12,7 @@
 
 #include "framework/consistent/assignment.h"
 #include "framework/core/error.h"
+#include "framework/mesh/polyline.h"
 
 namespace tailor::consistent {
 namespace {
@@ -24,12 +25,7 @@ constexpr double kTinyArea = 1e-3;
 // Points of A's loop compared in the tangent fallback (evenly spaced by index).
 constexpr std::size_t kTangentSamples = 256;
 
-double loop_length(const Loop& loop) {
-  double length = 0;
-  for (std::size_t i = 0; i < loop.size(); ++i)
-    length += (loop[(i + 1) % loop.size()] - loop[i]).norm();
-  return length;
-}
+double loop_length(const Loop& loop) { return mesh::closed_polyline_length(loop); }
 
 // `name` says which loop, e.g. "loop 3 of surface A".
 void check_loop(const Loop& loop, const std::string& name) {
@@ -40,26 +36,9 @@ void check_loop(const Loop& loop, const std::string& name) {
   if (!(loop_length(loop) > 0)) throw InvalidInput(name + " has zero length");
 }
 
-Vec3 centroid_of(const Loop& loop) {
-  Vec3 weighted = Vec3::Zero();
-  double length = 0;
-  for (std::size_t i = 0; i < loop.size(); ++i) {
-    const Vec3& p = loop[i];
-    const Vec3& q = loop[(i + 1) % loop.size()];
-    const double l = (q - p).norm();
-    weighted += l * 0.5 * (p + q);
-    length += l;
-  }
-  return weighted / length;
-}
+Vec3 centroid_of(const Loop& loop) { return mesh::closed_polyline_centroid(loop); }
 
-Vec3 vector_area_of(const Loop& loop) {
-  const Vec3 c = centroid_of(loop);
-  Vec3 area = Vec3::Zero();
-  for (std::size_t i = 0; i < loop.size(); ++i)
-    area += (loop[i] - c).cross(loop[(i + 1) % loop.size()] - c);
-  return 0.5 * area;
-}
+Vec3 vector_area_of(const Loop& loop) { return mesh::closed_polyline_vector_area(loop); }
 
 Vec3 tangent(const Loop& loop, std::size_t i) {
   const std::size_t n = loop.size();

@@ -18,15 +18,15 @@ namespace tailor::consistent {
 
 nlohmann::json SurgeryPlan::to_json() const {
   nlohmann::json pts = nlohmann::json::array();
-  for (const SurgeryPoint& p : points) {
-    if (p.vertex)
-      pts.push_back({{"vertex", *p.vertex}});
-    else
-      pts.push_back({{"xyz", {p.xyz->x(), p.xyz->y(), p.xyz->z()}}});
-  }
+  for (const SurgeryPoint& p : points) pts.push_back(point_to_json(p));
   nlohmann::json prs = nlohmann::json::array();
   for (const auto& [a, b] : pairs) prs.push_back({a, b});
   return {{"points", pts}, {"pairs", prs}};
+}
+
+nlohmann::json point_to_json(const SurgeryPoint& p) {
+  if (p.vertex) return {{"vertex", *p.vertex}};
+  return {{"xyz", {p.xyz->x(), p.xyz->y(), p.xyz->z()}}};
 }
 
 SurgeryPoint point_from_json(const nlohmann::json& p, const std::string& what) {
@@ -269,6 +269,28 @@ std::vector<std::pair<int, int>> surgery_pairing_prefix(
   return out;
 }
 
+int find_same_loop(const std::vector<std::vector<Index>>& loops, const std::vector<Index>& loop) {
+  const std::set<Index> want(loop.begin(), loop.end());
+  for (std::size_t j = 0; j < loops.size(); ++j)
+    if (loops[j].size() == loop.size() && std::set<Index>(loops[j].begin(), loops[j].end()) == want)
+      return static_cast<int>(j);
+  return -1;
+}
+
+std::vector<int> holes_last_order(const std::vector<std::vector<Index>>& loops,
+                                  const std::vector<std::vector<Index>>& hole_loops) {
+  std::vector<int> holes;
+  for (const auto& hole : hole_loops) {
+    holes.push_back(find_same_loop(loops, hole));
+    if (holes.back() < 0) throw AlgorithmError("surgery: a hole is not a boundary loop");
+  }
+  std::vector<int> order;
+  for (int j = 0; j < static_cast<int>(loops.size()); ++j)
+    if (std::find(holes.begin(), holes.end(), j) == holes.end()) order.push_back(j);
+  order.insert(order.end(), holes.begin(), holes.end());
+  return order;
+}
+
 SurgeryDecomposition decompose_with_surgery(const mesh::TriangleMesh& mesh,
                                             const criteria::Criterion& criterion,
                                             const pd::InitialDecompositionOptions& options,
@@ -300,20 +322,7 @@ SurgeryDecomposition decompose_with_surgery(const mesh::TriangleMesh& mesh,
   pd::InitialDecomposer d(out.surgery.mesh, criterion, o);
   d.compute_cut_system();
   const int n_points = static_cast<int>(plan.points.size());
-  const auto& loops = d.boundary_loops();
-  std::vector<int> holes;
-  for (const auto& hole : out.surgery.hole_loops) {
-    const std::set<Index> want(hole.begin(), hole.end());
-    int found = -1;
-    for (std::size_t j = 0; j < loops.size(); ++j)
-      if (std::set<Index>(loops[j].begin(), loops[j].end()) == want) found = static_cast<int>(j);
-    if (found < 0) throw AlgorithmError("surgery: a hole is not a boundary loop");
-    holes.push_back(found);
-  }
-  std::vector<int> order;
-  for (int j = 0; j < static_cast<int>(loops.size()); ++j)
-    if (std::find(holes.begin(), holes.end(), j) == holes.end()) order.push_back(j);
-  order.insert(order.end(), holes.begin(), holes.end());
+  const std::vector<int> order = holes_last_order(d.boundary_loops(), out.surgery.hole_loops);
   std::vector<int> ident(type.genus);
   for (int i = 0; i < type.genus; ++i) ident[i] = i;
   d.reorder_initial_boundaries(ident, std::vector<bool>(type.genus, false), order);

@@ -50,6 +50,8 @@ Index snap_point(const mesh::TriangleMesh& mesh, const SurgeryPoint& point, cons
 /// A point from JSON: a vertex id, {"vertex": id} or {"xyz": [x, y, z]}.
 /// \throw InvalidInput otherwise.
 SurgeryPoint point_from_json(const nlohmann::json& j, const std::string& what);
+/// {"vertex": id} or {"xyz": [x, y, z]}, as point_from_json() reads it.
+nlohmann::json point_to_json(const SurgeryPoint& p);
 
 /// Reads a surgery file: one plan (used for every surface) or {"surfaces":
 /// [...]} with one plan per surface. Plans with the same points count and
@@ -75,6 +77,15 @@ struct SurgeryResult {
 /// given twice, adjacent to another point (too close together), or a pair is
 /// malformed.
 SurgeryResult apply_surgery(const mesh::TriangleMesh& mesh, const SurgeryPlan& plan);
+
+/// The index of the loop in `loops` with the same vertex set as `loop`, or -1.
+int find_same_loop(const std::vector<std::vector<Index>>& loops, const std::vector<Index>& loop);
+
+/// The boundary order that keeps the other boundaries in their order and puts
+/// the holes last, in point order: entry j is the index in `loops` of the new
+/// boundary j. \throw AlgorithmError when a hole is not one of `loops`.
+std::vector<int> holes_last_order(const std::vector<std::vector<Index>>& loops,
+                                  const std::vector<std::vector<Index>>& hole_loops);
 
 /// Algorithm 1's first steps for the pairs: positions in W (both sides of
 /// the g cut loops, then the boundaries, of which the holes are the last

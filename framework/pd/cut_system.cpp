@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 
 #include "framework/core/error.h"
+#include "framework/mesh/polyline.h"
 #include "framework/pd/dijkstra.h"
 #include "framework/topology/topology.h"
 
@@ -368,9 +369,7 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
                                 const std::vector<Eigen::Vector3d>& guide) {
   const TriangleMesh& top = lm.top();
   const Index n = top.n_vertices();
-  double length = 0;
-  for (std::size_t k = 0; k < guide.size(); ++k)
-    length += (guide[(k + 1) % guide.size()] - guide[k]).norm();
+  const double length = mesh::closed_polyline_length(guide);
   if (guide.size() < 3 || !(length > 0)) return {};
   // The guide's trace on this mesh: the vertex nearest each guide point
   // (data-parallel over vertices), then geodesic distances from that trace.
@@ -425,17 +424,7 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
     const Index v = trace[(guide.size() * r) / n_roots];
     if (v != mesh::kInvalid) roots.push_back(v);
   }
-  // Vector area of a closed polyline: the axis it winds around (right-hand rule).
-  auto vector_area = [](const std::vector<Eigen::Vector3d>& pts) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const auto& p : pts) c += p;
-    c /= static_cast<double>(pts.size());
-    Eigen::Vector3d a = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < pts.size(); ++k)
-      a += 0.5 * (pts[k] - c).cross(pts[(k + 1) % pts.size()] - c);
-    return a;
-  };
-  const Eigen::Vector3d guide_area = vector_area(guide);
+  const Eigen::Vector3d guide_area = mesh::closed_polyline_vector_area(guide);
   // Widen the tube until a cycle winds around the guide's axis (|cos| of
   // the vector areas >= 0.7); edges are dearer away from the guide, so the
   // cycle hugs it. Without such a cycle, the best-agreeing one found.
@@ -463,7 +452,7 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
     if (cycle.size() < 3) continue;
     std::vector<Eigen::Vector3d> pts;
     for (Index v : cycle) pts.push_back(pos[v]);
-    const Eigen::Vector3d a = vector_area(pts);
+    const Eigen::Vector3d a = mesh::closed_polyline_vector_area(pts);
     const double denom = a.norm() * guide_area.norm();
     const double agreement = denom > 0 ? std::abs(a.dot(guide_area)) / denom : 0.0;
     if (agreement > best_agreement) {

@@ -122,12 +122,9 @@ TEST(Consistent, LandmarksDecideASymmetricSurface) {
   ConsistentOptions o;
   Correspondence c;
   c.mode = "automatic";
-  for (const auto* m : {&a, &b}) {
-    (void)m;
-    std::vector<SurgeryPoint> pts;
-    for (Index v : {Index(7), Index(900), Index(1800), Index(2600)}) pts.push_back({.vertex = v});
-    c.landmarks.push_back(pts);
-  }
+  std::vector<SurgeryPoint> pts;  // b is a moved copy: the same vertex ids correspond
+  for (Index v : {Index(7), Index(900), Index(1800), Index(2600)}) pts.push_back({.vertex = v});
+  c.landmarks = {pts, pts};
   o.correspondence = Correspondence::from_json(c.to_json({"a", "b"}));
   ASSERT_EQ(o.correspondence->landmarks.size(), 2u);
   o.loop_transfer = LoopTransfer::Always;  // follow surface 0's loops under the landmark alignment

@@ -173,10 +173,16 @@ TEST(Surgery, GenusZeroAndOneModelsMatchWithSurgery) {
     search::SearchOptions so;
     so.frozen_cycles = r.correspondence.surfaces[0].pair_cycles;
     so.max_steps = 5;
-    const search::SearchResult sr = search::make_strategy("greedy")->run(
-        search::make_state(r.decompositions), length, so, nullptr);
-    for (int k = 0; k < 2; ++k) expect_valid(sr.best_surface(k));
-    EXPECT_LE(sr.best.total_cost, sr.best.total_cost);
+    const search::SearchState start = search::make_state(r.decompositions);
+    const search::SearchResult sr =
+        search::make_strategy("greedy")->run(start, length, so, nullptr);
+    for (int k = 0; k < 2; ++k) {
+      expect_valid(sr.best_surface(k));
+      const SurfaceCorrespondence& s = r.correspondence.surfaces[k];
+      expect_pair_pants(sr.best_surface(k), s.hole_boundaries[0], s.hole_boundaries[1],
+                        s.pair_cycles[0]);  // the frozen pair survives the search
+    }
+    EXPECT_LE(sr.best.total_cost, start.total_cost);
   }
 }
 
