@@ -72,7 +72,7 @@ add_library(tailor_core STATIC ${TAILOR_SOURCES})
 target_include_directories(tailor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tailor_core PUBLIC
   Eigen3::Eigen TBB::tbb OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
+  PRIVATE CGAL::CGAL Ceres::ceres ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
 target_include_directories(tailor_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tailor_core PUBLIC
   TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TAILOR_VERSION="${PROJECT_VERSION}")

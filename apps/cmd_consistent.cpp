@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/consistent_run.h"
 #include "apps/run_options.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/surgery.h"
@@ -36,16 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ConsistentCliOptions {
-  std::vector<std::string> inputs;
-  std::string out;
-  std::string correspondence_file;
-  std::vector<std::string> loops_files;
-  std::vector<double> weights;
-  std::string loop_transfer = "auto";
-  RunOptions run;
-};
-
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -64,7 +55,9 @@ consistent::Correspondence read_correspondence(const std::string& path) {
   }
 }
 
-int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
+}  // namespace
+
+ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
   const RunOptions& o = c.run;
   const auto threads = limit_threads(o.threads);
   auto log = [&](const std::string& s) {
@@ -288,35 +281,49 @@ int run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
                   "wrote {}/consistent.json, correspondence.json, one folder per surface{}",
                   n, sr.best.total_cost, initial.total_cost, c.out,
                   log_path.empty() ? "" : " and the trajectory " + log_path));
-  return 0;
+  ConsistentOutputs outputs;
+  outputs.meshes = std::move(meshes);
+  outputs.decompositions = std::move(decs);
+  outputs.correspondence = std::move(init.correspondence);
+  outputs.surgery = std::move(init.surgery);
+  outputs.folders = std::move(folders);
+  return outputs;
 }
 
-}  // namespace
+void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
+  if (pair)
+    sub->add_option("meshes", o.inputs, "The two input meshes A and B")->expected(0, 2);
+  else
+    sub->add_option("meshes", o.inputs, "Input meshes (two or more, same genus and boundaries)")
+        ->required()
+        ->expected(2, 1 << 20);
+  sub->add_option("--out", o.out, "Output folder")->required();
+  sub->add_option("--correspondence", o.correspondence_file,
+                  "correspondence.json of an earlier run (or hand-written): loops, their order "
+                  "and direction, and the pairing sequence; overrides automatic matching");
+  sub->add_option("--loops", o.loops_files,
+                  "One loops file per surface, in the surfaces' order, listing corresponding "
+                  "cut loops in the same order (directions are matched after alignment)")
+      ->expected(1, 1 << 20);
+  sub->add_option("--loop-transfer", o.loop_transfer,
+                  "Automatic correspondence: trace the other surfaces' cut loops along surface "
+                  "0's: auto (where their own loops match badly) | always | never")
+      ->capture_default_str();
+  sub->add_option("--weights", o.weights,
+                  "Weight of each surface's cost in the summed cost (default 1 each)")
+      ->delimiter(',');
+  add_run_options(sub, o.run);
+}
 
 Runner add_consistent_command(CLI::App& app) {
   auto o = std::make_shared<ConsistentCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "consistent", "Consistent pants decompositions of two or more surfaces (paper §4)");
-  sub->add_option("meshes", o->inputs, "Input meshes (two or more, same genus and boundaries)")
-      ->required()
-      ->expected(2, 1 << 20);
-  sub->add_option("--out", o->out, "Output folder")->required();
-  sub->add_option("--correspondence", o->correspondence_file,
-                  "correspondence.json of an earlier run (or hand-written): loops, their order "
-                  "and direction, and the pairing sequence; overrides automatic matching");
-  sub->add_option("--loops", o->loops_files,
-                  "One loops file per surface, in the surfaces' order, listing corresponding "
-                  "cut loops in the same order (directions are matched after alignment)")
-      ->expected(1, 1 << 20);
-  sub->add_option("--loop-transfer", o->loop_transfer,
-                  "Automatic correspondence: trace the other surfaces' cut loops along surface "
-                  "0's: auto (where their own loops match badly) | always | never")
-      ->capture_default_str();
-  sub->add_option("--weights", o->weights,
-                  "Weight of each surface's cost in the summed cost (default 1 each)")
-      ->delimiter(',');
-  add_run_options(sub, o->run);
-  return [o, sub] { return run_consistent(*o, *sub); };
+  add_consistent_options(sub, *o);
+  return [o, sub] {
+    run_consistent(*o, *sub);
+    return 0;
+  };
 }
 
 }  // namespace tailor::apps

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   runners["decompose"] = tailor::apps::add_decompose_command(app);
   runners["validate"] = tailor::apps::add_validate_command(app);
   runners["consistent"] = tailor::apps::add_consistent_command(app);
+  runners["map"] = tailor::apps::add_map_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,112 @@
+// `tailor map A B --out DIR`: the cross-surface map of two surfaces (paper
+// §5). Runs the consistent decomposition first (same options and outputs as
+// `tailor consistent`), then maps every pair of corresponding pants through
+// two common hexagons and smooths the map across the cycles. DIR gets, next
+// to the consistent outputs: map_<A>_to_<B>.h5 (both directions per vertex),
+// <A>_on_<B>.ply and <B>_on_<A>.ply (each mesh at its image positions) and
+// metrics.json.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "apps/consistent_run.h"
+#include "apps/map_output.h"
+#include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
+#include "framework/map/cross_map.h"
+
+namespace tailor::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MapCliOptions {
+  ConsistentCliOptions consistent;
+  std::string hexagon = "optimized";
+  int smooth_iterations = 20;
+  int smooth_band = 2;
+  int optimizer_iterations = 100;
+};
+
+map::MapSurface surface_of(const ConsistentOutputs& run, int k) {
+  map::MapSurface s;
+  s.decomposition = &run.decompositions[k];
+  s.input = &run.meshes[k];
+  if (k < static_cast<int>(run.surgery.size())) {
+    s.input_to_decomposition = run.surgery[k].old_to_new;
+    const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[k];
+    s.hole_centre.assign(run.decompositions[k].boundaries, mesh::kInvalid);
+    for (std::size_t q = 0; q < sc.hole_boundaries.size(); ++q)
+      s.hole_centre[sc.hole_boundaries[q]] = sc.surgery_vertices[q];
+  }
+  return s;
+}
+
+int run_map(const MapCliOptions& m, const CLI::App& app) {
+  const ConsistentCliOptions& c = m.consistent;
+  if (c.inputs.size() != 2)
+    throw InvalidInput(fmt::format("map takes two meshes, A and B ({} given)", c.inputs.size()));
+  map::CrossMapOptions options;
+  options.layout = map::parse_hexagon_layout(m.hexagon);
+  options.smoothing.iterations = m.smooth_iterations;
+  options.smoothing.band = m.smooth_band;
+  options.optimizer.max_iterations = m.optimizer_iterations;
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput(why);
+  auto log = [&](const std::string& s) {
+    if (!c.run.quiet) std::cerr << s << "\n";
+  };
+  options.progress = log;
+
+  const ConsistentOutputs run = run_consistent(c, app);
+  const auto t0 = std::chrono::steady_clock::now();
+  const map::MapSurface a = surface_of(run, 0), b = surface_of(run, 1);
+  const map::CrossMap result =
+      map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  MapOutputNames names = map_output_names(c.inputs[0], c.inputs[1]);
+  write_map_outputs(c.out, names, c.inputs[0], c.inputs[1], run.meshes[0], run.meshes[1], result,
+                    options, seconds);
+  const map::MapMetrics& ab = result.a_to_b.metrics;
+  const map::MapMetrics& ba = result.b_to_a.metrics;
+  log(fmt::format(
+      "map: {:.2f} s; A->B: {} flipped, {} unmapped, symmetric Dirichlet {:.3f}, round trip "
+      "{:.4f}% of the diagonal; B->A: {} flipped, {} unmapped, symmetric Dirichlet {:.3f}",
+      seconds, ab.flipped, ab.unmapped, ab.symmetric_dirichlet, 100 * result.a_to_b.round_trip_mean,
+      ba.flipped, ba.unmapped, ba.symmetric_dirichlet));
+  log(fmt::format("wrote {}/{}, {}, {} and {}", c.out, names.map_file, names.a_on_b, names.b_on_a,
+                  "metrics.json"));
+  return 0;
+}
+
+}  // namespace
+
+Runner add_map_command(CLI::App& app) {
+  auto o = std::make_shared<MapCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "map", "Cross-surface map of two surfaces through consistent pants (paper §5)");
+  add_consistent_options(sub, o->consistent, /*pair=*/true);
+  sub->add_option("--hexagon", o->hexagon,
+                  "Hexagon corner layout: regular | arc-length | optimized (Ceres, joint for both "
+                  "surfaces)")
+      ->capture_default_str();
+  sub->add_option("--smooth-iterations", o->smooth_iterations,
+                  "Sweeps of the smoothing across the cycles (0 = none)")
+      ->capture_default_str();
+  sub->add_option("--smooth-band", o->smooth_band,
+                  "Rings of vertices around the cycles that the smoothing moves (0 = only "
+                  "the cycles' own vertices, as in the paper)")
+      ->capture_default_str();
+  sub->add_option("--hexagon-iterations", o->optimizer_iterations,
+                  "Most Ceres iterations per hexagon pair (optimized layout)")
+      ->capture_default_str();
+  return [o, sub] { return run_map(*o, *sub); };
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,44 @@
+// `tailor consistent` as a function, so that `tailor map` runs the same
+// pipeline (same options, same outputs) before it builds the map.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/run_options.h"
+#include "framework/consistent/consistent_decomposition.h"
+#include "framework/consistent/surgery.h"
+#include "framework/mesh/triangle_mesh.h"
+#include "framework/pd/decomposition.h"
+
+namespace tailor::apps {
+
+struct ConsistentCliOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  std::string correspondence_file;
+  std::vector<std::string> loops_files;
+  std::vector<double> weights;
+  std::string loop_transfer = "auto";
+  RunOptions run;
+};
+
+/// Registers the meshes, --out and the consistent options on `sub`; with
+/// `pair` the meshes are two and optional (`map --from DIR` reads them).
+void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair = false);
+
+struct ConsistentOutputs {
+  std::vector<mesh::TriangleMesh> meshes;         // the inputs as read
+  std::vector<pd::Decomposition> decompositions;  // final, validated, consistent
+  consistent::Correspondence correspondence;
+  std::vector<consistent::SurgeryResult> surgery;  // per surface with surgery (else empty)
+  std::vector<std::string> folders;                // DIR/<k>-<stem>
+};
+
+/// Runs `tailor consistent` and writes its outputs to c.out.
+/// \throw ReadError / InvalidInput / AlgorithmError with one line.
+ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& app);
+
+}  // namespace tailor::apps

@@ -1,0 +1,99 @@
+// Map outputs: HDF5 (schema in docs/mapping.md), PLY, JSON.
+#include "apps/map_output.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/io/atomic_file.h"
+#include "framework/io/hdf5_file.h"
+#include "framework/io/write_mesh.h"
+
+namespace tailor::apps {
+
+namespace fs = std::filesystem;
+
+MapOutputNames map_output_names(const std::string& input_a, const std::string& input_b) {
+  MapOutputNames n;
+  n.a = fs::path(input_a).stem().string();
+  n.b = fs::path(input_b).stem().string();
+  if (n.a == n.b) n.a += "_0", n.b += "_1";
+  n.map_file = fmt::format("map_{}_to_{}.h5", n.a, n.b);
+  n.a_on_b = fmt::format("{}_on_{}.ply", n.a, n.b);
+  n.b_on_a = fmt::format("{}_on_{}.ply", n.b, n.a);
+  return n;
+}
+
+namespace {
+
+void write_direction(io::H5Writer& h5, const std::string& group, const map::DirectionalMap& d) {
+  h5.group(group);
+  std::vector<std::int32_t> face;
+  std::vector<double> bary, position;
+  for (std::size_t v = 0; v < d.position.size(); ++v) {
+    face.push_back(d.on_target[v].face);
+    for (int i = 0; i < 3; ++i) {
+      bary.push_back(d.on_target[v].bary[i]);
+      position.push_back(d.position[v][i]);
+    }
+  }
+  h5.write(group + "/face", face);
+  h5.write(group + "/barycentric", bary, 3);
+  h5.write(group + "/position", position, 3);
+  const std::string g = "/" + group;
+  h5.attr(g, "flipped_triangles", static_cast<std::int64_t>(d.metrics.flipped));
+  h5.attr(g, "unmapped_vertices", static_cast<std::int64_t>(d.metrics.unmapped));
+  h5.attr(g, "symmetric_dirichlet", d.metrics.symmetric_dirichlet);
+  h5.attr(g, "conformal_max", d.metrics.conformal_max);
+  h5.attr(g, "coverage", d.metrics.coverage);
+  h5.attr(g, "round_trip_mean", d.round_trip_mean);
+  h5.attr(g, "round_trip_max", d.round_trip_max);
+}
+
+}  // namespace
+
+void write_map_outputs(const std::string& dir, const MapOutputNames& names,
+                       const std::string& input_a, const std::string& input_b,
+                       const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
+                       const map::CrossMap& result, const map::CrossMapOptions& options,
+                       double seconds) {
+  const fs::path out(dir);
+  nlohmann::json metrics = result.to_json();
+  metrics["schema"] = "tailor-map";
+  metrics["surfaces"] = {{"a",
+                          {{"name", names.a},
+                           {"input", fs::absolute(input_a).string()},
+                           {"vertices", a.n_vertices()},
+                           {"faces", a.n_faces()}}},
+                         {"b",
+                          {{"name", names.b},
+                           {"input", fs::absolute(input_b).string()},
+                           {"vertices", b.n_vertices()},
+                           {"faces", b.n_faces()}}}};
+  metrics["options"] = {{"hexagon", map::to_string(options.layout)},
+                        {"smooth_iterations", options.smoothing.iterations},
+                        {"smooth_band", options.smoothing.band},
+                        {"hexagon_iterations", options.optimizer.max_iterations}};
+  metrics["seconds"] = seconds;
+  metrics["files"] = {{"map", names.map_file}, {"a_on_b", names.a_on_b}, {"b_on_a", names.b_on_a}};
+
+  io::H5Writer h5((out / names.map_file).string());
+  h5.attr("/", "schema", std::string("tailor-map"));
+  h5.attr("/", "schema_version", std::int64_t{1});
+  h5.attr("/", "input_a", fs::absolute(input_a).string());
+  h5.attr("/", "input_b", fs::absolute(input_b).string());
+  h5.attr("/", "vertices_a", static_cast<std::int64_t>(a.n_vertices()));
+  h5.attr("/", "vertices_b", static_cast<std::int64_t>(b.n_vertices()));
+  h5.attr("/", "faces_a", static_cast<std::int64_t>(a.n_faces()));
+  h5.attr("/", "faces_b", static_cast<std::int64_t>(b.n_faces()));
+  h5.attr("/", "metrics_json", metrics.dump());
+  write_direction(h5, "a_to_b", result.a_to_b);
+  write_direction(h5, "b_to_a", result.b_to_a);
+  h5.commit();
+  io::write_ply((out / names.a_on_b).string(), result.a_to_b.position, a.triangles());
+  io::write_ply((out / names.b_on_a).string(), result.b_to_a.position, b.triangles());
+  io::write_text_atomically((out / "metrics.json").string(), metrics.dump(1) + "\n");
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,532 @@
+// The map pipeline of cross_map.h: curve maps, seams, hexagons, flattening,
+// composition, smoothing, metrics.
+#include "framework/map/cross_map.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <optional>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "framework/core/error.h"
+#include "framework/map/curve_map.h"
+#include "framework/map/edge_insertion.h"
+#include "framework/map/harmonic.h"
+#include "framework/map/pants_patch.h"
+#include "framework/map/seams.h"
+#include "framework/map/triangle_locator.h"
+
+namespace tailor::map {
+
+bool CrossMapOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (optimizer.max_iterations < 0 || optimizer.max_iterations > 100000)
+    return fail(fmt::format("hexagon optimizer iterations must be in 0..100000, not {}",
+                            optimizer.max_iterations));
+  if (!(optimizer.function_tolerance > 0))
+    return fail("hexagon optimizer tolerance must be positive");
+  if (smoothing.iterations < 0 || smoothing.iterations > 100000)
+    return fail(
+        fmt::format("--smooth-iterations must be in 0..100000, not {}", smoothing.iterations));
+  if (smoothing.band < 0 || smoothing.band > 1000)
+    return fail(fmt::format("--smooth-band must be in 0..1000, not {}", smoothing.band));
+  if (!(smoothing.tolerance >= 0)) return fail("smoothing tolerance must be >= 0");
+  return true;
+}
+
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& m,
+                                              const std::vector<Eigen::Vector2d>& uv) {
+  std::vector<double> out(m.n_faces(), 0);
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    double sum = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
+      const Eigen::Vector3d u = m.position(j) - m.position(i), v = m.position(k) - m.position(i);
+      const double a = std::atan2(u.cross(v).norm(), u.dot(v));
+      const Eigen::Vector2d p = uv[j] - uv[i], q = uv[k] - uv[i];
+      const double b = std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
+      if (a > 0) sum += std::pow((a - b) / a, 2);
+    }
+    out[f] = sum / 3;
+  }
+  return out;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+const Eigen::Vector3d kNaN = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+
+// A surface's decomposition mesh with its curves parameterized.
+struct SurfaceData {
+  mesh::TriangleMesh mesh;
+  CurveSet curves;
+  std::vector<CurveParameterization> params;
+  std::vector<int> curve_of;  // per decomposition vertex: its curve or -1
+  std::vector<int> index_on;  // ... and its index there
+
+  static mesh::TriangleMesh mesh_of(const pd::Decomposition& dec) {
+    if (dec.opposite.size() == 3 * dec.triangles.size())
+      return mesh::TriangleMesh(dec.positions, dec.triangles, dec.opposite);
+    return mesh::TriangleMesh(dec.positions, dec.triangles);
+  }
+
+  explicit SurfaceData(const pd::Decomposition& dec) : mesh(mesh_of(dec)) {
+    curves = decomposition_curves(dec, mesh);
+    curve_of.assign(mesh.n_vertices(), -1);
+    index_on.assign(mesh.n_vertices(), -1);
+    for (int k = 0; k < static_cast<int>(curves.curves.size()); ++k) {
+      std::vector<Eigen::Vector3d> pts;
+      for (std::size_t i = 0; i < curves.curves[k].size(); ++i) {
+        const Index v = curves.curves[k][i];
+        pts.push_back(mesh.position(v));
+        curve_of[v] = k;
+        index_on[v] = static_cast<int>(i);
+      }
+      params.emplace_back(std::move(pts));
+    }
+  }
+};
+
+// The flattenings of one hexagon of one surface, bases computed on demand.
+struct HexagonFlattening {
+  const HexagonPatch* hex;
+  std::optional<HexagonBasis> cotangent, mean_value;
+  const HexagonBasis& basis(HarmonicWeights w) {
+    auto& slot = w == HarmonicWeights::Cotangent ? cotangent : mean_value;
+    if (!slot) slot = harmonic_basis(*hex, w);
+    return *slot;
+  }
+  // Cotangent if fold-free at these corners, else mean value.
+  const HexagonBasis& fold_free_basis(const Corners& corners) {
+    const HexagonBasis& c = basis(HarmonicWeights::Cotangent);
+    if (count_flips(hex->mesh, flatten(c, corners)) == 0) return c;
+    return basis(HarmonicWeights::MeanValue);
+  }
+};
+
+Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) {
+  const auto& t = m.triangle(p.face);
+  return p.bary[0] * m.position(t[0]) + p.bary[1] * m.position(t[1]) + p.bary[2] * m.position(t[2]);
+}
+
+// Per corresponding hexagon pair: flatten both on a common hexagon, report,
+// and compose both ways into the images (per decomposition vertex).
+void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const SurfaceData& sa,
+                      const SurfaceData& sb, Index b_original_vertices,
+                      const CrossMapOptions& options, HalfPatchReport& report,
+                      std::vector<Eigen::Vector3d>& image_a,
+                      std::vector<Eigen::Vector3d>& image_b) {
+  HexagonFlattening fa{&ha}, fb{&hb};
+  const Corners regular = regular_corners();
+  const Corners arc = arc_length_corners(ha.side_lengths(), hb.side_lengths());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  report.eps_a = {nan, nan, nan};
+  report.eps_b = {nan, nan, nan};
+  auto eps_of = [](HexagonFlattening& f, const Corners& c, const HexagonBasis& basis) {
+    return angle_distortion(f.hex->mesh, flatten(basis, c));
+  };
+  const HexagonBasis* reg_a = &fa.fold_free_basis(regular);
+  const HexagonBasis* reg_b = &fb.fold_free_basis(regular);
+  report.eps_a[0] = eps_of(fa, regular, *reg_a);
+  report.eps_b[0] = eps_of(fb, regular, *reg_b);
+  const HexagonBasis* arc_a = &fa.fold_free_basis(arc);
+  const HexagonBasis* arc_b = &fb.fold_free_basis(arc);
+  report.eps_a[1] = eps_of(fa, arc, *arc_a);
+  report.eps_b[1] = eps_of(fb, arc, *arc_b);
+
+  const HexagonBasis *use_a = arc_a, *use_b = arc_b;
+  Corners corners = arc;
+  report.layout = options.layout;
+  if (options.layout == HexagonLayout::Regular) {
+    use_a = reg_a, use_b = reg_b, corners = regular;
+  } else if (options.layout == HexagonLayout::Optimized) {
+    const bool startable = count_flips(ha.mesh, flatten(*arc_a, arc)) == 0 &&
+                           count_flips(hb.mesh, flatten(*arc_b, arc)) == 0;
+    if (!startable) {
+      report.layout = HexagonLayout::ArcLength;
+      report.note = "optimized: the arc-length start folds; kept arc-length";
+    } else {
+      report.optimization = optimize_corners(ha, *arc_a, hb, *arc_b, arc, options.optimizer);
+      const Corners& opt = report.optimization.corners;
+      const bool simple = is_simple_ccw(opt);
+      const bool fold_free = count_flips(ha.mesh, flatten(*arc_a, opt)) == 0 &&
+                             count_flips(hb.mesh, flatten(*arc_b, opt)) == 0;
+      if (simple && fold_free) {
+        report.eps_a[2] = eps_of(fa, opt, *arc_a);
+        report.eps_b[2] = eps_of(fb, opt, *arc_b);
+      }
+      if (!simple || !fold_free) {
+        report.layout = HexagonLayout::ArcLength;
+        report.note = "optimized: the result is not a simple fold-free hexagon; kept arc-length";
+      } else if (report.eps_a[2] + report.eps_b[2] > report.eps_a[1] + report.eps_b[1]) {
+        report.layout = HexagonLayout::ArcLength;
+        report.note = "optimized: lower MIPS energy but higher eps; kept arc-length";
+      } else {
+        corners = opt;
+      }
+    }
+  }
+  report.corners = corners;
+  report.weights_a = use_a->weights;
+  report.weights_b = use_b->weights;
+  report.uv_a = flatten(*use_a, corners);
+  report.uv_b = flatten(*use_b, corners);
+  report.triangles_a = ha.mesh.triangles();
+  report.triangles_b = hb.mesh.triangles();
+  report.faces_a = ha.mesh.n_faces();
+  report.faces_b = hb.mesh.n_faces();
+  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
+  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+  const int flips_a = count_flips(ha.mesh, report.uv_a),
+            flips_b = count_flips(hb.mesh, report.uv_b);
+  if (flips_a || flips_b)
+    throw AlgorithmError(fmt::format(
+        "pants {} half {}: the flattening folds ({} and {} triangles) even with mean value "
+        "weights",
+        report.pants, report.half, flips_a, flips_b));
+
+  // Compose on the common hexagon.
+  auto compose = [](const HexagonPatch& from, const std::vector<Eigen::Vector2d>& uv_from,
+                    const HexagonPatch& to, const std::vector<Eigen::Vector2d>& uv_to,
+                    const SurfaceData& from_surface, Index from_limit,
+                    std::vector<Eigen::Vector3d>& image) {
+    const TriangleLocator locator(uv_to, to.mesh.triangles());
+    for (Index v = 0; v < from.mesh.n_vertices(); ++v) {
+      const Index d = from.to_dec[v];
+      if (d == mesh::kInvalid || d >= from_limit || from_surface.curve_of[d] >= 0) continue;
+      const LocatedPoint p = locator.closest(uv_from[v]);
+      image[d] = position_at(to.mesh, p.at);
+    }
+  };
+  compose(ha, report.uv_a, hb, report.uv_b, sa, sa.mesh.n_vertices(), image_a);
+  compose(hb, report.uv_b, ha, report.uv_a, sb, b_original_vertices, image_b);
+}
+
+// Local vertex of decomposition vertex `d` on the given slot's boundary.
+Index local_on_slot(const PantsPatch& p, int slot, Index d) {
+  for (Index v : p.curve_vertices[slot])
+    if (p.to_dec[v] == d) return v;
+  throw AlgorithmError(fmt::format("pants {}: a seam end is not on boundary {}", p.pants, slot));
+}
+
+// Images of the curve vertices by the curve maps.
+void map_curves(const SurfaceData& from, const SurfaceData& to, const std::vector<double>& offset,
+                double sign, Index limit, std::vector<Eigen::Vector3d>& image) {
+  for (int k = 0; k < static_cast<int>(from.curves.curves.size()); ++k)
+    for (std::size_t i = 0; i < from.curves.curves[k].size(); ++i) {
+      const Index v = from.curves.curves[k][i];
+      if (v >= limit) continue;
+      image[v] = to.params[k].point(from.params[k].param(static_cast<int>(i)) + sign * offset[k]);
+    }
+}
+
+struct InputMap {
+  std::vector<Eigen::Vector3d> position;
+  std::vector<SurfacePoint> on_target;
+  int onto_boundary = 0;
+};
+
+// Per input vertex of the source: its image on the target's input mesh.
+InputMap to_input(const MapSurface& from, const MapSurface& to,
+                  const std::vector<Eigen::Vector3d>& dec_image, const TriangleLocator& target) {
+  const Index n = from.input->n_vertices();
+  InputMap out;
+  out.position.assign(n, kNaN);
+  out.on_target.assign(n, SurfacePoint{});
+  for (Index v = 0; v < n; ++v) {
+    Index d = from.input_to_decomposition.empty() ? v : from.input_to_decomposition[v];
+    Eigen::Vector3d x = kNaN;
+    if (d != mesh::kInvalid && d < static_cast<Index>(dec_image.size())) {
+      x = dec_image[d];
+    } else {
+      // A surgery centre: onto the centre of the corresponding hole.
+      for (std::size_t j = 0; j < from.hole_centre.size(); ++j) {
+        if (from.hole_centre[j] != v) continue;
+        if (j < to.hole_centre.size() && to.hole_centre[j] != mesh::kInvalid) {
+          x = to.input->position(to.hole_centre[j]);
+        } else {
+          // The target has a real boundary there: the centroid of its loop.
+          const auto& loop = to.decomposition->boundary_loops[j];
+          x.setZero();
+          for (Index u : loop) x += to.decomposition->positions[u];
+          x /= static_cast<double>(loop.size());
+          ++out.onto_boundary;
+        }
+      }
+    }
+    if (!x.allFinite()) continue;
+    const LocatedPoint p = target.closest(x);
+    out.position[v] = p.point;
+    out.on_target[v] = p.at;
+  }
+  return out;
+}
+
+std::vector<Index> faces_of_points(const std::vector<SurfacePoint>& points) {
+  std::vector<Index> f(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) f[i] = points[i].face;
+  return f;
+}
+
+double diagonal(const mesh::TriangleMesh& m) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& p : m.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+double mean_edge(const mesh::TriangleMesh& m) {
+  double s = 0;
+  for (const auto& t : m.triangles())
+    for (int i = 0; i < 3; ++i) s += m.edge_length(t[i], t[(i + 1) % 3]);
+  return m.n_faces() ? s / (3.0 * m.n_faces()) : 0;
+}
+
+void round_trip(DirectionalMap& there, const DirectionalMap& back, const mesh::TriangleMesh& source,
+                const mesh::TriangleMesh& target, const TriangleLocator& source_locator) {
+  const double diag = diagonal(source);
+  double sum = 0, worst = 0;
+  int count = 0;
+  for (Index v = 0; v < source.n_vertices(); ++v) {
+    const SurfacePoint& p = there.on_target[v];
+    if (!p.valid()) continue;
+    const auto& t = target.triangle(p.face);
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) {
+      if (!back.position[t[i]].allFinite()) ok = false;
+      x += p.bary[i] * back.position[t[i]];
+    }
+    if (!ok) continue;
+    const double e = (source_locator.closest(x).point - source.position(v)).norm() / diag;
+    sum += e;
+    worst = std::max(worst, e);
+    ++count;
+  }
+  there.round_trip_mean = count ? sum / count : 0;
+  there.round_trip_max = worst;
+}
+
+}  // namespace
+
+CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
+                           const consistent::Similarity& b_to_a, const CrossMapOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput(why);
+  const pd::Decomposition& dec_a = *a.decomposition;
+  const pd::Decomposition& dec_b = *b.decomposition;
+  if (dec_a.pants != dec_b.pants || dec_a.cycles.size() != dec_b.cycles.size())
+    throw InvalidInput("the two decompositions are not consistent (different PD-graphs)");
+  auto progress = [&](const std::string& s) {
+    if (options.progress) options.progress(s);
+  };
+  CrossMap out;
+  auto t0 = Clock::now();
+  const SurfaceData sa(dec_a), sb(dec_b);
+  const int n_curves = static_cast<int>(sa.curves.curves.size());
+  out.curve_offsets.resize(n_curves);
+  for (int k = 0; k < n_curves; ++k)
+    out.curve_offsets[k] = best_curve_offset(
+        sa.params[k], sb.params[k], [&](const Eigen::Vector3d& x) { return b_to_a.apply(x); });
+
+  // A's pants and free seams.
+  std::vector<PantsPatch> pants_a = extract_pants(dec_a, sa.mesh, sa.curves);
+  const int n_pants = static_cast<int>(pants_a.size());
+  std::vector<Seams> seams_a(n_pants);
+  tbb::parallel_for(0, n_pants, [&](int p) {
+    split_boundary_chords(pants_a[p]);
+    seams_a[p] = free_seams(pants_a[p]);
+  });
+  // Their ends carried to B by the curve maps, inserted as vertices of B.
+  std::vector<EdgePoint> requests;
+  for (int p = 0; p < n_pants; ++p)
+    for (int s = 0; s < 3; ++s)
+      for (int e = 0; e < 2; ++e) {
+        const int slot = e == 0 ? s : (s + 1) % 3;
+        const int k = pants_a[p].curve[slot];
+        const Index d = pants_a[p].to_dec[e == 0 ? seams_a[p][s].front() : seams_a[p][s].back()];
+        const double t = sa.params[k].param(sa.index_on[d]) + out.curve_offsets[k];
+        const auto [i, lambda] = sb.params[k].locate(t);
+        const auto& curve = sb.curves.curves[k];
+        requests.push_back({curve[i], curve[(i + 1) % curve.size()], lambda});
+      }
+  pd::Decomposition dec_b2;
+  dec_b2.positions = dec_b.positions;
+  dec_b2.triangles = dec_b.triangles;
+  const EdgeInsertion inserted = insert_edge_points(dec_b2.positions, dec_b2.triangles, requests);
+  dec_b2.pants = dec_b.pants;
+  dec_b2.genus = dec_b.genus;
+  dec_b2.boundaries = dec_b.boundaries;
+  for (Index f : inserted.parent_face) dec_b2.face_patch.push_back(dec_b.face_patch[f]);
+  for (const auto& c : dec_b.cycles) dec_b2.cycles.push_back(splice_curve(c, inserted));
+  for (const auto& c : dec_b.boundary_loops)
+    dec_b2.boundary_loops.push_back(splice_curve(c, inserted));
+  const SurfaceData sb2(dec_b2);
+  std::vector<PantsPatch> pants_b = extract_pants(dec_b2, sb2.mesh, sb2.curves);
+  out.timings.push_back({"seams_a", since(t0)});
+
+  t0 = Clock::now();
+  std::vector<Eigen::Vector3d> image_a(dec_a.positions.size(), kNaN);
+  std::vector<Eigen::Vector3d> image_b(dec_b.positions.size(), kNaN);
+  map_curves(sa, sb, out.curve_offsets, +1, sa.mesh.n_vertices(), image_a);
+  map_curves(sb, sa, out.curve_offsets, -1, sb.mesh.n_vertices(), image_b);
+  out.half_patches.resize(2 * n_pants);
+  std::mutex progress_mutex;
+  int done = 0;
+  tbb::parallel_for(0, n_pants, [&](int p) {
+    PantsPatch& pb = pants_b[p];
+    split_boundary_chords(pb);
+    std::array<std::array<Index, 2>, 3> ends;
+    for (int s = 0; s < 3; ++s)
+      for (int e = 0; e < 2; ++e)
+        ends[s][e] =
+            local_on_slot(pb, e == 0 ? s : (s + 1) % 3, inserted.vertex[6 * p + 2 * s + e]);
+    const Seams seams_b = seams_between(pb, ends);
+    std::array<HexagonPatch, 2> ha = slice_pants(pants_a[p], seams_a[p]);
+    std::array<HexagonPatch, 2> hb = slice_pants(pb, seams_b);
+    for (int j = 0; j < 2; ++j) {
+      int jb = -1;
+      for (int k = 0; k < 2; ++k)
+        if (hb[k].labels == ha[j].labels) jb = k;
+      if (jb < 0)
+        throw AlgorithmError(
+            fmt::format("pants {}: the hexagons of the two surfaces do not correspond", p));
+      for (HexagonPatch* h : {&ha[j], &hb[jb]}) {
+        split_boundary_chords(*h);
+        h->pants_vertex.resize(h->mesh.n_vertices(), mesh::kInvalid);
+      }
+      HalfPatchReport& report = out.half_patches[2 * p + j];
+      report.pants = p;
+      report.half = j;
+      map_hexagon_pair(ha[j], hb[jb], sa, sb2, static_cast<Index>(dec_b.positions.size()), options,
+                       report, image_a, image_b);
+    }
+    std::lock_guard lock(progress_mutex);
+    ++done;
+    progress(fmt::format("map: pants {} of {} flattened", done, n_pants));
+  });
+  out.timings.push_back({"flatten_compose", since(t0)});
+
+  // Smoothing across the cycles, on the decomposition meshes, then onto the inputs.
+  t0 = Clock::now();
+  const TriangleLocator on_a(a.input->positions(), a.input->triangles());
+  const TriangleLocator on_b(b.input->positions(), b.input->triangles());
+  const std::vector<Eigen::Vector3d> normals_a =
+      face_normals(a.input->positions(), a.input->triangles());
+  const std::vector<Eigen::Vector3d> normals_b =
+      face_normals(b.input->positions(), b.input->triangles());
+  auto smooth = [&](const SurfaceData& s, std::vector<Eigen::Vector3d>& image,
+                    const TriangleLocator& target, const std::vector<Eigen::Vector3d>& normals,
+                    double target_edge) {
+    std::vector<Index> seeds;
+    for (int k = 0; k < s.curves.n_cycles; ++k)
+      for (Index v : s.curves.curves[k]) seeds.push_back(v);
+    std::vector<char> fixed(s.mesh.n_vertices(), 0);
+    for (Index v = 0; v < s.mesh.n_vertices(); ++v) fixed[v] = s.mesh.is_boundary_vertex(v);
+    const std::vector<char> movable = movable_band(s.mesh, seeds, fixed, options.smoothing.band);
+    std::vector<Index> faces(image.size(), mesh::kInvalid);
+    for (std::size_t v = 0; v < image.size(); ++v)
+      if (image[v].allFinite()) {
+        const LocatedPoint p = target.closest(image[v]);
+        image[v] = p.point;
+        faces[v] = p.at.face;
+      }
+    return smooth_map(s.mesh, movable, image, faces, target, normals, target_edge,
+                      options.smoothing);
+  };
+  const InputMap before_a = to_input(a, b, image_a, on_b);
+  const InputMap before_b = to_input(b, a, image_b, on_a);
+  out.a_to_b.before_smoothing =
+      map_metrics(a.input->positions(), a.input->triangles(), before_a.position,
+                  faces_of_points(before_a.on_target), b.input->positions(), b.input->triangles());
+  out.b_to_a.before_smoothing =
+      map_metrics(b.input->positions(), b.input->triangles(), before_b.position,
+                  faces_of_points(before_b.on_target), a.input->positions(), a.input->triangles());
+  if (options.smoothing.iterations > 0) {
+    progress("map: smoothing across the cycles");
+    out.a_to_b.smoothing = smooth(sa, image_a, on_b, normals_b, mean_edge(*b.input));
+    out.b_to_a.smoothing = smooth(sb, image_b, on_a, normals_a, mean_edge(*a.input));
+  }
+  out.timings.push_back({"smoothing", since(t0)});
+
+  t0 = Clock::now();
+  InputMap final_a = to_input(a, b, image_a, on_b);
+  InputMap final_b = to_input(b, a, image_b, on_a);
+  out.a_to_b.position = std::move(final_a.position);
+  out.a_to_b.on_target = std::move(final_a.on_target);
+  out.a_to_b.onto_boundary = final_a.onto_boundary;
+  out.b_to_a.position = std::move(final_b.position);
+  out.b_to_a.on_target = std::move(final_b.on_target);
+  out.b_to_a.onto_boundary = final_b.onto_boundary;
+  out.a_to_b.metrics = map_metrics(a.input->positions(), a.input->triangles(), out.a_to_b.position,
+                                   faces_of_points(out.a_to_b.on_target), b.input->positions(),
+                                   b.input->triangles());
+  out.b_to_a.metrics = map_metrics(b.input->positions(), b.input->triangles(), out.b_to_a.position,
+                                   faces_of_points(out.b_to_a.on_target), a.input->positions(),
+                                   a.input->triangles());
+  round_trip(out.a_to_b, out.b_to_a, *a.input, *b.input, on_a);
+  round_trip(out.b_to_a, out.a_to_b, *b.input, *a.input, on_b);
+  out.timings.push_back({"metrics", since(t0)});
+  return out;
+}
+
+nlohmann::json CrossMap::to_json() const {
+  nlohmann::json j;
+  auto direction = [](const DirectionalMap& d) {
+    return nlohmann::json{
+        {"metrics", d.metrics.to_json()},     {"before_smoothing", d.before_smoothing.to_json()},
+        {"smoothing", d.smoothing.to_json()}, {"round_trip_mean", d.round_trip_mean},
+        {"round_trip_max", d.round_trip_max}, {"centres_onto_boundary", d.onto_boundary}};
+  };
+  j["a_to_b"] = direction(a_to_b);
+  j["b_to_a"] = direction(b_to_a);
+  auto finite_or_null = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+  };
+  nlohmann::json patches = nlohmann::json::array();
+  for (const HalfPatchReport& r : half_patches) {
+    nlohmann::json p{{"pants", r.pants},
+                     {"half", r.half},
+                     {"faces_a", r.faces_a},
+                     {"faces_b", r.faces_b},
+                     {"weights_a", to_string(r.weights_a)},
+                     {"weights_b", to_string(r.weights_b)},
+                     {"layout", to_string(r.layout)},
+                     {"note", r.note}};
+    for (int l = 0; l < 3; ++l) {
+      p["eps_a"][to_string(kAllHexagonLayouts[l])] = finite_or_null(r.eps_a[l]);
+      p["eps_b"][to_string(kAllHexagonLayouts[l])] = finite_or_null(r.eps_b[l]);
+    }
+    if (r.optimization.iterations > 0 || !r.optimization.termination.empty())
+      p["ceres"] = {{"iterations", r.optimization.iterations},
+                    {"initial_cost", r.optimization.initial_cost},
+                    {"final_cost", r.optimization.final_cost},
+                    {"seconds", r.optimization.seconds},
+                    {"termination", r.optimization.termination}};
+    nlohmann::json corners = nlohmann::json::array();
+    for (const auto& c : r.corners) corners.push_back({c.x(), c.y()});
+    p["corners"] = corners;
+    patches.push_back(p);
+  }
+  j["half_patches"] = patches;
+  j["curve_offsets"] = curve_offsets;
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& [name, s] : timings) t[name] = s;
+  j["timings"] = t;
+  return j;
+}
+
+}  // namespace tailor::map

@@ -1,0 +1,95 @@
+// The cross-surface map between two consistently decomposed surfaces
+// (paper §5): per corresponding pants, curve maps fix the boundaries, seams
+// slice both pants into two hexagons, each pair of hexagons is flattened
+// onto one common planar hexagon (harmonic maps, corners by layout), and the
+// maps are composed there; then the map is smoothed across the cycles. Both
+// directions are built from the same flattenings.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "framework/consistent/alignment.h"
+#include "framework/map/hexagon.h"
+#include "framework/map/hexagon_optimizer.h"
+#include "framework/map/map_metrics.h"
+#include "framework/map/smoothing.h"
+#include "framework/pd/decomposition.h"
+
+namespace tailor::map {
+
+/// One of the two surfaces: its decomposition and the user's mesh.
+struct MapSurface {
+  const pd::Decomposition* decomposition = nullptr;
+  /// The input mesh (the map is of its vertices, onto the other's faces).
+  const mesh::TriangleMesh* input = nullptr;
+  /// Input vertex -> decomposition vertex, kInvalid for a vertex removed by
+  /// surgery; empty = identity (the decomposition's first vertices are the input's).
+  std::vector<Index> input_to_decomposition;
+  /// Per boundary of the decomposition: the input vertex at the centre of its
+  /// surgery hole, or kInvalid for an original boundary (empty = none).
+  std::vector<Index> hole_centre;
+};
+
+struct CrossMapOptions {
+  HexagonLayout layout = HexagonLayout::Optimized;
+  CornerOptimizerOptions optimizer;
+  SmoothingOptions smoothing;
+  std::function<void(const std::string&)> progress;  // may be empty
+  bool is_valid(std::string* why) const;
+};
+
+/// Per pants and half (hexagon 0 or 1): the flattenings' quality.
+struct HalfPatchReport {
+  int pants = 0, half = 0;
+  int faces_a = 0, faces_b = 0;
+  HarmonicWeights weights_a = HarmonicWeights::Cotangent, weights_b = HarmonicWeights::Cotangent;
+  /// eps of A's and B's flattening for each layout (kAllHexagonLayouts
+  /// order; the optimized entry only when that layout ran, else NaN).
+  std::array<double, 3> eps_a{}, eps_b{};
+  HexagonLayout layout = HexagonLayout::Optimized;  // the one used
+  std::string note;                                 // e.g. why optimized fell back to arc-length
+  CornerOptimization optimization;                  // when the optimized layout ran
+  Corners corners{};
+  /// Both flattenings on the common hexagon (for pictures and checks).
+  std::vector<Eigen::Vector2d> uv_a, uv_b;
+  std::vector<std::array<Index, 3>> triangles_a, triangles_b;
+  std::vector<double> triangle_eps_a, triangle_eps_b;  // per triangle angle distortion
+};
+
+/// A map from one surface's input vertices onto the other's input mesh.
+struct DirectionalMap {
+  std::vector<Eigen::Vector3d> position;  // per source input vertex, on the target
+  std::vector<SurfacePoint> on_target;    // the target input face and barycentric coordinates
+  MapMetrics before_smoothing, metrics;
+  SmoothingStats smoothing;
+  /// Round trip: source vertex -> target -> back (the other direction),
+  /// distance to itself over the source's bounding-box diagonal.
+  double round_trip_mean = 0, round_trip_max = 0;
+  int onto_boundary = 0;  // surgery centres mapped onto a real boundary of the target
+};
+
+struct CrossMap {
+  DirectionalMap a_to_b, b_to_a;
+  std::vector<HalfPatchReport> half_patches;
+  std::vector<double> curve_offsets;  // per curve: t_B = t_A + offset
+  std::vector<std::pair<std::string, double>> timings;
+  nlohmann::json to_json() const;  // metrics.json (without the per-vertex data)
+};
+
+/// \param b_to_a the alignment of B to A (used to match where corresponding
+///        curves start; the identity if the surfaces are in one frame)
+/// \throw AlgorithmError when a step fails (e.g. a pants too thin for seams).
+CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
+                           const consistent::Similarity& b_to_a, const CrossMapOptions& options);
+
+/// Per-triangle angle distortion of a flattening (the terms of eps).
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& mesh,
+                                              const std::vector<Eigen::Vector2d>& uv);
+
+}  // namespace tailor::map

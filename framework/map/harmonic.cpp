@@ -1,0 +1,144 @@
+// Sparse Laplace solves for the hexagon basis (Eigen).
+#include "framework/map/harmonic.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+
+#include "framework/core/error.h"
+
+namespace tailor::map {
+
+std::string to_string(HarmonicWeights w) {
+  return w == HarmonicWeights::Cotangent ? "cotangent" : "mean-value";
+}
+
+namespace {
+
+double angle_at(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+  const Eigen::Vector3d u = q - p, v = r - p;
+  return std::atan2(u.cross(v).norm(), u.dot(v));
+}
+
+}  // namespace
+
+HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
+  const mesh::TriangleMesh& m = hex.mesh;
+  const Index n = m.n_vertices();
+  // Boundary rows: arc-length position along each side.
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 6);
+  std::vector<char> on_boundary(n, 0);
+  const std::array<double, 6> lengths = hex.side_lengths();
+  for (int k = 0; k < 6; ++k) {
+    const auto& side = hex.sides[k];
+    double acc = 0;
+    for (std::size_t i = 0; i + 1 < side.size();
+         ++i) {  // the side's last vertex is the next corner
+      const double s = lengths[k] > 0 ? acc / lengths[k] : 0;
+      P(side[i], k) = 1 - s;
+      P(side[i], (k + 1) % 6) = s;
+      on_boundary[side[i]] = 1;
+      acc += m.edge_length(side[i], side[i + 1]);
+    }
+  }
+  std::vector<Index> row(n, -1);
+  Index n_interior = 0;
+  for (Index v = 0; v < n; ++v)
+    if (!on_boundary[v]) row[v] = n_interior++;
+
+  // Directed weights w(i -> j), summed over the faces at edge {i, j}.
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 6);
+  auto add = [&](Index i, Index j, double w) {
+    if (row[i] < 0) return;
+    triplets.emplace_back(row[i], row[i], w);
+    if (row[j] >= 0)
+      triplets.emplace_back(row[i], row[j], -w);
+    else
+      rhs.row(row[i]) += w * P.row(j);
+  };
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    for (int c = 0; c < 3; ++c) {
+      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
+      const Eigen::Vector3d &pi = m.position(i), &pj = m.position(j), &pk = m.position(k);
+      const double angle = angle_at(pi, pj, pk);
+      if (weights == HarmonicWeights::Cotangent) {
+        // The angle at i weighs the opposite edge {j, k}.
+        const double w = 0.5 / std::tan(std::max(angle, 1e-12));
+        add(j, k, w);
+        add(k, j, w);
+      } else {
+        const double h = std::tan(0.5 * angle);
+        add(i, j, h / std::max((pj - pi).norm(), 1e-300));
+        add(i, k, h / std::max((pk - pi).norm(), 1e-300));
+      }
+    }
+  }
+  HexagonBasis basis;
+  basis.weights = weights;
+  basis.W = P;
+  if (n_interior == 0) return basis;
+  Eigen::SparseMatrix<double> A(n_interior, n_interior);
+  A.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::MatrixXd x;
+  if (weights == HarmonicWeights::Cotangent) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if (solver.info() != Eigen::Success)
+      throw AlgorithmError("harmonic flattening: the cotangent Laplacian cannot be factored");
+    x = solver.solve(rhs);
+  } else {
+    A.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+    solver.analyzePattern(A);
+    solver.factorize(A);
+    if (solver.info() != Eigen::Success)
+      throw AlgorithmError("harmonic flattening: the mean value system cannot be factored");
+    x = solver.solve(rhs);
+  }
+  if (!x.allFinite()) throw AlgorithmError("harmonic flattening: the solve gave non-finite values");
+  for (Index v = 0; v < n; ++v)
+    if (row[v] >= 0) basis.W.row(v) = x.row(row[v]);
+  return basis;
+}
+
+std::vector<Eigen::Vector2d> flatten(const HexagonBasis& basis, const Corners& corners) {
+  Eigen::Matrix<double, 6, 2> C;
+  for (int k = 0; k < 6; ++k) C.row(k) = corners[k].transpose();
+  const Eigen::MatrixXd uv = basis.W * C;
+  std::vector<Eigen::Vector2d> out(uv.rows());
+  for (Eigen::Index v = 0; v < uv.rows(); ++v) out[v] = uv.row(v).transpose();
+  return out;
+}
+
+int count_flips(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
+  int flips = 0;
+  for (const auto& t : m.triangles()) {
+    const Eigen::Vector2d a = uv[t[1]] - uv[t[0]], b = uv[t[2]] - uv[t[0]];
+    const double area = a.x() * b.y() - a.y() * b.x();
+    if (!(area > 0)) ++flips;
+  }
+  return flips;
+}
+
+double angle_distortion(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
+  if (m.n_faces() == 0) return 0;
+  auto angle2 = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+    const Eigen::Vector2d u = q - p, v = r - p;
+    return std::atan2(std::abs(u.x() * v.y() - u.y() * v.x()), u.dot(v));
+  };
+  double sum = 0;
+  for (const auto& t : m.triangles())
+    for (int c = 0; c < 3; ++c) {
+      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
+      const double a = angle_at(m.position(i), m.position(j), m.position(k));
+      const double b = angle2(uv[i], uv[j], uv[k]);
+      if (a > 0) sum += std::pow((a - b) / a, 2);
+    }
+  return sum / (3.0 * m.n_faces());
+}
+
+}  // namespace tailor::map

@@ -1,0 +1,42 @@
+// Hexagon corners by Ceres (the `optimized` layout): the twelve corner
+// coordinates shared by a half-patch of surface A and its partner on B are
+// chosen to minimize the conformal distortion of both flattenings at once.
+//
+// A flattening is W * corners (harmonic.h), so each triangle's Jacobian is a
+// fixed linear function of the corners: J = [g0.cx, g1.cx; g0.cy, g1.cy]
+// with two 6-vectors g0, g1 per triangle precomputed from W and the
+// triangle's shape. The energy per triangle is the MIPS energy
+// sigma1/sigma2 + sigma2/sigma1 - 2 = ((a - d)^2 + (b + c)^2) / det J,
+// area-weighted and normalized per surface; it is scale-invariant and
+// infinite at a fold, so it is a barrier: an evaluation with a folded
+// triangle fails and Ceres rejects the step. Corners 0 and 1 stay fixed (the
+// energy is invariant under similarities). One evaluation is one pass over
+// the triangles with exact derivatives.
+#pragma once
+
+#include <string>
+
+#include "framework/map/harmonic.h"
+
+namespace tailor::map {
+
+struct CornerOptimizerOptions {
+  int max_iterations = 100;
+  double function_tolerance = 1e-7;
+};
+
+struct CornerOptimization {
+  Corners corners;
+  int iterations = 0;
+  double initial_cost = 0;  // Ceres cost (half the sum of squared residuals)
+  double final_cost = 0;
+  double seconds = 0;
+  std::string termination;  // Ceres' termination type and message
+};
+
+/// \pre both flattenings are fold-free at `start`.
+CornerOptimization optimize_corners(const HexagonPatch& a, const HexagonBasis& basis_a,
+                                    const HexagonPatch& b, const HexagonBasis& basis_b,
+                                    const Corners& start, const CornerOptimizerOptions& options);
+
+}  // namespace tailor::map

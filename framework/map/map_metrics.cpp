@@ -1,0 +1,119 @@
+// Per-triangle Jacobians of the map between source triangles and their images.
+#include "framework/map/map_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+namespace tailor::map {
+
+std::vector<Eigen::Vector3d> face_normals(const std::vector<Eigen::Vector3d>& p,
+                                          const std::vector<std::array<Index, 3>>& tris) {
+  std::vector<Eigen::Vector3d> n(tris.size());
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    const auto& t = tris[f];
+    n[f] = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    const double l = n[f].norm();
+    n[f] = l > 0 ? Eigen::Vector3d(n[f] / l) : Eigen::Vector3d::Zero();
+  }
+  return n;
+}
+
+nlohmann::json MapMetrics::to_json() const {
+  return {{"flipped_triangles", flipped},     {"degenerate_triangles", degenerate},
+          {"unmapped_vertices", unmapped},    {"symmetric_dirichlet", symmetric_dirichlet},
+          {"conformal_max", conformal_max},   {"conformal_p95", conformal_p95},
+          {"conformal_mean", conformal_mean}, {"coverage", coverage}};
+}
+
+namespace {
+
+double triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+// The triangle in an orthonormal frame of its plane with normal n: 2x2 of edges.
+Eigen::Matrix2d in_plane(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a;
+  const Eigen::Vector3d x = e1.normalized();
+  const Eigen::Vector3d y = n.cross(x);
+  Eigen::Matrix2d m;
+  m << e1.dot(x), e2.dot(x), e1.dot(y), e2.dot(y);
+  return m;
+}
+
+}  // namespace
+
+MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
+                       const std::vector<std::array<Index, 3>>& st,
+                       const std::vector<Eigen::Vector3d>& image,
+                       const std::vector<Index>& image_face, const std::vector<Eigen::Vector3d>& tp,
+                       const std::vector<std::array<Index, 3>>& tt) {
+  MapMetrics m;
+  for (const auto& x : image)
+    if (!x.allFinite()) ++m.unmapped;
+  double source_area = 0, target_area = 0;
+  for (const auto& t : st) source_area += triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
+  for (const auto& t : tt) target_area += triangle_area(tp[t[0]], tp[t[1]], tp[t[2]]);
+  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
+  const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
+  double image_area = 0, weight = 0, sd = 0, conf = 0;
+  std::vector<double> conformal;
+  conformal.reserve(st.size());
+  for (const auto& t : st) {
+    const Eigen::Vector3d &a = image[t[0]], &b = image[t[1]], &c = image[t[2]];
+    if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    image_area += 0.5 * cross.norm();
+    Eigen::Vector3d target_n = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      if (image_face[t[i]] >= 0) target_n += target_normals[image_face[t[i]]];
+    const double area_s = triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
+    if (!(area_s > 0)) continue;
+    if (!(cross.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) {
+      ++m.degenerate;
+      ++m.flipped;
+      continue;
+    }
+    if (cross.dot(target_n) <= 0) {
+      if (std::getenv("TAILOR_DEBUG_FLIPS")) fprintf(stderr, "flip %d %d %d\n", t[0], t[1], t[2]);
+      ++m.flipped;
+      continue;
+    }
+    const Eigen::Vector3d ns = (sp[t[1]] - sp[t[0]]).cross(sp[t[2]] - sp[t[0]]).normalized();
+    const Eigen::Matrix2d S = in_plane(sp[t[0]], sp[t[1]], sp[t[2]], ns);
+    const Eigen::Matrix2d I = in_plane(a, b, c, cross.normalized()) * scale;
+    const Eigen::Matrix2d J = I * S.inverse();
+    const Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
+    const double s1 = svd.singularValues()[0], s2 = svd.singularValues()[1];
+    if (!(s2 > 0)) {
+      ++m.degenerate;
+      ++m.flipped;
+      continue;
+    }
+    const double e = s1 * s1 + s2 * s2 + 1 / (s1 * s1) + 1 / (s2 * s2);
+    sd += area_s * e;
+    conf += area_s * s1 / s2;
+    weight += area_s;
+    conformal.push_back(s1 / s2);
+  }
+  if (weight > 0) {
+    m.symmetric_dirichlet = sd / weight;
+    m.conformal_mean = conf / weight;
+  }
+  if (!conformal.empty()) {
+    std::sort(conformal.begin(), conformal.end());
+    m.conformal_max = conformal.back();
+    m.conformal_p95 = conformal[static_cast<std::size_t>(0.95 * (conformal.size() - 1))];
+  }
+  m.coverage = target_area > 0 ? image_area / target_area : 0;
+  return m;
+}
+
+}  // namespace tailor::map

@@ -1,0 +1,136 @@
+// Seams by Dijkstra over interior vertices, one after another.
+#include "framework/map/seams.h"
+
+#include <fmt/format.h>
+
+#include <limits>
+#include <queue>
+
+#include "framework/core/error.h"
+
+namespace tailor::map {
+
+std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
+                                          const std::vector<Index>& sources,
+                                          const std::vector<char>& is_target,
+                                          const std::vector<char>& blocked) {
+  const Index n = m.n_vertices();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<Index> from(n, mesh::kInvalid);
+  using Item = std::pair<double, Index>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (Index s : sources) {
+    dist[s] = 0;
+    queue.push({0, s});
+  }
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    if (is_target[v] && from[v] != mesh::kInvalid) {
+      std::vector<Index> path;
+      for (Index x = v; x != mesh::kInvalid; x = from[x]) path.push_back(x);
+      return {path.rbegin(), path.rend()};
+    }
+    // Only sources and interior vertices are expanded.
+    if (m.is_boundary_vertex(v) && from[v] != mesh::kInvalid) continue;
+    m.for_each_neighbor(v, [&](Index u) {
+      if (blocked[u]) return;
+      if (m.is_boundary_vertex(u) && !is_target[u]) return;
+      const double nd = d + m.edge_length(v, u);
+      if (nd < dist[u]) {
+        dist[u] = nd;
+        from[u] = v;
+        queue.push({nd, u});
+      }
+    });
+  }
+  return {};
+}
+
+namespace {
+
+void block(std::vector<char>& blocked, const std::vector<Index>& path) {
+  for (Index v : path) blocked[v] = 1;
+}
+
+std::vector<char> mark(Index n, const std::vector<Index>& vertices) {
+  std::vector<char> m(n, 0);
+  for (Index v : vertices) m[v] = 1;
+  return m;
+}
+
+[[noreturn]] void no_seam(const PantsPatch& pants, int s) {
+  throw AlgorithmError(
+      fmt::format("pants {}: no seam from boundary {} to {} disjoint from the others (the pants is "
+                  "too thin at this resolution)",
+                  pants.pants, s, (s + 1) % 3));
+}
+
+}  // namespace
+
+namespace {
+// The vertex of a closed loop about half its length away from v.
+Index opposite_on(const mesh::TriangleMesh& m, const std::vector<Index>& loop, Index v) {
+  const std::size_t n = loop.size();
+  std::size_t i = 0;
+  while (i < n && loop[i] != v) ++i;
+  double total = 0;
+  for (std::size_t k = 0; k < n; ++k) total += m.edge_length(loop[k], loop[(k + 1) % n]);
+  double acc = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = (i + k) % n, b = (i + k + 1) % n;
+    const double e = m.edge_length(loop[a], loop[b]);
+    if (acc + e >= 0.5 * total) {
+      const Index pick = 0.5 * total - acc <= acc + e - 0.5 * total ? loop[a] : loop[b];
+      return pick == v ? loop[b] : pick;
+    }
+    acc += e;
+  }
+  return loop[(i + n / 2) % n];
+}
+}  // namespace
+
+Seams free_seams(const PantsPatch& pants) {
+  // Seam 0 is the shortest path between boundaries 0 and 1. Each later seam
+  // leaves a boundary at the point opposite (half its length away from) the
+  // seam already ending there, so every boundary is split into two arcs of
+  // equal length and the two hexagons are the pants' two "halves" (for a
+  // symmetric pants: the hemispheres either side of the holes' equator).
+  const mesh::TriangleMesh& m = pants.mesh;
+  const Index n = m.n_vertices();
+  std::vector<char> blocked(n, 0);
+  Seams seams;
+  const auto& g = pants.curve_vertices;
+  seams[0] = shortest_interior_path(m, g[0], mark(n, g[1]), blocked);
+  if (seams[0].empty()) no_seam(pants, 0);
+  block(blocked, seams[0]);
+  const Index start1 = opposite_on(m, g[1], seams[0].back());
+  std::vector<Index> targets;
+  for (Index v : g[2]) targets.push_back(v);
+  seams[1] = shortest_interior_path(m, {start1}, mark(n, targets), blocked);
+  if (seams[1].empty()) no_seam(pants, 1);
+  block(blocked, seams[1]);
+  const Index start2 = opposite_on(m, g[2], seams[1].back());
+  const Index end2 = opposite_on(m, g[0], seams[0].front());
+  seams[2] = shortest_interior_path(m, {start2}, mark(n, {end2}), blocked);
+  if (seams[2].empty()) no_seam(pants, 2);
+  return seams;
+}
+
+Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends) {
+  const mesh::TriangleMesh& m = pants.mesh;
+  const Index n = m.n_vertices();
+  std::vector<char> blocked(n, 0);
+  for (const auto& e : ends) blocked[e[0]] = blocked[e[1]] = 1;
+  Seams seams;
+  for (int s = 0; s < 3; ++s) {
+    blocked[ends[s][0]] = blocked[ends[s][1]] = 0;
+    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked);
+    if (seams[s].empty()) no_seam(pants, s);
+    block(blocked, seams[s]);
+  }
+  return seams;
+}
+
+}  // namespace tailor::map

@@ -1,0 +1,36 @@
+// The three seams that slice a pants into two hexagons (paper §5.1): seam s
+// joins boundary slot s to slot s + 1 (mod 3), the three are vertex-disjoint
+// and touch the boundaries only at their ends. On surface A they are
+// shortest paths between the boundaries (each avoiding the earlier ones);
+// on surface B they are shortest paths between prescribed ends, the images
+// of A's ends under the curve maps, so the hexagons of A and B correspond.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "framework/map/pants_patch.h"
+
+namespace tailor::map {
+
+/// Seam s as local vertices from its end on slot s to its end on slot s + 1.
+using Seams = std::array<std::vector<Index>, 3>;
+
+/// Shortest path (edge lengths) from any source to any target whose inner
+/// vertices are interior vertices of the mesh and not blocked. Empty when
+/// there is none.
+std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& mesh,
+                                          const std::vector<Index>& sources,
+                                          const std::vector<char>& is_target,
+                                          const std::vector<char>& blocked);
+
+/// Seams of a pants chosen freely. \throw AlgorithmError when none exist
+/// (the pants is too thin for three disjoint paths at this resolution).
+Seams free_seams(const PantsPatch& pants);
+
+/// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
+/// \throw AlgorithmError when none exist.
+Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends);
+
+}  // namespace tailor::map

@@ -1,0 +1,49 @@
+// Global smoothing of a cross-surface map (paper §5.3): vertices near the
+// cycles, where the per-pants maps meet, are moved to the harmonic average of
+// their neighbours' images, measured in a local flattening of the target
+// around the image (its tangent plane), and projected back onto the target.
+// A move is kept only if no triangle of the vertex's one-ring flips in that
+// chart, so vertices may migrate across cycles without folding the map.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "framework/map/triangle_locator.h"
+
+namespace tailor::map {
+
+struct SmoothingOptions {
+  int iterations = 20;  // sweeps; 0 = no smoothing
+  int band = 2;         // rings around the cycles that move (0 = cycle vertices only, as the paper)
+  double tolerance = 1e-3;  // stop when no image moves more than this times the mean target edge
+};
+
+struct SmoothingStats {
+  int sweeps = 0;
+  long moves = 0;
+  long rejected = 0;         // moves that would have flipped a triangle
+  double last_max_move = 0;  // in mean target edge lengths
+  int candidates = 0;
+  nlohmann::json to_json() const;
+};
+
+/// \param source the mesh whose vertices are mapped
+/// \param movable which vertices may move (see movable_band())
+/// \param image per source vertex: its position on the target (updated)
+/// \param image_face per source vertex: its face in `target` (updated)
+/// \param target locator over the target's triangles, `target_normals` theirs
+SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<char>& movable,
+                          std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
+                          const TriangleLocator& target,
+                          const std::vector<Eigen::Vector3d>& target_normals,
+                          double target_mean_edge, const SmoothingOptions& options);
+
+/// The vertices within `band` rings of the given seed vertices, minus the
+/// `fixed` ones (original boundaries, which must stay on the boundary).
+std::vector<char> movable_band(const mesh::TriangleMesh& mesh, const std::vector<Index>& seeds,
+                               const std::vector<char>& fixed, int band);
+
+}  // namespace tailor::map
