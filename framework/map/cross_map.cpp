@@ -180,6 +180,8 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
     }
   }
   report.corners = corners;
+  report.sides_a = ha.side_lengths();
+  report.sides_b = hb.side_lengths();
   report.weights_a = use_a->weights;
   report.weights_b = use_b->weights;
   report.uv_a = flatten(*use_a, corners);
@@ -213,6 +215,22 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
   };
   compose(ha, report.uv_a, hb, report.uv_b, sa, sa.mesh.n_vertices(), image_a);
   compose(hb, report.uv_b, ha, report.uv_a, sb, b_original_vertices, image_b);
+}
+
+// Seams, refining the pants' interior (up to 4 times) while there are none:
+// coarse meshes have pants too thin for three disjoint paths.
+template <class Find>
+Seams with_refinement(PantsPatch& pants, Find&& find) {
+  constexpr int kMaxLevels = 4;
+  for (int level = 0;; ++level) {
+    try {
+      return find();
+    } catch (const AlgorithmError&) {
+      if (level == kMaxLevels) throw;
+      split_interior_edges(pants);
+      split_boundary_chords(pants);
+    }
+  }
 }
 
 // Local vertex of decomposition vertex `d` on the given slot's boundary.
@@ -348,7 +366,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   std::vector<Seams> seams_a(n_pants);
   tbb::parallel_for(0, n_pants, [&](int p) {
     split_boundary_chords(pants_a[p]);
-    seams_a[p] = free_seams(pants_a[p]);
+    seams_a[p] = with_refinement(pants_a[p], [&] { return free_seams(pants_a[p]); });
   });
   // Their ends carried to B by the curve maps, inserted as vertices of B.
   std::vector<EdgePoint> requests;
@@ -394,7 +412,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       for (int e = 0; e < 2; ++e)
         ends[s][e] =
             local_on_slot(pb, e == 0 ? s : (s + 1) % 3, inserted.vertex[6 * p + 2 * s + e]);
-    const Seams seams_b = seams_between(pb, ends);
+    const Seams seams_b = with_refinement(pb, [&] { return seams_between(pb, ends); });
     std::array<HexagonPatch, 2> ha = slice_pants(pants_a[p], seams_a[p]);
     std::array<HexagonPatch, 2> hb = slice_pants(pb, seams_b);
     for (int j = 0; j < 2; ++j) {
@@ -420,7 +438,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   });
   out.timings.push_back({"flatten_compose", since(t0)});
 
-  // Smoothing across the cycles, on the decomposition meshes, then onto the inputs.
+  // Onto the input meshes, then smoothing across the cycles there.
   t0 = Clock::now();
   const TriangleLocator on_a(a.input->positions(), a.input->triangles());
   const TriangleLocator on_b(b.input->positions(), b.input->triangles());
@@ -428,55 +446,51 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       face_normals(a.input->positions(), a.input->triangles());
   const std::vector<Eigen::Vector3d> normals_b =
       face_normals(b.input->positions(), b.input->triangles());
-  auto smooth = [&](const SurfaceData& s, std::vector<Eigen::Vector3d>& image,
+  InputMap map_a = to_input(a, b, image_a, on_b);
+  InputMap map_b = to_input(b, a, image_b, on_a);
+  auto metrics_of = [](const MapSurface& from, const MapSurface& to, const InputMap& m) {
+    return map_metrics(from.input->positions(), from.input->triangles(), m.position,
+                       faces_of_points(m.on_target), to.input->positions(), to.input->triangles());
+  };
+  out.a_to_b.before_smoothing = metrics_of(a, b, map_a);
+  out.b_to_a.before_smoothing = metrics_of(b, a, map_b);
+  auto smooth = [&](const MapSurface& from, const SurfaceData& s, InputMap& m,
                     const TriangleLocator& target, const std::vector<Eigen::Vector3d>& normals,
                     double target_edge) {
+    const mesh::TriangleMesh& input = *from.input;
     std::vector<Index> seeds;
-    for (int k = 0; k < s.curves.n_cycles; ++k)
-      for (Index v : s.curves.curves[k]) seeds.push_back(v);
-    std::vector<char> fixed(s.mesh.n_vertices(), 0);
-    for (Index v = 0; v < s.mesh.n_vertices(); ++v) fixed[v] = s.mesh.is_boundary_vertex(v);
-    const std::vector<char> movable = movable_band(s.mesh, seeds, fixed, options.smoothing.band);
-    std::vector<Index> faces(image.size(), mesh::kInvalid);
-    for (std::size_t v = 0; v < image.size(); ++v)
-      if (image[v].allFinite()) {
-        const LocatedPoint p = target.closest(image[v]);
-        image[v] = p.point;
-        faces[v] = p.at.face;
-      }
-    return smooth_map(s.mesh, movable, image, faces, target, normals, target_edge,
-                      options.smoothing);
+    for (Index v = 0; v < input.n_vertices(); ++v) {
+      const Index d = from.input_to_decomposition.empty() ? v : from.input_to_decomposition[v];
+      if (d != mesh::kInvalid && d < static_cast<Index>(s.curve_of.size()) && s.curve_of[d] >= 0 &&
+          s.curves.is_cycle(s.curve_of[d]))
+        seeds.push_back(v);
+    }
+    std::vector<char> fixed(input.n_vertices(), 0);
+    for (Index v = 0; v < input.n_vertices(); ++v) fixed[v] = input.is_boundary_vertex(v);
+    const std::vector<char> movable = movable_band(input, seeds, fixed, options.smoothing.band);
+    std::vector<Index> faces = faces_of_points(m.on_target);
+    SmoothingStats stats = smooth_map(input, movable, m.position, faces, target, normals,
+                                      target_edge, options.smoothing);
+    for (std::size_t v = 0; v < faces.size(); ++v)
+      if (m.position[v].allFinite()) m.on_target[v] = target.closest(m.position[v]).at;
+    return stats;
   };
-  const InputMap before_a = to_input(a, b, image_a, on_b);
-  const InputMap before_b = to_input(b, a, image_b, on_a);
-  out.a_to_b.before_smoothing =
-      map_metrics(a.input->positions(), a.input->triangles(), before_a.position,
-                  faces_of_points(before_a.on_target), b.input->positions(), b.input->triangles());
-  out.b_to_a.before_smoothing =
-      map_metrics(b.input->positions(), b.input->triangles(), before_b.position,
-                  faces_of_points(before_b.on_target), a.input->positions(), a.input->triangles());
   if (options.smoothing.iterations > 0) {
     progress("map: smoothing across the cycles");
-    out.a_to_b.smoothing = smooth(sa, image_a, on_b, normals_b, mean_edge(*b.input));
-    out.b_to_a.smoothing = smooth(sb, image_b, on_a, normals_a, mean_edge(*a.input));
+    out.a_to_b.smoothing = smooth(a, sa, map_a, on_b, normals_b, mean_edge(*b.input));
+    out.b_to_a.smoothing = smooth(b, sb, map_b, on_a, normals_a, mean_edge(*a.input));
   }
   out.timings.push_back({"smoothing", since(t0)});
 
   t0 = Clock::now();
-  InputMap final_a = to_input(a, b, image_a, on_b);
-  InputMap final_b = to_input(b, a, image_b, on_a);
-  out.a_to_b.position = std::move(final_a.position);
-  out.a_to_b.on_target = std::move(final_a.on_target);
-  out.a_to_b.onto_boundary = final_a.onto_boundary;
-  out.b_to_a.position = std::move(final_b.position);
-  out.b_to_a.on_target = std::move(final_b.on_target);
-  out.b_to_a.onto_boundary = final_b.onto_boundary;
-  out.a_to_b.metrics = map_metrics(a.input->positions(), a.input->triangles(), out.a_to_b.position,
-                                   faces_of_points(out.a_to_b.on_target), b.input->positions(),
-                                   b.input->triangles());
-  out.b_to_a.metrics = map_metrics(b.input->positions(), b.input->triangles(), out.b_to_a.position,
-                                   faces_of_points(out.b_to_a.on_target), a.input->positions(),
-                                   a.input->triangles());
+  out.a_to_b.metrics = metrics_of(a, b, map_a);
+  out.b_to_a.metrics = metrics_of(b, a, map_b);
+  out.a_to_b.position = std::move(map_a.position);
+  out.a_to_b.on_target = std::move(map_a.on_target);
+  out.a_to_b.onto_boundary = map_a.onto_boundary;
+  out.b_to_a.position = std::move(map_b.position);
+  out.b_to_a.on_target = std::move(map_b.on_target);
+  out.b_to_a.onto_boundary = map_b.onto_boundary;
   round_trip(out.a_to_b, out.b_to_a, *a.input, *b.input, on_a);
   round_trip(out.b_to_a, out.a_to_b, *b.input, *a.input, on_b);
   out.timings.push_back({"metrics", since(t0)});
@@ -519,6 +533,8 @@ nlohmann::json CrossMap::to_json() const {
     nlohmann::json corners = nlohmann::json::array();
     for (const auto& c : r.corners) corners.push_back({c.x(), c.y()});
     p["corners"] = corners;
+    p["sides_a"] = r.sides_a;
+    p["sides_b"] = r.sides_b;
     patches.push_back(p);
   }
   j["half_patches"] = patches;

@@ -56,6 +56,8 @@ struct HalfPatchReport {
   std::string note;                                 // e.g. why optimized fell back to arc-length
   CornerOptimization optimization;                  // when the optimized layout ran
   Corners corners{};
+  /// The six sides' lengths on each surface (boundary arcs and seams alternate).
+  std::array<double, 6> sides_a{}, sides_b{};
   /// Both flattenings on the common hexagon (for pictures and checks).
   std::vector<Eigen::Vector2d> uv_a, uv_b;
   std::vector<std::array<Index, 3>> triangles_a, triangles_b;

@@ -136,14 +136,16 @@ std::vector<PantsPatch> extract_pants(const pd::Decomposition& dec, const mesh::
   return out;
 }
 
-int split_boundary_chords(Patch& patch) {
+namespace {
+// Splits the interior edges for which keep(tail, head) holds.
+template <class Keep>
+int split_interior(Patch& patch, Keep&& keep) {
   mesh::TriangleMesh& m = patch.mesh;
   std::vector<std::pair<Index, Index>> chords;
   for (Index h = 0; h < m.n_halfedges(); ++h) {
     const Index o = m.opposite(h);
     if (o == mesh::kInvalid || o < h) continue;
-    if (m.is_boundary_vertex(m.tail(h)) && m.is_boundary_vertex(m.head(h)))
-      chords.emplace_back(m.tail(h), m.head(h));
+    if (keep(m.tail(h), m.head(h))) chords.emplace_back(m.tail(h), m.head(h));
   }
   for (const auto& [a, b] : chords) {
     const Index h = m.find_edge(a, b);  // still an edge: only other edges were split
@@ -151,6 +153,17 @@ int split_boundary_chords(Patch& patch) {
     patch.to_dec.push_back(mesh::kInvalid);
   }
   return static_cast<int>(chords.size());
+}
+}  // namespace
+
+int split_boundary_chords(Patch& patch) {
+  const mesh::TriangleMesh& m = patch.mesh;
+  return split_interior(
+      patch, [&](Index a, Index b) { return m.is_boundary_vertex(a) && m.is_boundary_vertex(b); });
+}
+
+int split_interior_edges(Patch& patch) {
+  return split_interior(patch, [](Index, Index) { return true; });
 }
 
 }  // namespace tailor::map

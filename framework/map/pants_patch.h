@@ -59,4 +59,9 @@ std::vector<PantsPatch> extract_pants(const pd::Decomposition& dec, const mesh::
 /// number of splits.
 int split_boundary_chords(Patch& patch);
 
+/// Splits every interior edge once (at its midpoint): the patch's interior
+/// gets about four times the triangles, its boundary is unchanged. Used when
+/// a pants is too coarse for three disjoint seams.
+int split_interior_edges(Patch& patch);
+
 }  // namespace tailor::map

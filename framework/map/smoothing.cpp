@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -14,7 +15,10 @@ nlohmann::json SmoothingStats::to_json() const {
           {"moves", moves},
           {"rejected_moves", rejected},
           {"last_max_move_in_edges", last_max_move},
-          {"candidates", candidates}};
+          {"candidates", candidates},
+          {"flipped_before_untangling", flipped_before_untangling},
+          {"untangle_sweeps", untangle_sweeps},
+          {"untangle_moves", untangle_moves}};
 }
 
 std::vector<char> movable_band(const mesh::TriangleMesh& m, const std::vector<Index>& seeds,
@@ -57,84 +61,154 @@ double edge_weight(const mesh::TriangleMesh& m, Index v, Index u) {
 
 }  // namespace
 
+namespace {
+
+// The chord criterion of map_metrics(): a triangle of images is flipped when
+// it faces against the target's normals at its corners' faces.
+bool chord_flipped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   const Eigen::Vector3d& normal_sum) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  if (!(n.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) return true;
+  return n.dot(normal_sum) <= 0;
+}
+
+struct Smoother {
+  const mesh::TriangleMesh& m;
+  std::vector<Eigen::Vector3d>& image;
+  std::vector<Index>& image_face;
+  const TriangleLocator& target;
+  const std::vector<Eigen::Vector3d>& normals;
+  std::vector<std::vector<Index>> faces_at;
+
+  bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
+
+  // Flipped triangles of v's one-ring with v's image at (x, face).
+  int fan_flips(Index v, const Eigen::Vector3d& x, Index face) const {
+    int flips = 0;
+    for (Index f : faces_at[v]) {
+      const auto& t = m.triangle(f);
+      int c = 0;
+      while (t[c] != v) ++c;
+      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
+      if (!mapped(p) || !mapped(q)) continue;
+      const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
+      if (chord_flipped(x, image[p], image[q], n)) ++flips;
+    }
+    return flips;
+  }
+
+  // The average of the neighbours' images in the tangent plane at v's image,
+  // with cotangent weights (uniform = false) or uniform ones, on the target.
+  std::optional<LocatedPoint> average(Index v, bool uniform) const {
+    const Eigen::Vector3d x = image[v];
+    const Eigen::Vector3d n = normals[image_face[v]];
+    if (n.squaredNorm() == 0) return std::nullopt;
+    const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    Eigen::Vector2d sum_uv = Eigen::Vector2d::Zero();
+    double sum = 0;
+    bool complete = true;
+    m.for_each_neighbor(v, [&](Index u) {
+      if (!mapped(u)) {
+        complete = false;
+        return;
+      }
+      const double w = uniform ? 1.0 : edge_weight(m, v, u);
+      const Eigen::Vector3d d = image[u] - x;
+      sum_uv += w * Eigen::Vector2d(d.dot(t1), d.dot(t2));
+      sum += w;
+    });
+    if (!complete || !(sum > 0)) return std::nullopt;
+    const Eigen::Vector2d uv = sum_uv / sum;
+    return target.closest(Eigen::Vector3d(x + uv.x() * t1 + uv.y() * t2));
+  }
+
+  // Moves v if that leaves its one-ring with fewer flips, or none. Returns
+  // the distance moved (0 if not moved); *rejected is set when a candidate
+  // was refused.
+  double try_move(Index v, bool untangle, bool* rejected) {
+    const int before = fan_flips(v, image[v], image_face[v]);
+    for (const bool uniform : {false, true}) {
+      if (uniform && !untangle) break;
+      const std::optional<LocatedPoint> p = average(v, uniform);
+      if (!p) return 0;
+      const int after = fan_flips(v, p->point, p->at.face);
+      if (after == 0 ? !(untangle && before == 0) : after < before) {
+        const double moved = (p->point - image[v]).norm();
+        image[v] = p->point;
+        image_face[v] = p->at.face;
+        return moved;
+      }
+      *rejected = true;
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
 SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target,
                           const std::vector<Eigen::Vector3d>& target_normals,
                           double target_mean_edge, const SmoothingOptions& options) {
   SmoothingStats stats;
+  Smoother s{m, image, image_face, target, target_normals, {}};
+  s.faces_at.resize(m.n_vertices());
+  for (Index f = 0; f < m.n_faces(); ++f)
+    for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);
   std::vector<Index> candidates;
   for (Index v = 0; v < m.n_vertices(); ++v)
-    if (movable[v] && image[v].allFinite()) candidates.push_back(v);
+    if (movable[v] && s.mapped(v)) candidates.push_back(v);
   stats.candidates = static_cast<int>(candidates.size());
-  // One-ring faces of every vertex (faces are counter-clockwise).
-  std::vector<std::vector<Index>> faces_at(m.n_vertices());
-  for (Index v : candidates) {
-    const Index start = m.vertex_halfedge(v);
-    if (start == mesh::kInvalid) continue;
-    Index h = start;
-    do {
-      faces_at[v].push_back(mesh::TriangleMesh::face(h));
-      h = m.rotate_ccw(h);
-    } while (h != mesh::kInvalid && h != start);
-  }
-  std::vector<Index> neighbours;
-  std::vector<double> weights;
+  std::vector<char> fixed(m.n_vertices(), 0);
+  for (Index v = 0; v < m.n_vertices(); ++v) fixed[v] = m.is_boundary_vertex(v) || !s.mapped(v);
+
+  // Relaxation across the cycles.
   for (int sweep = 0; sweep < options.iterations; ++sweep) {
     double max_move = 0;
     for (Index v : candidates) {
-      const Eigen::Vector3d x = image[v];
-      const Eigen::Vector3d n = target_normals[image_face[v]];
-      if (n.squaredNorm() == 0) continue;
-      // Tangent frame at the image.
-      const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-      auto chart = [&](Index u) {
-        const Eigen::Vector3d d = image[u] - x;
-        return Eigen::Vector2d(d.dot(t1), d.dot(t2));
-      };
-      neighbours.clear();
-      weights.clear();
-      bool complete = true;
-      m.for_each_neighbor(v, [&](Index u) {
-        if (!image[u].allFinite()) complete = false;
-        neighbours.push_back(u);
-        weights.push_back(edge_weight(m, v, u));
-      });
-      if (!complete || neighbours.empty()) continue;
-      double sum = 0;
-      for (double w : weights) sum += w;
-      if (!(sum > 0)) std::fill(weights.begin(), weights.end(), 1.0), sum = weights.size();
-      Eigen::Vector2d target_uv = Eigen::Vector2d::Zero();
-      for (std::size_t i = 0; i < neighbours.size(); ++i)
-        target_uv += weights[i] * chart(neighbours[i]);
-      target_uv /= sum;
-      // Flip check in the chart.
-      bool ok = true;
-      for (Index f : faces_at[v]) {
-        const auto& t = m.triangle(f);
-        int c = 0;
-        while (t[c] != v) ++c;
-        const Eigen::Vector2d p = chart(t[(c + 1) % 3]) - target_uv;
-        const Eigen::Vector2d q = chart(t[(c + 2) % 3]) - target_uv;
-        if (!(p.x() * q.y() - p.y() * q.x() > 0)) {
-          ok = false;
-          break;
-        }
-      }
-      if (!ok) {
-        ++stats.rejected;
-        continue;
-      }
-      const LocatedPoint moved =
-          target.closest(Eigen::Vector3d(x + target_uv.x() * t1 + target_uv.y() * t2));
-      max_move = std::max(max_move, (moved.point - x).norm());
-      image[v] = moved.point;
-      image_face[v] = moved.at.face;
-      ++stats.moves;
+      bool rejected = false;
+      const double d = s.try_move(v, false, &rejected);
+      if (d > 0) ++stats.moves, max_move = std::max(max_move, d);
+      if (rejected) ++stats.rejected;
     }
     stats.sweeps = sweep + 1;
     stats.last_max_move = target_mean_edge > 0 ? max_move / target_mean_edge : 0;
     if (stats.last_max_move < options.tolerance) break;
+  }
+  if (options.iterations == 0) return stats;
+  // Untangling: wherever an image triangle is flipped (the chord criterion
+  // of the metrics), move its corners and their neighbours while that
+  // removes flips.
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    std::vector<char> in_set(m.n_vertices(), 0);
+    std::vector<Index> set;
+    int flipped = 0;
+    for (Index f = 0; f < m.n_faces(); ++f) {
+      const auto& t = m.triangle(f);
+      if (!s.mapped(t[0]) || !s.mapped(t[1]) || !s.mapped(t[2])) continue;
+      const Eigen::Vector3d n = target_normals[image_face[t[0]]] +
+                                target_normals[image_face[t[1]]] + target_normals[image_face[t[2]]];
+      if (!chord_flipped(image[t[0]], image[t[1]], image[t[2]], n)) continue;
+      ++flipped;
+      for (Index v : t) {
+        auto add = [&](Index u) {
+          if (!fixed[u] && !in_set[u]) in_set[u] = 1, set.push_back(u);
+        };
+        add(v);
+        m.for_each_neighbor(v, add);
+      }
+    }
+    stats.flipped_before_untangling = sweep == 0 ? flipped : stats.flipped_before_untangling;
+    if (flipped == 0) break;
+    long moved = 0;
+    for (Index v : set) {
+      bool rejected = false;
+      if (s.try_move(v, true, &rejected) > 0) ++moved;
+    }
+    stats.untangle_moves += moved;
+    stats.untangle_sweeps = sweep + 1;
+    if (moved == 0) break;
   }
   return stats;
 }

@@ -2,8 +2,11 @@
 // cycles, where the per-pants maps meet, are moved to the harmonic average of
 // their neighbours' images, measured in a local flattening of the target
 // around the image (its tangent plane), and projected back onto the target.
-// A move is kept only if no triangle of the vertex's one-ring flips in that
-// chart, so vertices may migrate across cycles without folding the map.
+// A move is kept only if no triangle of the vertex's one-ring is flipped
+// afterwards (its image chord facing against the target's normals), so
+// vertices may migrate across cycles without folding the map. Then an
+// untangling pass moves the corners of any flipped triangle (and their
+// neighbours) by the same averages, keeping a move when it removes flips.
 #pragma once
 
 #include <vector>
@@ -27,6 +30,9 @@ struct SmoothingStats {
   long rejected = 0;         // moves that would have flipped a triangle
   double last_max_move = 0;  // in mean target edge lengths
   int candidates = 0;
+  int flipped_before_untangling = 0;  // image triangles flipped after the relaxation
+  int untangle_sweeps = 0;
+  long untangle_moves = 0;
   nlohmann::json to_json() const;
 };
 
