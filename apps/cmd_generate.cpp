@@ -17,11 +17,13 @@ namespace {
 struct GenerateOptions {
   int genus = 3;
   std::int64_t vertices = 10000;
+  double bend = 0, taper = 0;
   std::string out;
 };
 
 int run_generate(const GenerateOptions& o) {
-  generate::GenusSurfaceOptions g{.genus = o.genus, .target_vertices = o.vertices};
+  generate::GenusSurfaceOptions g{
+      .genus = o.genus, .target_vertices = o.vertices, .bend_degrees = o.bend, .taper = o.taper};
   std::string why;
   if (!g.is_valid(&why)) throw InvalidInput(why);
   const auto t0 = std::chrono::steady_clock::now();
@@ -40,6 +42,13 @@ Runner add_generate_command(CLI::App& app) {
   CLI::App* sub =
       app.add_subcommand("generate", "Write a closed genus-G test surface (OFF, OBJ or PLY)");
   sub->add_option("--genus", o->genus, "Genus (number of handles), 1..64")->capture_default_str();
+  sub->add_option("--bend", o->bend,
+                  "Bend the chain of tori by this total angle, degrees (0..180): a second shape "
+                  "for cross-surface maps")
+      ->capture_default_str();
+  sub->add_option("--taper", o->taper,
+                  "Scale the cross-section from 1 - taper to 1 + taper along the chain (0..0.5)")
+      ->capture_default_str();
   sub->add_option("--vertices", o->vertices, "Approximate vertex count, 1000..2000000")
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output mesh file (.off, .obj or .ply)")->required();

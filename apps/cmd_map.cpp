@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
+  std::string anchor = "seams";
   int smooth_iterations = 20;
   int smooth_band = 2;
   int optimizer_iterations = 100;
@@ -52,6 +53,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
     throw InvalidInput(fmt::format("map takes two meshes, A and B ({} given)", c.inputs.size()));
   map::CrossMapOptions options;
   options.layout = map::parse_hexagon_layout(m.hexagon);
+  options.anchor = map::parse_curve_anchor(m.anchor);
   options.smoothing.iterations = m.smooth_iterations;
   options.smoothing.band = m.smooth_band;
   options.optimizer.max_iterations = m.optimizer_iterations;
@@ -95,6 +97,10 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--hexagon", o->hexagon,
                   "Hexagon corner layout: regular | arc-length | optimized (Ceres, joint for both "
                   "surfaces)")
+      ->capture_default_str();
+  sub->add_option("--curve-anchor", o->anchor,
+                  "Where corresponding cycles start: seams (where both surfaces' own seams meet "
+                  "them) | alignment (best match after aligning B to A)")
       ->capture_default_str();
   sub->add_option("--smooth-iterations", o->smooth_iterations,
                   "Sweeps of the smoothing across the cycles (0 = none)")

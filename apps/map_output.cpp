@@ -72,6 +72,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                            {"vertices", b.n_vertices()},
                            {"faces", b.n_faces()}}}};
   metrics["options"] = {{"hexagon", map::to_string(options.layout)},
+                        {"curve_anchor", map::to_string(options.anchor)},
                         {"smooth_iterations", options.smoothing.iterations},
                         {"smooth_band", options.smoothing.band},
                         {"hexagon_iterations", options.optimizer.max_iterations}};

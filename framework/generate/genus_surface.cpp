@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -408,17 +409,48 @@ bool GenusSurfaceOptions::is_valid(std::string* why) const {
   } else if (target_vertices < kMinTarget || target_vertices > kMaxTarget) {
     reason = fmt::format("target_vertices must be between {} and {}, got {}", kMinTarget,
                          kMaxTarget, target_vertices);
+  } else if (!(bend_degrees >= 0 && bend_degrees <= 180)) {
+    reason = fmt::format("bend must be between 0 and 180 degrees, got {}", bend_degrees);
+  } else if (!(taper >= 0 && taper <= 0.5)) {
+    reason = fmt::format("taper must be between 0 and 0.5, got {}", taper);
   }
   if (reason.empty()) return true;
   if (why) *why = std::move(reason);
   return false;
 }
 
+namespace {
+// Tapers the cross-section along x, then bends the x axis onto a circular arc
+// (the x-y plane), both smooth and injective for the allowed ranges.
+void deform(GeneratedSurface& s, double bend_degrees, double taper) {
+  if (bend_degrees == 0 && taper == 0) return;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& p : s.positions) lo = std::min(lo, p.x()), hi = std::max(hi, p.x());
+  const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+  const double angle = bend_degrees * kPi / 180;
+  for (auto& p : s.positions) {
+    const double x = p.x() - mid;
+    const double scale = 1 + taper * (half > 0 ? x / half : 0);
+    double y = p.y() * scale, z = p.z() * scale;
+    if (angle > 0) {
+      const double radius = 2 * half / angle;  // the chain's length becomes the arc's
+      const double theta = x / radius;
+      p = Eigen::Vector3d(mid + (radius - y) * std::sin(theta),
+                          radius - (radius - y) * std::cos(theta), z);
+    } else {
+      p = Eigen::Vector3d(p.x(), y, z);
+    }
+  }
+}
+}  // namespace
+
 GeneratedSurface generate_genus_surface(const GenusSurfaceOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("invalid genus surface options: " + why);
   const Layout layout = choose_layout(options.genus, options.target_vertices);
-  return Builder(layout, options.genus).build();
+  GeneratedSurface s = Builder(layout, options.genus).build();
+  deform(s, options.bend_degrees, options.taper);
+  return s;
 }
 
 }  // namespace tailor::generate

@@ -23,6 +23,13 @@ struct GenusSurfaceOptions {
   /// grid plus its tube), so tiny targets with a large genus give more
   /// vertices: ~4K for genus 24 and ~10.6K for genus 64.
   std::int64_t target_vertices = 10000;
+  /// A second shape of the same family, for cross-surface maps between
+  /// surfaces that are alike but not congruent: the chain is bent in the
+  /// x-y plane by this total angle (degrees, 0..180) ...
+  double bend_degrees = 0;
+  /// ... and its cross-section scaled linearly along it, from 1 - taper at
+  /// one end to 1 + taper at the other (0 <= taper <= 0.5).
+  double taper = 0;
 
   /// True when the options can be used; otherwise false, and *why (when not
   /// null) explains the bad value.
@@ -52,6 +59,9 @@ struct GeneratedSurface {
 /// image hole loops are joined by a tube of quad rings whose cross-section
 /// is a circle at mid-tube. Near holes and in tubes each quad takes the
 /// diagonal with the larger minimum angle.
+///
+/// Bend and taper are a smooth deformation of space applied last (the chain
+/// is straight and untapered by default): the mesh keeps its connectivity.
 ///
 /// \throw tailor::InvalidInput when the options are invalid (message from
 /// is_valid).

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <optional>
 
 #include <fmt/format.h>
@@ -40,6 +41,16 @@ bool CrossMapOptions::is_valid(std::string* why) const {
     return fail(fmt::format("--smooth-band must be in 0..1000, not {}", smoothing.band));
   if (!(smoothing.tolerance >= 0)) return fail("smoothing tolerance must be >= 0");
   return true;
+}
+
+CurveAnchor parse_curve_anchor(const std::string& name) {
+  if (name == "seams") return CurveAnchor::Seams;
+  if (name == "alignment") return CurveAnchor::Alignment;
+  throw InvalidInput(fmt::format("unknown curve anchor '{}' (choose seams or alignment)", name));
+}
+
+std::string to_string(CurveAnchor anchor) {
+  return anchor == CurveAnchor::Seams ? "seams" : "alignment";
 }
 
 std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& m,
@@ -217,16 +228,26 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
   compose(hb, report.uv_b, ha, report.uv_a, sb, b_original_vertices, image_b);
 }
 
-// Seams, refining the pants' interior (up to 4 times) while there are none:
-// coarse meshes have pants too thin for three disjoint paths.
+// Refines a pants until it has at least half the faces of its partner on the
+// other surface. Each surface's flattening is the other's target for point
+// location; a much coarser target's harmonic map is far more sheared than the
+// source's, and the composed map's image triangles fold there.
+void match_resolution(PantsPatch& pants, Index partner_faces) {
+  for (int level = 0; level < 3 && 2 * pants.mesh.n_faces() < partner_faces; ++level)
+    split_interior_edges(pants);
+}
+
+// Seams, refining the pants' interior while there are none: coarse meshes
+// have pants too thin for three disjoint paths. At most 3 levels, and never
+// past 200'000 faces.
 template <class Find>
 Seams with_refinement(PantsPatch& pants, Find&& find) {
-  constexpr int kMaxLevels = 4;
+  constexpr int kMaxLevels = 3;
   for (int level = 0;; ++level) {
     try {
       return find();
     } catch (const AlgorithmError&) {
-      if (level == kMaxLevels) throw;
+      if (level == kMaxLevels || pants.mesh.n_faces() > 50'000) throw;
       split_interior_edges(pants);
       split_boundary_chords(pants);
     }
@@ -360,14 +381,57 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     out.curve_offsets[k] = best_curve_offset(
         sa.params[k], sb.params[k], [&](const Eigen::Vector3d& x) { return b_to_a.apply(x); });
 
-  // A's pants and free seams.
+  // A's pants and free seams; B's free seams too, to anchor the curve maps.
   std::vector<PantsPatch> pants_a = extract_pants(dec_a, sa.mesh, sa.curves);
+  std::vector<PantsPatch> free_b = extract_pants(dec_b, sb.mesh, sb.curves);
   const int n_pants = static_cast<int>(pants_a.size());
   std::vector<Seams> seams_a(n_pants);
-  tbb::parallel_for(0, n_pants, [&](int p) {
-    split_boundary_chords(pants_a[p]);
-    seams_a[p] = with_refinement(pants_a[p], [&] { return free_seams(pants_a[p]); });
+  std::vector<std::optional<Seams>> seams_free_b(n_pants);
+  std::vector<Index> faces_b_of(n_pants, 0);
+  for (int f : dec_b.face_patch) ++faces_b_of[f];
+  tbb::parallel_for(0, 2 * n_pants, [&](int task) {
+    const int p = task / 2;
+    if (task % 2 == 0) {
+      match_resolution(pants_a[p], faces_b_of[p]);
+      split_boundary_chords(pants_a[p]);
+      seams_a[p] = with_refinement(pants_a[p], [&] { return free_seams(pants_a[p]); });
+    } else {
+      split_boundary_chords(free_b[p]);
+      try {
+        seams_free_b[p] = free_seams(free_b[p]);
+      } catch (const AlgorithmError&) {
+        // B's pants too thin at its resolution: the alignment anchors its curves.
+      }
+    }
   });
+  // Curve starts: where both surfaces' own seams meet each curve, the offset
+  // that best matches the seam ends (the same labels on A and B), so the
+  // carried-over ends sit where B's geometry puts its seams and B's seams
+  // do not wind; elsewhere the alignment's offset.
+  if (options.anchor == CurveAnchor::Seams) {
+    std::vector<Eigen::Vector2d> resultant(n_curves, Eigen::Vector2d::Zero());
+    std::vector<int> count(n_curves, 0);
+    for (int p = 0; p < n_pants; ++p) {
+      if (!seams_free_b[p]) continue;
+      for (int s = 0; s < 3; ++s)
+        for (int e = 0; e < 2; ++e) {
+          const int slot = e == 0 ? s : (s + 1) % 3;
+          const int k = pants_a[p].curve[slot];
+          const Index va = pants_a[p].to_dec[e == 0 ? seams_a[p][s].front() : seams_a[p][s].back()];
+          const Seams& sb_seams = *seams_free_b[p];
+          const Index vb = free_b[p].to_dec[e == 0 ? sb_seams[s].front() : sb_seams[s].back()];
+          const double d =
+              sb.params[k].param(sb.index_on[vb]) - sa.params[k].param(sa.index_on[va]);
+          resultant[k] += Eigen::Vector2d(std::cos(2 * std::numbers::pi * d),
+                                          std::sin(2 * std::numbers::pi * d));
+          ++count[k];
+        }
+    }
+    for (int k = 0; k < n_curves; ++k)
+      if (count[k] > 0 && resultant[k].norm() > 0.5 * count[k])  // the ends agree
+        out.curve_offsets[k] =
+            wrap01(std::atan2(resultant[k].y(), resultant[k].x()) / (2 * std::numbers::pi));
+  }
   // Their ends carried to B by the curve maps, inserted as vertices of B.
   std::vector<EdgePoint> requests;
   for (int p = 0; p < n_pants; ++p)
@@ -406,6 +470,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   int done = 0;
   tbb::parallel_for(0, n_pants, [&](int p) {
     PantsPatch& pb = pants_b[p];
+    match_resolution(pb, pants_a[p].mesh.n_faces());
     split_boundary_chords(pb);
     std::array<std::array<Index, 2>, 3> ends;
     for (int s = 0; s < 3; ++s)

@@ -36,8 +36,21 @@ struct MapSurface {
   std::vector<Index> hole_centre;
 };
 
+/// Where corresponding curves start (the anchor of their arc-length maps).
+enum class CurveAnchor {
+  /// Where both surfaces' own seams meet the curve (each pants' shortest
+  /// seams, computed alike on A and B), falling back to the alignment where
+  /// they disagree or B has none: B's seams then do not wind.
+  Seams,
+  /// The rotation that best matches the curves after the alignment of B to A.
+  Alignment,
+};
+CurveAnchor parse_curve_anchor(const std::string& name);  // "seams" | "alignment"
+std::string to_string(CurveAnchor anchor);
+
 struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
+  CurveAnchor anchor = CurveAnchor::Seams;
   CornerOptimizerOptions optimizer;
   SmoothingOptions smoothing;
   std::function<void(const std::string&)> progress;  // may be empty

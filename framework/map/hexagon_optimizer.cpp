@@ -50,6 +50,21 @@ std::vector<TriangleTerm> triangle_terms(const HexagonPatch& hex, const HexagonB
   return terms;
 }
 
+// Every k-th term (weights scaled to keep the sum), so that one evaluation
+// costs at most `limit` triangles per surface. Eight free coordinates are
+// well determined by a few thousand triangles; the caller checks the full
+// flattening for folds afterwards.
+std::vector<TriangleTerm> sampled(std::vector<TriangleTerm> terms, int limit) {
+  if (limit <= 0 || static_cast<int>(terms.size()) <= limit) return terms;
+  const std::size_t k = (terms.size() + limit - 1) / limit;
+  std::vector<TriangleTerm> out;
+  for (std::size_t i = 0; i < terms.size(); i += k) {
+    out.push_back(terms[i]);
+    out.back().weight *= std::sqrt(static_cast<double>(k));
+  }
+  return out;
+}
+
 class MipsCost final : public ceres::CostFunction {
  public:
   explicit MipsCost(std::vector<TriangleTerm> terms) : terms_(std::move(terms)) {
@@ -98,8 +113,9 @@ CornerOptimization optimize_corners(const HexagonPatch& a, const HexagonBasis& b
                                     const HexagonPatch& b, const HexagonBasis& basis_b,
                                     const Corners& start, const CornerOptimizerOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<TriangleTerm> terms = triangle_terms(a, basis_a);
-  for (const TriangleTerm& t : triangle_terms(b, basis_b)) terms.push_back(t);
+  std::vector<TriangleTerm> terms = sampled(triangle_terms(a, basis_a), options.max_triangles);
+  for (const TriangleTerm& t : sampled(triangle_terms(b, basis_b), options.max_triangles))
+    terms.push_back(t);
   double corners[12];
   for (int k = 0; k < 6; ++k) corners[2 * k] = start[k].x(), corners[2 * k + 1] = start[k].y();
 

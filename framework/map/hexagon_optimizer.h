@@ -23,6 +23,8 @@ namespace tailor::map {
 struct CornerOptimizerOptions {
   int max_iterations = 100;
   double function_tolerance = 1e-7;
+  /// Triangles per surface in the objective (every k-th beyond this; 0 = all).
+  int max_triangles = 4000;
 };
 
 struct CornerOptimization {

@@ -10,11 +10,18 @@
 
 namespace tailor::map {
 
+namespace {
+constexpr double kNearBoundaryCost = 4.0;
+}  // namespace
+
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
                                           const std::vector<char>& blocked) {
   const Index n = m.n_vertices();
+  std::vector<char> near_boundary(n, 0);
+  for (Index v = 0; v < n; ++v)
+    if (m.is_boundary_vertex(v)) m.for_each_neighbor(v, [&](Index u) { near_boundary[u] = 1; });
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<Index> from(n, mesh::kInvalid);
   using Item = std::pair<double, Index>;
@@ -37,7 +44,10 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
     m.for_each_neighbor(v, [&](Index u) {
       if (blocked[u]) return;
       if (m.is_boundary_vertex(u) && !is_target[u]) return;
-      const double nd = d + m.edge_length(v, u);
+      // Inner vertices next to a boundary cost more, so a seam does not run
+      // along a boundary (where it would wall off the later seams' ends).
+      const double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? kNearBoundaryCost : 1.0;
+      const double nd = d + factor * m.edge_length(v, u);
       if (nd < dist[u]) {
         dist[u] = nd;
         from[u] = v;
@@ -126,7 +136,19 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
   Seams seams;
   for (int s = 0; s < 3; ++s) {
     blocked[ends[s][0]] = blocked[ends[s][1]] = 0;
-    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked);
+    // The later seams' ends keep their inner neighbours, unless this seam's
+    // own ends need them.
+    std::vector<char> here = blocked;
+    std::vector<char> own(n, 0);
+    for (Index e : ends[s]) m.for_each_neighbor(e, [&](Index u) { own[u] = 1; });
+    for (int later = s + 1; later < 3; ++later)
+      for (Index e : ends[later])
+        m.for_each_neighbor(e, [&](Index u) {
+          if (!own[u] && !m.is_boundary_vertex(u)) here[u] = 1;
+        });
+    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here);
+    if (seams[s].empty())
+      seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked);
     if (seams[s].empty()) no_seam(pants, s);
     block(blocked, seams[s]);
   }
