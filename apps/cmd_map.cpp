@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
-  std::string anchor = "seams";
+  std::string anchor = "alignment";
   int smooth_iterations = 20;
   int smooth_band = 2;
   int optimizer_iterations = 100;
@@ -99,8 +99,8 @@ Runner add_map_command(CLI::App& app) {
                   "surfaces)")
       ->capture_default_str();
   sub->add_option("--curve-anchor", o->anchor,
-                  "Where corresponding cycles start: seams (where both surfaces' own seams meet "
-                  "them) | alignment (best match after aligning B to A)")
+                  "Where corresponding cycles start: alignment (best match after aligning B to "
+                  "A) | seams (where both surfaces' own seams meet them)")
       ->capture_default_str();
   sub->add_option("--smooth-iterations", o->smooth_iterations,
                   "Sweeps of the smoothing across the cycles (0 = none)")

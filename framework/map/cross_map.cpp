@@ -262,14 +262,52 @@ Index local_on_slot(const PantsPatch& p, int slot, Index d) {
 }
 
 // Images of the curve vertices by the curve maps.
-void map_curves(const SurfaceData& from, const SurfaceData& to, const std::vector<double>& offset,
-                double sign, Index limit, std::vector<Eigen::Vector3d>& image) {
+void map_curves(const SurfaceData& from, const SurfaceData& to,
+                const std::vector<CurveCorrespondence>& maps, bool a_to_b, Index limit,
+                std::vector<Eigen::Vector3d>& image) {
   for (int k = 0; k < static_cast<int>(from.curves.curves.size()); ++k)
     for (std::size_t i = 0; i < from.curves.curves[k].size(); ++i) {
       const Index v = from.curves.curves[k][i];
       if (v >= limit) continue;
-      image[v] = to.params[k].point(from.params[k].param(static_cast<int>(i)) + sign * offset[k]);
+      const double t = from.params[k].param(static_cast<int>(i));
+      image[v] = to.params[k].point(a_to_b ? maps[k].a_to_b(t) : maps[k].b_to_a(t));
     }
+}
+
+// The slot a corner label lies on: seam s starts on slot s, ends on s + 1.
+int slot_of_label(int label) { return label % 2 == 0 ? label / 2 : (label / 2 + 1) % 3; }
+
+// B's boundary-arc vertices placed along their hexagon sides by the curve
+// maps (A's vertices by arc length, which is the same rule on A's side).
+void follow_curve_maps(HexagonPatch& hb, const HexagonPatch& ha, const PantsPatch& pants_b,
+                       const SurfaceData& sa, const SurfaceData& sb2,
+                       const std::vector<CurveCorrespondence>& maps) {
+  hb.side_fraction.assign(hb.mesh.n_vertices(), std::numeric_limits<double>::quiet_NaN());
+  auto param_a_of_label = [&](int label, int k) {
+    for (int i = 0; i < 6; ++i)
+      if (ha.labels[i] == label) {
+        const Index d = ha.to_dec[ha.corners[i]];
+        return sa.params[k].param(sa.index_on[d]);
+      }
+    throw AlgorithmError("hexagon corner label not found");
+  };
+  for (int side = 0; side < 6; ++side) {
+    const int l0 = hb.labels[side], l1 = hb.labels[(side + 1) % 6];
+    const int slot = slot_of_label(l0);
+    if (slot != slot_of_label(l1)) continue;  // a seam
+    const int k = pants_b.curve[slot];
+    const bool reversed = pants_b.reversed[slot];
+    const double t0 = param_a_of_label(l0, k), t1 = param_a_of_label(l1, k);
+    const double span = reversed ? wrap01(t0 - t1) : wrap01(t1 - t0);
+    const auto& vertices = hb.sides[side];
+    for (std::size_t i = 1; i + 1 < vertices.size(); ++i) {
+      const Index d = hb.to_dec[vertices[i]];
+      if (d == mesh::kInvalid || sb2.index_on[d] < 0) continue;
+      const double t = maps[k].b_to_a(sb2.params[k].param(sb2.index_on[d]));
+      const double along = reversed ? wrap01(t0 - t) : wrap01(t - t0);
+      if (span > 0) hb.side_fraction[vertices[i]] = std::clamp(along / span, 0.0, 1.0);
+    }
+  }
 }
 
 struct InputMap {
@@ -376,10 +414,11 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   auto t0 = Clock::now();
   const SurfaceData sa(dec_a), sb(dec_b);
   const int n_curves = static_cast<int>(sa.curves.curves.size());
-  out.curve_offsets.resize(n_curves);
+  std::vector<CurveCorrespondence> maps(n_curves);
+  out.curve_anchor_source.assign(n_curves, "alignment");
   for (int k = 0; k < n_curves; ++k)
-    out.curve_offsets[k] = best_curve_offset(
-        sa.params[k], sb.params[k], [&](const Eigen::Vector3d& x) { return b_to_a.apply(x); });
+    maps[k] = CurveCorrespondence::rotation(best_curve_offset(
+        sa.params[k], sb.params[k], [&](const Eigen::Vector3d& x) { return b_to_a.apply(x); }));
 
   // A's pants and free seams; B's free seams too, to anchor the curve maps.
   std::vector<PantsPatch> pants_a = extract_pants(dec_a, sa.mesh, sa.curves);
@@ -404,34 +443,47 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       }
     }
   });
-  // Curve starts: where both surfaces' own seams meet each curve, the offset
-  // that best matches the seam ends (the same labels on A and B), so the
-  // carried-over ends sit where B's geometry puts its seams and B's seams
-  // do not wind; elsewhere the alignment's offset.
+  // Curve anchors: where both surfaces' own seams meet a curve (the same
+  // seam ends, by label, on A and B), if they come in the same order on both:
+  // then B's seams are its own shortest seams and do not wind. Otherwise the
+  // ends of one adjacent pants, else the alignment's rotation.
   if (options.anchor == CurveAnchor::Seams) {
-    std::vector<Eigen::Vector2d> resultant(n_curves, Eigen::Vector2d::Zero());
-    std::vector<int> count(n_curves, 0);
+    std::vector<std::vector<std::pair<int, std::vector<std::pair<double, double>>>>> groups(
+        n_curves);  // per curve: per pants, its anchors on the curve
     for (int p = 0; p < n_pants; ++p) {
       if (!seams_free_b[p]) continue;
+      const Seams& sbs = *seams_free_b[p];
+      std::vector<std::vector<std::pair<double, double>>> here(n_curves);
       for (int s = 0; s < 3; ++s)
         for (int e = 0; e < 2; ++e) {
           const int slot = e == 0 ? s : (s + 1) % 3;
           const int k = pants_a[p].curve[slot];
           const Index va = pants_a[p].to_dec[e == 0 ? seams_a[p][s].front() : seams_a[p][s].back()];
-          const Seams& sb_seams = *seams_free_b[p];
-          const Index vb = free_b[p].to_dec[e == 0 ? sb_seams[s].front() : sb_seams[s].back()];
-          const double d =
-              sb.params[k].param(sb.index_on[vb]) - sa.params[k].param(sa.index_on[va]);
-          resultant[k] += Eigen::Vector2d(std::cos(2 * std::numbers::pi * d),
-                                          std::sin(2 * std::numbers::pi * d));
-          ++count[k];
+          const Index vb = free_b[p].to_dec[e == 0 ? sbs[s].front() : sbs[s].back()];
+          here[k].push_back(
+              {sa.params[k].param(sa.index_on[va]), sb.params[k].param(sb.index_on[vb])});
+        }
+      for (int k = 0; k < n_curves; ++k)
+        if (!here[k].empty()) groups[k].push_back({p, here[k]});
+    }
+    for (int k = 0; k < n_curves; ++k) {
+      std::vector<std::pair<double, double>> all;
+      for (const auto& [p, anchors] : groups[k])
+        all.insert(all.end(), anchors.begin(), anchors.end());
+      if (!all.empty() && CurveCorrespondence::in_same_order(all)) {
+        maps[k] = CurveCorrespondence(all);
+        out.curve_anchor_source[k] = "seams";
+        continue;
+      }
+      for (const auto& [p, anchors] : groups[k])
+        if (CurveCorrespondence::in_same_order(anchors)) {
+          maps[k] = CurveCorrespondence(anchors);
+          out.curve_anchor_source[k] = fmt::format("seams of pants {}", p);
+          break;
         }
     }
-    for (int k = 0; k < n_curves; ++k)
-      if (count[k] > 0 && resultant[k].norm() > 0.5 * count[k])  // the ends agree
-        out.curve_offsets[k] =
-            wrap01(std::atan2(resultant[k].y(), resultant[k].x()) / (2 * std::numbers::pi));
   }
+  for (const auto& m : maps) out.curve_anchors.push_back(m.anchors());
   // Their ends carried to B by the curve maps, inserted as vertices of B.
   std::vector<EdgePoint> requests;
   for (int p = 0; p < n_pants; ++p)
@@ -440,7 +492,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         const int slot = e == 0 ? s : (s + 1) % 3;
         const int k = pants_a[p].curve[slot];
         const Index d = pants_a[p].to_dec[e == 0 ? seams_a[p][s].front() : seams_a[p][s].back()];
-        const double t = sa.params[k].param(sa.index_on[d]) + out.curve_offsets[k];
+        const double t = maps[k].a_to_b(sa.params[k].param(sa.index_on[d]));
         const auto [i, lambda] = sb.params[k].locate(t);
         const auto& curve = sb.curves.curves[k];
         requests.push_back({curve[i], curve[(i + 1) % curve.size()], lambda});
@@ -463,8 +515,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   t0 = Clock::now();
   std::vector<Eigen::Vector3d> image_a(dec_a.positions.size(), kNaN);
   std::vector<Eigen::Vector3d> image_b(dec_b.positions.size(), kNaN);
-  map_curves(sa, sb, out.curve_offsets, +1, sa.mesh.n_vertices(), image_a);
-  map_curves(sb, sa, out.curve_offsets, -1, sb.mesh.n_vertices(), image_b);
+  map_curves(sa, sb, maps, true, sa.mesh.n_vertices(), image_a);
+  map_curves(sb, sa, maps, false, sb.mesh.n_vertices(), image_b);
   out.half_patches.resize(2 * n_pants);
   std::mutex progress_mutex;
   int done = 0;
@@ -491,6 +543,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         split_boundary_chords(*h);
         h->pants_vertex.resize(h->mesh.n_vertices(), mesh::kInvalid);
       }
+      follow_curve_maps(hb[jb], ha[j], pb, sa, sb2, maps);
       HalfPatchReport& report = out.half_patches[2 * p + j];
       report.pants = p;
       report.half = j;
@@ -603,7 +656,10 @@ nlohmann::json CrossMap::to_json() const {
     patches.push_back(p);
   }
   j["half_patches"] = patches;
-  j["curve_offsets"] = curve_offsets;
+  nlohmann::json curves = nlohmann::json::array();
+  for (std::size_t k = 0; k < curve_anchors.size(); ++k)
+    curves.push_back({{"anchors", curve_anchors[k]}, {"source", curve_anchor_source[k]}});
+  j["curves"] = curves;
   nlohmann::json t = nlohmann::json::object();
   for (const auto& [name, s] : timings) t[name] = s;
   j["timings"] = t;

@@ -36,21 +36,24 @@ struct MapSurface {
   std::vector<Index> hole_centre;
 };
 
-/// Where corresponding curves start (the anchor of their arc-length maps).
+/// Where corresponding curves start (the anchors of their arc-length maps).
 enum class CurveAnchor {
-  /// Where both surfaces' own seams meet the curve (each pants' shortest
-  /// seams, computed alike on A and B), falling back to the alignment where
-  /// they disagree or B has none: B's seams then do not wind.
-  Seams,
-  /// The rotation that best matches the curves after the alignment of B to A.
+  /// The rotation that best matches the curves after the alignment of B to
+  /// A (one anchor per curve).
   Alignment,
+  /// Where both surfaces' own seams meet the curve (each pants' shortest
+  /// seams, computed alike on A and B; a piecewise arc-length map through
+  /// them), falling back to the alignment where they disagree in order or B
+  /// has none. Meant for surfaces whose alignment is poor; on the shared
+  /// test pairs it is not better than `alignment` (see docs/mapping.md).
+  Seams,
 };
 CurveAnchor parse_curve_anchor(const std::string& name);  // "seams" | "alignment"
 std::string to_string(CurveAnchor anchor);
 
 struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
-  CurveAnchor anchor = CurveAnchor::Seams;
+  CurveAnchor anchor = CurveAnchor::Alignment;
   CornerOptimizerOptions optimizer;
   SmoothingOptions smoothing;
   std::function<void(const std::string&)> progress;  // may be empty
@@ -92,7 +95,11 @@ struct DirectionalMap {
 struct CrossMap {
   DirectionalMap a_to_b, b_to_a;
   std::vector<HalfPatchReport> half_patches;
-  std::vector<double> curve_offsets;  // per curve: t_B = t_A + offset
+  /// Per curve (cycles, then original boundaries): the arc-length map's
+  /// anchors (t_A, t_B), and how they were chosen ("seams", "seams of pants
+  /// P", "agreement", "alignment").
+  std::vector<std::vector<std::pair<double, double>>> curve_anchors;
+  std::vector<std::string> curve_anchor_source;
   std::vector<std::pair<std::string, double>> timings;
   nlohmann::json to_json() const;  // metrics.json (without the per-vertex data)
 };

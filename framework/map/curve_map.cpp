@@ -11,6 +11,61 @@ double wrap01(double s) {
   return s >= 1 ? 0 : s;
 }
 
+namespace {
+
+// Piecewise-linear cyclic interpolation through sorted (x, y) anchors.
+double interpolate(const std::vector<std::pair<double, double>>& anchors, double t, bool forward) {
+  auto x = [&](std::size_t i) { return forward ? anchors[i].first : anchors[i].second; };
+  auto y = [&](std::size_t i) { return forward ? anchors[i].second : anchors[i].first; };
+  const std::size_t n = anchors.size();
+  t = wrap01(t);
+  if (n == 1) return wrap01(y(0) + (t - x(0)));
+  // The anchor interval holding t (anchors sorted by x when forward; by y otherwise).
+  std::size_t i = n - 1;
+  for (std::size_t k = 0; k < n; ++k)
+    if (x(k) <= t) i = k;
+  if (t < x(0)) i = n - 1;
+  const std::size_t j = (i + 1) % n;
+  const double span_x = wrap01(x(j) - x(i)), span_y = wrap01(y(j) - y(i));
+  const double f = span_x > 0 ? wrap01(t - x(i)) / span_x : 0;
+  return wrap01(y(i) + f * span_y);
+}
+
+}  // namespace
+
+CurveCorrespondence::CurveCorrespondence(std::vector<std::pair<double, double>> anchors)
+    : anchors_(std::move(anchors)) {
+  for (auto& [a, b] : anchors_) a = wrap01(a), b = wrap01(b);
+  std::sort(anchors_.begin(), anchors_.end());
+}
+
+bool CurveCorrespondence::in_same_order(std::vector<std::pair<double, double>> anchors) {
+  if (anchors.empty()) return false;
+  for (auto& [a, b] : anchors) a = wrap01(a), b = wrap01(b);
+  std::sort(anchors.begin(), anchors.end());
+  const std::size_t n = anchors.size();
+  if (n == 1) return true;
+  double winding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = anchors[i];
+    const auto& q = anchors[(i + 1) % n];
+    const double da = wrap01(q.first - p.first), db = wrap01(q.second - p.second);
+    if (!(da > 1e-12) || !(db > 1e-12)) return false;
+    winding += db;
+  }
+  return std::abs(winding - 1) < 1e-9;
+}
+
+double CurveCorrespondence::a_to_b(double t) const { return interpolate(anchors_, t, true); }
+
+double CurveCorrespondence::b_to_a(double t) const {
+  // Anchors sorted by t_B for the inverse.
+  std::vector<std::pair<double, double>> by_b = anchors_;
+  std::sort(by_b.begin(), by_b.end(),
+            [](const auto& p, const auto& q) { return p.second < q.second; });
+  return interpolate(by_b, t, false);
+}
+
 CurveParameterization::CurveParameterization(std::vector<Eigen::Vector3d> points)
     : points_(std::move(points)) {
   const int n = size();

@@ -38,6 +38,30 @@ class CurveParameterization {
 /// Wraps into [0, 1).
 double wrap01(double s);
 
+/// The map between corresponding curves in normalized arc length: piecewise
+/// linear between matched anchor points (t_A, t_B), cyclically; with one
+/// anchor it is the rotation t_B = t_A + (t_B0 - t_A0).
+class CurveCorrespondence {
+ public:
+  CurveCorrespondence() : anchors_{{0.0, 0.0}} {}
+  /// \pre anchors non-empty and in the same cyclic order on both curves
+  /// (see in_same_order), no two at the same parameter.
+  explicit CurveCorrespondence(std::vector<std::pair<double, double>> anchors);
+  static CurveCorrespondence rotation(double offset) {
+    return CurveCorrespondence({{0.0, offset}});
+  }
+  /// True when sorting by t_A gives t_B in cyclic order, winding once, with
+  /// distinct parameters on both curves.
+  static bool in_same_order(std::vector<std::pair<double, double>> anchors);
+
+  double a_to_b(double t) const;
+  double b_to_a(double t) const;
+  const std::vector<std::pair<double, double>>& anchors() const { return anchors_; }
+
+ private:
+  std::vector<std::pair<double, double>> anchors_;  // sorted by t_A
+};
+
 /// The offset of B's curve against A's (B's point at t + offset corresponds
 /// to A's at t) minimizing the summed squared distance of `samples` uniform
 /// samples, with B's points mapped by `b_to_a` first (any callable).

@@ -25,6 +25,11 @@ struct HexagonPatch : Patch {
   std::array<std::vector<Index>, 6> sides;
   /// Per vertex: its vertex in the pants patch (kInvalid if added here).
   std::vector<Index> pants_vertex;
+  /// Per boundary vertex, optionally: its position along its side as a
+  /// fraction (0 at corner k, 1 at corner k + 1). Where unset (NaN or empty)
+  /// the side's own arc length decides. Surface B's boundary arcs use it to
+  /// follow the curve maps, so that both pants at a cycle agree.
+  std::vector<double> side_fraction;
   std::array<double, 6> side_lengths() const;
 };
 

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -82,7 +80,6 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
       continue;
     }
     if (cross.dot(target_n) <= 0) {
-      if (std::getenv("TAILOR_DEBUG_FLIPS")) fprintf(stderr, "flip %d %d %d\n", t[0], t[1], t[2]);
       ++m.flipped;
       continue;
     }

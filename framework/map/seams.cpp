@@ -11,13 +11,17 @@
 namespace tailor::map {
 
 namespace {
+// Seams between prescribed ends (surface B) pay this factor on inner
+// vertices next to a boundary, so they do not run along a boundary and wall
+// off the later seams' ends. Free seams (surface A) are plain shortest paths.
 constexpr double kNearBoundaryCost = 4.0;
 }  // namespace
 
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
-                                          const std::vector<char>& blocked) {
+                                          const std::vector<char>& blocked,
+                                          double near_boundary_cost) {
   const Index n = m.n_vertices();
   std::vector<char> near_boundary(n, 0);
   for (Index v = 0; v < n; ++v)
@@ -44,9 +48,7 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
     m.for_each_neighbor(v, [&](Index u) {
       if (blocked[u]) return;
       if (m.is_boundary_vertex(u) && !is_target[u]) return;
-      // Inner vertices next to a boundary cost more, so a seam does not run
-      // along a boundary (where it would wall off the later seams' ends).
-      const double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? kNearBoundaryCost : 1.0;
+      const double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
       const double nd = d + factor * m.edge_length(v, u);
       if (nd < dist[u]) {
         dist[u] = nd;
@@ -146,9 +148,11 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
         m.for_each_neighbor(e, [&](Index u) {
           if (!own[u] && !m.is_boundary_vertex(u)) here[u] = 1;
         });
-    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here);
+    seams[s] =
+        shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here, kNearBoundaryCost);
     if (seams[s].empty())
-      seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked);
+      seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked,
+                                        kNearBoundaryCost);
     if (seams[s].empty()) no_seam(pants, s);
     block(blocked, seams[s]);
   }

@@ -18,12 +18,14 @@ namespace tailor::map {
 using Seams = std::array<std::vector<Index>, 3>;
 
 /// Shortest path (edge lengths) from any source to any target whose inner
-/// vertices are interior vertices of the mesh and not blocked. Empty when
-/// there is none.
+/// vertices are interior vertices of the mesh and not blocked; steps onto an
+/// inner vertex next to the boundary cost `near_boundary_cost` times their
+/// length. Empty when there is none.
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& mesh,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
-                                          const std::vector<char>& blocked);
+                                          const std::vector<char>& blocked,
+                                          double near_boundary_cost = 1.0);
 
 /// Seams of a pants chosen freely. \throw AlgorithmError when none exist
 /// (the pants is too thin for three disjoint paths at this resolution).

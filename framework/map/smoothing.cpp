@@ -122,15 +122,67 @@ struct Smoother {
     return target.closest(Eigen::Vector3d(x + uv.x() * t1 + uv.y() * t2));
   }
 
+  // The centroid of the kernel of v's link in the tangent plane at v's image:
+  // the points from which every one-ring triangle is counter-clockwise (the
+  // intersection of the half-planes left of the link's edges, clipped from a
+  // box around the neighbours). Empty when no position of v alone unfolds it.
+  std::optional<LocatedPoint> kernel_centre(Index v) const {
+    const Eigen::Vector3d x = image[v];
+    const Eigen::Vector3d n = normals[image_face[v]];
+    if (n.squaredNorm() == 0) return std::nullopt;
+    const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    auto chart = [&](Index u) {
+      const Eigen::Vector3d d = image[u] - x;
+      return Eigen::Vector2d(d.dot(t1), d.dot(t2));
+    };
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges;
+    double extent = 0;
+    for (Index f : faces_at[v]) {
+      const auto& t = m.triangle(f);
+      int c = 0;
+      while (t[c] != v) ++c;
+      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
+      if (!mapped(p) || !mapped(q)) return std::nullopt;
+      edges.push_back({chart(p), chart(q)});
+      extent = std::max({extent, chart(p).norm(), chart(q).norm()});
+    }
+    if (edges.empty() || !(extent > 0)) return std::nullopt;
+    std::vector<Eigen::Vector2d> poly = {{-2 * extent, -2 * extent},
+                                         {2 * extent, -2 * extent},
+                                         {2 * extent, 2 * extent},
+                                         {-2 * extent, 2 * extent}};
+    for (const auto& [a, b] : edges) {
+      const Eigen::Vector2d e = b - a;
+      auto side = [&](const Eigen::Vector2d& y) {
+        const Eigen::Vector2d d = y - a;
+        return e.x() * d.y() - e.y() * d.x();  // > 0: left of a -> b
+      };
+      std::vector<Eigen::Vector2d> clipped;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Eigen::Vector2d& p = poly[i];
+        const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
+        const double sp = side(p), sq = side(q);
+        if (sp > 0) clipped.push_back(p);
+        if ((sp > 0) != (sq > 0)) clipped.push_back(p + (sp / (sp - sq)) * (q - p));
+      }
+      poly = std::move(clipped);
+      if (poly.size() < 3) return std::nullopt;
+    }
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const auto& p : poly) centre += p;
+    centre /= static_cast<double>(poly.size());
+    return target.closest(Eigen::Vector3d(x + centre.x() * t1 + centre.y() * t2));
+  }
+
   // Moves v if that leaves its one-ring with fewer flips, or none. Returns
   // the distance moved (0 if not moved); *rejected is set when a candidate
   // was refused.
   double try_move(Index v, bool untangle, bool* rejected) {
     const int before = fan_flips(v, image[v], image_face[v]);
-    for (const bool uniform : {false, true}) {
-      if (uniform && !untangle) break;
-      const std::optional<LocatedPoint> p = average(v, uniform);
-      if (!p) return 0;
+    for (int kind = 0; kind < 3; ++kind) {  // cotangent average, uniform average, kernel centre
+      if (kind > 0 && !untangle) break;
+      const std::optional<LocatedPoint> p = kind == 2 ? kernel_centre(v) : average(v, kind == 1);
+      if (!p) continue;
       const int after = fan_flips(v, p->point, p->at.face);
       if (after == 0 ? !(untangle && before == 0) : after < before) {
         const double moved = (p->point - image[v]).norm();
@@ -180,7 +232,7 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
   // Untangling: wherever an image triangle is flipped (the chord criterion
   // of the metrics), move its corners and their neighbours while that
   // removes flips.
-  for (int sweep = 0; sweep < 50; ++sweep) {
+  for (int sweep = 0; sweep < 100; ++sweep) {
     std::vector<char> in_set(m.n_vertices(), 0);
     std::vector<Index> set;
     int flipped = 0;
@@ -196,7 +248,10 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
           if (!fixed[u] && !in_set[u]) in_set[u] = 1, set.push_back(u);
         };
         add(v);
-        m.for_each_neighbor(v, add);
+        m.for_each_neighbor(v, [&](Index u) {
+          add(u);
+          if (sweep >= 10) m.for_each_neighbor(u, add);  // stubborn folds: two rings
+        });
       }
     }
     stats.flipped_before_untangling = sweep == 0 ? flipped : stats.flipped_before_untangling;
@@ -208,7 +263,7 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     }
     stats.untangle_moves += moved;
     stats.untangle_sweeps = sweep + 1;
-    if (moved == 0) break;
+    if (moved == 0 && sweep >= 10) break;
   }
   return stats;
 }
