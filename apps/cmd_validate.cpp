@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "apps/validate_map.h"
 #include "framework/core/error.h"
 #include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
@@ -239,8 +240,27 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
   return 0;
 }
 
+// A map folder (`tailor map` output): its consistent decompositions, then the map.
+int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::path& dir) {
+  if (const int r = run_validate_consistent(o, dir / "consistent.json"); r != 0) return r;
+  std::string map_file;
+  try {
+    const nlohmann::json m = io::read_json_file((dir / "metrics.json").string(), "map metrics");
+    map_file = (dir / m.at("files").at("map").get<std::string>()).string();
+  } catch (const std::exception& e) {
+    std::cerr << "invalid: " << e.what() << "\n";
+    return 1;
+  }
+  return run_validate_map(map_file, o.quiet);
+}
+
 int run_validate(const ValidateOptions& o) {
-  if (std::filesystem::path(o.input).extension() == ".h5") return run_validate_log(o);
+  if (std::filesystem::path(o.input).extension() == ".h5")
+    return is_map_file(o.input) ? run_validate_map(o.input, o.quiet) : run_validate_log(o);
+  if (std::filesystem::is_directory(o.input) &&
+      std::filesystem::exists(std::filesystem::path(o.input) / "metrics.json") &&
+      std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json"))
+    return run_validate_map_folder(o, o.input);
   if (std::filesystem::is_directory(o.input) &&
       std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json"))
     return run_validate_consistent(o, std::filesystem::path(o.input) / "consistent.json");
@@ -292,7 +312,10 @@ int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile*
 Runner add_validate_command(CLI::App& app) {
   auto o = std::make_shared<ValidateOptions>();
   CLI::App* sub = app.add_subcommand("validate", "Check a decomposition.json independently");
-  sub->add_option("file", o->input, "decomposition.json, or a trajectory log (.h5)")->required();
+  sub->add_option("file", o->input,
+                  "decomposition.json, a trajectory log or map (.h5), or an output folder of "
+                  "consistent or map")
+      ->required();
   sub->add_option("--step", o->step,
                   "Trajectory logs: validate only this step (default: every step)");
   sub->add_flag("-q,--quiet", o->quiet, "Print nothing when valid");

@@ -16,5 +16,6 @@ Runner add_decompose_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
 Runner add_consistent_command(CLI::App& app);
 Runner add_map_command(CLI::App& app);
+Runner add_morph_command(CLI::App& app);
 
 }  // namespace tailor::apps

@@ -323,7 +323,18 @@ struct Layout {
   int face_element = -1;
   int face_list = -1;  // property index of vertex_indices in the face element
   std::int64_t n_vertices = 0;
+  std::vector<int> extra;  // vertex attributes kept (PolygonSoup::vertex_properties)
 };
+
+// The per-vertex attributes the reader keeps besides x, y, z.
+constexpr std::string_view kVertexAttributes[] = {"red", "green", "blue", "alpha",     "u",
+                                                  "v",   "s",     "t",    "texture_u", "texture_v"};
+
+int extra_slot(const Layout& l, int property) {
+  for (std::size_t j = 0; j < l.extra.size(); ++j)
+    if (l.extra[j] == property) return static_cast<int>(j);
+  return -1;
+}
 
 Layout find_layout(const std::string& path, const Header& h) {
   Layout l;
@@ -346,6 +357,10 @@ Layout find_layout(const std::string& path, const Header& h) {
   if (v.count > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
     fail(path, fmt::format("bad header: absurd vertex count {}", v.count));
   l.n_vertices = static_cast<std::int64_t>(v.count);
+  for (std::string_view name : kVertexAttributes) {
+    const int k = v.find(name);
+    if (k >= 0 && !v.props[static_cast<std::size_t>(k)].is_list) l.extra.push_back(k);
+  }
   if (l.face_element >= 0) {
     const Element& f = h.elements[static_cast<std::size_t>(l.face_element)];
     l.face_list = f.find("vertex_indices");
@@ -436,6 +451,17 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
             soup.points[i] = {load_double<Swap>(q + off[0], tx), load_double<Swap>(q + off[1], ty),
                               load_double<Swap>(q + off[2], tz)};
         }
+        for (std::size_t j = 0; j < l.extra.size(); ++j) {
+          std::size_t offset = 0;
+          for (int k = 0; k < l.extra[j]; ++k)
+            offset += size_of(e.props[static_cast<std::size_t>(k)].type);
+          const PlyType type = e.props[static_cast<std::size_t>(l.extra[j])].type;
+          std::vector<double>& out = soup.vertex_properties[j];
+          out.resize(e.count);
+          const char* q = p + offset;
+          for (std::uint64_t i = 0; i < e.count; ++i, q += stride)
+            out[i] = load_double<Swap>(q, type);
+        }
       }
       p += e.count * stride;
       continue;
@@ -464,6 +490,9 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
             if (ik == l.x) xyz[0] = load_double<Swap>(p, prop.type);
             if (ik == l.y) xyz[1] = load_double<Swap>(p, prop.type);
             if (ik == l.z) xyz[2] = load_double<Swap>(p, prop.type);
+            if (const int j = extra_slot(l, ik); j >= 0)
+              soup.vertex_properties[static_cast<std::size_t>(j)].push_back(
+                  load_double<Swap>(p, prop.type));
           }
           p += s;
           continue;
@@ -527,12 +556,16 @@ void parse_ascii(const std::string& path, std::string_view data, const Header& h
         const int ik = static_cast<int>(k);
         if (!prop.is_list) {
           const std::string_view t = next(i);
-          if (is_vertex && (ik == l.x || ik == l.y || ik == l.z)) {
+          const int j = is_vertex ? extra_slot(l, ik) : -1;
+          if (is_vertex && (ik == l.x || ik == l.y || ik == l.z || j >= 0)) {
             double value = 0;
             if (!parse_double(t, value))
               fail(path, fmt::format("line {}: vertex {}: expected a number for '{}', got {}",
                                      c.line(), i, prop.name, quote(t)));
-            xyz[ik == l.x ? 0 : ik == l.y ? 1 : 2] = value;
+            if (j >= 0)
+              soup.vertex_properties[static_cast<std::size_t>(j)].push_back(value);
+            else
+              xyz[ik == l.x ? 0 : ik == l.y ? 1 : 2] = value;
           }
           continue;
         }
@@ -575,6 +608,10 @@ mesh::PolygonSoup parse_ply(const std::string& path, std::string_view data) {
   const Layout layout = find_layout(path, header);
   mesh::PolygonSoup soup;
   soup.source = path;
+  const Element& vertex = header.elements[static_cast<std::size_t>(layout.vertex_element)];
+  for (int k : layout.extra)
+    soup.vertex_property_names.push_back(vertex.props[static_cast<std::size_t>(k)].name);
+  soup.vertex_properties.resize(layout.extra.size());
   constexpr bool kLittle = std::endian::native == std::endian::little;
   switch (header.format) {
     case Format::Ascii:

@@ -1,9 +1,11 @@
 // Implementation of the mesh and polyline writers.
 #include "framework/io/write_mesh.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <ostream>
 #include <stdexcept>
@@ -136,8 +138,25 @@ void write_obj(const std::string& path, const std::vector<Eigen::Vector3d>& posi
 void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
                const std::vector<std::array<mesh::Index, 3>>& triangles,
                const std::vector<int>* face_labels,
-               const std::vector<std::array<std::uint8_t, 3>>* face_colors, bool binary) {
+               const std::vector<std::array<std::uint8_t, 3>>* face_colors, bool binary,
+               const PlyVertexAttributes* attributes) {
   check_triangles(path, positions.size(), triangles);
+  std::vector<char> is_colour;
+  if (attributes) {
+    if (attributes->names.size() != attributes->values.size())
+      bad_input(path, "vertex attribute names and values differ in number");
+    for (std::size_t j = 0; j < attributes->names.size(); ++j) {
+      if (attributes->values[j].size() != positions.size())
+        bad_input(path,
+                  fmt::format("{} values of '{}' for {} vertices", attributes->values[j].size(),
+                              attributes->names[j], positions.size()));
+      const std::string& n = attributes->names[j];
+      is_colour.push_back(n == "red" || n == "green" || n == "blue" || n == "alpha");
+    }
+  }
+  auto colour_byte = [](double x) {
+    return static_cast<std::uint8_t>(std::clamp(std::lround(std::isfinite(x) ? x : 0.0), 0L, 255L));
+  };
   if (face_labels && face_labels->size() != triangles.size())
     bad_input(path, fmt::format("{} face labels for {} triangles", face_labels->size(),
                                 triangles.size()));
@@ -153,6 +172,10 @@ void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& posi
   header += "comment written by Tailor\n";
   header += fmt::format("element vertex {}\n", positions.size());
   header += "property double x\nproperty double y\nproperty double z\n";
+  if (attributes)
+    for (std::size_t j = 0; j < attributes->names.size(); ++j)
+      header +=
+          fmt::format("property {} {}\n", is_colour[j] ? "uchar" : "float", attributes->names[j]);
   header += fmt::format("element face {}\n", triangles.size());
   header += "property list uchar int vertex_indices\n";
   if (face_labels) header += "property int label\n";
@@ -163,10 +186,19 @@ void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& posi
     OutBuffer b(out);
     b.text(header);
     if (binary) {
-      for (const Eigen::Vector3d& p : positions) {
+      for (std::size_t v = 0; v < positions.size(); ++v) {
+        const Eigen::Vector3d& p = positions[v];
         b.raw(p.x());
         b.raw(p.y());
         b.raw(p.z());
+        if (attributes)
+          for (std::size_t j = 0; j < attributes->names.size(); ++j) {
+            const double x = attributes->values[j][v];
+            if (is_colour[j])
+              b.raw(colour_byte(x));
+            else
+              b.raw(static_cast<float>(x));
+          }
         b.maybe_flush();
       }
       for (std::size_t f = 0; f < triangles.size(); ++f) {
@@ -178,8 +210,17 @@ void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& posi
         b.maybe_flush();
       }
     } else {
-      for (const Eigen::Vector3d& p : positions) {
-        put_point(b, p);
+      for (std::size_t v = 0; v < positions.size(); ++v) {
+        put_point(b, positions[v]);
+        if (attributes)
+          for (std::size_t j = 0; j < attributes->names.size(); ++j) {
+            b.ch(' ');
+            const double x = attributes->values[j][v];
+            if (is_colour[j])
+              b.number(static_cast<long long>(colour_byte(x)));
+            else
+              b.number(static_cast<double>(static_cast<float>(x)));
+          }
         b.ch('\n');
         b.maybe_flush();
       }

@@ -1,0 +1,153 @@
+// `tailor morph DIR --frames N --out FRAMES`: a morph along a cross-surface
+// map made by `tailor map` (DIR): N meshes (PLY) that move the source's
+// vertices linearly from where they are (frame 0) to their images on the
+// target (frame N - 1), and texture transfer: per-vertex colours or UVs of
+// the source (PLY red/green/blue/alpha, u/v, s/t, texture_u/texture_v) are
+// carried to the target's vertices through the reverse map
+// (<target>_textured.ply).
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
+#include "framework/io/hdf5_file.h"
+#include "framework/io/json_file.h"
+#include "framework/io/read_mesh.h"
+#include "framework/io/write_mesh.h"
+#include "framework/mesh/mesh_check.h"
+
+namespace tailor::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using mesh::Index;
+
+struct MorphOptions {
+  std::string dir;
+  std::string out;
+  int frames = 10;
+  std::string direction = "a-to-b";
+  bool quiet = false;
+};
+
+std::string json_string(const nlohmann::json& j, const std::string& what) {
+  if (!j.is_string()) throw ReadError(fmt::format("metrics.json: {} is missing", what));
+  return j.get<std::string>();
+}
+
+int run_morph(const MorphOptions& o) {
+  if (o.frames < 2 || o.frames > 10000)
+    throw InvalidInput(fmt::format("--frames must be in 2..10000, not {}", o.frames));
+  const bool forward = o.direction == "a-to-b";
+  if (!forward && o.direction != "b-to-a")
+    throw InvalidInput(fmt::format("--direction must be a-to-b or b-to-a, not '{}'", o.direction));
+  const fs::path dir(o.dir);
+  const nlohmann::json metrics = io::read_json_file((dir / "metrics.json").string(),
+                                                    "map metrics (is this a `tailor map` folder?)");
+  if (metrics.value("schema", "") != "tailor-map")
+    throw ReadError(fmt::format("{}: not a map's metrics.json", (dir / "metrics.json").string()));
+  const std::string from = forward ? "a" : "b", to = forward ? "b" : "a";
+  const std::string from_input = json_string(metrics["surfaces"][from]["input"], "the input");
+  const std::string to_input = json_string(metrics["surfaces"][to]["input"], "the input");
+  const std::string from_name = json_string(metrics["surfaces"][from]["name"], "the name");
+  const std::string to_name = json_string(metrics["surfaces"][to]["name"], "the name");
+  const io::H5Reader h5((dir / json_string(metrics["files"]["map"], "the map file")).string());
+  std::size_t rows = 0, cols = 0;
+  const std::vector<double> image = h5.read_f64(from + "_to_" + to + "/position", &rows, &cols);
+  const mesh::TriangleMesh source = mesh::load_mesh(from_input);
+  const mesh::TriangleMesh target = mesh::load_mesh(to_input);
+  if (cols != 3 || rows != static_cast<std::size_t>(source.n_vertices()))
+    throw InvalidInput(
+        fmt::format("{}: {} image positions for {} vertices of {} (the mesh changed "
+                    "since the map was made?)",
+                    o.dir, rows, source.n_vertices(), from_input));
+  fs::create_directories(o.out);
+  for (int f = 0; f < o.frames; ++f) {
+    const double t = static_cast<double>(f) / (o.frames - 1);
+    std::vector<Eigen::Vector3d> p(source.n_vertices());
+    for (Index v = 0; v < source.n_vertices(); ++v) {
+      const Eigen::Vector3d y(image[3 * v], image[3 * v + 1], image[3 * v + 2]);
+      p[v] = y.allFinite() ? Eigen::Vector3d((1 - t) * source.position(v) + t * y)
+                           : source.position(v);
+    }
+    io::write_ply((fs::path(o.out) / fmt::format("frame_{:04d}.ply", f)).string(), p,
+                  source.triangles());
+  }
+  if (!o.quiet)
+    std::cerr << fmt::format("morph: {} frames of {} -> {} in {}\n", o.frames, from_name, to_name,
+                             o.out);
+
+  // Texture transfer through the reverse map.
+  nlohmann::json summary = {{"frames", o.frames},
+                            {"direction", o.direction},
+                            {"source", from_input},
+                            {"target", to_input},
+                            {"textured", nullptr}};
+  const mesh::PolygonSoup soup = io::read_mesh(from_input);
+  if (soup.vertex_property_names.empty()) {
+    if (!o.quiet)
+      std::cerr << fmt::format("morph: {} has no per-vertex colours or UVs: no texture transfer\n",
+                               from_input);
+  } else if (soup.points.size() != static_cast<std::size_t>(source.n_vertices())) {
+    std::cerr << fmt::format(
+        "warning: {}: its vertices were renumbered when read ({} in the file, {} used): no "
+        "texture transfer\n",
+        from_input, soup.points.size(), source.n_vertices());
+  } else {
+    std::size_t brows = 0, bcols = 0, frows = 0, fcols = 0;
+    const std::vector<std::int32_t> face =
+        h5.read_i32(to + "_to_" + from + "/face", &frows, &fcols);
+    const std::vector<double> bary =
+        h5.read_f64(to + "_to_" + from + "/barycentric", &brows, &bcols);
+    if (frows != static_cast<std::size_t>(target.n_vertices()) || brows != frows || bcols != 3)
+      throw InvalidInput(fmt::format("{}: the reverse map does not fit {}", o.dir, to_input));
+    io::PlyVertexAttributes attrs;
+    attrs.names = soup.vertex_property_names;
+    for (const auto& values : soup.vertex_properties) {
+      std::vector<double> carried(target.n_vertices(), 0);
+      for (Index w = 0; w < target.n_vertices(); ++w) {
+        const std::int32_t f = face[w];
+        if (f < 0 || f >= source.n_faces()) continue;
+        const auto& tri = source.triangle(f);
+        for (int i = 0; i < 3; ++i) carried[w] += bary[3 * w + i] * values[tri[i]];
+      }
+      attrs.values.push_back(std::move(carried));
+    }
+    const std::string file = to_name + "_textured.ply";
+    io::write_ply((fs::path(o.out) / file).string(), target.positions(), target.triangles(),
+                  nullptr, nullptr, true, &attrs);
+    summary["textured"] = file;
+    summary["attributes"] = attrs.names;
+    std::string names;
+    for (const auto& n : attrs.names) names += (names.empty() ? "" : ", ") + n;
+    if (!o.quiet)
+      std::cerr << fmt::format("morph: {} carried from {} to {}: {}\n", names, from_name, to_name,
+                               (fs::path(o.out) / file).string());
+  }
+  io::write_text_atomically((fs::path(o.out) / "morph.json").string(), summary.dump(1) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+Runner add_morph_command(CLI::App& app) {
+  auto o = std::make_shared<MorphOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "morph", "Morph frames along a cross-surface map (DIR of `tailor map`) and texture transfer");
+  sub->add_option("dir", o->dir, "Output folder of `tailor map`")->required();
+  sub->add_option("--out", o->out, "Folder for the frames (frame_0000.ply, ...)")->required();
+  sub->add_option("--frames", o->frames,
+                  "Number of frames, 2..10000 (first = source, last = its "
+                  "image on the target)")
+      ->capture_default_str();
+  sub->add_option("--direction", o->direction, "a-to-b (A moves onto B) | b-to-a")
+      ->capture_default_str();
+  sub->add_flag("-q,--quiet", o->quiet, "No progress output");
+  return [o] { return run_morph(*o); };
+}
+
+}  // namespace tailor::apps
