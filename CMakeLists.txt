@@ -53,6 +53,7 @@ tailor_require(Ceres libceres-dev)
 tailor_require(HDF5 libhdf5-dev COMPONENTS C)  # the log uses the C API only
 tailor_require(OpenSSL libssl-dev)  # SHA-256 of inputs (libcrypto's EVP)
 tailor_require(CGAL libcgal-dev)
+tailor_require(PNG libpng-dev)  # result pictures (flattened hexagons)
 tailor_require(CLI11 libcli11-dev)
 tailor_require(nlohmann_json nlohmann-json3-dev)
 tailor_require(fmt libfmt-dev)
@@ -72,7 +73,7 @@ add_library(tailor_core STATIC ${TAILOR_SOURCES})
 target_include_directories(tailor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tailor_core PUBLIC
   Eigen3::Eigen TBB::tbb OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL Ceres::ceres ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
+  PRIVATE CGAL::CGAL Ceres::ceres PNG::PNG ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
 target_include_directories(tailor_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(tailor_core PUBLIC
   TAILOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TAILOR_VERSION="${PROJECT_VERSION}")

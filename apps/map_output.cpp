@@ -8,6 +8,7 @@
 
 #include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_file.h"
+#include "framework/io/png_image.h"
 #include "framework/io/write_mesh.h"
 
 namespace tailor::apps {
@@ -51,6 +52,42 @@ void write_direction(io::H5Writer& h5, const std::string& group, const map::Dire
   h5.attr(g, "round_trip_max", d.round_trip_max);
 }
 
+// One picture per pants: its two hexagons (rows) flattened from A and from
+// B (columns) on their common planar hexagon, triangles coloured by their
+// angle distortion (0 dark blue .. >= 0.5 yellow, the ramp at the bottom).
+void write_flattening_picture(const std::string& path, const map::HalfPatchReport& h0,
+                              const map::HalfPatchReport& h1) {
+  constexpr int kPanel = 480, kMargin = 10, kBar = 24;
+  io::RgbImage image(2 * kPanel, 2 * kPanel + kBar + kMargin);
+  const map::HalfPatchReport* halves[2] = {&h0, &h1};
+  for (int row = 0; row < 2; ++row) {
+    const map::HalfPatchReport& r = *halves[row];
+    Eigen::Vector2d lo = r.corners[0], hi = r.corners[0];
+    for (const auto& c : r.corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+    const double scale = (kPanel - 2 * kMargin) / std::max((hi - lo).maxCoeff(), 1e-300);
+    for (int col = 0; col < 2; ++col) {
+      const auto& uv = col == 0 ? r.uv_a : r.uv_b;
+      const auto& tris = col == 0 ? r.triangles_a : r.triangles_b;
+      const auto& eps = col == 0 ? r.triangle_eps_a : r.triangle_eps_b;
+      const Eigen::Vector2d origin(col * kPanel + kMargin, row * kPanel + kMargin);
+      auto px = [&](const Eigen::Vector2d& p) {
+        // y up in the domain, down in the picture
+        return Eigen::Vector2d(origin.x() + (p.x() - lo.x()) * scale,
+                               origin.y() + (hi.y() - p.y()) * scale);
+      };
+      for (std::size_t f = 0; f < tris.size(); ++f)
+        image.fill_triangle(px(uv[tris[f][0]]), px(uv[tris[f][1]]), px(uv[tris[f][2]]),
+                            io::colour_ramp(eps[f] / 0.5));
+      for (int k = 0; k < 6; ++k)
+        image.line(px(r.corners[k]), px(r.corners[(k + 1) % 6]), {0, 0, 0}, 2);
+    }
+  }
+  for (int x = 0; x < image.width(); ++x)
+    image.fill_rect(x, 2 * kPanel + kMargin, x + 1, 2 * kPanel + kMargin + kBar,
+                    io::colour_ramp(static_cast<double>(x) / (image.width() - 1)));
+  image.write_png(path);
+}
+
 }  // namespace
 
 void write_map_outputs(const std::string& dir, const MapOutputNames& names,
@@ -77,7 +114,10 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                         {"smooth_band", options.smoothing.band},
                         {"hexagon_iterations", options.optimizer.max_iterations}};
   metrics["seconds"] = seconds;
-  metrics["files"] = {{"map", names.map_file}, {"a_on_b", names.a_on_b}, {"b_on_a", names.b_on_a}};
+  metrics["files"] = {{"map", names.map_file},
+                      {"a_on_b", names.a_on_b},
+                      {"b_on_a", names.b_on_a},
+                      {"flattening", "flattening/pants_NNN.png"}};
 
   io::H5Writer h5((out / names.map_file).string());
   h5.attr("/", "schema", std::string("tailor-map"));
@@ -94,6 +134,12 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
   h5.commit();
   io::write_ply((out / names.a_on_b).string(), result.a_to_b.position, a.triangles());
   io::write_ply((out / names.b_on_a).string(), result.b_to_a.position, b.triangles());
+  fs::create_directories(out / "flattening");
+  for (std::size_t i = 0; i + 1 < result.half_patches.size(); i += 2)
+    write_flattening_picture(
+        (out / "flattening" / fmt::format("pants_{:03d}.png", result.half_patches[i].pants))
+            .string(),
+        result.half_patches[i], result.half_patches[i + 1]);
   io::write_text_atomically((out / "metrics.json").string(), metrics.dump(1) + "\n");
 }
 
