@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""Cross-surface maps (paper §5): the Table 1 comparison of hexagon layouts,
+and the map quality on the consistent test pairs.
+
+1. Table 1: a generated genus-3 surface (a chain of three tori, ~30K vertices,
+   the paper's 3-torus stand-in) mapped onto a second generated shape of the
+   family (~28K vertices, bent by 45 degrees and tapered by 15 %). For every
+   half-patch (pants i, hexagon j) the angle distortion eps of both surfaces'
+   flattenings with the regular, arc-length and optimized (Ceres) hexagons.
+2. Pairs: `tailor map` on the shared model pairs of the consistent tests
+   (when ../shared/models exists): flipped triangles, unmapped vertices,
+   symmetric Dirichlet, coverage, round trip, time.
+
+Usage: /usr/bin/python3 results/map_table1.py [--models DIR] [--out PREFIX]
+Writes PREFIX.tsv, PREFIX.md and PREFIX_pairs.{tsv,md} (default results/map_table1).
+Runs on Debian's python3 (standard library only)."""
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+LAYOUTS = ["regular", "arc-length", "optimized"]
+PAIRS = [("fertility", "fertility_10k"), ("eight", "eight_5k"), ("anchor", "anchor_dense"),
+         ("3holes", "genus3"), ("genus3", "3torus"), ("double_torus", "double_torus_coarse")]
+
+
+def run(cmd):
+    t0 = time.time()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.time() - t0
+    if proc.returncode != 0:
+        last = proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else "failed"
+        return wall, last
+    return wall, ""
+
+
+def fmt(x, digits=3):
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def table1(tailor, tmp, prefix):
+    a = os.path.join(tmp, "chain_30k.off")
+    b = os.path.join(tmp, "chain_28k_bent.off")
+    for args in (["--genus", "3", "--vertices", "30000", "--out", a],
+                 ["--genus", "3", "--vertices", "28000", "--bend", "45", "--taper", "0.15", "--out", b]):
+        wall, err = run([tailor, "generate"] + args)
+        if err:
+            sys.exit(f"error: tailor generate: {err}")
+    out = os.path.join(tmp, "table1")
+    wall, err = run([tailor, "map", a, b, "--out", out, "-q"])
+    if err:
+        sys.exit(f"error: tailor map: {err}")
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+    rows = []
+    for p in m["half_patches"]:
+        row = {"pants": p["pants"], "half": p["half"], "faces_a": p["faces_a"], "faces_b": p["faces_b"],
+               "layout_used": p["layout"], "weights_a": p["weights_a"], "weights_b": p["weights_b"],
+               "ceres_iterations": p.get("ceres", {}).get("iterations", ""),
+               "ceres_seconds": p.get("ceres", {}).get("seconds", "")}
+        for l in LAYOUTS:
+            row[f"eps_a_{l}"] = p["eps_a"][l]
+            row[f"eps_b_{l}"] = p["eps_b"][l]
+        rows.append(row)
+    with open(prefix + ".tsv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()), delimiter="\t")
+        w.writeheader()
+        w.writerows(rows)
+
+    def used(r, s):  # eps of the layout the map used
+        return r[f"eps_{s}_{r['layout_used']}"]
+
+    lines = ["# Table 1: angle distortion of the hexagon flattenings", "",
+             "Generated genus-3 chain of tori (A, ~30K vertices) mapped onto a bent (45 degrees) and",
+             "tapered (15 %) chain (B, ~28K vertices); `tailor map` defaults (optimized hexagons).",
+             "eps = 1/(3 N_f) sum ((a - a') / a)^2 per flattening (paper §5.1); A / B per cell.",
+             "Paper (3-torus, Table 1): regular 0.234-0.400, arc-length 0.043-0.080.", "",
+             "| pants | half | faces A / B | regular | arc-length | optimized | used |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['pants']} | {r['half']} | {r['faces_a']} / {r['faces_b']} | "
+                     + " | ".join(f"{fmt(r[f'eps_a_{l}'])} / {fmt(r[f'eps_b_{l}'])}" for l in LAYOUTS)
+                     + f" | {r['layout_used']} |")
+    summary = {}
+    for l in LAYOUTS:
+        vals = [r[f"eps_{s}_{l}"] for r in rows for s in "ab" if r[f"eps_{s}_{l}"] is not None]
+        summary[l] = (statistics.mean(vals), min(vals), max(vals)) if vals else None
+    used_vals = [used(r, s) for r in rows for s in "ab"]
+    better = sum(1 for r in rows for s in "ab"
+                 if r[f"eps_{s}_optimized"] is not None and r[f"eps_{s}_optimized"] < r[f"eps_{s}_arc-length"])
+    lines += ["", "| layout | mean eps | min | max |", "|---|---|---|---|"]
+    for l in LAYOUTS:
+        if summary[l]:
+            lines.append(f"| {l} | {fmt(summary[l][0])} | {fmt(summary[l][1])} | {fmt(summary[l][2])} |")
+    lines.append(f"| as used by the map | {fmt(statistics.mean(used_vals))} | {fmt(min(used_vals))} | {fmt(max(used_vals))} |")
+    ab, ba = m["a_to_b"], m["b_to_a"]
+    lines += ["",
+              f"Optimized below arc-length on {better} of {2 * len(rows)} flattenings; where the "
+              "optimizer's result had higher eps or was not a simple fold-free hexagon the map kept "
+              "arc-length (column `used`).",
+              "",
+              f"Map A->B: {ab['metrics']['flipped_triangles']} flipped, {ab['metrics']['unmapped_vertices']} unmapped, "
+              f"symmetric Dirichlet {ab['metrics']['symmetric_dirichlet']:.3f}, round trip "
+              f"{100 * ab['round_trip_mean']:.4f} % of the diagonal (max {100 * ab['round_trip_max']:.3f} %).",
+              f"Map B->A: {ba['metrics']['flipped_triangles']} flipped, {ba['metrics']['unmapped_vertices']} unmapped, "
+              f"symmetric Dirichlet {ba['metrics']['symmetric_dirichlet']:.3f}, round trip "
+              f"{100 * ba['round_trip_mean']:.4f} %.",
+              f"Whole command (consistent PD, greedy search, both maps, smoothing, outputs): {wall:.2f} s; "
+              f"map stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in m["timings"].items()) + ".",
+              "", "Regenerate: `/usr/bin/python3 results/map_table1.py` (after building)."]
+    with open(prefix + ".md", "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def pairs(tailor, models, tmp, prefix):
+    rows = []
+    for a, b in PAIRS:
+        out = os.path.join(tmp, f"{a}_{b}")
+        wall, err = run([tailor, "map", os.path.join(models, a + ".off"), os.path.join(models, b + ".off"),
+                         "--out", out, "-q", "--time-limit", "20"])
+        row = {"a": a, "b": b, "seconds": round(wall, 2), "error": err}
+        if not err:
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            for d in ("a_to_b", "b_to_a"):
+                x = m[d]["metrics"]
+                row[f"{d}_flipped_before_smoothing"] = m[d]["before_smoothing"]["flipped_triangles"]
+                row[f"{d}_flipped"] = x["flipped_triangles"]
+                row[f"{d}_unmapped"] = x["unmapped_vertices"]
+                row[f"{d}_sym_dirichlet"] = round(x["symmetric_dirichlet"], 3)
+                row[f"{d}_coverage"] = round(x["coverage"], 3)
+                row[f"{d}_round_trip_mean"] = round(m[d]["round_trip_mean"], 5)
+        rows.append(row)
+    keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0].keys()).index(k) if k in rows[0] else 99)
+    with open(prefix + "_pairs.tsv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, delimiter="\t")
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["# Cross-surface maps of the consistent test pairs", "",
+             "`tailor map A B` with the defaults; flipped = image triangles facing against the target",
+             "(after smoothing; before smoothing in brackets); symmetric Dirichlet with the target",
+             "scaled to the source's area (4 = isometric); round trip in fractions of the diagonal.", "",
+             "| A | B | flipped A->B | flipped B->A | unmapped | sym. Dirichlet A->B / B->A | coverage | round trip | s |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["error"]:
+            lines.append(f"| {r['a']} | {r['b']} | failed: {r['error']} | | | | | | {r['seconds']} |")
+            continue
+        lines.append(
+            f"| {r['a']} | {r['b']} | {r['a_to_b_flipped']} ({r['a_to_b_flipped_before_smoothing']}) | "
+            f"{r['b_to_a_flipped']} ({r['b_to_a_flipped_before_smoothing']}) | "
+            f"{r['a_to_b_unmapped'] + r['b_to_a_unmapped']} | {r['a_to_b_sym_dirichlet']} / {r['b_to_a_sym_dirichlet']} | "
+            f"{r['a_to_b_coverage']} / {r['b_to_a_coverage']} | {r['a_to_b_round_trip_mean']} | {r['seconds']} |")
+    with open(prefix + "_pairs.md", "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--models", default=os.path.join(ROOT, "..", "shared", "models"))
+    ap.add_argument("--out", default=os.path.join(HERE, "map_table1"))
+    ap.add_argument("--tailor", default=os.path.join(ROOT, "build", "tailor"))
+    args = ap.parse_args()
+    if not os.path.exists(args.tailor):
+        sys.exit(f"error: {args.tailor} not found (build first)")
+    tmp = tempfile.mkdtemp(prefix="tailor-map-")
+    table1(args.tailor, tmp, args.out)
+    if os.path.isdir(args.models):
+        pairs(args.tailor, args.models, tmp, args.out)
+    else:
+        print(f"note: {args.models} not found: pairs skipped", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
