@@ -297,7 +297,8 @@ void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
     sub->add_option("meshes", o.inputs, "Input meshes (two or more, same genus and boundaries)")
         ->required()
         ->expected(2, 1 << 20);
-  sub->add_option("--out", o.out, "Output folder")->required();
+  CLI::Option* out = sub->add_option("--out", o.out, "Output folder");
+  if (!pair) out->required();
   sub->add_option("--correspondence", o.correspondence_file,
                   "correspondence.json of an earlier run (or hand-written): loops, their order "
                   "and direction, and the pairing sequence; overrides automatic matching");

@@ -7,6 +7,7 @@
 // metrics.json.
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 
 #include "apps/commands.h"
 #include "apps/consistent_run.h"
+#include "apps/map_from.h"
 #include "apps/map_output.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
@@ -28,6 +30,7 @@ struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
   std::string anchor = "alignment";
+  std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
   int smooth_band = 2;
   int optimizer_iterations = 100;
@@ -48,9 +51,16 @@ map::MapSurface surface_of(const ConsistentOutputs& run, int k) {
 }
 
 int run_map(const MapCliOptions& m, const CLI::App& app) {
-  const ConsistentCliOptions& c = m.consistent;
-  if (c.inputs.size() != 2)
+  ConsistentCliOptions c = m.consistent;
+  if (!m.from.empty()) {
+    if (!c.inputs.empty())
+      throw InvalidInput("map --from DIR takes no meshes (they are the ones DIR was made of)");
+    if (c.out.empty()) c.out = m.from;
+  } else if (c.out.empty()) {
+    throw InvalidInput("--out is required (or --from DIR)");
+  } else if (c.inputs.size() != 2) {
     throw InvalidInput(fmt::format("map takes two meshes, A and B ({} given)", c.inputs.size()));
+  }
   map::CrossMapOptions options;
   options.layout = map::parse_hexagon_layout(m.hexagon);
   options.anchor = map::parse_curve_anchor(m.anchor);
@@ -64,7 +74,21 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   };
   options.progress = log;
 
-  const ConsistentOutputs run = run_consistent(c, app);
+  ConsistentOutputs run;
+  if (m.from.empty()) {
+    run = run_consistent(c, app);
+  } else {
+    run = load_consistent_outputs(m.from);
+    if (run.decompositions.size() != 2)
+      throw InvalidInput(fmt::format("--from {}: {} surfaces; a map needs exactly two", m.from,
+                                     run.decompositions.size()));
+    const nlohmann::json summary =
+        nlohmann::json::parse(std::ifstream((fs::path(m.from) / "consistent.json").string()));
+    for (const auto& s : summary.at("surfaces"))
+      c.inputs.push_back(s.at("input").get<std::string>());
+    if (c.out != m.from) fs::create_directories(c.out);
+    log(fmt::format("map: decompositions read from {}", m.from));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const map::MapSurface a = surface_of(run, 0), b = surface_of(run, 1);
   const map::CrossMap result =
@@ -98,6 +122,9 @@ Runner add_map_command(CLI::App& app) {
                   "Hexagon corner layout: regular | arc-length | optimized (Ceres, joint for both "
                   "surfaces)")
       ->capture_default_str();
+  sub->add_option("--from", o->from,
+                  "Map the decompositions of an earlier `tailor consistent` (or `map`) output "
+                  "folder instead of computing them (no meshes then; --out defaults to it)");
   sub->add_option("--curve-anchor", o->anchor,
                   "Where corresponding cycles start: alignment (best match after aligning B to "
                   "A) | seams (where both surfaces' own seams meet them)")

@@ -1,0 +1,130 @@
+// Loading a consistent output folder (see map_from.h).
+#include "apps/map_from.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/core/error.h"
+#include "framework/io/json_file.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/decomposition_io.h"
+#include "framework/pd/validate.h"
+
+namespace tailor::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+consistent::Similarity similarity_from_json(const nlohmann::json& j) {
+  consistent::Similarity s;
+  s.scale = j.at("scale").get<double>();
+  const auto r = j.at("rotation").get<std::vector<double>>();
+  const auto t = j.at("translation").get<std::vector<double>>();
+  if (r.size() != 9 || t.size() != 3) throw InvalidInput("malformed to_first");
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) s.rotation(i, k) = r[3 * i + k];
+  s.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  return s;
+}
+
+// The recomputed patch of every face, renumbered to the claimed pants with
+// the same boundary slots.
+std::vector<int> pants_of_faces(const pd::ValidationReport& r, const std::vector<pd::Pants>& pants,
+                                const std::string& path) {
+  std::vector<int> pants_of_patch(r.patch_slots.size(), -1);
+  std::vector<char> taken(pants.size(), 0);
+  for (std::size_t i = 0; i < r.patch_slots.size(); ++i) {
+    std::vector<pd::BoundaryRef> a = r.patch_slots[i];
+    std::sort(a.begin(), a.end());
+    for (std::size_t p = 0; p < pants.size() && pants_of_patch[i] < 0; ++p) {
+      std::vector<pd::BoundaryRef> b(pants[p].slots.begin(), pants[p].slots.end());
+      for (auto& x : b)
+        if (!x.is_cycle()) x.side = 0;
+      for (auto& x : a)
+        if (!x.is_cycle()) x.side = 0;
+      std::sort(b.begin(), b.end());
+      if (a == b && !taken[p]) pants_of_patch[i] = static_cast<int>(p), taken[p] = 1;
+    }
+    if (pants_of_patch[i] < 0)
+      throw InvalidInput(fmt::format("{}: a patch matches none of the recorded pants", path));
+  }
+  std::vector<int> out(r.face_patch.size());
+  for (std::size_t f = 0; f < out.size(); ++f) out[f] = pants_of_patch[r.face_patch[f]];
+  return out;
+}
+
+}  // namespace
+
+ConsistentOutputs load_consistent_outputs(const std::string& dir) {
+  const fs::path root(dir);
+  const nlohmann::json summary =
+      io::read_json_file((root / "consistent.json").string(), "consistent summary (--from)");
+  if (summary.value("schema", "") != "tailor-consistent")
+    throw ReadError(fmt::format("{}: not a consistent.json", (root / "consistent.json").string()));
+  const nlohmann::json corr =
+      io::read_json_file((root / "correspondence.json").string(), "correspondence (--from)");
+  ConsistentOutputs out;
+  try {
+    const nlohmann::json& options = summary.at("options");
+    const mesh::MeshCheckOptions read_options{
+        .keep_largest_component = options.value("largest_component", false),
+        .reorient = options.value("reorient", false)};
+    const auto& surfaces = summary.at("surfaces");
+    for (std::size_t k = 0; k < surfaces.size(); ++k) {
+      const std::string input = surfaces[k].at("input").get<std::string>();
+      const std::string json_path =
+          (root / surfaces[k].at("decomposition").get<std::string>()).string();
+      out.meshes.push_back(mesh::load_mesh(input, read_options));
+      const pd::DecompositionFile file = pd::read_decomposition_json(json_path);
+      const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
+      const pd::ValidationReport report =
+          pd::validate_decomposition(m, file.cycles, &file.pants, &file.boundary_loops);
+      if (!report.valid) throw InvalidInput(fmt::format("{}: {}", json_path, report.reason));
+      pd::Decomposition dec;
+      dec.positions = m.positions();
+      dec.triangles = m.triangles();
+      dec.cycles = file.cycles;
+      dec.pants = file.pants;
+      dec.boundary_loops = file.boundary_loops;
+      dec.genus = report.genus;
+      dec.boundaries = report.boundaries;
+      dec.input_vertices = file.json.value("input_vertices", m.n_vertices());
+      dec.face_patch = pants_of_faces(report, file.pants, json_path);
+      out.decompositions.push_back(std::move(dec));
+      out.folders.push_back((root / surfaces[k].at("folder").get<std::string>()).string());
+
+      consistent::SurfaceCorrespondence sc;
+      const nlohmann::json& cj = corr.at("surfaces").at(k);
+      if (cj.contains("to_first")) sc.to_first = similarity_from_json(cj.at("to_first"));
+      if (file.json.contains("surgery")) {
+        const nlohmann::json& s = file.json.at("surgery");
+        const consistent::SurgeryPlan plan = consistent::SurgeryPlan::from_json(s.at("plan"));
+        out.surgery.push_back(consistent::apply_surgery(out.meshes.back(), plan));
+        sc.surgery_vertices = out.surgery.back().vertex_of_point;
+        sc.hole_boundaries = s.at("hole_boundaries").get<std::vector<int>>();
+        if (out.surgery.back().mesh.n_vertices() != out.decompositions.back().input_vertices)
+          throw InvalidInput(fmt::format(
+              "{}: re-applying the recorded surgery gives {} vertices, the decomposition was "
+              "made of {} (did the input change?)",
+              json_path, out.surgery.back().mesh.n_vertices(),
+              out.decompositions.back().input_vertices));
+      } else if (out.meshes.back().n_vertices() != out.decompositions.back().input_vertices) {
+        throw InvalidInput(
+            fmt::format("{}: {} has {} vertices, the decomposition was made of {} "
+                        "(did the input change?)",
+                        json_path, input, out.meshes.back().n_vertices(),
+                        out.decompositions.back().input_vertices));
+      }
+      out.correspondence.surfaces.push_back(std::move(sc));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw ReadError(fmt::format("{}: malformed consistent output ({})", dir, e.what()));
+  }
+  return out;
+}
+
+}  // namespace tailor::apps
