@@ -1,0 +1,109 @@
+// Benchmarks of the cross-surface map (paper §5; Table 2 gives 47.5 s for the
+// whole genus-3 pipeline at ~28K vertices per surface): the whole pipeline
+// (consistent initial decomposition, joint greedy search, both maps with
+// Ceres-optimized hexagons, smoothing) for a generated genus-3 chain of ~30K
+// vertices and a bent, tapered one of ~28K; the map alone on the searched
+// decompositions per hexagon layout; and the corner optimization per
+// half-patch pair (counters: mean and max seconds of the pairs).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "criteria/builtin.h"
+#include "framework/consistent/consistent_decomposition.h"
+#include "framework/generate/genus_surface.h"
+#include "framework/map/cross_map.h"
+#include "search/search.h"
+
+namespace tailor {
+namespace {
+
+const std::vector<mesh::TriangleMesh>& pair_of_surfaces() {
+  static const std::vector<mesh::TriangleMesh> ms = [] {
+    std::vector<mesh::TriangleMesh> out;
+    for (const generate::GenusSurfaceOptions& o :
+         {generate::GenusSurfaceOptions{.genus = 3, .target_vertices = 30000},
+          generate::GenusSurfaceOptions{
+              .genus = 3, .target_vertices = 28000, .bend_degrees = 45, .taper = 0.15}}) {
+      auto s = generate::generate_genus_surface(o);
+      out.emplace_back(std::move(s.positions), std::move(s.triangles));
+    }
+    return out;
+  }();
+  return ms;
+}
+
+struct Decomposed {
+  std::vector<pd::Decomposition> decompositions;
+  consistent::Similarity b_to_a;
+};
+
+Decomposed decompose_and_search() {
+  criteria::LengthCriterion length;
+  const auto& ms = pair_of_surfaces();
+  consistent::ConsistentResult init =
+      consistent::consistent_initial_decomposition({&ms[0], &ms[1]}, length);
+  const search::SearchResult r = search::make_strategy("greedy")->run(
+      search::make_state(std::move(init.decompositions)), length, {}, nullptr);
+  return {{r.best_surface(0), r.best_surface(1)}, init.correspondence.surfaces[1].to_first};
+}
+
+const Decomposed& searched() {
+  static const Decomposed d = decompose_and_search();
+  return d;
+}
+
+map::CrossMap run_map(const Decomposed& d, map::HexagonLayout layout) {
+  const auto& ms = pair_of_surfaces();
+  map::MapSurface a{.decomposition = &d.decompositions[0], .input = &ms[0]};
+  map::MapSurface b{.decomposition = &d.decompositions[1], .input = &ms[1]};
+  map::CrossMapOptions options;
+  options.layout = layout;
+  return map::compute_cross_map(a, b, d.b_to_a, options);
+}
+
+void report(benchmark::State& state, const map::CrossMap& m) {
+  state.counters["flipped"] = m.a_to_b.metrics.flipped + m.b_to_a.metrics.flipped;
+  state.counters["unmapped"] = m.a_to_b.metrics.unmapped + m.b_to_a.metrics.unmapped;
+  state.counters["sym_dirichlet"] = m.a_to_b.metrics.symmetric_dirichlet;
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (const auto& h : m.half_patches)
+    if (!h.optimization.termination.empty()) {
+      sum += h.optimization.seconds;
+      worst = std::max(worst, h.optimization.seconds);
+      ++n;
+    }
+  if (n > 0) {
+    state.counters["ceres_mean_s"] = sum / n;
+    state.counters["ceres_max_s"] = worst;
+  }
+}
+
+void BM_MapPipelineGenus3(benchmark::State& state) {
+  map::CrossMap m;
+  for (auto _ : state) {
+    const Decomposed d = decompose_and_search();
+    m = run_map(d, map::HexagonLayout::Optimized);
+    benchmark::DoNotOptimize(m.a_to_b.position.data());
+  }
+  state.counters["vertices"] =
+      static_cast<double>(pair_of_surfaces()[0].n_vertices() + pair_of_surfaces()[1].n_vertices());
+  report(state, m);
+}
+BENCHMARK(BM_MapPipelineGenus3)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_MapOnlyGenus3(benchmark::State& state) {
+  const auto layout = map::kAllHexagonLayouts[state.range(0)];
+  state.SetLabel(map::to_string(layout));
+  map::CrossMap m;
+  for (auto _ : state) {
+    m = run_map(searched(), layout);
+    benchmark::DoNotOptimize(m.a_to_b.position.data());
+  }
+  report(state, m);
+}
+BENCHMARK(BM_MapOnlyGenus3)->Unit(benchmark::kMillisecond)->DenseRange(0, 2)->Iterations(2);
+
+}  // namespace
+}  // namespace tailor
