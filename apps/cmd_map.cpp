@@ -30,10 +30,11 @@ struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
   std::string anchor = "alignment";
+  std::string sides = "curved";
   std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
   int smooth_band = 2;
-  int optimizer_iterations = 100;
+  int optimizer_iterations = 50;
 };
 
 map::MapSurface surface_of(const ConsistentOutputs& run, int k) {
@@ -64,6 +65,10 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   map::CrossMapOptions options;
   options.layout = map::parse_hexagon_layout(m.hexagon);
   options.anchor = map::parse_curve_anchor(m.anchor);
+  if (m.sides != "curved" && m.sides != "straight")
+    throw InvalidInput(
+        fmt::format("--hexagon-sides must be curved or straight, not '{}'", m.sides));
+  options.optimizer.curved_sides = m.sides == "curved";
   options.smoothing.iterations = m.smooth_iterations;
   options.smoothing.band = m.smooth_band;
   options.optimizer.max_iterations = m.optimizer_iterations;
@@ -135,6 +140,10 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--smooth-band", o->smooth_band,
                   "Rings of vertices around the cycles that the smoothing moves (0 = only "
                   "the cycles' own vertices, as in the paper)")
+      ->capture_default_str();
+  sub->add_option("--hexagon-sides", o->sides,
+                  "Optimized layout: curved (the sides are quadratic Bezier curves whose control "
+                  "points Ceres optimizes too) | straight (corners only)")
       ->capture_default_str();
   sub->add_option("--hexagon-iterations", o->optimizer_iterations,
                   "Most Ceres iterations per hexagon pair (optimized layout)")

@@ -63,7 +63,8 @@ void write_flattening_picture(const std::string& path, const map::HalfPatchRepor
   for (int row = 0; row < 2; ++row) {
     const map::HalfPatchReport& r = *halves[row];
     Eigen::Vector2d lo = r.corners[0], hi = r.corners[0];
-    for (const auto& c : r.corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+    for (const auto& c : map::outline({r.corners, r.controls}))
+      lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
     const double scale = (kPanel - 2 * kMargin) / std::max((hi - lo).maxCoeff(), 1e-300);
     for (int col = 0; col < 2; ++col) {
       const auto& uv = col == 0 ? r.uv_a : r.uv_b;
@@ -78,8 +79,9 @@ void write_flattening_picture(const std::string& path, const map::HalfPatchRepor
       for (std::size_t f = 0; f < tris.size(); ++f)
         image.fill_triangle(px(uv[tris[f][0]]), px(uv[tris[f][1]]), px(uv[tris[f][2]]),
                             io::colour_ramp(eps[f] / 0.5));
-      for (int k = 0; k < 6; ++k)
-        image.line(px(r.corners[k]), px(r.corners[(k + 1) % 6]), {0, 0, 0}, 2);
+      const std::vector<Eigen::Vector2d> edge = map::outline({r.corners, r.controls});
+      for (std::size_t k = 0; k < edge.size(); ++k)
+        image.line(px(edge[k]), px(edge[(k + 1) % edge.size()]), {0, 0, 0}, 2);
     }
   }
   for (int x = 0; x < image.width(); ++x)
@@ -110,6 +112,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                            {"faces", b.n_faces()}}}};
   metrics["options"] = {{"hexagon", map::to_string(options.layout)},
                         {"curve_anchor", map::to_string(options.anchor)},
+                        {"hexagon_sides", options.optimizer.curved_sides ? "curved" : "straight"},
                         {"smooth_iterations", options.smoothing.iterations},
                         {"smooth_band", options.smoothing.band},
                         {"hexagon_iterations", options.optimizer.max_iterations}};

@@ -120,10 +120,10 @@ struct HexagonFlattening {
     if (!slot) slot = harmonic_basis(*hex, w);
     return *slot;
   }
-  // Cotangent if fold-free at these corners, else mean value.
-  const HexagonBasis& fold_free_basis(const Corners& corners) {
+  // Cotangent if fold-free for this shape, else mean value.
+  const HexagonBasis& fold_free_basis(const HexagonShape& shape) {
     const HexagonBasis& c = basis(HarmonicWeights::Cotangent);
-    if (count_flips(hex->mesh, flatten(c, corners)) == 0) return c;
+    if (count_flips(hex->mesh, flatten(c, shape)) == 0) return c;
     return basis(HarmonicWeights::MeanValue);
   }
 };
@@ -141,13 +141,13 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
                       std::vector<Eigen::Vector3d>& image_a,
                       std::vector<Eigen::Vector3d>& image_b) {
   HexagonFlattening fa{&ha}, fb{&hb};
-  const Corners regular = regular_corners();
-  const Corners arc = arc_length_corners(ha.side_lengths(), hb.side_lengths());
+  const HexagonShape regular = straight_shape(regular_corners());
+  const HexagonShape arc = straight_shape(arc_length_corners(ha.side_lengths(), hb.side_lengths()));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   report.eps_a = {nan, nan, nan};
   report.eps_b = {nan, nan, nan};
-  auto eps_of = [](HexagonFlattening& f, const Corners& c, const HexagonBasis& basis) {
-    return angle_distortion(f.hex->mesh, flatten(basis, c));
+  auto eps_of = [](HexagonFlattening& f, const HexagonShape& s, const HexagonBasis& basis) {
+    return angle_distortion(f.hex->mesh, flatten(basis, s));
   };
   const HexagonBasis* reg_a = &fa.fold_free_basis(regular);
   const HexagonBasis* reg_b = &fb.fold_free_basis(regular);
@@ -159,10 +159,10 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
   report.eps_b[1] = eps_of(fb, arc, *arc_b);
 
   const HexagonBasis *use_a = arc_a, *use_b = arc_b;
-  Corners corners = arc;
+  HexagonShape shape = arc;
   report.layout = options.layout;
   if (options.layout == HexagonLayout::Regular) {
-    use_a = reg_a, use_b = reg_b, corners = regular;
+    use_a = reg_a, use_b = reg_b, shape = regular;
   } else if (options.layout == HexagonLayout::Optimized) {
     const bool startable = count_flips(ha.mesh, flatten(*arc_a, arc)) == 0 &&
                            count_flips(hb.mesh, flatten(*arc_b, arc)) == 0;
@@ -170,33 +170,46 @@ void map_hexagon_pair(const HexagonPatch& ha, const HexagonPatch& hb, const Surf
       report.layout = HexagonLayout::ArcLength;
       report.note = "optimized: the arc-length start folds; kept arc-length";
     } else {
+      auto acceptable = [&](const HexagonShape& s) {
+        return is_simple_ccw(s) && count_flips(ha.mesh, flatten(*arc_a, s)) == 0 &&
+               count_flips(hb.mesh, flatten(*arc_b, s)) == 0;
+      };
       report.optimization = optimize_corners(ha, *arc_a, hb, *arc_b, arc, options.optimizer);
-      const Corners& opt = report.optimization.corners;
-      const bool simple = is_simple_ccw(opt);
-      const bool fold_free = count_flips(ha.mesh, flatten(*arc_a, opt)) == 0 &&
-                             count_flips(hb.mesh, flatten(*arc_b, opt)) == 0;
-      if (simple && fold_free) {
+      bool ok = acceptable(report.optimization.shape);
+      if (!ok && options.optimizer.max_triangles > 0) {
+        // A fold among the triangles the sampled objective skipped: all of them.
+        CornerOptimizerOptions all = options.optimizer;
+        all.max_triangles = 0;
+        const double first_seconds = report.optimization.seconds;
+        report.optimization = optimize_corners(ha, *arc_a, hb, *arc_b, arc, all);
+        report.optimization.seconds += first_seconds;
+        report.optimization.termination += " (rerun on every triangle)";
+        ok = acceptable(report.optimization.shape);
+      }
+      const HexagonShape& opt = report.optimization.shape;
+      if (ok) {
         report.eps_a[2] = eps_of(fa, opt, *arc_a);
         report.eps_b[2] = eps_of(fb, opt, *arc_b);
       }
-      if (!simple || !fold_free) {
+      if (!ok) {
         report.layout = HexagonLayout::ArcLength;
         report.note = "optimized: the result is not a simple fold-free hexagon; kept arc-length";
       } else if (report.eps_a[2] + report.eps_b[2] > report.eps_a[1] + report.eps_b[1]) {
         report.layout = HexagonLayout::ArcLength;
         report.note = "optimized: lower MIPS energy but higher eps; kept arc-length";
       } else {
-        corners = opt;
+        shape = opt;
       }
     }
   }
-  report.corners = corners;
+  report.corners = shape.corners;
+  report.controls = shape.controls;
   report.sides_a = ha.side_lengths();
   report.sides_b = hb.side_lengths();
   report.weights_a = use_a->weights;
   report.weights_b = use_b->weights;
-  report.uv_a = flatten(*use_a, corners);
-  report.uv_b = flatten(*use_b, corners);
+  report.uv_a = flatten(*use_a, shape);
+  report.uv_b = flatten(*use_b, shape);
   report.triangles_a = ha.mesh.triangles();
   report.triangles_b = hb.mesh.triangles();
   report.faces_a = ha.mesh.n_faces();
@@ -651,6 +664,9 @@ nlohmann::json CrossMap::to_json() const {
     nlohmann::json corners = nlohmann::json::array();
     for (const auto& c : r.corners) corners.push_back({c.x(), c.y()});
     p["corners"] = corners;
+    nlohmann::json controls = nlohmann::json::array();
+    for (const auto& q : r.controls) controls.push_back({q.x(), q.y()});
+    p["controls"] = controls;
     p["sides_a"] = r.sides_a;
     p["sides_b"] = r.sides_b;
     patches.push_back(p);

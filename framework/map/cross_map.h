@@ -72,6 +72,7 @@ struct HalfPatchReport {
   std::string note;                                 // e.g. why optimized fell back to arc-length
   CornerOptimization optimization;                  // when the optimized layout ran
   Corners corners{};
+  Corners controls{};  // the sides' control points (midpoints: straight sides)
   /// The six sides' lengths on each surface (boundary arcs and seams alternate).
   std::array<double, 6> sides_a{}, sides_b{};
   /// Both flattenings on the common hexagon (for pictures and checks).

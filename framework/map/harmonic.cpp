@@ -29,7 +29,7 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
   const mesh::TriangleMesh& m = hex.mesh;
   const Index n = m.n_vertices();
   // Boundary rows: arc-length position along each side.
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 6);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, 12);
   std::vector<char> on_boundary(n, 0);
   const std::array<double, 6> lengths = hex.side_lengths();
   for (int k = 0; k < 6; ++k) {
@@ -38,8 +38,9 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
     for (std::size_t i = 0; i + 1 < side.size();
          ++i) {  // the side's last vertex is the next corner
       const double s = lengths[k] > 0 ? acc / lengths[k] : 0;
-      P(side[i], k) = 1 - s;
-      P(side[i], (k + 1) % 6) = s;
+      P(side[i], k) = (1 - s) * (1 - s);
+      P(side[i], 6 + k) = 2 * s * (1 - s);
+      P(side[i], (k + 1) % 6) = s * s;
       on_boundary[side[i]] = 1;
       acc += m.edge_length(side[i], side[i + 1]);
     }
@@ -51,7 +52,7 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
 
   // Directed weights w(i -> j), summed over the faces at edge {i, j}.
   std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 6);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 12);
   auto add = [&](Index i, Index j, double w) {
     if (row[i] < 0) return;
     triplets.emplace_back(row[i], row[i], w);
@@ -105,9 +106,25 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
   return basis;
 }
 
+Eigen::MatrixXd straight_basis(const HexagonBasis& basis) {
+  Eigen::MatrixXd S = basis.W.leftCols(6);
+  for (int k = 0; k < 6; ++k) {
+    S.col(k) += 0.5 * basis.W.col(6 + k);            // control k: midpoint of corners k, k+1
+    S.col(k) += 0.5 * basis.W.col(6 + (k + 5) % 6);  // control k-1: midpoint of corners k-1, k
+  }
+  return S;
+}
+
 std::vector<Eigen::Vector2d> flatten(const HexagonBasis& basis, const Corners& corners) {
-  Eigen::Matrix<double, 6, 2> C;
-  for (int k = 0; k < 6; ++k) C.row(k) = corners[k].transpose();
+  return flatten(basis, straight_shape(corners));
+}
+
+std::vector<Eigen::Vector2d> flatten(const HexagonBasis& basis, const HexagonShape& shape) {
+  Eigen::Matrix<double, 12, 2> C;
+  for (int k = 0; k < 6; ++k) {
+    C.row(k) = shape.corners[k].transpose();
+    C.row(6 + k) = shape.controls[k].transpose();
+  }
   const Eigen::MatrixXd uv = basis.W * C;
   std::vector<Eigen::Vector2d> out(uv.rows());
   for (Eigen::Index v = 0; v < uv.rows(); ++v) out[v] = uv.row(v).transpose();

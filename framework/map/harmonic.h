@@ -1,9 +1,10 @@
 // Harmonic flattening of a hexagonal disk onto a planar hexagon (paper
 // §5.1). The boundary goes onto the hexagon's sides by arc length, corners
 // onto corners, and the interior solves the discrete Laplace equation. Both
-// are linear in the six corners, so a flattening is W * corners for a fixed
-// n x 6 basis W: one sparse factorization per patch serves every layout, and
-// the corner optimizer (hexagon_optimizer.h) works on W alone.
+// are linear in the six corners and the sides' six control points (straight
+// sides: the midpoints), so a flattening is W * points for a fixed n x 12
+// basis W: one sparse factorization per patch serves every layout, and the
+// corner optimizer (hexagon_optimizer.h) works on W alone.
 //
 // Weights: cotangent (the discrete harmonic map) where it gives a fold-free
 // flattening; otherwise mean value weights, which are positive, so by
@@ -23,14 +24,19 @@ enum class HarmonicWeights { Cotangent, MeanValue };
 std::string to_string(HarmonicWeights w);
 
 struct HexagonBasis {
-  Eigen::MatrixXd W;  // n_vertices x 6: position of v = sum_k W(v, k) * corner_k
+  /// n_vertices x 12: position of v = sum_k W(v, k) * corner_k + W(v, 6 + k) * control_k.
+  Eigen::MatrixXd W;
   HarmonicWeights weights = HarmonicWeights::Cotangent;
 };
 
 /// \throw AlgorithmError when the linear system cannot be solved.
 HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights);
 
+std::vector<Eigen::Vector2d> flatten(const HexagonBasis& basis, const HexagonShape& shape);
+/// Straight sides (controls at the midpoints).
 std::vector<Eigen::Vector2d> flatten(const HexagonBasis& basis, const Corners& corners);
+/// The basis for straight sides only: n x 6, over the corners.
+Eigen::MatrixXd straight_basis(const HexagonBasis& basis);
 
 /// Triangles with non-positive signed area in the flattening.
 int count_flips(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv);

@@ -152,4 +152,43 @@ bool is_simple_ccw(const Corners& c) {
   return true;
 }
 
+HexagonShape straight_shape(const Corners& corners) {
+  HexagonShape s;
+  s.corners = corners;
+  for (int k = 0; k < 6; ++k) s.controls[k] = 0.5 * (corners[k] + corners[(k + 1) % 6]);
+  return s;
+}
+
+std::vector<Eigen::Vector2d> outline(const HexagonShape& shape, int samples) {
+  std::vector<Eigen::Vector2d> out;
+  for (int k = 0; k < 6; ++k)
+    for (int i = 0; i < samples; ++i) {
+      const double s = static_cast<double>(i) / samples;
+      out.push_back((1 - s) * (1 - s) * shape.corners[k] + 2 * s * (1 - s) * shape.controls[k] +
+                    s * s * shape.corners[(k + 1) % 6]);
+    }
+  return out;
+}
+
+bool is_simple_ccw(const HexagonShape& shape) {
+  const std::vector<Eigen::Vector2d> p = outline(shape);
+  const std::size_t n = p.size();
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  double area = 0;
+  for (std::size_t i = 0; i < n; ++i) area += cross(p[i], p[(i + 1) % n]);
+  if (!(area > 0)) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const Eigen::Vector2d a = p[i], r = p[(i + 1) % n] - a, b = p[j], s = p[(j + 1) % n] - b;
+      const double d = cross(r, s);
+      if (d == 0) continue;
+      const double t = cross(b - a, s) / d, u = cross(b - a, r) / d;
+      if (t > 0 && t < 1 && u > 0 && u < 1) return false;
+    }
+  return true;
+}
+
 }  // namespace tailor::map

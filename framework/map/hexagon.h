@@ -54,4 +54,20 @@ Corners arc_length_corners(const std::array<double, 6>& lengths_a,
 /// True when the hexagon's sides do not cross and it turns counter-clockwise.
 bool is_simple_ccw(const Corners& corners);
 
+/// A hexagon whose sides may bow: side k is the quadratic Bezier curve from
+/// corner k through control point k to corner k + 1, a point at parameter s
+/// being (1-s)^2 C_k + 2 s (1-s) P_k + s^2 C_k+1 (straight, with s its arc
+/// length fraction, when P_k is the side's midpoint). Still linear in all
+/// twelve points, so the flattening basis has twelve columns.
+struct HexagonShape {
+  Corners corners{};
+  Corners controls{};
+};
+/// Straight sides: every control point at its side's midpoint.
+HexagonShape straight_shape(const Corners& corners);
+/// The closed outline, `samples` points per side (corner k first).
+std::vector<Eigen::Vector2d> outline(const HexagonShape& shape, int samples = 16);
+/// True when the sampled outline does not cross itself and turns counter-clockwise.
+bool is_simple_ccw(const HexagonShape& shape);
+
 }  // namespace tailor::map
