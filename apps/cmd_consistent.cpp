@@ -292,7 +292,8 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
 
 void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
   if (pair)
-    sub->add_option("meshes", o.inputs, "The two input meshes A and B")->expected(0, 2);
+    sub->add_option("meshes", o.inputs, "The two input meshes A and B")
+        ->expected(0, 1 << 20);  // counted by the command, with a one-line error
   else
     sub->add_option("meshes", o.inputs, "Input meshes (two or more, same genus and boundaries)")
         ->required()

@@ -100,6 +100,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
       map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& w : result.warnings) log("warning: " + w);
 
   MapOutputNames names = map_output_names(c.inputs[0], c.inputs[1]);
   write_map_outputs(c.out, names, c.inputs[0], c.inputs[1], run.meshes[0], run.meshes[1], result,

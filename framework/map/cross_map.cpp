@@ -447,6 +447,15 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       match_resolution(pants_a[p], faces_b_of[p]);
       split_boundary_chords(pants_a[p]);
       seams_a[p] = with_refinement(pants_a[p], [&] { return free_seams(pants_a[p]); });
+      // The final seams between those ends by the very procedure B's seams
+      // use, so that alike surfaces get alike seams (identical ones for a copy).
+      std::array<std::array<Index, 2>, 3> ends;
+      for (int s = 0; s < 3; ++s) ends[s] = {seams_a[p][s].front(), seams_a[p][s].back()};
+      try {
+        seams_a[p] = seams_between(pants_a[p], ends);
+      } catch (const AlgorithmError&) {
+        // keep the free seams
+      }
     } else {
       split_boundary_chords(free_b[p]);
       try {
@@ -497,6 +506,27 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     }
   }
   for (const auto& m : maps) out.curve_anchors.push_back(m.anchors());
+  {
+    auto area = [](const mesh::TriangleMesh& m) {
+      double s = 0;
+      for (const auto& t : m.triangles())
+        s +=
+            0.5 *
+            (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
+      return s;
+    };
+    const double scale = std::sqrt(area(sa.mesh) / std::max(area(sb.mesh), 1e-300));
+    for (int k = 0; k < n_curves; ++k) {
+      const double r = sa.params[k].length() / std::max(sb.params[k].length(), 1e-300) / scale;
+      out.curve_length_ratio.push_back(r);
+      if (k < sa.curves.n_cycles && (r > 2 || r < 0.5))
+        out.warnings.push_back(fmt::format(
+            "cycle {} is {:.1f} times as long on A as on B (after scaling): the decompositions' "
+            "pants there do not cover corresponding regions, so the map is strongly distorted "
+            "(give a correspondence, or check the consistent decomposition)",
+            k, r));
+    }
+  }
   // Their ends carried to B by the curve maps, inserted as vertices of B.
   std::vector<EdgePoint> requests;
   for (int p = 0; p < n_pants; ++p)
@@ -585,9 +615,16 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   };
   out.a_to_b.before_smoothing = metrics_of(a, b, map_a);
   out.b_to_a.before_smoothing = metrics_of(b, a, map_b);
+  auto surface_area = [](const mesh::TriangleMesh& m) {
+    double s = 0;
+    for (const auto& t : m.triangles())
+      s += 0.5 *
+           (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
+    return s;
+  };
   auto smooth = [&](const MapSurface& from, const SurfaceData& s, InputMap& m,
                     const TriangleLocator& target, const std::vector<Eigen::Vector3d>& normals,
-                    double target_edge) {
+                    double target_edge, double target_scale) {
     const mesh::TriangleMesh& input = *from.input;
     std::vector<Index> seeds;
     for (Index v = 0; v < input.n_vertices(); ++v) {
@@ -601,15 +638,16 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     const std::vector<char> movable = movable_band(input, seeds, fixed, options.smoothing.band);
     std::vector<Index> faces = faces_of_points(m.on_target);
     SmoothingStats stats = smooth_map(input, movable, m.position, faces, target, normals,
-                                      target_edge, options.smoothing);
+                                      target_edge, target_scale, options.smoothing);
     for (std::size_t v = 0; v < faces.size(); ++v)
       if (m.position[v].allFinite()) m.on_target[v] = target.closest(m.position[v]).at;
     return stats;
   };
   if (options.smoothing.iterations > 0) {
     progress("map: smoothing across the cycles");
-    out.a_to_b.smoothing = smooth(a, sa, map_a, on_b, normals_b, mean_edge(*b.input));
-    out.b_to_a.smoothing = smooth(b, sb, map_b, on_a, normals_a, mean_edge(*a.input));
+    const double ab = std::sqrt(surface_area(*a.input) / surface_area(*b.input));
+    out.a_to_b.smoothing = smooth(a, sa, map_a, on_b, normals_b, mean_edge(*b.input), ab);
+    out.b_to_a.smoothing = smooth(b, sb, map_b, on_a, normals_a, mean_edge(*a.input), 1 / ab);
   }
   out.timings.push_back({"smoothing", since(t0)});
 
@@ -674,8 +712,11 @@ nlohmann::json CrossMap::to_json() const {
   j["half_patches"] = patches;
   nlohmann::json curves = nlohmann::json::array();
   for (std::size_t k = 0; k < curve_anchors.size(); ++k)
-    curves.push_back({{"anchors", curve_anchors[k]}, {"source", curve_anchor_source[k]}});
+    curves.push_back({{"anchors", curve_anchors[k]},
+                      {"source", curve_anchor_source[k]},
+                      {"length_ratio", curve_length_ratio[k]}});
   j["curves"] = curves;
+  j["warnings"] = warnings;
   nlohmann::json t = nlohmann::json::object();
   for (const auto& [name, s] : timings) t[name] = s;
   j["timings"] = t;

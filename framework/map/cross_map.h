@@ -101,6 +101,13 @@ struct CrossMap {
   /// P", "agreement", "alignment").
   std::vector<std::vector<std::pair<double, double>>> curve_anchors;
   std::vector<std::string> curve_anchor_source;
+  /// Per curve: its length on A over its length on B, divided by the
+  /// surfaces' scale ratio sqrt(area A / area B). Far from 1 means the
+  /// decompositions' corresponding cycles lie on regions that do not
+  /// correspond (the map is strongly distorted there).
+  std::vector<double> curve_length_ratio;
+  /// One line per problem a user should know of (e.g. such cycles).
+  std::vector<std::string> warnings;
   std::vector<std::pair<std::string, double>> timings;
   nlohmann::json to_json() const;  // metrics.json (without the per-vertex data)
 };

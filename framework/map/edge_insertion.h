@@ -35,9 +35,11 @@ struct EdgeInsertion {
 };
 
 /// Inserts the points. \throw AlgorithmError when {a, b} is not an edge.
+/// `snap` is relative to the edge: a point within snap * length of an end is
+/// that end (a vertex right beside another would make sliver triangles).
 EdgeInsertion insert_edge_points(std::vector<Eigen::Vector3d>& positions,
                                  std::vector<std::array<Index, 3>>& triangles,
-                                 const std::vector<EdgePoint>& points, double snap = 1e-9);
+                                 const std::vector<EdgePoint>& points, double snap = 1e-4);
 
 /// A closed curve with the vertices inserted on its edges spliced in.
 std::vector<Index> splice_curve(const std::vector<Index>& curve, const EdgeInsertion& insertion);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -78,9 +79,39 @@ struct Smoother {
   std::vector<Index>& image_face;
   const TriangleLocator& target;
   const std::vector<Eigen::Vector3d>& normals;
+  double scale;  // target lengths times this are comparable with the source's
   std::vector<std::vector<Index>> faces_at;
 
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
+
+  // Area-weighted symmetric Dirichlet energy of v's one-ring with v's image
+  // at x (infinite when a triangle is flipped or degenerate).
+  double fan_energy(Index v, const Eigen::Vector3d& x, Index face) const {
+    double sum = 0;
+    for (Index f : faces_at[v]) {
+      const auto& t = m.triangle(f);
+      int c = 0;
+      while (t[c] != v) ++c;
+      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
+      if (!mapped(p) || !mapped(q)) continue;
+      const Eigen::Vector3d e1 = m.position(p) - m.position(v), e2 = m.position(q) - m.position(v);
+      const Eigen::Vector3d i1 = scale * (image[p] - x), i2 = scale * (image[q] - x);
+      const Eigen::Vector3d ns = e1.cross(e2), ni = i1.cross(i2);
+      const double area_s = 0.5 * ns.norm(), area_i = 0.5 * ni.norm();
+      const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
+      if (!(area_s > 0)) continue;
+      if (!(area_i > 0) || ni.dot(n) <= 0) return std::numeric_limits<double>::infinity();
+      // |J|^2 for the linear map taking (e1, e2) to (i1, i2), via the Gram
+      // matrices: |J|^2 = tr(G_i G_s^-1), det J = area_i / area_s.
+      const double s11 = e1.dot(e1), s12 = e1.dot(e2), s22 = e2.dot(e2);
+      const double g11 = i1.dot(i1), g12 = i1.dot(i2), g22 = i2.dot(i2);
+      const double det_s = s11 * s22 - s12 * s12;
+      const double frob = (g11 * s22 - 2 * g12 * s12 + g22 * s11) / det_s;
+      const double det = area_i / area_s;
+      sum += area_s * frob * (1 + 1 / (det * det));
+    }
+    return sum;
+  }
 
   // Flipped triangles of v's one-ring with v's image at (x, face).
   int fan_flips(Index v, const Eigen::Vector3d& x, Index face) const {
@@ -184,7 +215,12 @@ struct Smoother {
       const std::optional<LocatedPoint> p = kind == 2 ? kernel_centre(v) : average(v, kind == 1);
       if (!p) continue;
       const int after = fan_flips(v, p->point, p->at.face);
-      if (after == 0 ? !(untangle && before == 0) : after < before) {
+      // Relaxation keeps a move that lowers the one-ring's distortion (so an
+      // exact map stays exact); untangling one that removes flips.
+      const bool better = untangle ? (after < before)
+                                   : (after == 0 && fan_energy(v, p->point, p->at.face) <
+                                                        fan_energy(v, image[v], image_face[v]));
+      if (better) {
         const double moved = (p->point - image[v]).norm();
         image[v] = p->point;
         image_face[v] = p->at.face;
@@ -202,9 +238,10 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target,
                           const std::vector<Eigen::Vector3d>& target_normals,
-                          double target_mean_edge, const SmoothingOptions& options) {
+                          double target_mean_edge, double target_scale,
+                          const SmoothingOptions& options) {
   SmoothingStats stats;
-  Smoother s{m, image, image_face, target, target_normals, {}};
+  Smoother s{m, image, image_face, target, target_normals, target_scale, {}};
   s.faces_at.resize(m.n_vertices());
   for (Index f = 0; f < m.n_faces(); ++f)
     for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);

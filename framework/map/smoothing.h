@@ -3,8 +3,10 @@
 // their neighbours' images, measured in a local flattening of the target
 // around the image (its tangent plane), and projected back onto the target.
 // A move is kept only if no triangle of the vertex's one-ring is flipped
-// afterwards (its image chord facing against the target's normals), so
-// vertices may migrate across cycles without folding the map. Then an
+// afterwards (its image chord facing against the target's normals) and the
+// one-ring's symmetric Dirichlet energy goes down (the paper keeps every
+// fold-free move; this also leaves an exact map exact), so vertices may
+// migrate across cycles without folding the map. Then an
 // untangling pass moves the corners of any flipped triangle (and their
 // neighbours) by the same averages, keeping a move when it removes flips.
 #pragma once
@@ -41,11 +43,14 @@ struct SmoothingStats {
 /// \param image per source vertex: its position on the target (updated)
 /// \param image_face per source vertex: its face in `target` (updated)
 /// \param target locator over the target's triangles, `target_normals` theirs
+/// \param target_scale sqrt(source area / target area): distortion is measured
+///        with the target scaled to the source's size
 SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target,
                           const std::vector<Eigen::Vector3d>& target_normals,
-                          double target_mean_edge, const SmoothingOptions& options);
+                          double target_mean_edge, double target_scale,
+                          const SmoothingOptions& options);
 
 /// The vertices within `band` rings of the given seed vertices, minus the
 /// `fixed` ones (original boundaries, which must stay on the boundary).

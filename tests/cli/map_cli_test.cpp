@@ -1,0 +1,313 @@
+// End-to-end `tailor map`: the default run on two generated surfaces writes
+// the map file (both directions per vertex), the two image meshes, the
+// metrics and the consistent outputs; every hexagon layout and no smoothing
+// work; bad inputs get one error line, a non-zero exit and no map files; a
+// surgery pair maps every vertex; the shared fertility pair maps fold-free.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/io/hdf5_file.h"
+#include "framework/mesh/mesh_check.h"
+#include "test_support.h"
+
+namespace tailor::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path generate_surface(const fs::path& dir, int genus, int vertices) {
+  const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
+  const auto r = run_cli(
+      fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices, p.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return p;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    if (end > start) out.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+struct MapFiles {
+  fs::path metrics, h5, a_on_b, b_on_a;
+};
+
+MapFiles map_files(const fs::path& out, const fs::path& a, const fs::path& b) {
+  const std::string sa = a.stem().string(), sb = b.stem().string();
+  return {out / "metrics.json", out / fmt::format("map_{}_to_{}.h5", sa, sb),
+          out / fmt::format("{}_on_{}.ply", sa, sb), out / fmt::format("{}_on_{}.ply", sb, sa)};
+}
+
+bool any_map_file(const fs::path& out) {
+  if (!fs::exists(out)) return false;
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (name == "metrics.json" || name.starts_with("map_") ||
+        name.find("_on_") != std::string::npos)
+      return true;
+  }
+  return false;
+}
+
+// One direction of the map file against the source and target meshes.
+void expect_direction(const io::H5Reader& h5, const std::string& group,
+                      const mesh::TriangleMesh& source, const mesh::TriangleMesh& target,
+                      const mesh::TriangleMesh& image_mesh) {
+  SCOPED_TRACE(group);
+  const std::size_t n = source.n_vertices();
+  std::size_t rows = 0, cols = 0;
+  ASSERT_TRUE(h5.has(group + "/face"));
+  const std::vector<std::int32_t> face = h5.read_i32(group + "/face", &rows, &cols);
+  ASSERT_EQ(rows, n);
+  ASSERT_EQ(cols, 1u);
+  const std::vector<double> bary = h5.read_f64(group + "/barycentric", &rows, &cols);
+  ASSERT_EQ(rows, n);
+  ASSERT_EQ(cols, 3u);
+  const std::vector<double> position = h5.read_f64(group + "/position", &rows, &cols);
+  ASSERT_EQ(rows, n);
+  ASSERT_EQ(cols, 3u);
+  EXPECT_EQ(h5.attr_i64("/" + group, "unmapped_vertices"), 0);
+  double diag = 0;
+  {
+    Eigen::Vector3d lo = target.position(0), hi = lo;
+    for (const auto& p : target.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    diag = (hi - lo).norm();
+  }
+  int bad_face = 0, bad_bary = 0, off_face = 0, off_ply = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (face[v] < 0 || face[v] >= target.n_faces()) {
+      ++bad_face;
+      continue;
+    }
+    const double* w = &bary[3 * v];
+    if (std::abs(w[0] + w[1] + w[2] - 1) > 1e-9 || std::min({w[0], w[1], w[2]}) < -1e-9) ++bad_bary;
+    const auto& t = target.triangle(face[v]);
+    const Eigen::Vector3d x =
+        w[0] * target.position(t[0]) + w[1] * target.position(t[1]) + w[2] * target.position(t[2]);
+    const Eigen::Vector3d p(position[3 * v], position[3 * v + 1], position[3 * v + 2]);
+    if ((x - p).norm() > 1e-9 * diag) ++off_face;
+    if ((image_mesh.position(static_cast<mesh::Index>(v)) - p).norm() > 1e-5 * diag) ++off_ply;
+  }
+  EXPECT_EQ(bad_face, 0) << "faces are valid indices of the target";
+  EXPECT_EQ(bad_bary, 0) << "barycentric rows sum to 1";
+  EXPECT_EQ(off_face, 0) << "positions are the barycentric points";
+  EXPECT_EQ(off_ply, 0) << "the image mesh is at the positions";
+  EXPECT_EQ(image_mesh.triangles(), source.triangles());
+}
+
+// Checks a successful run's outputs; returns metrics.json. With
+// `validate_map` the whole folder must validate (the validator rejects a map
+// with flipped triangles), else only its consistent decompositions.
+nlohmann::json expect_map_outputs(const fs::path& out, const fs::path& a, const fs::path& b,
+                                  bool validate_map = true) {
+  const MapFiles f = map_files(out, a, b);
+  for (const fs::path& p : {f.metrics, f.h5, f.a_on_b, f.b_on_a}) EXPECT_TRUE(fs::exists(p)) << p;
+  for (const char* p : {"consistent.json", "correspondence.json"})
+    EXPECT_TRUE(fs::exists(out / p)) << p;
+  for (const fs::path& dec : {out / ("0-" + a.stem().string()) / "decomposition.json",
+                              out / ("1-" + b.stem().string()) / "decomposition.json"})
+    EXPECT_TRUE(fs::exists(dec)) << dec;
+  const auto v = run_cli("validate " + (validate_map ? out : out / "consistent.json").string());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("2 consistent decompositions"), std::string::npos) << v.output;
+  if (!fs::exists(f.metrics)) return {};
+  const nlohmann::json m = read_json(f.metrics);
+  EXPECT_EQ(m["schema"], "tailor-map");
+  EXPECT_EQ(m["a_to_b"]["metrics"]["unmapped_vertices"], 0);
+  EXPECT_EQ(m["b_to_a"]["metrics"]["unmapped_vertices"], 0);
+  EXPECT_EQ(m["files"]["map"], f.h5.filename().string());
+  return m;
+}
+
+TEST(MapCli, DefaultsWriteTheMapBothWaysAndTheConsistentOutputs) {
+  const fs::path dir = scratch_dir("map_defaults");
+  const fs::path a = generate_surface(dir, 2, 3000), b = generate_surface(dir, 2, 4000);
+  const fs::path out = dir / "out";
+  const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("consistent initial decomposition"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("A->B: 0 flipped, 0 unmapped"), std::string::npos) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b);
+  ASSERT_FALSE(m.is_null());
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string()), mb = mesh::load_mesh(b.string());
+  EXPECT_EQ(m["surfaces"]["a"]["vertices"], ma.n_vertices());
+  EXPECT_EQ(m["surfaces"]["b"]["vertices"], mb.n_vertices());
+  EXPECT_EQ(m["options"]["hexagon"], "optimized");
+  EXPECT_EQ(m["options"]["smooth_iterations"], 20);
+  EXPECT_EQ(m["half_patches"].size(), 4u) << "two pants, two hexagons each";
+  EXPECT_EQ(m["curves"].size(), 3u) << "three cycles, each with its curve map";
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    SCOPED_TRACE(d);
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
+    EXPECT_GT(m[d]["metrics"]["symmetric_dirichlet"].get<double>(), 3.99);
+    EXPECT_LT(m[d]["metrics"]["symmetric_dirichlet"].get<double>(), 5.0);
+    EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01);
+  }
+  // The map file: per source vertex a face, barycentric coordinates and a
+  // position on the target, and the image meshes at those positions.
+  const MapFiles f = map_files(out, a, b);
+  const io::H5Reader h5(f.h5.string());
+  EXPECT_EQ(h5.attr_string("/", "schema"), "tailor-map");
+  EXPECT_EQ(h5.attr_i64("/", "vertices_a"), ma.n_vertices());
+  EXPECT_EQ(h5.attr_i64("/", "vertices_b"), mb.n_vertices());
+  EXPECT_EQ(h5.attr_i64("/", "faces_a"), ma.n_faces());
+  EXPECT_EQ(h5.attr_i64("/", "faces_b"), mb.n_faces());
+  expect_direction(h5, "a_to_b", ma, mb, mesh::load_mesh(f.a_on_b.string()));
+  expect_direction(h5, "b_to_a", mb, ma, mesh::load_mesh(f.b_on_a.string()));
+}
+
+TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
+  const fs::path dir = scratch_dir("map_layouts");
+  const fs::path a = generate_surface(dir, 2, 3000), b = generate_surface(dir, 2, 4000);
+  for (const std::string layout : {"regular", "arc-length", "optimized"}) {
+    SCOPED_TRACE(layout);
+    const fs::path out = dir / ("out_" + layout);
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                           " --search none --hexagon " + layout);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(r.output.empty()) << "quiet: " << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b);
+    ASSERT_FALSE(m.is_null());
+    EXPECT_EQ(m["options"]["hexagon"], layout);
+    ASSERT_EQ(m["half_patches"].size(), 4u);
+    for (const auto& p : m["half_patches"]) {
+      // Optimized may fall back to arc-length (saying why); the others are as asked.
+      if (layout == "optimized" && p["layout"] != "optimized") {
+        EXPECT_EQ(p["layout"], "arc-length");
+        EXPECT_FALSE(p["note"].get<std::string>().empty());
+      } else {
+        EXPECT_EQ(p["layout"], layout);
+      }
+      EXPECT_EQ(p["eps_a"]["optimized"].is_null(), layout != "optimized");
+    }
+  }
+  const fs::path out = dir / "out_rough";
+  const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                         " --search none --smooth-iterations 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b);
+  ASSERT_FALSE(m.is_null());
+  EXPECT_EQ(m["options"]["smooth_iterations"], 0);
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    EXPECT_EQ(m[d]["smoothing"]["sweeps"], 0) << d;
+    EXPECT_EQ(m[d]["metrics"], m[d]["before_smoothing"]) << d << ": nothing moved";
+  }
+  // Curve maps through the seams instead of the alignment.
+  const fs::path seams = dir / "out_seams";
+  const auto rs = run_cli("map -q " + a.string() + " " + b.string() + " --out " + seams.string() +
+                          " --search none --curve-anchor seams");
+  ASSERT_EQ(rs.exit_code, 0) << rs.output;
+  const nlohmann::json ms = expect_map_outputs(seams, a, b);
+  ASSERT_FALSE(ms.is_null());
+  EXPECT_EQ(ms["options"]["curve_anchor"], "seams");
+  ASSERT_EQ(ms["curves"].size(), 3u);
+  for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
+}
+
+TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
+  const fs::path dir = scratch_dir("map_bad");
+  const fs::path g2 = generate_surface(dir, 2, 1500), g3 = generate_surface(dir, 3, 1500);
+  const std::string pair = g2.string() + " " + g2.string();
+  struct Case {
+    std::string args, fragment;
+    int exit_code;
+  };
+  const std::vector<Case> cases = {
+      {g2.string(), "two meshes", 2},
+      {pair + " --hexagon bogus", "unknown hexagon layout 'bogus'", 2},
+      {pair + " --curve-anchor bogus", "unknown curve anchor 'bogus'", 2},
+      {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
+      {pair + " --smooth-band -3", "--smooth-band", 2},
+      {pair + " --hexagon-iterations -5", "iterations", 2},
+      {g2.string() + " " + g3.string(), "same topology", 2},
+      {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},
+  };
+  const fs::path out = dir / "out";
+  for (const Case& c : cases) {
+    for (const char* quiet : {"-q ", ""}) {
+      SCOPED_TRACE(quiet + c.args);
+      const auto r = run_cli(std::string("map ") + quiet + c.args + " --out " + out.string());
+      EXPECT_EQ(r.exit_code, c.exit_code) << r.output;
+      // One error line (progress lines before it unless quiet).
+      const std::vector<std::string> lines = lines_of(r.output);
+      int errors = 0;
+      for (const std::string& l : lines) errors += l.starts_with("error: ");
+      EXPECT_EQ(errors, 1) << r.output;
+      if (*quiet) {
+        ASSERT_EQ(lines.size(), 1u) << r.output;
+        EXPECT_NE(lines[0].find(c.fragment), std::string::npos) << r.output;
+      }
+      EXPECT_FALSE(any_map_file(out)) << "no map files for rejected input";
+      fs::remove_all(out);
+    }
+  }
+  // Three meshes: the command line parser rejects them.
+  const auto three = run_cli("map -q " + pair + " " + g2.string() + " --out " + out.string());
+  EXPECT_NE(three.exit_code, 0) << three.output;
+  EXPECT_NE(three.output.find("meshes"), std::string::npos) << three.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(MapCli, SurgeryPairMapsEveryVertex) {
+  const fs::path dir = scratch_dir("map_surgery");
+  const fs::path a = generate_surface(dir, 1, 2000), b = generate_surface(dir, 1, 3500);
+  // Two points on the outer equator (the generated torus has the same shape
+  // at both sizes), joined by surgery into a genus-1 surface with two holes.
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
+  Eigen::Vector3d hi = ma.position(0), lo = ma.position(0);
+  for (const auto& p : ma.positions()) {
+    if (p.x() > hi.x()) hi = p;
+    if (p.x() < lo.x()) lo = p;
+  }
+  write_text(dir / "plan.json",
+             fmt::format(R"({{"points": [{{"xyz": [{}, {}, {}]}}, {{"xyz": [{}, {}, {}]}}],
+                             "pairs": [[0, 1]]}})",
+                         hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
+  const fs::path out = dir / "out";
+  const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                         " --surgery " + (dir / "plan.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
+  ASSERT_FALSE(m.is_null());
+  for (const char* d : {"a_to_b", "b_to_a"})
+    EXPECT_EQ(m[d]["centres_onto_boundary"], 0) << d << ": hole centres onto hole centres";
+  const mesh::TriangleMesh mb = mesh::load_mesh(b.string());
+  const MapFiles f = map_files(out, a, b);
+  const io::H5Reader h5(f.h5.string());
+  expect_direction(h5, "a_to_b", ma, mb, mesh::load_mesh(f.a_on_b.string()));
+  expect_direction(h5, "b_to_a", mb, ma, mesh::load_mesh(f.b_on_a.string()));
+}
+
+TEST(MapCli, SharedFertilityPairMapsFoldFree) {
+  const auto models = shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models not found";
+  const fs::path dir = scratch_dir("map_fertility");
+  const fs::path a = *models / "fertility.off", b = *models / "fertility_10k.off";
+  const fs::path out = dir / "out";
+  const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                         " --search none");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b);
+  ASSERT_FALSE(m.is_null());
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    SCOPED_TRACE(d);
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
+    EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
+  }
+}
+
+}  // namespace
+}  // namespace tailor::testing
