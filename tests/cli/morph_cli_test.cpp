@@ -85,7 +85,7 @@ TEST(MorphCli, FramesTextureTransferFromAndValidate) {
   const auto r1 =
       run_cli("map -q " + in.coloured.string() + " " + b.string() + " --out " + pair.string());
   ASSERT_EQ(r1.exit_code, 0) << r1.output;
-  for (const std::string direction : std::vector<std::string>{"a-to-b", "b-to-a"}) {
+  for (const std::string& direction : std::vector<std::string>{"a-to-b", "b-to-a"}) {
     SCOPED_TRACE(direction);
     const fs::path frames = dir / ("frames_" + direction);
     const auto m = run_cli("morph -q " + pair.string() + " --frames 4 --direction " + direction +
