@@ -497,12 +497,17 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         out.curve_anchor_source[k] = "seams";
         continue;
       }
-      for (const auto& [p, anchors] : groups[k])
-        if (CurveCorrespondence::in_same_order(anchors)) {
-          maps[k] = CurveCorrespondence(anchors);
-          out.curve_anchor_source[k] = fmt::format("seams of pants {}", p);
-          break;
-        }
+      // Not in one order: the rotation that best fits all of them (the
+      // circular mean of t_B - t_A), when they roughly agree.
+      Eigen::Vector2d resultant = Eigen::Vector2d::Zero();
+      for (const auto& [ta, tb] : all)
+        resultant += Eigen::Vector2d(std::cos(2 * std::numbers::pi * (tb - ta)),
+                                     std::sin(2 * std::numbers::pi * (tb - ta)));
+      if (!all.empty() && resultant.norm() > 0.5 * static_cast<double>(all.size())) {
+        maps[k] = CurveCorrespondence::rotation(
+            wrap01(std::atan2(resultant.y(), resultant.x()) / (2 * std::numbers::pi)));
+        out.curve_anchor_source[k] = "seams (rotation)";
+      }
     }
   }
   for (const auto& m : maps) out.curve_anchors.push_back(m.anchors());

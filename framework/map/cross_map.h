@@ -43,8 +43,9 @@ enum class CurveAnchor {
   Alignment,
   /// Where both surfaces' own seams meet the curve (each pants' shortest
   /// seams, computed alike on A and B; a piecewise arc-length map through
-  /// them), falling back to the alignment where they disagree in order or B
-  /// has none. Meant for surfaces whose alignment is poor; on the shared
+  /// them); where they come in different orders, the rotation that best fits
+  /// them (if they roughly agree), else the alignment's. Meant for surfaces whose alignment is
+  /// poor; on the shared
   /// test pairs it is not better than `alignment` (see docs/mapping.md).
   Seams,
 };
