@@ -17,5 +17,6 @@ Runner add_validate_command(CLI::App& app);
 Runner add_consistent_command(CLI::App& app);
 Runner add_map_command(CLI::App& app);
 Runner add_morph_command(CLI::App& app);
+Runner add_experiment_command(CLI::App& app);
 
 }  // namespace tailor::apps

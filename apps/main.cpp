@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   runners["consistent"] = tailor::apps::add_consistent_command(app);
   runners["map"] = tailor::apps::add_map_command(app);
   runners["morph"] = tailor::apps::add_morph_command(app);
+  runners["experiment"] = tailor::apps::add_experiment_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,76 @@
+// `tailor experiment SUITE.json --out DIR [--jobs K] [--retry-failed]`: runs
+// every job of a suite (models x configurations, see experiment_suite.h) as
+// its own `tailor decompose`, K at a time, resumably, then writes
+// DIR/summary.tsv and summary.md; `tailor experiment --summarize DIR`
+// rebuilds the summary from the jobs alone. The exit status is the number of
+// failed jobs (at most 100), 0 when all succeeded.
+#include <algorithm>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/experiment_runner.h"
+#include "apps/experiment_suite.h"
+#include "apps/experiment_summary.h"
+#include "framework/core/error.h"
+
+namespace tailor::apps {
+namespace {
+
+struct ExperimentOptions {
+  std::string suite;
+  std::string out;
+  std::string summarize;
+  int jobs = 1;
+  bool retry_failed = false;
+  bool quiet = false;
+};
+
+int run_experiment(const ExperimentOptions& o) {
+  auto log = [&](const std::string& s) {
+    if (!o.quiet) std::cerr << s << "\n";
+  };
+  if (!o.summarize.empty()) {
+    if (!o.suite.empty() || !o.out.empty())
+      throw InvalidInput("--summarize DIR takes no suite and no --out");
+    const SummaryCounts c = write_experiment_summary(o.summarize);
+    log(fmt::format("summary of {} jobs ({} ok, {} failed): {}/summary.tsv, summary.md", c.jobs,
+                    c.ok, c.failed, o.summarize));
+    return std::min(c.failed, 100);
+  }
+  if (o.suite.empty() || o.out.empty())
+    throw InvalidInput("experiment needs SUITE.json and --out DIR (or --summarize DIR)");
+  if (o.jobs < 1 || o.jobs > 256)
+    throw InvalidInput(fmt::format("--jobs must be in 1..256, not {}", o.jobs));
+  const ExperimentSuite suite = read_suite(o.suite);  // checked whole before anything runs
+  log(fmt::format("experiment {}: {} jobs, {} at a time, into {}", suite.name, suite.jobs.size(),
+                  o.jobs, o.out));
+  const RunnerResult r = run_suite(
+      suite, o.out, {.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log});
+  const SummaryCounts c = write_experiment_summary(o.out);
+  log(
+      fmt::format("experiment {}: {} jobs ({} run now, {} skipped), {} failed, {:.1f} s; wrote "
+                  "{}/summary.tsv and summary.md",
+                  suite.name, r.total, r.ran, r.skipped, r.failed, r.seconds, o.out));
+  (void)c;
+  return std::min(r.failed, 100);
+}
+
+}  // namespace
+
+Runner add_experiment_command(CLI::App& app) {
+  auto o = std::make_shared<ExperimentOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "experiment", "Run an experiment suite (models x configurations) resumably, with a summary");
+  sub->add_option("suite", o->suite, "Suite file (JSON, see docs/experiments.md)");
+  sub->add_option("--out", o->out, "Output folder (jobs/<id>/, summary.tsv, summary.md)");
+  sub->add_option("--jobs", o->jobs, "Jobs run at the same time")->capture_default_str();
+  sub->add_flag("--retry-failed", o->retry_failed, "Run the recorded failures again");
+  sub->add_option("--summarize", o->summarize,
+                  "Only rebuild DIR's summary from its jobs (no suite, no --out)");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress output");
+  return [o] { return run_experiment(*o); };
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,259 @@
+// Suite reading, checking and expansion into jobs (see experiment_suite.h).
+#include "apps/experiment_suite.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "criteria/builtin.h"
+#include "framework/core/error.h"
+#include "framework/io/json_file.h"
+#include "search/search.h"
+#include "search/sha256.h"
+
+namespace tailor::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct KeyInfo {
+  std::string flag;
+  enum Kind { Name, Integer, Number } kind;
+  std::vector<std::string> names;  // allowed values for Name
+};
+
+const std::map<std::string, KeyInfo>& keys() {
+  static const std::map<std::string, KeyInfo> k = {
+      {"criterion", {"--criterion", KeyInfo::Name, criteria::criterion_names()}},
+      {"search", {"--search", KeyInfo::Name, search::strategy_names()}},
+      {"kernel", {"--kernel", KeyInfo::Name, {"fast", "reference"}}},
+      {"pairing", {"--pairing", KeyInfo::Name, {"nearest", "order", "cheapest"}}},
+      {"pairing_candidates", {"--pairing-candidates", KeyInfo::Integer, {}}},
+      {"cut_roots", {"--cut-roots", KeyInfo::Integer, {}}},
+      {"alpha_m", {"--alpha-m", KeyInfo::Number, {}}},
+      {"alpha_s", {"--alpha-s", KeyInfo::Number, {}}},
+      {"max_steps", {"--max-steps", KeyInfo::Integer, {}}},
+      {"time_limit", {"--time-limit", KeyInfo::Number, {}}},
+      {"lookahead_depth", {"--lookahead-depth", KeyInfo::Integer, {}}},
+      {"beam_width", {"--beam-width", KeyInfo::Integer, {}}},
+      {"beam_depth", {"--beam-depth", KeyInfo::Integer, {}}},
+      {"max_states", {"--max-states", KeyInfo::Integer, {}}},
+  };
+  return k;
+}
+
+std::string value_string(const nlohmann::json& v) {
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+// "" when v is a valid value of key, else the problem.
+std::string check_value(const std::string& key, const nlohmann::json& v) {
+  const KeyInfo& info = keys().at(key);
+  switch (info.kind) {
+    case KeyInfo::Name:
+      if (!v.is_string()) return fmt::format("'{}' values are names, got {}", key, v.dump());
+      if (std::find(info.names.begin(), info.names.end(), v.get<std::string>()) ==
+          info.names.end()) {
+        std::string all;
+        for (const auto& n : info.names) all += (all.empty() ? "" : ", ") + n;
+        return fmt::format("unknown {} '{}' (choose {})", key, v.get<std::string>(), all);
+      }
+      return "";
+    case KeyInfo::Integer:
+      if (!v.is_number_integer() || v.get<long long>() < 0)
+        return fmt::format("'{}' values are integers >= 0, got {}", key, v.dump());
+      return "";
+    case KeyInfo::Number:
+      if (!v.is_number() || !(v.get<double>() >= 0))
+        return fmt::format("'{}' values are numbers >= 0, got {}", key, v.dump());
+      return "";
+  }
+  return "";
+}
+
+// Mesh files of a models entry: a file, a folder (its mesh files) or a glob
+// of file names ('*' and '?') in one folder.
+std::vector<fs::path> expand_models(const fs::path& base, const std::string& entry,
+                                    std::vector<std::string>& problems) {
+  const fs::path p = fs::path(entry).is_absolute() ? fs::path(entry) : base / entry;
+  auto is_mesh = [](const fs::path& f) {
+    std::string e = f.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), ::tolower);
+    return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl";
+  };
+  std::vector<fs::path> out;
+  const std::string name = p.filename().string();
+  if (name.find_first_of("*?") != std::string::npos) {
+    auto match = [](const std::string& pattern, const std::string& s) {
+      // '*' any run, '?' one character.
+      std::vector<std::vector<char>> dp(pattern.size() + 1, std::vector<char>(s.size() + 1, 0));
+      dp[0][0] = 1;
+      for (std::size_t i = 1; i <= pattern.size(); ++i) {
+        if (pattern[i - 1] == '*') dp[i][0] = dp[i - 1][0];
+        for (std::size_t j = 1; j <= s.size(); ++j)
+          dp[i][j] =
+              pattern[i - 1] == '*'
+                  ? (dp[i - 1][j] || dp[i][j - 1])
+                  : ((pattern[i - 1] == '?' || pattern[i - 1] == s[j - 1]) && dp[i - 1][j - 1]);
+      }
+      return dp[pattern.size()][s.size()] != 0;
+    };
+    if (fs::is_directory(p.parent_path()))
+      for (const auto& e : fs::directory_iterator(p.parent_path()))
+        if (e.is_regular_file() && match(name, e.path().filename().string()))
+          out.push_back(e.path());
+  } else if (fs::is_directory(p)) {
+    for (const auto& e : fs::directory_iterator(p))
+      if (e.is_regular_file() && is_mesh(e.path())) out.push_back(e.path());
+  } else if (fs::is_regular_file(p)) {
+    out.push_back(p);
+  }
+  if (out.empty()) problems.push_back(fmt::format("models: '{}' names no mesh file", entry));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& experiment_config_keys() {
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> out;
+    for (const auto& [key, info] : keys()) out.push_back(key);
+    return out;
+  }();
+  return k;
+}
+
+std::vector<std::string> ExperimentJob::arguments() const {
+  std::vector<std::string> args;
+  for (const auto& [key, value] : config.items()) {
+    args.push_back(keys().at(key).flag);
+    args.push_back(value_string(value));
+  }
+  return args;
+}
+
+ExperimentSuite read_suite(const std::string& path) {
+  const nlohmann::json j = io::read_json_file(path, "experiment suite");
+  std::vector<std::string> problems;
+  ExperimentSuite suite;
+  suite.path = fs::absolute(path).string();
+  const fs::path base = fs::absolute(path).parent_path();
+  if (!j.is_object()) throw InvalidInput(fmt::format("{}: a suite is a JSON object", path));
+  static const std::set<std::string> top = {"name",    "models",  "grid",   "jobs",
+                                            "threads", "repeats", "comment"};
+  for (const auto& [k, v] : j.items())
+    if (!top.count(k))
+      problems.push_back(
+          fmt::format("unknown key '{}' (a suite has name, models, grid, jobs, "
+                      "threads, repeats, comment)",
+                      k));
+  suite.name = j.value("name", fs::path(path).stem().string());
+  suite.threads =
+      j.contains("threads") && j["threads"].is_number_integer() ? j["threads"].get<int>() : 1;
+  if (j.contains("threads") && (!j["threads"].is_number_integer() || suite.threads < 0))
+    problems.push_back("'threads' is an integer >= 0");
+  const int repeats =
+      j.contains("repeats") && j["repeats"].is_number_integer() ? j["repeats"].get<int>() : 1;
+  if (j.contains("repeats") && (!j["repeats"].is_number_integer() || repeats < 1 || repeats > 1000))
+    problems.push_back("'repeats' is an integer in 1..1000");
+
+  // Models.
+  std::vector<fs::path> models;
+  if (!j.contains("models") || !j["models"].is_array() || j["models"].empty())
+    problems.push_back("'models' must be a non-empty list of files, folders or globs");
+  else
+    for (const auto& m : j["models"]) {
+      if (!m.is_string()) {
+        problems.push_back(fmt::format("models: {} is not a path", m.dump()));
+        continue;
+      }
+      for (const auto& f : expand_models(base, m.get<std::string>(), problems)) models.push_back(f);
+    }
+
+  // Configurations: the grid's product, plus the explicit list.
+  std::vector<nlohmann::json> configs;
+  auto check_config = [&](const nlohmann::json& c, const std::string& where) {
+    for (const auto& [k, v] : c.items()) {
+      if (!keys().count(k)) {
+        std::string all;
+        for (const auto& key : experiment_config_keys()) all += (all.empty() ? "" : ", ") + key;
+        problems.push_back(fmt::format("{}: unknown key '{}' (known: {})", where, k, all));
+        continue;
+      }
+      for (const auto& x : v.is_array() ? v : nlohmann::json::array({v}))
+        if (const std::string p = check_value(k, x); !p.empty())
+          problems.push_back(fmt::format("{}: {}", where, p));
+    }
+  };
+  if (j.contains("grid")) {
+    const nlohmann::json& g = j["grid"];
+    if (!g.is_object()) {
+      problems.push_back("'grid' must be an object of key: [values]");
+    } else {
+      check_config(g, "grid");
+      std::vector<nlohmann::json> product = {nlohmann::json::object()};
+      for (const auto& [k, v] : g.items()) {
+        if (!keys().count(k)) continue;
+        const nlohmann::json values = v.is_array() ? v : nlohmann::json::array({v});
+        if (values.empty()) problems.push_back(fmt::format("grid: '{}' has no values", k));
+        std::vector<nlohmann::json> next;
+        for (const auto& partial : product)
+          for (const auto& x : values) {
+            nlohmann::json c = partial;
+            c[k] = x;
+            next.push_back(c);
+          }
+        product = std::move(next);
+      }
+      for (auto& c : product) configs.push_back(std::move(c));
+    }
+  }
+  if (j.contains("jobs")) {
+    if (!j["jobs"].is_array()) {
+      problems.push_back("'jobs' must be a list of configurations");
+    } else {
+      int i = 0;
+      for (const auto& c : j["jobs"]) {
+        const std::string where = fmt::format("jobs[{}]", i++);
+        if (!c.is_object()) {
+          problems.push_back(where + ": not an object");
+          continue;
+        }
+        for (const auto& [k, v] : c.items())
+          if (v.is_array()) problems.push_back(fmt::format("{}: '{}' takes one value", where, k));
+        check_config(c, where);
+        configs.push_back(c);
+      }
+    }
+  }
+  if (configs.empty()) configs.push_back(nlohmann::json::object());  // the defaults
+
+  if (!problems.empty()) {
+    std::string message = fmt::format("{}: {}", path, problems[0]);
+    for (std::size_t i = 1; i < problems.size(); ++i)
+      message += fmt::format("\nerror: {}: {}", path, problems[i]);
+    throw InvalidInput(message);
+  }
+  std::set<std::string> ids;
+  for (const auto& m : models) {
+    const std::string sha = search::sha256_of_file(m.string());
+    for (const auto& c : configs)
+      for (int r = 0; r < repeats; ++r) {
+        ExperimentJob job;
+        job.model = fs::absolute(m).string();
+        job.model_sha256 = sha;
+        job.config = c;
+        job.repeat = r;
+        job.id = search::sha256_hex(sha + "\n" + c.dump() + "\n" + std::to_string(r)).substr(0, 12);
+        if (ids.insert(job.id).second) suite.jobs.push_back(std::move(job));
+      }
+  }
+  return suite;
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,127 @@
+// summary.tsv / summary.md from the job records (see experiment_summary.h).
+#include "apps/experiment_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/experiment_suite.h"
+#include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
+
+namespace tailor::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_or_null(const fs::path& p) {
+  try {
+    std::ifstream in(p);
+    if (!in) return nullptr;
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+std::string cell(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
+  return v.dump();
+}
+
+}  // namespace
+
+SummaryCounts write_experiment_summary(const std::string& dir) {
+  const fs::path jobs = fs::path(dir) / "jobs";
+  if (!fs::is_directory(jobs))
+    throw ReadError(fmt::format("{}: no jobs folder (not an experiment output?)", dir));
+  std::vector<nlohmann::json> rows;
+  static const std::vector<std::string> phases = {"read", "cut_system", "pants_cycles", "search",
+                                                  "total"};
+  for (const auto& e : fs::directory_iterator(jobs)) {
+    if (!e.is_directory() || e.path().extension() == ".partial") continue;
+    const nlohmann::json rec = read_or_null(e.path() / "job.json");
+    if (rec.is_null()) continue;
+    nlohmann::json row;
+    row["id"] = rec.value("id", "");
+    row["model"] = fs::path(rec.value("model", "")).filename().string();
+    for (const auto& key : experiment_config_keys())
+      row[key] = rec["config"].contains(key) ? rec["config"][key] : nlohmann::json();
+    row["repeat"] = rec.value("repeat", 0);
+    row["status"] = rec.value("status", "");
+    const nlohmann::json dec = read_or_null(e.path() / "out" / "decomposition.json");
+    if (!dec.is_null()) {
+      row["vertices"] = dec.value("input_vertices", 0);
+      row["genus"] = dec.value("genus", 0);
+      row["boundaries"] = dec.value("boundaries", 0);
+      const nlohmann::json s = dec.value("search", nlohmann::json::object());
+      const double initial = s.value("initial_cost", 0.0),
+                   final_cost = dec.value("total_cost", 0.0);
+      row["initial_cost"] = initial;
+      row["final_cost"] = final_cost;
+      const double reduction = initial > 0 ? 100 * (initial - final_cost) / initial : 0.0;
+      row["reduction_percent"] = std::abs(reduction) < 1e-9 ? 0.0 : reduction;
+      row["accepted_steps"] = s.value("accepted_steps", 0);
+      row["evaluated_moves"] = s.value("evaluated", 0);
+      row["search_status"] = s.value("status", "");
+      const nlohmann::json t = dec.value("timings", nlohmann::json::object());
+      for (const auto& ph : phases) row[ph + "_s"] = t.contains(ph) ? t[ph] : nlohmann::json();
+    }
+    row["job_seconds"] = rec.value("seconds", 0.0);
+    row["peak_rss_mb"] = rec.value("peak_rss_kb", 0L) / 1024.0;
+    row["error"] = rec.value("error", "");
+    rows.push_back(row);
+  }
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return std::tie(a["model"], a["id"]) < std::tie(b["model"], b["id"]);
+  });
+  std::vector<std::string> columns = {"id", "model", "vertices", "genus", "boundaries"};
+  for (const auto& key : experiment_config_keys()) {
+    const bool used =
+        std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return !r[key].is_null(); });
+    if (used) columns.push_back(key);
+  }
+  for (const char* c : {"repeat", "status", "search_status", "initial_cost", "final_cost",
+                        "reduction_percent", "accepted_steps", "evaluated_moves"})
+    columns.push_back(c);
+  for (const auto& ph : phases) columns.push_back(ph + "_s");
+  for (const char* c : {"job_seconds", "peak_rss_mb", "error"}) columns.push_back(c);
+
+  std::ostringstream tsv, md;
+  SummaryCounts counts;
+  for (std::size_t i = 0; i < columns.size(); ++i) tsv << (i ? "\t" : "") << columns[i];
+  tsv << "\n";
+  md << fmt::format("# Experiment summary: {}\n\n", fs::path(dir).filename().string());
+  md << "|";
+  for (const auto& c : columns) md << " " << c << " |";
+  md << "\n|";
+  for (std::size_t i = 0; i < columns.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& r : rows) {
+    ++counts.jobs;
+    (r["status"] == "ok" ? counts.ok : counts.failed)++;
+    md << "|";
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const std::string v = r.contains(columns[i]) ? cell(r[columns[i]]) : "";
+      tsv << (i ? "\t" : "") << v;
+      md << " " << v << " |";
+    }
+    tsv << "\n";
+    md << "\n";
+  }
+  md << fmt::format("\n{} jobs: {} ok, {} failed.\n", counts.jobs, counts.ok, counts.failed);
+  io::write_text_atomically((fs::path(dir) / "summary.tsv").string(), tsv.str());
+  io::write_text_atomically((fs::path(dir) / "summary.md").string(), md.str());
+  return counts;
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,19 @@
+// The summary of an experiment folder, rebuilt from its jobs alone
+// (DIR/jobs/<id>/job.json and the decomposition.json each job wrote):
+// DIR/summary.tsv (one row per job: model, V, g, b, configuration, status,
+// initial and final cost, reduction, accepted steps, evaluated moves,
+// per-phase seconds, peak RSS, error) and DIR/summary.md.
+#pragma once
+
+#include <string>
+
+namespace tailor::apps {
+
+struct SummaryCounts {
+  int jobs = 0, ok = 0, failed = 0;
+};
+
+/// \throw ReadError when DIR has no jobs folder.
+SummaryCounts write_experiment_summary(const std::string& dir);
+
+}  // namespace tailor::apps

@@ -1,0 +1,157 @@
+// End-to-end `tailor experiment`: a suite of generated models (one a torus,
+// which fails) x criteria x strategies runs with --jobs 2; every job has its
+// record and outputs, failures are recorded and counted in the exit status;
+// a re-run skips finished jobs, redoes deleted and interrupted ones; serial
+// and parallel runs give the same summary (timings aside); --summarize
+// rebuilds it; --retry-failed reruns failures; a bad suite is refused whole,
+// one line per problem, before anything runs.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace tailor::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::map<std::string, std::string>> read_tsv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string f;
+    while (std::getline(ss, f, '\t')) out.push_back(f);
+    if (!s.empty() && s.back() == '\t') out.push_back("");
+    return out;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The summary without its timing columns.
+std::vector<std::map<std::string, std::string>> without_timings(
+    std::vector<std::map<std::string, std::string>> rows) {
+  for (auto& r : rows)
+    for (auto it = r.begin(); it != r.end();)
+      it = (it->first.ends_with("_s") || it->first == "job_seconds" || it->first == "peak_rss_mb")
+               ? r.erase(it)
+               : std::next(it);
+  return rows;
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
+  const fs::path dir = scratch_dir("experiment_cli");
+  for (const auto& [genus, vertices, name] : std::vector<std::tuple<int, int, std::string>>{
+           {2, 2000, "g2.off"}, {3, 3000, "g3.off"}, {1, 1000, "torus.off"}})
+    ASSERT_EQ(run_cli(fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices,
+                                  (dir / name).string()))
+                  .exit_code,
+              0);
+  write_text(dir / "suite.json", R"({"name": "small", "models": ["g*.off", "torus.off"],
+      "grid": {"criterion": ["length", "minima"], "search": ["greedy", "none"]},
+      "threads": 1, "comment": "4 configurations x 3 models; the torus fails"})");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("experiment " + (dir / "suite.json").string() + " --out " + out.string() +
+                         " --jobs 2");
+  EXPECT_EQ(r.exit_code, 4) << r.output;  // the torus' four jobs
+  EXPECT_NE(r.output.find("[12/12]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ETA"), std::string::npos) << r.output;
+  auto rows = read_tsv(out / "summary.tsv");
+  ASSERT_EQ(rows.size(), 12u);
+  int ok = 0;
+  for (const auto& row : rows) {
+    const fs::path job = out / "jobs" / row.at("id");
+    EXPECT_TRUE(fs::exists(job / "job.json")) << row.at("id");
+    EXPECT_TRUE(fs::exists(job / "stderr.log"));
+    if (row.at("status") == "ok") {
+      ++ok;
+      EXPECT_TRUE(fs::exists(job / "out" / "decomposition.json"));
+      EXPECT_NE(row.at("final_cost"), "");
+      EXPECT_EQ(row.at("genus"), row.at("model") == "g2.off" ? "2" : "3");
+    } else {
+      EXPECT_EQ(row.at("model"), "torus.off");
+      EXPECT_NE(row.at("error").find("admits no pants decomposition"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(ok, 8);
+  EXPECT_TRUE(fs::exists(out / "summary.md"));
+  EXPECT_TRUE(fs::exists(out / "suite.json"));
+
+  // A re-run skips everything; a deleted job and an interrupted one are redone.
+  const auto again =
+      run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + out.string());
+  EXPECT_EQ(again.exit_code, 4);
+  EXPECT_EQ(without_timings(read_tsv(out / "summary.tsv")), without_timings(rows));
+  std::string ok_id;
+  for (const auto& row : rows)
+    if (row.at("status") == "ok") ok_id = row.at("id");
+  fs::remove_all(out / "jobs" / ok_id);
+  fs::create_directories(out / "jobs" / (rows[0].at("id") + ".partial"));  // a leftover
+  const auto resumed =
+      run_cli("experiment " + (dir / "suite.json").string() + " --out " + out.string());
+  EXPECT_EQ(resumed.exit_code, 4);
+  EXPECT_NE(resumed.output.find("(1 run now, 11 skipped)"), std::string::npos) << resumed.output;
+  EXPECT_EQ(without_timings(read_tsv(out / "summary.tsv")), without_timings(rows));
+
+  // Serially, from scratch: the same summary.
+  const fs::path serial = dir / "serial";
+  EXPECT_EQ(run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + serial.string())
+                .exit_code,
+            4);
+  EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
+
+  // --summarize rebuilds the summary from the jobs alone.
+  fs::remove(serial / "summary.tsv");
+  EXPECT_EQ(run_cli("experiment -q --summarize " + serial.string()).exit_code, 4);
+  EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
+
+  // --retry-failed runs the four failures again (and they fail again).
+  const auto retry = run_cli("experiment " + (dir / "suite.json").string() + " --out " +
+                             serial.string() + " --retry-failed");
+  EXPECT_EQ(retry.exit_code, 4);
+  EXPECT_NE(retry.output.find("(4 run now, 8 skipped)"), std::string::npos) << retry.output;
+
+  // A bad suite: every problem on its own line, exit 2, nothing written.
+  write_text(dir / "bad.json", R"({"models": ["missing.off", "g2.off"], "extra": 1,
+      "grid": {"criterion": ["lenght"], "serch": ["greedy"], "max_steps": [-1]}})");
+  const fs::path bad_out = dir / "bad_out";
+  const auto bad =
+      run_cli("experiment " + (dir / "bad.json").string() + " --out " + bad_out.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(count(bad.output, "error:"), 5) << bad.output;
+  for (const char* what : {"extra", "missing.off", "lenght", "serch", "max_steps"})
+    EXPECT_NE(bad.output.find(what), std::string::npos) << what;
+  EXPECT_FALSE(fs::exists(bad_out));
+  EXPECT_EQ(run_cli("experiment --summarize " + bad_out.string()).exit_code, 1);
+  EXPECT_EQ(run_cli("experiment " + (dir / "suite.json").string() + " --out " +
+                    (dir / "x").string() + " --jobs 0")
+                .exit_code,
+            2);
+}
+
+}  // namespace
+}  // namespace tailor::testing
