@@ -38,26 +38,14 @@ std::array<HexagonPatch, 2> slice_pants(const PantsPatch& pants, const Seams& se
   std::array<HexagonPatch, 2> out;
   for (int c = 0; c < 2; ++c) {
     HexagonPatch& hex = out[c];
-    std::vector<Index> local(cut.mesh.n_vertices(), mesh::kInvalid);
-    std::vector<Eigen::Vector3d> positions;
-    std::vector<std::array<Index, 3>> triangles;
-    for (Index f = 0; f < cut.mesh.n_faces(); ++f) {
-      if (component[f] != c) continue;
-      std::array<Index, 3> t;
-      for (int i = 0; i < 3; ++i) {
-        const Index v = cut.mesh.triangle(f)[i];
-        if (local[v] == mesh::kInvalid) {
-          local[v] = static_cast<Index>(positions.size());
-          positions.push_back(cut.mesh.position(v));
-          const Index pv = cut.to_parent[v];
-          hex.pants_vertex.push_back(pv);
-          hex.to_dec.push_back(pants.to_dec[pv]);
-        }
-        t[i] = local[v];
-      }
-      triangles.push_back(t);
+    std::vector<Index> faces, in_cut;
+    for (Index f = 0; f < cut.mesh.n_faces(); ++f)
+      if (component[f] == c) faces.push_back(f);
+    hex.mesh = submesh(cut.mesh, faces, &in_cut);
+    for (Index v : in_cut) {
+      hex.pants_vertex.push_back(cut.to_parent[v]);
+      hex.to_dec.push_back(pants.to_dec[cut.to_parent[v]]);
     }
-    hex.mesh = mesh::TriangleMesh(std::move(positions), std::move(triangles));
     const auto loops = topology::boundary_loops(hex.mesh);
     if (loops.size() != 1)
       throw AlgorithmError(

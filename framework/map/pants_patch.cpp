@@ -24,6 +24,28 @@ std::uint64_t edge_key(Index a, Index b) {
 
 }  // namespace
 
+mesh::TriangleMesh submesh(const mesh::TriangleMesh& m, const std::vector<Index>& faces,
+                           std::vector<Index>* parent) {
+  std::unordered_map<Index, Index> local;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<Index, 3>> triangles;
+  if (parent) parent->clear();
+  for (Index f : faces) {
+    std::array<Index, 3> t;
+    for (int i = 0; i < 3; ++i) {
+      const Index v = m.triangle(f)[i];
+      const auto [it, fresh] = local.emplace(v, static_cast<Index>(positions.size()));
+      if (fresh) {
+        positions.push_back(m.position(v));
+        if (parent) parent->push_back(v);
+      }
+      t[i] = it->second;
+    }
+    triangles.push_back(t);
+  }
+  return mesh::TriangleMesh(std::move(positions), std::move(triangles));
+}
+
 CurveSet decomposition_curves(const pd::Decomposition& dec, const mesh::TriangleMesh& mesh) {
   CurveSet set;
   set.n_cycles = static_cast<int>(dec.cycles.size());
@@ -61,28 +83,12 @@ std::vector<PantsPatch> extract_pants(const pd::Decomposition& dec, const mesh::
     faces_of[dec.face_patch[f]].push_back(f);
 
   std::vector<PantsPatch> out(n_pants);
-  std::vector<Index> local(cut.mesh.n_vertices(), mesh::kInvalid);
   for (int p = 0; p < n_pants; ++p) {
     PantsPatch& patch = out[p];
     patch.pants = p;
-    std::vector<Eigen::Vector3d> positions;
-    std::vector<std::array<Index, 3>> triangles;
-    for (Index f : faces_of[p]) {
-      std::array<Index, 3> t;
-      for (int i = 0; i < 3; ++i) {
-        const Index v = cut.mesh.triangle(f)[i];
-        if (local[v] == mesh::kInvalid) {
-          local[v] = static_cast<Index>(positions.size());
-          positions.push_back(cut.mesh.position(v));
-          patch.to_dec.push_back(cut.to_parent[v]);
-        }
-        t[i] = local[v];
-      }
-      triangles.push_back(t);
-    }
-    for (Index f : faces_of[p])
-      for (Index v : cut.mesh.triangle(f)) local[v] = mesh::kInvalid;
-    patch.mesh = mesh::TriangleMesh(std::move(positions), std::move(triangles));
+    std::vector<Index> in_cut;
+    patch.mesh = submesh(cut.mesh, faces_of[p], &in_cut);
+    for (Index v : in_cut) patch.to_dec.push_back(cut.to_parent[v]);
 
     const auto loops = topology::boundary_loops(patch.mesh);
     if (loops.size() != 3)

@@ -24,6 +24,11 @@ struct Patch {
   std::vector<Index> to_dec;
 };
 
+/// The mesh made of the given faces of `mesh`, with its own vertex ids;
+/// *parent (when given) receives each new vertex's id in `mesh`.
+mesh::TriangleMesh submesh(const mesh::TriangleMesh& mesh, const std::vector<Index>& faces,
+                           std::vector<Index>* parent);
+
 /// The closed curves pants boundaries lie on: cycle c is curve c (in the
 /// cycle's direction), original boundary j is curve n_cycles + j (in the
 /// direction of the mesh's boundary halfedges, i.e. surface on the left).

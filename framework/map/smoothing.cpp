@@ -84,23 +84,41 @@ struct Smoother {
 
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
 
+  // Calls f(p, q) for every triangle (v, p, q) of v's one-ring (counter-
+  // clockwise) whose other corners are mapped; false if one is not.
+  template <class F>
+  bool for_each_fan_triangle(Index v, F&& f) const {
+    bool complete = true;
+    for (Index face : faces_at[v]) {
+      const auto& t = m.triangle(face);
+      int c = 0;
+      while (t[c] != v) ++c;
+      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
+      if (!mapped(p) || !mapped(q)) {
+        complete = false;
+        continue;
+      }
+      f(p, q);
+    }
+    return complete;
+  }
+
   // Area-weighted symmetric Dirichlet energy of v's one-ring with v's image
   // at x (infinite when a triangle is flipped or degenerate).
   double fan_energy(Index v, const Eigen::Vector3d& x, Index face) const {
     double sum = 0;
-    for (Index f : faces_at[v]) {
-      const auto& t = m.triangle(f);
-      int c = 0;
-      while (t[c] != v) ++c;
-      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
-      if (!mapped(p) || !mapped(q)) continue;
+    for_each_fan_triangle(v, [&](Index p, Index q) {
+      if (std::isinf(sum)) return;
       const Eigen::Vector3d e1 = m.position(p) - m.position(v), e2 = m.position(q) - m.position(v);
       const Eigen::Vector3d i1 = scale * (image[p] - x), i2 = scale * (image[q] - x);
       const Eigen::Vector3d ns = e1.cross(e2), ni = i1.cross(i2);
       const double area_s = 0.5 * ns.norm(), area_i = 0.5 * ni.norm();
       const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
-      if (!(area_s > 0)) continue;
-      if (!(area_i > 0) || ni.dot(n) <= 0) return std::numeric_limits<double>::infinity();
+      if (!(area_s > 0)) return;
+      if (!(area_i > 0) || ni.dot(n) <= 0) {
+        sum = std::numeric_limits<double>::infinity();
+        return;
+      }
       // |J|^2 for the linear map taking (e1, e2) to (i1, i2), via the Gram
       // matrices: |J|^2 = tr(G_i G_s^-1), det J = area_i / area_s.
       const double s11 = e1.dot(e1), s12 = e1.dot(e2), s22 = e2.dot(e2);
@@ -109,22 +127,17 @@ struct Smoother {
       const double frob = (g11 * s22 - 2 * g12 * s12 + g22 * s11) / det_s;
       const double det = area_i / area_s;
       sum += area_s * frob * (1 + 1 / (det * det));
-    }
+    });
     return sum;
   }
 
   // Flipped triangles of v's one-ring with v's image at (x, face).
   int fan_flips(Index v, const Eigen::Vector3d& x, Index face) const {
     int flips = 0;
-    for (Index f : faces_at[v]) {
-      const auto& t = m.triangle(f);
-      int c = 0;
-      while (t[c] != v) ++c;
-      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
-      if (!mapped(p) || !mapped(q)) continue;
+    for_each_fan_triangle(v, [&](Index p, Index q) {
       const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
       if (chord_flipped(x, image[p], image[q], n)) ++flips;
-    }
+    });
     return flips;
   }
 
@@ -168,16 +181,11 @@ struct Smoother {
     };
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges;
     double extent = 0;
-    for (Index f : faces_at[v]) {
-      const auto& t = m.triangle(f);
-      int c = 0;
-      while (t[c] != v) ++c;
-      const Index p = t[(c + 1) % 3], q = t[(c + 2) % 3];
-      if (!mapped(p) || !mapped(q)) return std::nullopt;
+    const bool complete = for_each_fan_triangle(v, [&](Index p, Index q) {
       edges.push_back({chart(p), chart(q)});
       extent = std::max({extent, chart(p).norm(), chart(q).norm()});
-    }
-    if (edges.empty() || !(extent > 0)) return std::nullopt;
+    });
+    if (!complete || edges.empty() || !(extent > 0)) return std::nullopt;
     std::vector<Eigen::Vector2d> poly = {{-2 * extent, -2 * extent},
                                          {2 * extent, -2 * extent},
                                          {2 * extent, 2 * extent},
