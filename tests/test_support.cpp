@@ -7,7 +7,10 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include "framework/mesh/mesh_check.h"
 
 namespace tailor::testing {
 
@@ -60,6 +63,19 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+void write_equator_surgery_plan(const std::filesystem::path& mesh_path,
+                                const std::filesystem::path& plan) {
+  const mesh::TriangleMesh m = mesh::load_mesh(mesh_path.string());
+  Eigen::Vector3d hi = m.position(0), lo = m.position(0);
+  for (const auto& p : m.positions()) {
+    if (p.x() > hi.x()) hi = p;
+    if (p.x() < lo.x()) lo = p;
+  }
+  write_text(plan, fmt::format(R"({{"points": [{{"xyz": [{}, {}, {}]}}, {{"xyz": [{}, {}, {}]}}],
+                             "pairs": [[0, 1]]}})",
+                               hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
 }
 
 }  // namespace tailor::testing

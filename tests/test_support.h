@@ -32,4 +32,10 @@ nlohmann::json read_json(const std::filesystem::path& path);
 /// Writes text to a file (creating parent folders).
 void write_text(const std::filesystem::path& path, const std::string& text);
 
+/// Writes a surgery plan joining the two points of the mesh with the largest
+/// and the smallest x (for a generated torus: the outer equator at +x and -x,
+/// the same points at every resolution) into a pair.
+void write_equator_surgery_plan(const std::filesystem::path& mesh,
+                                const std::filesystem::path& plan);
+
 }  // namespace tailor::testing

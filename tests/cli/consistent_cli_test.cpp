@@ -313,18 +313,7 @@ TEST(SurgeryCli, DecomposeAGenusZeroSurfaceWithSurgery) {
 TEST(SurgeryCli, ConsistentGenusOneSurfacesWithSurgery) {
   const fs::path dir = scratch_dir("surgery_consistent");
   const fs::path a = generated(dir, 1, 2000), b = generated(dir, 1, 3500);
-  // Positions on the generated torus (the same shape at both sizes): the
-  // outer equator at +x and -x.
-  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
-  Eigen::Vector3d hi = ma.position(0), lo = ma.position(0);
-  for (const auto& p : ma.positions()) {
-    if (p.x() > hi.x()) hi = p;
-    if (p.x() < lo.x()) lo = p;
-  }
-  write_text(dir / "plan.json",
-             fmt::format(R"({{"points": [{{"xyz": [{}, {}, {}]}}, {{"xyz": [{}, {}, {}]}}],
-                             "pairs": [[0, 1]]}})",
-                         hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
+  write_equator_surgery_plan(a, dir / "plan.json");  // two points on the outer equator, a pair
   const fs::path out = dir / "out";
   const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
                          out.string() + " --surgery " + (dir / "plan.json").string());

@@ -264,18 +264,8 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
 TEST(MapCli, SurgeryPairMapsEveryVertex) {
   const fs::path dir = scratch_dir("map_surgery");
   const fs::path a = generate_surface(dir, 1, 2000), b = generate_surface(dir, 1, 3500);
-  // Two points on the outer equator (the generated torus has the same shape
-  // at both sizes), joined by surgery into a genus-1 surface with two holes.
+  write_equator_surgery_plan(a, dir / "plan.json");  // two points on the outer equator, a pair
   const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
-  Eigen::Vector3d hi = ma.position(0), lo = ma.position(0);
-  for (const auto& p : ma.positions()) {
-    if (p.x() > hi.x()) hi = p;
-    if (p.x() < lo.x()) lo = p;
-  }
-  write_text(dir / "plan.json",
-             fmt::format(R"({{"points": [{{"xyz": [{}, {}, {}]}}, {{"xyz": [{}, {}, {}]}}],
-                             "pairs": [[0, 1]]}})",
-                         hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
   const fs::path out = dir / "out";
   const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
                          " --surgery " + (dir / "plan.json").string());
