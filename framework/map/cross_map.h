@@ -15,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "framework/consistent/alignment.h"
+#include "framework/map/half_patch.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
 #include "framework/map/map_metrics.h"
@@ -61,27 +62,6 @@ struct CrossMapOptions {
   bool is_valid(std::string* why) const;
 };
 
-/// Per pants and half (hexagon 0 or 1): the flattenings' quality.
-struct HalfPatchReport {
-  int pants = 0, half = 0;
-  int faces_a = 0, faces_b = 0;
-  HarmonicWeights weights_a = HarmonicWeights::Cotangent, weights_b = HarmonicWeights::Cotangent;
-  /// eps of A's and B's flattening for each layout (kAllHexagonLayouts
-  /// order; the optimized entry only when that layout ran, else NaN).
-  std::array<double, 3> eps_a{}, eps_b{};
-  HexagonLayout layout = HexagonLayout::Optimized;  // the one used
-  std::string note;                                 // e.g. why optimized fell back to arc-length
-  CornerOptimization optimization;                  // when the optimized layout ran
-  Corners corners{};
-  Corners controls{};  // the sides' control points (midpoints: straight sides)
-  /// The six sides' lengths on each surface (boundary arcs and seams alternate).
-  std::array<double, 6> sides_a{}, sides_b{};
-  /// Both flattenings on the common hexagon (for pictures and checks).
-  std::vector<Eigen::Vector2d> uv_a, uv_b;
-  std::vector<std::array<Index, 3>> triangles_a, triangles_b;
-  std::vector<double> triangle_eps_a, triangle_eps_b;  // per triangle angle distortion
-};
-
 /// A map from one surface's input vertices onto the other's input mesh.
 struct DirectionalMap {
   std::vector<Eigen::Vector3d> position;  // per source input vertex, on the target
@@ -118,9 +98,5 @@ struct CrossMap {
 /// \throw AlgorithmError when a step fails (e.g. a pants too thin for seams).
 CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
                            const consistent::Similarity& b_to_a, const CrossMapOptions& options);
-
-/// Per-triangle angle distortion of a flattening (the terms of eps).
-std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& mesh,
-                                              const std::vector<Eigen::Vector2d>& uv);
 
 }  // namespace tailor::map

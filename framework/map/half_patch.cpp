@@ -1,0 +1,161 @@
+// Flattening and composing one half-patch (see half_patch.h).
+#include "framework/map/half_patch.h"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+
+#include "framework/core/error.h"
+#include "framework/map/triangle_locator.h"
+
+namespace tailor::map {
+
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& m,
+                                              const std::vector<Eigen::Vector2d>& uv) {
+  std::vector<double> out(m.n_faces(), 0);
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    double sum = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
+      const Eigen::Vector3d u = m.position(j) - m.position(i), v = m.position(k) - m.position(i);
+      const double a = std::atan2(u.cross(v).norm(), u.dot(v));
+      const Eigen::Vector2d p = uv[j] - uv[i], q = uv[k] - uv[i];
+      const double b = std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
+      if (a > 0) sum += std::pow((a - b) / a, 2);
+    }
+    out[f] = sum / 3;
+  }
+  return out;
+}
+
+namespace {
+
+// The flattenings of one hexagon of one surface, bases computed on demand.
+struct HexagonFlattening {
+  const HexagonPatch* hex;
+  std::optional<HexagonBasis> cotangent, mean_value;
+  const HexagonBasis& basis(HarmonicWeights w) {
+    auto& slot = w == HarmonicWeights::Cotangent ? cotangent : mean_value;
+    if (!slot) slot = harmonic_basis(*hex, w);
+    return *slot;
+  }
+  // Cotangent if fold-free for this shape, else mean value.
+  const HexagonBasis& fold_free_basis(const HexagonShape& shape) {
+    const HexagonBasis& c = basis(HarmonicWeights::Cotangent);
+    if (count_flips(hex->mesh, flatten(c, shape)) == 0) return c;
+    return basis(HarmonicWeights::MeanValue);
+  }
+};
+
+Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) {
+  const auto& t = m.triangle(p.face);
+  return p.bary[0] * m.position(t[0]) + p.bary[1] * m.position(t[1]) + p.bary[2] * m.position(t[2]);
+}
+
+}  // namespace
+
+void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonLayout layout,
+                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report) {
+  HexagonFlattening fa{&ha}, fb{&hb};
+  const HexagonShape regular = straight_shape(regular_corners());
+  const HexagonShape arc = straight_shape(arc_length_corners(ha.side_lengths(), hb.side_lengths()));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  report.eps_a = {nan, nan, nan};
+  report.eps_b = {nan, nan, nan};
+  auto eps_of = [](HexagonFlattening& f, const HexagonShape& s, const HexagonBasis& basis) {
+    return angle_distortion(f.hex->mesh, flatten(basis, s));
+  };
+  const HexagonBasis* reg_a = &fa.fold_free_basis(regular);
+  const HexagonBasis* reg_b = &fb.fold_free_basis(regular);
+  report.eps_a[0] = eps_of(fa, regular, *reg_a);
+  report.eps_b[0] = eps_of(fb, regular, *reg_b);
+  const HexagonBasis* arc_a = &fa.fold_free_basis(arc);
+  const HexagonBasis* arc_b = &fb.fold_free_basis(arc);
+  report.eps_a[1] = eps_of(fa, arc, *arc_a);
+  report.eps_b[1] = eps_of(fb, arc, *arc_b);
+
+  const HexagonBasis *use_a = arc_a, *use_b = arc_b;
+  HexagonShape shape = arc;
+  report.layout = layout;
+  if (layout == HexagonLayout::Regular) {
+    use_a = reg_a, use_b = reg_b, shape = regular;
+  } else if (layout == HexagonLayout::Optimized) {
+    const bool startable = count_flips(ha.mesh, flatten(*arc_a, arc)) == 0 &&
+                           count_flips(hb.mesh, flatten(*arc_b, arc)) == 0;
+    if (!startable) {
+      report.layout = HexagonLayout::ArcLength;
+      report.note = "optimized: the arc-length start folds; kept arc-length";
+    } else {
+      auto acceptable = [&](const HexagonShape& s) {
+        return is_simple_ccw(s) && count_flips(ha.mesh, flatten(*arc_a, s)) == 0 &&
+               count_flips(hb.mesh, flatten(*arc_b, s)) == 0;
+      };
+      report.optimization = optimize_corners(ha, *arc_a, hb, *arc_b, arc, optimizer);
+      bool ok = acceptable(report.optimization.shape);
+      if (!ok && optimizer.max_triangles > 0) {
+        // A fold among the triangles the sampled objective skipped: all of them.
+        CornerOptimizerOptions all = optimizer;
+        all.max_triangles = 0;
+        const double first_seconds = report.optimization.seconds;
+        report.optimization = optimize_corners(ha, *arc_a, hb, *arc_b, arc, all);
+        report.optimization.seconds += first_seconds;
+        report.optimization.termination += " (rerun on every triangle)";
+        ok = acceptable(report.optimization.shape);
+      }
+      const HexagonShape& opt = report.optimization.shape;
+      if (ok) {
+        report.eps_a[2] = eps_of(fa, opt, *arc_a);
+        report.eps_b[2] = eps_of(fb, opt, *arc_b);
+      }
+      if (!ok) {
+        report.layout = HexagonLayout::ArcLength;
+        report.note = "optimized: the result is not a simple fold-free hexagon; kept arc-length";
+      } else if (report.eps_a[2] + report.eps_b[2] > report.eps_a[1] + report.eps_b[1]) {
+        report.layout = HexagonLayout::ArcLength;
+        report.note = "optimized: lower MIPS energy but higher eps; kept arc-length";
+      } else {
+        shape = opt;
+      }
+    }
+  }
+  report.corners = shape.corners;
+  report.controls = shape.controls;
+  report.sides_a = ha.side_lengths();
+  report.sides_b = hb.side_lengths();
+  report.weights_a = use_a->weights;
+  report.weights_b = use_b->weights;
+  report.uv_a = flatten(*use_a, shape);
+  report.uv_b = flatten(*use_b, shape);
+  report.triangles_a = ha.mesh.triangles();
+  report.triangles_b = hb.mesh.triangles();
+  report.faces_a = ha.mesh.n_faces();
+  report.faces_b = hb.mesh.n_faces();
+  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
+  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+  const int flips_a = count_flips(ha.mesh, report.uv_a),
+            flips_b = count_flips(hb.mesh, report.uv_b);
+  if (flips_a || flips_b)
+    throw AlgorithmError(fmt::format(
+        "pants {} half {}: the flattening folds ({} and {} triangles) even with mean value "
+        "weights",
+        report.pants, report.half, flips_a, flips_b));
+}
+
+void compose_on_hexagon(const HexagonPatch& from, const std::vector<Eigen::Vector2d>& uv_from,
+                        const HexagonPatch& to, const std::vector<Eigen::Vector2d>& uv_to,
+                        Index limit, const std::vector<int>& skip,
+                        std::vector<Eigen::Vector3d>& image) {
+  const TriangleLocator locator(uv_to, to.mesh.triangles());
+  for (Index v = 0; v < from.mesh.n_vertices(); ++v) {
+    const Index d = from.to_dec[v];
+    if (d == mesh::kInvalid || d >= limit || skip[d] >= 0) continue;
+    const LocatedPoint p = locator.closest(uv_from[v]);
+    image[d] = position_at(to.mesh, p.at);
+  }
+}
+
+}  // namespace tailor::map

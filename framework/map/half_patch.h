@@ -1,0 +1,59 @@
+// One half-patch of the cross-surface map: a hexagon of a pants on surface
+// A and its partner on B, flattened onto one common planar hexagon (paper
+// §5.1; the corner layouts of hexagon.h, the Ceres optimization of
+// hexagon_optimizer.h, the weights' fallback of harmonic.h), with the report
+// of its quality, and the composition of the two flattenings into images.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/map/harmonic.h"
+#include "framework/map/hexagon.h"
+#include "framework/map/hexagon_optimizer.h"
+
+namespace tailor::map {
+
+/// Per pants and half (hexagon 0 or 1): the flattenings' quality.
+struct HalfPatchReport {
+  int pants = 0, half = 0;
+  int faces_a = 0, faces_b = 0;
+  HarmonicWeights weights_a = HarmonicWeights::Cotangent, weights_b = HarmonicWeights::Cotangent;
+  /// eps of A's and B's flattening for each layout (kAllHexagonLayouts
+  /// order; the optimized entry only when that layout ran, else NaN).
+  std::array<double, 3> eps_a{}, eps_b{};
+  HexagonLayout layout = HexagonLayout::Optimized;  // the one used
+  std::string note;                                 // e.g. why optimized fell back to arc-length
+  CornerOptimization optimization;                  // when the optimized layout ran
+  Corners corners{};
+  Corners controls{};  // the sides' control points (midpoints: straight sides)
+  /// The six sides' lengths on each surface (boundary arcs and seams alternate).
+  std::array<double, 6> sides_a{}, sides_b{};
+  /// Both flattenings on the common hexagon (for pictures and checks).
+  std::vector<Eigen::Vector2d> uv_a, uv_b;
+  std::vector<std::array<Index, 3>> triangles_a, triangles_b;
+  std::vector<double> triangle_eps_a, triangle_eps_b;  // per triangle angle distortion
+};
+
+/// Flattens both hexagons (corresponding corner for corner) onto one planar
+/// hexagon by `layout`, filling `report` (pants and half are the caller's).
+/// \throw AlgorithmError when no fold-free flattening exists.
+void flatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HexagonLayout layout,
+                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report);
+
+/// Composes on the common hexagon: every vertex of `from` with a decomposition
+/// vertex d < limit that `skip` does not exclude is located in `to`'s
+/// flattening, and image[d] becomes the point of `to` there.
+void compose_on_hexagon(const HexagonPatch& from, const std::vector<Eigen::Vector2d>& uv_from,
+                        const HexagonPatch& to, const std::vector<Eigen::Vector2d>& uv_to,
+                        Index limit, const std::vector<int>& skip,
+                        std::vector<Eigen::Vector3d>& image);
+
+/// Per-triangle angle distortion of a flattening (the terms of eps).
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& mesh,
+                                              const std::vector<Eigen::Vector2d>& uv);
+
+}  // namespace tailor::map
