@@ -9,15 +9,21 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "apps/experiment_suite.h"
+#include "criteria/builtin.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/decomposition_io.h"
+#include "framework/pd/validate.h"
 
 namespace tailor::apps {
 
 namespace fs = std::filesystem;
+using mesh::Index;
 
 namespace {
 
@@ -36,6 +42,47 @@ std::string cell(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
   return v.dump();
+}
+
+// Every built-in criterion's total cost of the job's final decomposition
+// (default parameters), and the spread of its pants' areas (coefficient of
+// variation), so a table can show how optimizing X changes Y. Computed once
+// per job and kept in jobs/<id>/evaluation.json.
+nlohmann::json cross_evaluation(const fs::path& job) {
+  const fs::path cache = job / "evaluation.json";
+  if (nlohmann::json j = read_or_null(cache); !j.is_null()) return j;
+  nlohmann::json out = nlohmann::json::object();
+  try {
+    const pd::DecompositionFile file =
+        pd::read_decomposition_json((job / "out" / "decomposition.json").string());
+    const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
+    const pd::ValidationReport r =
+        pd::validate_decomposition(m, file.cycles, &file.pants, &file.boundary_loops);
+    if (!r.valid) return out;
+    for (const std::string& name : criteria::criterion_names()) {
+      const auto criterion = criteria::make_criterion(name);
+      const auto fields = criterion->vertex_fields(m);
+      double total = criterion->patch_cost(m.positions(), m.triangles(), r.face_patch, r.n_patches);
+      for (const auto& cycle : file.cycles)
+        total += criterion->cycle_cost(m.positions(), fields, cycle);
+      out["eval_" + name] = total;
+    }
+    std::vector<double> area(r.n_patches, 0);
+    for (Index f = 0; f < m.n_faces(); ++f) {
+      const auto& t = m.triangle(f);
+      area[r.face_patch[f]] +=
+          0.5 *
+          (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
+    }
+    double mean = 0, var = 0;
+    for (double a : area) mean += a / area.size();
+    for (double a : area) var += (a - mean) * (a - mean) / area.size();
+    out["pants_area_cv"] = mean > 0 ? std::sqrt(var) / mean : 0.0;
+  } catch (const std::exception&) {
+    return out;  // an unreadable job: no evaluation
+  }
+  io::write_text_atomically(cache.string(), out.dump(1) + "\n");
+  return out;
 }
 
 }  // namespace
@@ -76,6 +123,10 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       const nlohmann::json t = dec.value("timings", nlohmann::json::object());
       for (const auto& ph : phases) row[ph + "_s"] = t.contains(ph) ? t[ph] : nlohmann::json();
     }
+    if (row["status"] == "ok") {
+      const nlohmann::json evaluation = cross_evaluation(e.path());  // outlives the loop
+      for (const auto& [k, v] : evaluation.items()) row[k] = v;
+    }
     row["job_seconds"] = rec.value("seconds", 0.0);
     row["peak_rss_mb"] = rec.value("peak_rss_kb", 0L) / 1024.0;
     row["error"] = rec.value("error", "");
@@ -93,6 +144,8 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   for (const char* c : {"repeat", "status", "search_status", "initial_cost", "final_cost",
                         "reduction_percent", "accepted_steps", "evaluated_moves"})
     columns.push_back(c);
+  for (const auto& name : criteria::criterion_names()) columns.push_back("eval_" + name);
+  columns.push_back("pants_area_cv");
   for (const auto& ph : phases) columns.push_back(ph + "_s");
   for (const char* c : {"job_seconds", "peak_rss_mb", "error"}) columns.push_back(c);
 

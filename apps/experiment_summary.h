@@ -2,7 +2,9 @@
 // (DIR/jobs/<id>/job.json and the decomposition.json each job wrote):
 // DIR/summary.tsv (one row per job: model, V, g, b, configuration, status,
 // initial and final cost, reduction, accepted steps, evaluated moves,
-// per-phase seconds, peak RSS, error) and DIR/summary.md.
+// every built-in criterion's cost of the final decomposition (the
+// cross-evaluation: how optimizing X changes Y), the spread of its pants'
+// areas, per-phase seconds, peak RSS, error) and DIR/summary.md.
 #pragma once
 
 #include <string>
