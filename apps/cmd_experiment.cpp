@@ -1,11 +1,12 @@
-// `tailor experiment SUITE.json --out DIR [--jobs K] [--retry-failed]`: runs
+// `tailor experiment SUITE.json --out DIR [--jobs K] [--shard K/N] [--retry-failed]`: runs
 // every job of a suite (models x configurations, see experiment_suite.h) as
 // its own `tailor decompose`, K at a time, resumably, then writes
 // DIR/summary.tsv and summary.md; `tailor experiment --summarize DIR`
-// rebuilds the summary from the jobs alone. The exit status is the number of
-// failed jobs (at most 100), 0 when all succeeded.
+// rebuilds the summary from the jobs alone. The exit status is 0 when all
+// jobs succeeded, else 10 + the number of failed jobs (at most 110).
 #include <algorithm>
 #include <iostream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -23,9 +24,14 @@ struct ExperimentOptions {
   std::string out;
   std::string summarize;
   int jobs = 1;
+  std::string shard;  // "K/N"
   bool retry_failed = false;
   bool quiet = false;
 };
+
+// 0 when every job succeeded, else 10 + the number of failed jobs (at most
+// 110), apart from the error statuses 1 (unreadable), 2 (bad input), 3.
+int failed_status(int failed) { return failed == 0 ? 0 : 10 + std::min(failed, 100); }
 
 int run_experiment(const ExperimentOptions& o) {
   auto log = [&](const std::string& s) {
@@ -37,13 +43,28 @@ int run_experiment(const ExperimentOptions& o) {
     const SummaryCounts c = write_experiment_summary(o.summarize);
     log(fmt::format("summary of {} jobs ({} ok, {} failed): {}/summary.tsv, summary.md", c.jobs,
                     c.ok, c.failed, o.summarize));
-    return std::min(c.failed, 100);
+    return failed_status(c.failed);
   }
   if (o.suite.empty() || o.out.empty())
     throw InvalidInput("experiment needs SUITE.json and --out DIR (or --summarize DIR)");
   if (o.jobs < 1 || o.jobs > 256)
     throw InvalidInput(fmt::format("--jobs must be in 1..256, not {}", o.jobs));
-  const ExperimentSuite suite = read_suite(o.suite);  // checked whole before anything runs
+  ExperimentSuite suite = read_suite(o.suite);  // checked whole before anything runs
+  if (!o.shard.empty()) {
+    // The K-th of N deterministic slices: every N-th job in id order.
+    int k = 0, n = 0;
+    char slash = 0;
+    std::istringstream in(o.shard);
+    if (!(in >> k >> slash >> n) || slash != '/' || !in.eof() || n < 1 || k < 1 || k > n)
+      throw InvalidInput(fmt::format("--shard must be K/N with 1 <= K <= N, not '{}'", o.shard));
+    std::vector<ExperimentJob> all = std::move(suite.jobs);
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+    suite.jobs.clear();
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (static_cast<int>(i % n) == k - 1) suite.jobs.push_back(std::move(all[i]));
+    log(fmt::format("experiment {}: shard {} of {}: {} of {} jobs", suite.name, k, n,
+                    suite.jobs.size(), all.size()));
+  }
   log(fmt::format("experiment {}: {} jobs, {} at a time, into {}", suite.name, suite.jobs.size(),
                   o.jobs, o.out));
   const RunnerResult r = run_suite(
@@ -54,7 +75,7 @@ int run_experiment(const ExperimentOptions& o) {
                   "{}/summary.tsv and summary.md",
                   suite.name, r.total, r.ran, r.skipped, r.failed, r.seconds, o.out));
   (void)c;
-  return std::min(r.failed, 100);
+  return failed_status(r.failed);
 }
 
 }  // namespace
@@ -67,6 +88,9 @@ Runner add_experiment_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder (jobs/<id>/, summary.tsv, summary.md)");
   sub->add_option("--jobs", o->jobs, "Jobs run at the same time")->capture_default_str();
   sub->add_flag("--retry-failed", o->retry_failed, "Run the recorded failures again");
+  sub->add_option("--shard", o->shard,
+                  "Run only the K-th of N deterministic slices of the jobs (K/N), e.g. one per "
+                  "task of a batch-scheduler job array; shards may share DIR");
   sub->add_option("--summarize", o->summarize,
                   "Only rebuild DIR's summary from its jobs (no suite, no --out)");
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");

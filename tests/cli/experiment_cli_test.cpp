@@ -78,7 +78,7 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   const fs::path out = dir / "out";
   const auto r = run_cli("experiment " + (dir / "suite.json").string() + " --out " + out.string() +
                          " --jobs 2");
-  EXPECT_EQ(r.exit_code, 4) << r.output;  // the torus' four jobs
+  EXPECT_EQ(r.exit_code, 14) << r.output;  // 10 + the torus' four jobs
   EXPECT_NE(r.output.find("[12/12]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ETA"), std::string::npos) << r.output;
   auto rows = read_tsv(out / "summary.tsv");
@@ -114,7 +114,7 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   // A re-run skips everything; a deleted job and an interrupted one are redone.
   const auto again =
       run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + out.string());
-  EXPECT_EQ(again.exit_code, 4);
+  EXPECT_EQ(again.exit_code, 14);
   EXPECT_EQ(without_timings(read_tsv(out / "summary.tsv")), without_timings(rows));
   std::string ok_id;
   for (const auto& row : rows)
@@ -123,7 +123,7 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   fs::create_directories(out / "jobs" / (rows[0].at("id") + ".partial"));  // a leftover
   const auto resumed =
       run_cli("experiment " + (dir / "suite.json").string() + " --out " + out.string());
-  EXPECT_EQ(resumed.exit_code, 4);
+  EXPECT_EQ(resumed.exit_code, 14);
   EXPECT_NE(resumed.output.find("(1 run now, 11 skipped)"), std::string::npos) << resumed.output;
   EXPECT_EQ(without_timings(read_tsv(out / "summary.tsv")), without_timings(rows));
 
@@ -131,18 +131,31 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   const fs::path serial = dir / "serial";
   EXPECT_EQ(run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + serial.string())
                 .exit_code,
-            4);
+            14);
   EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
+
+  // Two shards into one folder: together the same summary.
+  const fs::path sharded = dir / "sharded";
+  for (const char* shard : {"1/2", "2/2"})
+    EXPECT_GE(run_cli("experiment -q " + (dir / "suite.json").string() + " --out " +
+                      sharded.string() + " --shard " + shard)
+                  .exit_code,
+              10);  // each shard fails its share of the torus' jobs
+  EXPECT_EQ(without_timings(read_tsv(sharded / "summary.tsv")), without_timings(rows));
+  EXPECT_EQ(run_cli("experiment " + (dir / "suite.json").string() + " --out " + sharded.string() +
+                    " --shard 3/2")
+                .exit_code,
+            2);
 
   // --summarize rebuilds the summary from the jobs alone.
   fs::remove(serial / "summary.tsv");
-  EXPECT_EQ(run_cli("experiment -q --summarize " + serial.string()).exit_code, 4);
+  EXPECT_EQ(run_cli("experiment -q --summarize " + serial.string()).exit_code, 14);
   EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
 
   // --retry-failed runs the four failures again (and they fail again).
   const auto retry = run_cli("experiment " + (dir / "suite.json").string() + " --out " +
                              serial.string() + " --retry-failed");
-  EXPECT_EQ(retry.exit_code, 4);
+  EXPECT_EQ(retry.exit_code, 14);
   EXPECT_NE(retry.output.find("(4 run now, 8 skipped)"), std::string::npos) << retry.output;
 
   // A bad suite: every problem on its own line, exit 2, nothing written.
