@@ -4,7 +4,11 @@
 // DIR/summary.tsv and summary.md; `tailor experiment --summarize DIR`
 // rebuilds the summary from the jobs alone. The exit status is 0 when all
 // jobs succeeded, else 10 + the number of failed jobs (at most 110).
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -16,6 +20,8 @@
 #include "apps/experiment_summary.h"
 #include "framework/core/error.h"
 
+extern char** environ;
+
 namespace tailor::apps {
 namespace {
 
@@ -26,8 +32,36 @@ struct ExperimentOptions {
   int jobs = 1;
   std::string shard;  // "K/N"
   bool retry_failed = false;
+  bool no_plots = false;
   bool quiet = false;
 };
+
+// The plots of results/plot_experiment.py (matplotlib on Debian's python3)
+// into DIR; a missing python or matplotlib is a warning, not a failure.
+void plot(const std::string& dir, bool quiet) {
+  const std::string python = "/usr/bin/python3";
+  const std::filesystem::path script =
+      std::filesystem::path(TAILOR_SOURCE_DIR) / "results" / "plot_experiment.py";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
+    std::cerr << fmt::format("warning: no plots ({} or {} missing)\n", python, script.string());
+    return;
+  }
+  pid_t pid = 0;
+  std::vector<std::string> args = {python, script.string(), dir};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    std::cerr << "warning: no plots (cannot start python)\n";
+    return;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::cerr << fmt::format("warning: {} failed: no plots\n", script.string());
+  else if (!quiet)
+    std::cerr << fmt::format("plots: {}/reduction.png, cross_eval.png, time_vs_size.png\n", dir);
+}
 
 // 0 when every job succeeded, else 10 + the number of failed jobs (at most
 // 110), apart from the error statuses 1 (unreadable), 2 (bad input), 3.
@@ -41,6 +75,7 @@ int run_experiment(const ExperimentOptions& o) {
     if (!o.suite.empty() || !o.out.empty())
       throw InvalidInput("--summarize DIR takes no suite and no --out");
     const SummaryCounts c = write_experiment_summary(o.summarize);
+    if (!o.no_plots) plot(o.summarize, o.quiet);
     log(fmt::format("summary of {} jobs ({} ok, {} failed): {}/summary.tsv, summary.md", c.jobs,
                     c.ok, c.failed, o.summarize));
     return failed_status(c.failed);
@@ -70,6 +105,7 @@ int run_experiment(const ExperimentOptions& o) {
   const RunnerResult r = run_suite(
       suite, o.out, {.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log});
   const SummaryCounts c = write_experiment_summary(o.out);
+  if (!o.no_plots) plot(o.out, o.quiet);
   log(
       fmt::format("experiment {}: {} jobs ({} run now, {} skipped), {} failed, {:.1f} s; wrote "
                   "{}/summary.tsv and summary.md",
@@ -93,6 +129,8 @@ Runner add_experiment_command(CLI::App& app) {
                   "task of a batch-scheduler job array; shards may share DIR");
   sub->add_option("--summarize", o->summarize,
                   "Only rebuild DIR's summary from its jobs (no suite, no --out)");
+  sub->add_flag("--no-plots", o->no_plots,
+                "Do not draw the summary's plots (results/plot_experiment.py, matplotlib)");
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   return [o] { return run_experiment(*o); };
 }

@@ -109,11 +109,13 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   }
   EXPECT_EQ(ok, 8);
   EXPECT_TRUE(fs::exists(out / "summary.md"));
+  for (const char* png : {"reduction.png", "cross_eval.png", "time_vs_size.png"})
+    EXPECT_TRUE(fs::exists(out / png)) << png << "\n" << r.output;
   EXPECT_TRUE(fs::exists(out / "suite.json"));
 
   // A re-run skips everything; a deleted job and an interrupted one are redone.
-  const auto again =
-      run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + out.string());
+  const auto again = run_cli("experiment -q --no-plots " + (dir / "suite.json").string() +
+                             " --out " + out.string());
   EXPECT_EQ(again.exit_code, 14);
   EXPECT_EQ(without_timings(read_tsv(out / "summary.tsv")), without_timings(rows));
   std::string ok_id;
@@ -129,7 +131,8 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
 
   // Serially, from scratch: the same summary.
   const fs::path serial = dir / "serial";
-  EXPECT_EQ(run_cli("experiment -q " + (dir / "suite.json").string() + " --out " + serial.string())
+  EXPECT_EQ(run_cli("experiment -q --no-plots " + (dir / "suite.json").string() + " --out " +
+                    serial.string())
                 .exit_code,
             14);
   EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
@@ -137,7 +140,7 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   // Two shards into one folder: together the same summary.
   const fs::path sharded = dir / "sharded";
   for (const char* shard : {"1/2", "2/2"})
-    EXPECT_GE(run_cli("experiment -q " + (dir / "suite.json").string() + " --out " +
+    EXPECT_GE(run_cli("experiment -q --no-plots " + (dir / "suite.json").string() + " --out " +
                       sharded.string() + " --shard " + shard)
                   .exit_code,
               10);  // each shard fails its share of the torus' jobs
@@ -149,11 +152,11 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
 
   // --summarize rebuilds the summary from the jobs alone.
   fs::remove(serial / "summary.tsv");
-  EXPECT_EQ(run_cli("experiment -q --summarize " + serial.string()).exit_code, 14);
+  EXPECT_EQ(run_cli("experiment -q --no-plots --summarize " + serial.string()).exit_code, 14);
   EXPECT_EQ(without_timings(read_tsv(serial / "summary.tsv")), without_timings(rows));
 
   // --retry-failed runs the four failures again (and they fail again).
-  const auto retry = run_cli("experiment " + (dir / "suite.json").string() + " --out " +
+  const auto retry = run_cli("experiment --no-plots " + (dir / "suite.json").string() + " --out " +
                              serial.string() + " --retry-failed");
   EXPECT_EQ(retry.exit_code, 14);
   EXPECT_NE(retry.output.find("(4 run now, 8 skipped)"), std::string::npos) << retry.output;
