@@ -18,6 +18,7 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/io/hdf5_errors.h"
 
 namespace tailor::search {
 
@@ -41,35 +42,8 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The most specific message on this thread's HDF5 error stack.
-herr_t innermost_error(unsigned n, const H5E_error2_t* err, void* data) {
-  if (n == 0 && err->desc) *static_cast<std::string*>(data) = err->desc;
-  return 0;
-}
-
-std::string hdf5_message() {
-  std::string msg;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_error, &msg);
-  H5Eclear2(H5E_DEFAULT);
-  return msg.empty() ? "unknown HDF5 error" : msg;
-}
-
-// Stops HDF5 from printing its error stack to stderr for this scope (the
-// library is thread-safe: the setting is per thread).
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
+using io::hdf5_message;
+using QuietErrors = io::Hdf5QuietErrors;
 
 // An owned HDF5 identifier, closed with its matching H5?close.
 class Hid {

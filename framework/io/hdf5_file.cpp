@@ -12,36 +12,13 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/io/hdf5_errors.h"
 
 namespace tailor::io {
 
 namespace {
 
-herr_t innermost(unsigned n, const H5E_error2_t* err, void* data) {
-  if (n == 0 && err->desc) *static_cast<std::string*>(data) = err->desc;
-  return 0;
-}
-
-std::string hdf5_message() {
-  std::string msg;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &msg);
-  H5Eclear2(H5E_DEFAULT);
-  return msg.empty() ? "unknown HDF5 error" : msg;
-}
-
-// Silences HDF5's own error printing while alive (per thread).
-class Quiet {
- public:
-  Quiet() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
+using Quiet = Hdf5QuietErrors;
 
 // An owned identifier.
 class Id {
@@ -268,6 +245,20 @@ std::string H5Reader::attr_string(const std::string& object, const std::string& 
   std::string s(p);
   H5free_memory(p);
   return s;
+}
+
+namespace {
+herr_t innermost_error(unsigned n, const H5E_error2_t* err, void* data) {
+  if (n == 0 && err->desc) *static_cast<std::string*>(data) = err->desc;
+  return 0;
+}
+}  // namespace
+
+std::string hdf5_message() {
+  std::string msg;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_error, &msg);
+  H5Eclear2(H5E_DEFAULT);
+  return msg.empty() ? "unknown HDF5 error" : msg;
 }
 
 }  // namespace tailor::io
