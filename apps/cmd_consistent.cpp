@@ -282,6 +282,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                   n, sr.best.total_cost, initial.total_cost, c.out,
                   log_path.empty() ? "" : " and the trajectory " + log_path));
   ConsistentOutputs outputs;
+  outputs.inputs = c.inputs;
   outputs.meshes = std::move(meshes);
   outputs.decompositions = std::move(decs);
   outputs.correspondence = std::move(init.correspondence);

@@ -7,7 +7,6 @@
 // metrics.json.
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -87,10 +86,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
     if (run.decompositions.size() != 2)
       throw InvalidInput(fmt::format("--from {}: {} surfaces; a map needs exactly two", m.from,
                                      run.decompositions.size()));
-    const nlohmann::json summary =
-        nlohmann::json::parse(std::ifstream((fs::path(m.from) / "consistent.json").string()));
-    for (const auto& s : summary.at("surfaces"))
-      c.inputs.push_back(s.at("input").get<std::string>());
+    c.inputs = run.inputs;
     if (c.out != m.from) fs::create_directories(c.out);
     log(fmt::format("map: decompositions read from {}", m.from));
   }

@@ -30,6 +30,7 @@ struct ConsistentCliOptions {
 void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair = false);
 
 struct ConsistentOutputs {
+  std::vector<std::string> inputs;                // the input paths
   std::vector<mesh::TriangleMesh> meshes;         // the inputs as read
   std::vector<pd::Decomposition> decompositions;  // final, validated, consistent
   consistent::Correspondence correspondence;

@@ -78,6 +78,7 @@ ConsistentOutputs load_consistent_outputs(const std::string& dir) {
       const std::string input = surfaces[k].at("input").get<std::string>();
       const std::string json_path =
           (root / surfaces[k].at("decomposition").get<std::string>()).string();
+      out.inputs.push_back(input);
       out.meshes.push_back(mesh::load_mesh(input, read_options));
       const pd::DecompositionFile file = pd::read_decomposition_json(json_path);
       const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);

@@ -363,15 +363,9 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   }
   for (const auto& m : maps) out.curve_anchors.push_back(m.anchors());
   {
-    auto area = [](const mesh::TriangleMesh& m) {
-      double s = 0;
-      for (const auto& t : m.triangles())
-        s +=
-            0.5 *
-            (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
-      return s;
-    };
-    const double scale = std::sqrt(area(sa.mesh) / std::max(area(sb.mesh), 1e-300));
+    const double scale =
+        std::sqrt(surface_area(sa.mesh.positions(), sa.mesh.triangles()) /
+                  std::max(surface_area(sb.mesh.positions(), sb.mesh.triangles()), 1e-300));
     for (int k = 0; k < n_curves; ++k) {
       const double r = sa.params[k].length() / std::max(sb.params[k].length(), 1e-300) / scale;
       out.curve_length_ratio.push_back(r);
@@ -474,13 +468,6 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   };
   out.a_to_b.before_smoothing = metrics_of(a, b, map_a);
   out.b_to_a.before_smoothing = metrics_of(b, a, map_b);
-  auto surface_area = [](const mesh::TriangleMesh& m) {
-    double s = 0;
-    for (const auto& t : m.triangles())
-      s += 0.5 *
-           (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
-    return s;
-  };
   auto smooth = [&](const MapSurface& from, const SurfaceData& s, InputMap& m,
                     const TriangleLocator& target, const std::vector<Eigen::Vector3d>& normals,
                     double target_edge, double target_scale) {
@@ -504,7 +491,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   };
   if (options.smoothing.iterations > 0) {
     progress("map: smoothing across the cycles");
-    const double ab = std::sqrt(surface_area(*a.input) / surface_area(*b.input));
+    const double ab = std::sqrt(surface_area(a.input->positions(), a.input->triangles()) /
+                                surface_area(b.input->positions(), b.input->triangles()));
     out.a_to_b.smoothing = smooth(a, sa, map_a, on_b, normals_b, mean_edge(*b.input), ab);
     out.b_to_a.smoothing = smooth(b, sb, map_b, on_a, normals_a, mean_edge(*a.input), 1 / ab);
   }

@@ -37,6 +37,9 @@ CurveCorrespondence::CurveCorrespondence(std::vector<std::pair<double, double>> 
     : anchors_(std::move(anchors)) {
   for (auto& [a, b] : anchors_) a = wrap01(a), b = wrap01(b);
   std::sort(anchors_.begin(), anchors_.end());
+  by_b_ = anchors_;
+  std::sort(by_b_.begin(), by_b_.end(),
+            [](const auto& p, const auto& q) { return p.second < q.second; });
 }
 
 bool CurveCorrespondence::in_same_order(std::vector<std::pair<double, double>> anchors) {
@@ -58,13 +61,7 @@ bool CurveCorrespondence::in_same_order(std::vector<std::pair<double, double>> a
 
 double CurveCorrespondence::a_to_b(double t) const { return interpolate(anchors_, t, true); }
 
-double CurveCorrespondence::b_to_a(double t) const {
-  // Anchors sorted by t_B for the inverse.
-  std::vector<std::pair<double, double>> by_b = anchors_;
-  std::sort(by_b.begin(), by_b.end(),
-            [](const auto& p, const auto& q) { return p.second < q.second; });
-  return interpolate(by_b, t, false);
-}
+double CurveCorrespondence::b_to_a(double t) const { return interpolate(by_b_, t, false); }
 
 CurveParameterization::CurveParameterization(std::vector<Eigen::Vector3d> points)
     : points_(std::move(points)) {

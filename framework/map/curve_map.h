@@ -43,7 +43,7 @@ double wrap01(double s);
 /// anchor it is the rotation t_B = t_A + (t_B0 - t_A0).
 class CurveCorrespondence {
  public:
-  CurveCorrespondence() : anchors_{{0.0, 0.0}} {}
+  CurveCorrespondence() : anchors_{{0.0, 0.0}}, by_b_{{0.0, 0.0}} {}
   /// \pre anchors non-empty and in the same cyclic order on both curves
   /// (see in_same_order), no two at the same parameter.
   explicit CurveCorrespondence(std::vector<std::pair<double, double>> anchors);
@@ -60,6 +60,7 @@ class CurveCorrespondence {
 
  private:
   std::vector<std::pair<double, double>> anchors_;  // sorted by t_A
+  std::vector<std::pair<double, double>> by_b_;     // the same, sorted by t_B
 };
 
 /// The offset of B's curve against A's (B's point at t + offset corresponds

@@ -22,10 +22,9 @@ std::uint64_t key_of(Index a, Index b) {
 }  // namespace
 
 std::vector<Index> EdgeInsertion::inserted_between(Index a, Index b) const {
-  for (const auto& [edge, chain] : chains) {
-    if (edge.first == a && edge.second == b) return chain;
-    if (edge.first == b && edge.second == a) return {chain.rbegin(), chain.rend()};
-  }
+  if (const auto it = chains.find({a, b}); it != chains.end()) return it->second;
+  if (const auto it = chains.find({b, a}); it != chains.end())
+    return {it->second.rbegin(), it->second.rend()};
   return {};
 }
 
@@ -114,7 +113,7 @@ EdgeInsertion insert_edge_points(std::vector<Eigen::Vector3d>& positions,
       out.vertex[r] = m;
       current = m;
     }
-    out.chains.push_back({edge, chain});
+    out.chains[edge] = chain;
   }
   return out;
 }

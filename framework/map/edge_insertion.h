@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,9 +28,9 @@ struct EdgeInsertion {
   std::vector<Index> vertex;
   /// Per face after the insertion: the face it was cut from (itself if kept).
   std::vector<Index> parent_face;
-  /// Per edge {a, b} that received points: the new vertices from a to b.
-  /// Keyed by (a, b) as requested first; use inserted_between().
-  std::vector<std::pair<std::pair<Index, Index>, std::vector<Index>>> chains;
+  /// Per edge {a, b} that received points: the new vertices from a to b,
+  /// keyed by (a, b) as requested first; use inserted_between().
+  std::map<std::pair<Index, Index>, std::vector<Index>> chains;
   /// The vertices inserted strictly between a and b, in order from a to b.
   std::vector<Index> inserted_between(Index a, Index b) const;
 };

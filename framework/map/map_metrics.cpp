@@ -48,6 +48,13 @@ Eigen::Matrix2d in_plane(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 
 }  // namespace
 
+double surface_area(const std::vector<Eigen::Vector3d>& p,
+                    const std::vector<std::array<Index, 3>>& tris) {
+  double s = 0;
+  for (const auto& t : tris) s += triangle_area(p[t[0]], p[t[1]], p[t[2]]);
+  return s;
+}
+
 MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
                        const std::vector<std::array<Index, 3>>& st,
                        const std::vector<Eigen::Vector3d>& image,
@@ -56,9 +63,7 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
   MapMetrics m;
   for (const auto& x : image)
     if (!x.allFinite()) ++m.unmapped;
-  double source_area = 0, target_area = 0;
-  for (const auto& t : st) source_area += triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
-  for (const auto& t : tt) target_area += triangle_area(tp[t[0]], tp[t[1]], tp[t[2]]);
+  const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
   const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
   const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
   double image_area = 0, weight = 0, sd = 0, conf = 0;

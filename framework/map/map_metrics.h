@@ -40,6 +40,10 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& source_positions,
                        const std::vector<Eigen::Vector3d>& target_positions,
                        const std::vector<std::array<Index, 3>>& target_triangles);
 
+/// Summed area of the triangles.
+double surface_area(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<std::array<Index, 3>>& triangles);
+
 /// Unit normals of the triangles.
 std::vector<Eigen::Vector3d> face_normals(const std::vector<Eigen::Vector3d>& positions,
                                           const std::vector<std::array<Index, 3>>& triangles);
