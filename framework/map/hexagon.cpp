@@ -120,25 +120,7 @@ Corners arc_length_corners(const std::array<double, 6>& la, const std::array<dou
   return on_circle(f);
 }
 
-bool is_simple_ccw(const Corners& c) {
-  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() * b.y() - a.y() * b.x();
-  };
-  double area = 0;
-  for (int k = 0; k < 6; ++k) area += cross(c[k], c[(k + 1) % 6]);
-  if (!(area > 0)) return false;
-  auto segments_cross = [&](int i, int j) {
-    const Eigen::Vector2d p = c[i], r = c[(i + 1) % 6] - p, q = c[j], s = c[(j + 1) % 6] - q;
-    const double d = cross(r, s);
-    if (d == 0) return false;
-    const double t = cross(q - p, s) / d, u = cross(q - p, r) / d;
-    return t > 0 && t < 1 && u > 0 && u < 1;
-  };
-  for (int i = 0; i < 6; ++i)
-    for (int j = i + 2; j < 6; ++j)
-      if (!(i == 0 && j == 5) && segments_cross(i, j)) return false;
-  return true;
-}
+bool is_simple_ccw(const Corners& corners) { return is_simple_ccw(straight_shape(corners)); }
 
 HexagonShape straight_shape(const Corners& corners) {
   HexagonShape s;
