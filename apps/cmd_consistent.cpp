@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include <fmt/format.h>
 
 #include "apps/commands.h"
 #include "apps/consistent_run.h"
+#include "apps/profile_output.h"
 #include "apps/run_options.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/surgery.h"
@@ -102,6 +104,8 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   if (!o.surgery_file.empty()) copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
   if (!copt.is_valid(&why)) throw InvalidInput(why);
 
+  core::Profile profile(o.profile);  // the whole joint run
+  const core::ProfileScope profile_scope(&profile);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<mesh::TriangleMesh> meshes;
   std::vector<topology::SurfaceType> types;
@@ -211,8 +215,12 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     dec.timings.push_back({"self_check", since(tv)});
     decs.push_back(std::move(dec));
   }
+  if (trajectory) observer->write_final_mesh(sr.best);
+  core::profile_count("moves_evaluated", sr.evaluated);
+  const std::map<std::string, double> profile_now =
+      profile_values(profile, {{"read", read_seconds}, {"search", search_seconds}});
   if (trajectory) {
-    observer->write_final_mesh(sr.best);
+    trajectory->write_profile(profile_now);
     trajectory->finish(sr.best_step, sr.best.total_cost, sr.status);
   }
 
@@ -275,6 +283,8 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   summary["correspondence"] = "correspondence.json";
   summary["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
   summary["options"] = config;
+  summary["profile"] = profile_json(profile_now);
+  if (o.profile) write_profile_table(c.out, profile, profile_now);
   io::write_text_atomically((fs::path(c.out) / "consistent.json").string(), summary.dump(1) + "\n");
   log(
       fmt::format("consistent decomposition of {} surfaces: summed total {:.6g} (initial {:.6g}); "

@@ -1,15 +1,18 @@
 // `tailor decompose M --out DIR`: the initial pants decomposition, then a
 // search over isotopy classes under a criterion; the whole trajectory goes
 // to an HDF5 log and the best decomposition to DIR.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/profile_output.h"
 #include "apps/run_options.h"
 #include "criteria/builtin.h"
 #include "framework/consistent/surgery.h"
@@ -49,6 +52,9 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   std::optional<consistent::SurgeryPlan> surgery;
   if (!o.surgery_file.empty()) surgery = consistent::read_surgery_file(o.surgery_file, 1)[0];
 
+  // Every phase and hot spot below adds to this profile (framework/core/profile.h).
+  core::Profile profile(o.profile);
+  const core::ProfileScope profile_scope(&profile);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<mesh::MeshProblem> warnings;
   const mesh::TriangleMesh m = mesh::load_mesh(
@@ -94,8 +100,12 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   } else {
     initial = pd::initial_decomposition(m, *criterion, opts, &stats);
   }
-  initial.timings.insert(initial.timings.begin(), {"read", read_seconds});
-  initial.timings.insert(initial.timings.begin() + 1, {"criterion_setup", criterion_seconds});
+  // "read" is the file's parsing, "checks" the mesh checks and topology.
+  const double parse_seconds = profile.counters()["read_file_seconds"];
+  initial.timings.insert(initial.timings.begin(), {"read", parse_seconds});
+  initial.timings.insert(initial.timings.begin() + 1,
+                         {"checks", std::max(0.0, read_seconds - parse_seconds)});
+  initial.timings.insert(initial.timings.begin() + 2, {"criterion_setup", criterion_seconds});
   log(fmt::format("initial decomposition: {} cycles, total {} {:.6g}", initial.cycles.size(),
                   initial.criterion, initial.total_cost));
 
@@ -150,8 +160,11 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
       pd::build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
   dec.timings.push_back(
       {"self_check", std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count()});
+  if (trajectory) observer->write_final_mesh(dec);
+  core::profile_count("moves_evaluated", sr.evaluated);
+  const std::map<std::string, double> profile_values_now = profile_values(profile, dec.timings);
   if (trajectory) {
-    observer->write_final_mesh(dec);
+    trajectory->write_profile(profile_values_now);
     trajectory->finish(sr.best_step, dec.total_cost, sr.status);
   }
 
@@ -169,10 +182,12 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   extra["pd_graph"] = graph.to_string();
   extra["self_loops"] = graph.n_self_loops();
   extra["options"] = config;
+  extra["profile"] = profile_json(profile_values_now);
   extra["stats"] = {{"kernel_searches", stats.kernel_searches},
                     {"kernel_settled", stats.kernel_settled},
                     {"refinement_splits", stats.refinement_splits}};
   pd::write_decomposition_folder(d.out, dec, extra);
+  if (o.profile) write_profile_table(d.out, profile, profile_values_now);
   double total = 0;
   for (const auto& [k, s] : dec.timings) total += s;
   log(fmt::format(
@@ -180,7 +195,8 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
       "{:.3f} s",
       dec.cycles.size(), dec.pants.size(), dec.criterion, dec.total_cost, dec.refined_vertices(),
       total));
-  log(fmt::format("wrote {}/decomposition.json, mesh.off, patches.ply, cycles.obj{}", d.out,
+  log(fmt::format("wrote {}/decomposition.json, mesh.off, patches.ply, cycles.obj{}{}", d.out,
+                  o.profile ? ", profile.h5" : "",
                   log_path.empty() ? "" : ", and the trajectory " + log_path));
   return 0;
 }

@@ -1,20 +1,23 @@
 // `tailor experiment SUITE.json --out DIR [--jobs K] [--shard K/N] [--retry-failed]`: runs
 // every job of a suite (models x configurations, see experiment_suite.h) as
-// its own `tailor decompose`, K at a time, resumably, then writes
-// DIR/summary.tsv and summary.md; `tailor experiment --summarize DIR`
-// rebuilds the summary from the jobs alone. The exit status is 0 when all
-// jobs succeeded, else 10 + the number of failed jobs (at most 110).
+// its own `tailor decompose`, K at a time (or over the ranks of `mpirun`,
+// experiment_mpi.h), resumably, then writes DIR/summary.tsv and summary.md;
+// `tailor experiment --summarize DIR` rebuilds the summary from the jobs
+// alone. The exit status is 0 when all jobs succeeded, else 10 + the number
+// of failed jobs (at most 110).
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/experiment_mpi.h"
 #include "apps/experiment_runner.h"
 #include "apps/experiment_suite.h"
 #include "apps/experiment_summary.h"
@@ -68,8 +71,12 @@ void plot(const std::string& dir, bool quiet) {
 int failed_status(int failed) { return failed == 0 ? 0 : 10 + std::min(failed, 100); }
 
 int run_experiment(const ExperimentOptions& o) {
+  // Under mpirun every rank runs this; only rank 0 talks and summarizes.
+  std::unique_ptr<MpiSession> mpi;
+  if (launched_by_mpirun() && o.summarize.empty()) mpi = std::make_unique<MpiSession>();
+  const bool rank0 = !mpi || mpi->rank() == 0;
   auto log = [&](const std::string& s) {
-    if (!o.quiet) std::cerr << s << "\n";
+    if (!o.quiet && rank0) std::cerr << s << "\n";
   };
   if (!o.summarize.empty()) {
     if (!o.suite.empty() || !o.out.empty())
@@ -84,7 +91,13 @@ int run_experiment(const ExperimentOptions& o) {
     throw InvalidInput("experiment needs SUITE.json and --out DIR (or --summarize DIR)");
   if (o.jobs < 1 || o.jobs > 256)
     throw InvalidInput(fmt::format("--jobs must be in 1..256, not {}", o.jobs));
-  ExperimentSuite suite = read_suite(o.suite);  // checked whole before anything runs
+  ExperimentSuite suite;
+  try {
+    suite = read_suite(o.suite);  // checked whole before anything runs
+  } catch (const std::exception&) {
+    if (!rank0) return 2;  // rank 0 reports it
+    throw;
+  }
   if (!o.shard.empty()) {
     // The K-th of N deterministic slices: every N-th job in id order.
     int k = 0, n = 0;
@@ -100,10 +113,30 @@ int run_experiment(const ExperimentOptions& o) {
     log(fmt::format("experiment {}: shard {} of {}: {} of {} jobs", suite.name, k, n,
                     suite.jobs.size(), all.size()));
   }
-  log(fmt::format("experiment {}: {} jobs, {} at a time, into {}", suite.name, suite.jobs.size(),
-                  o.jobs, o.out));
-  const RunnerResult r = run_suite(
-      suite, o.out, {.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log});
+  const RunnerOptions ropts{.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log};
+  RunnerResult r;
+  if (mpi && mpi->size() > 1) {
+    if (o.jobs > 1)
+      log(
+          fmt::format("warning: under mpirun every rank runs one job at a time; --jobs {} is "
+                      "ignored (start more ranks instead)",
+                      o.jobs));
+    log(fmt::format("experiment {}: {} jobs over {} MPI ranks, into {}", suite.name,
+                    suite.jobs.size(), mpi->size(), o.out));
+    r = run_suite_mpi(suite, o.out, ropts, *mpi);
+    if (!rank0) return 0;  // rank 0 has the results and writes the summary
+  } else {
+    log(fmt::format("experiment {}: {} jobs, {} at a time, into {}", suite.name, suite.jobs.size(),
+                    o.jobs, o.out));
+    r = run_suite(suite, o.out, ropts);
+  }
+  if (r.interrupted) {
+    log(
+        fmt::format("experiment {}: interrupted after {} jobs; run the same command again to "
+                    "resume",
+                    suite.name, r.ran + r.skipped));
+    return 130;
+  }
   const SummaryCounts c = write_experiment_summary(o.out);
   if (!o.no_plots) plot(o.out, o.quiet);
   log(

@@ -2,12 +2,17 @@
 #include "apps/experiment_runner.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -54,113 +59,215 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
-struct Running {
-  const ExperimentJob* job;
-  fs::path partial;
-  Clock::time_point start;
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+// SIGINT/SIGTERM set a flag and interrupt wait4 (no SA_RESTART) while alive.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 }  // namespace
 
-RunnerResult run_suite(const ExperimentSuite& suite, const std::string& dir,
-                       const RunnerOptions& options) {
-  auto say = [&](const std::string& s) {
-    if (options.progress) options.progress(s);
-  };
+void prepare_run_folder(ExperimentSuite& suite, const std::string& dir) {
   const fs::path root(dir), jobs_dir = root / "jobs";
   std::error_code ec;
   fs::create_directories(jobs_dir, ec);
   if (ec) throw InvalidInput(fmt::format("cannot create {}: {}", jobs_dir.string(), ec.message()));
-  // The suite as run, for provenance.
-  {
-    std::ifstream in(suite.path);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    io::write_text_atomically((root / "suite.json").string(), text);
-  }
-  RunnerResult result;
-  result.total = static_cast<int>(suite.jobs.size());
+  std::ifstream in(suite.path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  io::write_text_atomically((root / "suite.json").string(), text);
+  prepare_models(suite, dir);
+}
+
+std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, const std::string& dir,
+                                               bool retry_failed, RunnerResult* result) {
+  const fs::path jobs_dir = fs::path(dir) / "jobs";
+  result->total = static_cast<int>(suite.jobs.size());
   std::vector<const ExperimentJob*> todo;
   for (const ExperimentJob& job : suite.jobs) {
     const nlohmann::json rec = finished_record(jobs_dir / job.id, job);
     const bool failed = !rec.is_null() && rec.value("status", "") != "ok";
-    if (!rec.is_null() && !(failed && options.retry_failed)) {
-      ++result.skipped;
-      if (failed) ++result.failed;
+    if (!rec.is_null() && !(failed && retry_failed)) {
+      ++result->skipped;
+      if (failed) ++result->failed;
       continue;
     }
     todo.push_back(&job);
   }
+  // Largest first, so the last jobs to finish are short ones.
+  std::stable_sort(todo.begin(), todo.end(), [](const ExperimentJob* a, const ExperimentJob* b) {
+    return a->cost_estimate != b->cost_estimate ? a->cost_estimate > b->cost_estimate
+                                                : a->id < b->id;
+  });
+  return todo;
+}
+
+pid_t start_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir) {
+  const fs::path partial = fs::path(dir) / "jobs" / (job.id + ".partial");
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  fs::create_directories(partial);
+  std::vector<std::string> args = {"tailor",
+                                   "decompose",
+                                   job.model,
+                                   "--out",
+                                   (partial / "out").string(),
+                                   "--threads",
+                                   std::to_string(suite.threads)};
+  for (const auto& a : job.arguments()) args.push_back(a);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = (partial / "stderr.log").string();
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  // The child gets the default SIGINT/SIGTERM dispositions back.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot start a job: {}", strerror(rc)));
+  return pid;
+}
+
+JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
+                      const std::string& dir, int status, long peak_rss_kb, double seconds) {
+  const fs::path jobs_dir = fs::path(dir) / "jobs";
+  const fs::path partial = jobs_dir / (job.id + ".partial");
+  const int exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  JobOutcome out;
+  out.ok = exit_code == 0;
+  out.seconds = seconds;
+  if (!out.ok)
+    out.error = WIFEXITED(status) ? last_line(partial / "stderr.log")
+                                  : fmt::format("killed by signal {}", WTERMSIG(status));
+  nlohmann::json rec = {{"id", job.id},
+                        {"suite", suite.name},
+                        {"model", job.model},
+                        {"model_sha256", job.model_sha256},
+                        {"config", job.config},
+                        {"repeat", job.repeat},
+                        {"threads", suite.threads},
+                        {"status", out.ok ? "ok" : "failed"},
+                        {"exit_code", exit_code},
+                        {"error", out.error},
+                        {"seconds", seconds},
+                        {"peak_rss_kb", peak_rss_kb}};
+  if (!job.generate.is_null()) rec["generate"] = job.generate;
+  io::write_text_atomically((partial / "job.json").string(), rec.dump(1) + "\n");
+  const fs::path final_dir = jobs_dir / job.id;
+  std::error_code ec;
+  fs::remove_all(final_dir, ec);
+  fs::rename(partial, final_dir);
+  return out;
+}
+
+JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir) {
+  const auto start = Clock::now();
+  const pid_t pid = start_job(suite, job, dir);
+  int status = 0;
+  rusage usage{};
+  while (wait4(pid, &status, 0, &usage) < 0)
+    if (errno != EINTR) throw std::runtime_error(fmt::format("wait4: {}", strerror(errno)));
+  return record_job(suite, job, dir, status, usage.ru_maxrss,
+                    std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
+                          const RunnerResult& counts, double elapsed) {
+  const int ran_here = done - counts.skipped;
+  const double eta = ran_here > 0 ? elapsed / ran_here * (counts.total - done) : 0;
+  return fmt::format("[{}/{}] {} {} {}: {} ({:.2f} s){}; {} failed, elapsed {:.1f} s, ETA {:.1f} s",
+                     done, counts.total, job.id, fs::path(job.model).filename().string(),
+                     job.config.dump(), outcome.ok ? "ok" : "FAILED", outcome.seconds,
+                     outcome.ok ? "" : ": " + outcome.error, counts.failed, elapsed, eta);
+}
+
+RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
+                       const RunnerOptions& options) {
+  auto say = [&](const std::string& s) {
+    if (options.progress) options.progress(s);
+  };
+  prepare_run_folder(suite, dir);
+  RunnerResult result;
+  const std::vector<const ExperimentJob*> todo =
+      pending_jobs(suite, dir, options.retry_failed, &result);
   if (result.skipped > 0)
     say(fmt::format("experiment: {} of {} jobs already finished (skipped)", result.skipped,
                     result.total));
-  const char* self = "/proc/self/exe";
+  const StopSignals signals;
   const auto t0 = Clock::now();
+  struct Running {
+    const ExperimentJob* job;
+    Clock::time_point start;
+  };
   std::map<pid_t, Running> running;
   std::size_t next = 0;
   int done = result.skipped;
   const int parallel = std::max(1, options.parallel);
   while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < parallel) {
+    while (g_stop_signal == 0 && next < todo.size() &&
+           static_cast<int>(running.size()) < parallel) {
       const ExperimentJob& job = *todo[next++];
-      const fs::path partial = jobs_dir / (job.id + ".partial");
-      fs::remove_all(partial, ec);
-      fs::create_directories(partial);
-      std::vector<std::string> args = {"tailor",
-                                       "decompose",
-                                       job.model,
-                                       "--out",
-                                       (partial / "out").string(),
-                                       "--threads",
-                                       std::to_string(suite.threads)};
-      for (const auto& a : job.arguments()) args.push_back(a);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      const std::string log = (partial / "stderr.log").string();
-      posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                       0644);
-      posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, self, &actions, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&actions);
-      if (rc != 0) throw std::runtime_error(fmt::format("cannot start a job: {}", strerror(rc)));
-      running[pid] = {&job, partial, Clock::now()};
+      running[start_job(suite, job, dir)] = {&job, Clock::now()};
     }
+    if (g_stop_signal != 0 && !result.interrupted) {
+      // Stop: the running jobs are ended and stay .partial (redone next time).
+      result.interrupted = true;
+      say(fmt::format("experiment: interrupted (signal {}); stopping {} running jobs",
+                      g_stop_signal.load(), running.size()));
+      for (const auto& [pid, r] : running) kill(pid, SIGTERM);
+      next = todo.size();
+    }
+    if (running.empty()) break;
     int status = 0;
     rusage usage{};
     const pid_t pid = wait4(-1, &status, 0, &usage);
-    if (pid < 0) break;
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const Running r = it->second;
     running.erase(it);
-    const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
-    const int exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    const bool ok = exit_code == 0;
-    nlohmann::json rec = {
-        {"id", r.job->id},          {"suite", suite.name},
-        {"model", r.job->model},    {"model_sha256", r.job->model_sha256},
-        {"config", r.job->config},  {"repeat", r.job->repeat},
-        {"threads", suite.threads}, {"status", ok ? "ok" : "failed"},
-        {"exit_code", exit_code},   {"error", ok ? "" : last_line(r.partial / "stderr.log")},
-        {"seconds", seconds},       {"peak_rss_kb", usage.ru_maxrss}};
-    if (!WIFEXITED(status)) rec["error"] = fmt::format("killed by signal {}", WTERMSIG(status));
-    io::write_text_atomically((r.partial / "job.json").string(), rec.dump(1) + "\n");
-    const fs::path final_dir = jobs_dir / r.job->id;
-    fs::remove_all(final_dir, ec);
-    fs::rename(r.partial, final_dir);
+    if (result.interrupted) continue;  // an ended job is not a result
+    const JobOutcome outcome =
+        record_job(suite, *r.job, dir, status, usage.ru_maxrss,
+                   std::chrono::duration<double>(Clock::now() - r.start).count());
     ++result.ran;
     ++done;
-    if (!ok) ++result.failed;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    const int ran_here = done - result.skipped;
-    const double eta = ran_here > 0 ? elapsed / ran_here * (result.total - done) : 0;
-    say(fmt::format("[{}/{}] {} {} {}: {} ({:.2f} s){}; {} failed, elapsed {:.1f} s, ETA {:.1f} s",
-                    done, result.total, r.job->id, fs::path(r.job->model).filename().string(),
-                    r.job->config.dump(), ok ? "ok" : "FAILED", seconds,
-                    ok ? "" : ": " + rec["error"].get<std::string>(), result.failed, elapsed, eta));
+    if (!outcome.ok) ++result.failed;
+    say(progress_line(*r.job, outcome, done, result,
+                      std::chrono::duration<double>(Clock::now() - t0).count()));
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;

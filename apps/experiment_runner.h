@@ -4,10 +4,14 @@
 // DIR/jobs/<id>/ once its job.json (status, exit code, error, seconds, peak
 // RSS) is written. A re-run skips the jobs whose job.json says finished with
 // the same configuration and input SHA-256, and redoes interrupted ones.
+// The same pieces run a job on an MPI rank (experiment_mpi.h).
 #pragma once
+
+#include <sys/types.h>
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "apps/experiment_suite.h"
 
@@ -21,11 +25,44 @@ struct RunnerOptions {
 
 struct RunnerResult {
   int total = 0, skipped = 0, ran = 0, failed = 0;  // failed: among all jobs, recorded or new
+  bool interrupted = false;                         // SIGINT / SIGTERM stopped the run
   double seconds = 0;
 };
 
-/// \throw InvalidInput when DIR cannot be used.
-RunnerResult run_suite(const ExperimentSuite& suite, const std::string& dir,
+/// Creates DIR/jobs, writes DIR/suite.json (the suite as run) and the
+/// generated models. \throw InvalidInput when DIR cannot be used.
+void prepare_run_folder(ExperimentSuite& suite, const std::string& dir);
+
+/// The jobs still to run, largest cost estimate first (ties by id); counts
+/// the total, the skipped ones and the recorded failures among them into
+/// *result.
+std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, const std::string& dir,
+                                               bool retry_failed, RunnerResult* result);
+
+/// A finished job as recorded in its job.json.
+struct JobOutcome {
+  bool ok = false;
+  std::string error;
+  double seconds = 0;
+};
+
+/// Starts a job's process (its output in DIR/jobs/<id>.partial/).
+pid_t start_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir);
+/// Records a job whose process ended with wait status `status` and usage
+/// `peak_rss_kb`: writes job.json and renames the .partial folder into place.
+JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
+                      const std::string& dir, int status, long peak_rss_kb, double seconds);
+/// start_job, wait, record_job.
+JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir);
+
+/// One progress line of a finished job.
+std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
+                          const RunnerResult& counts, double elapsed);
+
+/// Runs every pending job locally, `options.parallel` at a time. On SIGINT
+/// or SIGTERM the running jobs are stopped and left as .partial folders
+/// (redone by the next run), and the result says interrupted.
+RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
                        const RunnerOptions& options);
 
 }  // namespace tailor::apps

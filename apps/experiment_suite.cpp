@@ -2,7 +2,9 @@
 #include "apps/experiment_suite.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -10,7 +12,9 @@
 
 #include "criteria/builtin.h"
 #include "framework/core/error.h"
+#include "framework/generate/genus_surface.h"
 #include "framework/io/json_file.h"
+#include "framework/io/write_mesh.h"
 #include "search/search.h"
 #include "search/sha256.h"
 
@@ -117,7 +121,121 @@ std::vector<fs::path> expand_models(const fs::path& base, const std::string& ent
   return out;
 }
 
+// A generated-models entry {"generate": {"genus": G or [..], "vertices": N or
+// [..], "bend": B or [..], "taper": T or [..]}}: the product of its lists.
+std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
+                                             std::vector<std::string>& problems) {
+  std::vector<nlohmann::json> out;
+  if (entry.size() != 1 || !entry.contains("generate") || !entry["generate"].is_object()) {
+    problems.push_back(fmt::format(
+        "models: {} is neither a path nor {{\"generate\": {{genus, vertices, bend, taper}}}}",
+        entry.dump()));
+    return out;
+  }
+  static const std::vector<std::string> known = {"genus", "vertices", "bend", "taper"};
+  std::vector<nlohmann::json> product = {nlohmann::json::object()};
+  for (const auto& [k, v] : entry["generate"].items()) {
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
+      problems.push_back(fmt::format(
+          "models: generate: unknown key '{}' (known: genus, vertices, bend, taper)", k));
+      continue;
+    }
+    const nlohmann::json values = v.is_array() ? v : nlohmann::json::array({v});
+    std::vector<nlohmann::json> next;
+    for (const auto& partial : product)
+      for (const auto& x : values) {
+        if (!x.is_number()) {
+          problems.push_back(
+              fmt::format("models: generate: '{}' values are numbers, got {}", k, x.dump()));
+          continue;
+        }
+        nlohmann::json c = partial;
+        c[k] = x;
+        next.push_back(c);
+      }
+    product = std::move(next);
+  }
+  for (auto& c : product) {
+    generate::GenusSurfaceOptions g;
+    if (!c.contains("genus") || !c["genus"].is_number_integer() || !c.contains("vertices") ||
+        !c["vertices"].is_number_integer()) {
+      problems.push_back(
+          fmt::format("models: generate: {} needs integer 'genus' and 'vertices'", c.dump()));
+      continue;
+    }
+    g.genus = c["genus"].get<int>();
+    g.target_vertices = c["vertices"].get<std::int64_t>();
+    g.bend_degrees = c.value("bend", 0.0);
+    g.taper = c.value("taper", 0.0);
+    std::string why;
+    if (!g.is_valid(&why)) {
+      problems.push_back(fmt::format("models: generate: {}: {}", c.dump(), why));
+      continue;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string generated_file_name(const nlohmann::json& g) {
+  std::string name =
+      fmt::format("genus{}_v{}", g["genus"].get<int>(), g["vertices"].get<long long>());
+  if (g.value("bend", 0.0) != 0) name += fmt::format("_bend{}", g["bend"].get<double>());
+  if (g.value("taper", 0.0) != 0) name += fmt::format("_taper{}", g["taper"].get<double>());
+  return name + ".ply";
+}
+
+// V x max(1, genus) from an OFF or PLY header (genus from the Euler
+// characteristic of a closed surface, V - F/2 = 2 - 2g), else the file size.
+double estimate_cost(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  long long v = -1, f = -1;
+  std::string line;
+  if (ext == ".off") {
+    while (std::getline(in, line)) {
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (line.rfind("OFF", 0) == 0) line = line.substr(3);
+      if (std::sscanf(line.c_str(), "%lld %lld", &v, &f) == 2) break;
+      if (line.find_first_not_of(" \t\r") != std::string::npos) break;
+    }
+  } else if (ext == ".ply") {
+    for (int i = 0; i < 200 && std::getline(in, line) && line.rfind("end_header", 0) != 0; ++i) {
+      long long n = 0;
+      if (std::sscanf(line.c_str(), "element vertex %lld", &n) == 1) v = n;
+      if (std::sscanf(line.c_str(), "element face %lld", &n) == 1) f = n;
+    }
+  }
+  if (v > 0 && f > 0) {
+    const double genus = std::max(1.0, (2.0 - (static_cast<double>(v) - f / 2.0)) / 2.0);
+    return static_cast<double>(v) * genus;
+  }
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  return ec ? 0.0 : static_cast<double>(size) / 40;  // ~40 bytes per vertex of text
+}
+
 }  // namespace
+
+void prepare_models(ExperimentSuite& suite, const std::string& dir) {
+  const fs::path models = fs::path(dir) / "models";
+  for (ExperimentJob& job : suite.jobs) {
+    if (job.generate.is_null()) continue;
+    const fs::path file = models / job.generated_name;
+    job.model = fs::absolute(file).string();
+    if (fs::exists(file)) continue;
+    fs::create_directories(models);
+    generate::GenusSurfaceOptions g{.genus = job.generate["genus"].get<int>(),
+                                    .target_vertices = job.generate["vertices"].get<std::int64_t>(),
+                                    .bend_degrees = job.generate.value("bend", 0.0),
+                                    .taper = job.generate.value("taper", 0.0)};
+    const generate::GeneratedSurface s = generate::generate_genus_surface(g);
+    io::write_ply(file.string(), s.positions, s.triangles);  // atomic
+  }
+}
 
 const std::vector<std::string>& experiment_config_keys() {
   static const std::vector<std::string> k = [] {
@@ -164,10 +282,16 @@ ExperimentSuite read_suite(const std::string& path) {
 
   // Models.
   std::vector<fs::path> models;
+  std::vector<nlohmann::json> generated;
   if (!j.contains("models") || !j["models"].is_array() || j["models"].empty())
-    problems.push_back("'models' must be a non-empty list of files, folders or globs");
+    problems.push_back(
+        "'models' must be a non-empty list of files, folders, globs or {\"generate\": {...}}");
   else
     for (const auto& m : j["models"]) {
+      if (m.is_object()) {
+        for (auto& g : expand_generated(m, problems)) generated.push_back(std::move(g));
+        continue;
+      }
       if (!m.is_string()) {
         problems.push_back(fmt::format("models: {} is not a path", m.dump()));
         continue;
@@ -240,18 +364,31 @@ ExperimentSuite read_suite(const std::string& path) {
     throw InvalidInput(message);
   }
   std::set<std::string> ids;
-  for (const auto& m : models) {
-    const std::string sha = search::sha256_of_file(m.string());
+  auto add_jobs = [&](ExperimentJob proto) {
     for (const auto& c : configs)
       for (int r = 0; r < repeats; ++r) {
-        ExperimentJob job;
-        job.model = fs::absolute(m).string();
-        job.model_sha256 = sha;
+        ExperimentJob job = proto;
         job.config = c;
         job.repeat = r;
-        job.id = search::sha256_hex(sha + "\n" + c.dump() + "\n" + std::to_string(r)).substr(0, 12);
+        job.id = search::sha256_hex(job.model_sha256 + "\n" + c.dump() + "\n" + std::to_string(r))
+                     .substr(0, 12);
         if (ids.insert(job.id).second) suite.jobs.push_back(std::move(job));
       }
+  };
+  for (const auto& m : models) {
+    ExperimentJob proto;
+    proto.model = fs::absolute(m).string();
+    proto.model_sha256 = search::sha256_of_file(m.string());
+    proto.cost_estimate = estimate_cost(m);
+    add_jobs(std::move(proto));
+  }
+  for (const auto& g : generated) {
+    ExperimentJob proto;
+    proto.generate = g;
+    proto.generated_name = generated_file_name(g);
+    proto.model_sha256 = search::sha256_hex("tailor-generate " + g.dump());
+    proto.cost_estimate = g["vertices"].get<double>() * std::max(1.0, g["genus"].get<double>());
+    add_jobs(std::move(proto));
   }
   return suite;
 }

@@ -15,8 +15,17 @@ namespace tailor::apps {
 
 struct ExperimentJob {
   std::string id;     // 12 hex digits of SHA-256(input sha, config, repeat)
-  std::string model;  // absolute path
+  std::string model;  // absolute path (of a generated model: set by prepare_models)
+  /// A file's SHA-256; for a generated model, the SHA-256 of its generator
+  /// parameters (the generator is deterministic), known before it exists.
   std::string model_sha256;
+  /// Generated models: the `tailor generate` parameters (genus, vertices,
+  /// bend, taper) and the file name under DIR/models/; null for files.
+  nlohmann::json generate;
+  std::string generated_name;
+  /// Work estimate for largest-first scheduling: V x max(1, genus), from the
+  /// generator parameters or the file's header (OFF, PLY), else its size.
+  double cost_estimate = 0;
   nlohmann::json config;  // the suite keys of this job (criterion, search, ...)
   int repeat = 0;
   /// The `tailor decompose` options of this job (without the model and --out).
@@ -29,6 +38,10 @@ struct ExperimentSuite {
   int threads = 1;  // --threads of every job
   std::vector<ExperimentJob> jobs;
 };
+
+/// Writes every generated model of the suite into DIR/models/ (atomically;
+/// an existing file is kept) and sets the jobs' model paths.
+void prepare_models(ExperimentSuite& suite, const std::string& dir);
 
 /// The configuration keys a suite may set, as `tailor decompose` options.
 const std::vector<std::string>& experiment_config_keys();

@@ -52,6 +52,10 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
       ->capture_default_str();
   sub->add_option("--log", o.log_path, "Trajectory log (HDF5); default DIR/trajectory.h5");
   sub->add_flag("--no-log", o.no_log, "Do not write a trajectory log");
+  sub->add_flag("--profile", o.profile,
+                "Also write DIR/profile.h5: one row per kernel call (graph nodes, cut points, "
+                "searches, settled nodes, route, seconds); the per-phase counters are always in "
+                "decomposition.json and the log");
   sub->add_option("--kernel", o.kernel, "Shortest-path-across-a-cut kernel: fast | reference")
       ->capture_default_str();
   sub->add_option("--pairing", o.pairing,

@@ -27,6 +27,7 @@ struct RunOptions {
   search::SearchOptions search_options;
   std::string log_path;
   bool no_log = false;
+  bool profile = false;  // DIR/profile.h5: every kernel call
   std::string kernel = "fast";
   std::string pairing = "nearest";
   int pairing_candidates = 3;

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "framework/core/profile.h"
+
 namespace tailor::search {
 
 LoggingObserver::LoggingObserver(TrajectoryLog& log, const SearchState& initial) : log_(log) {
@@ -62,6 +64,7 @@ StepRecord step_record(const pd::Decomposition& dec, const std::vector<int>& ids
 }
 
 void LoggingObserver::on_step(const SearchStep& step) {
+  const core::ScopedTimer timer("log_writing");
   const SearchState& state = *step.state;
   std::vector<StepRecord> per_surface;
   for (int k = 0; k < state.n_surfaces(); ++k)
@@ -88,6 +91,7 @@ void LoggingObserver::on_step(const SearchStep& step) {
 }
 
 void LoggingObserver::on_candidates(const std::vector<Candidate>& rows) {
+  const core::ScopedTimer timer("log_writing");
   std::vector<CandidateRecord> out;
   for (const Candidate& c : rows) {
     CandidateRecord r{.step = c.from_step,
@@ -109,6 +113,7 @@ void LoggingObserver::on_candidates(const std::vector<Candidate>& rows) {
 }
 
 void LoggingObserver::write_final_mesh(const SearchState& state) {
+  const core::ScopedTimer timer("log_writing");
   for (int k = 0; k < state.n_surfaces(); ++k) {
     const pd::Decomposition& dec = state.surface(k);
     const std::vector<int> ids = global_ids(dec, k);

@@ -800,6 +800,14 @@ void TrajectoryLog::append_candidates(const std::vector<CandidateRecord>& rows) 
   });
 }
 
+void TrajectoryLog::write_profile(const std::map<std::string, double>& values) {
+  Impl& m = *impl_;
+  m.writing("cannot write the profile to the trajectory log", [&] {
+    for (const auto& [name, value] : values) attr_f64(m.file, "profile_" + name, value);
+    m.flush();
+  });
+}
+
 void TrajectoryLog::finish(int final_step, double final_cost, SearchStatus status) {
   Impl& m = *impl_;
   m.writing("cannot finish the trajectory log", [&] {

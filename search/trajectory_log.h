@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -110,6 +111,9 @@ class TrajectoryLog {
   /// Appends rows to /candidates (and, in a joint log, their surface costs to
   /// /candidate_surface_costs), then flushes.
   void append_candidates(const std::vector<CandidateRecord>& rows);
+  /// Root attributes profile_<name> (per-phase seconds and counts of the
+  /// run, see framework/core/profile.h), then flushes.
+  void write_profile(const std::map<std::string, double>& values);
   /// Records final_step, final_cost and the search's status, then flushes.
   void finish(int final_step, double final_cost, SearchStatus status);
 

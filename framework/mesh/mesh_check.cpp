@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 #include "framework/io/read_mesh.h"
 
 namespace tailor::mesh {
@@ -356,7 +357,11 @@ MeshCheckResult check_mesh(const PolygonSoup& soup, const MeshCheckOptions& opti
 
 TriangleMesh load_mesh(const std::string& path, const MeshCheckOptions& options,
                        std::vector<MeshProblem>* warnings) {
-  PolygonSoup soup = io::read_mesh(path);
+  PolygonSoup soup = [&] {
+    const core::ScopedTimer timer("read_file");
+    return io::read_mesh(path);
+  }();
+  const core::ScopedTimer timer("checks");
   MeshCheckResult r = check_mesh(soup, options);
   if (warnings) *warnings = r.warnings;
   if (!r.ok()) throw InvalidInput(r.first_error());

@@ -3,10 +3,12 @@
 #include "framework/pd/across_cut.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 #include "framework/pd/across_cut_path.h"
 #include "framework/pd/dijkstra_pool.h"
 
@@ -192,7 +194,20 @@ AcrossCutResult shortest_across_cut_reference(const SlicedGraph& g) {
 }
 
 AcrossCutResult shortest_across_cut(const SlicedGraph& g, KernelKind kind) {
-  return kind == KernelKind::Fast ? shortest_across_cut_fast(g) : shortest_across_cut_reference(g);
+  core::Profile* profile = core::active_profile();
+  const auto t0 =
+      profile ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
+  AcrossCutResult r =
+      kind == KernelKind::Fast ? shortest_across_cut_fast(g) : shortest_across_cut_reference(g);
+  if (profile)
+    profile->add_kernel_call(
+        {.nodes = g.n_nodes(),
+         .cut_points = static_cast<std::int32_t>(g.terminals.size()),
+         .searches = r.searches,
+         .settled = r.settled,
+         .route = static_cast<std::int32_t>(r.route),
+         .seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+  return r;
 }
 
 }  // namespace tailor::pd

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 
 namespace tailor::pd {
 
@@ -21,6 +22,7 @@ std::vector<std::pair<Index, Index>> edges_of(const std::vector<Index>& v, bool 
 
 CutResult cut_along_edges(const TriangleMesh& m,
                           const std::vector<std::pair<Index, Index>>& edges) {
+  const core::ScopedTimer timer("cut_along_edges");
   const Index nh = m.n_halfedges();
   std::vector<char> is_cut(nh, 0);
   for (const auto& [a, b] : edges) {

@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 #include "framework/mesh/polyline.h"
 #include "framework/pd/dijkstra.h"
 #include "framework/topology/topology.h"
@@ -264,11 +265,13 @@ bool is_connected_after_cut(const TriangleMesh& m,
 }  // namespace
 
 int refine_boundary_full(LayeredMesh& lm) {
+  const core::ScopedTimer timer("refine_boundary");
   return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; },
                             [](Index) { return true; });
 }
 
 int refine_boundary_full(LayeredMesh& lm, const std::vector<int>& face_component, int component) {
+  const core::ScopedTimer timer("refine_boundary");
   // Faces appended by splits belong to the region being refined.
   const Index n_known = static_cast<Index>(face_component.size());
   return lm.make_walls_full(

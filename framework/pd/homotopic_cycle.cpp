@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 #include "framework/pd/cut_system.h"
 #include "framework/pd/wall_paths.h"
 #include "framework/topology/topology.h"
@@ -60,6 +61,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph) {
+  const core::ScopedTimer timer("trace_cycle");
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.

@@ -3,6 +3,8 @@
 
 #include <cassert>
 
+#include "framework/core/profile.h"
+
 namespace tailor::pd {
 
 LayeredMesh::LayeredMesh(TriangleMesh base, const criteria::Criterion* criterion,
@@ -57,6 +59,7 @@ Index LayeredMesh::split_edge(Index h) {
     created = v;
   }
   ++splits_;
+  core::profile_count("refinement_splits");
   return created;
 }
 

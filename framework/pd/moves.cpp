@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
 #include "framework/pd/cut_system.h"
 #include "framework/pd/homotopic_cycle.h"
 #include "framework/pd/pd_graph.h"
@@ -65,6 +66,7 @@ std::vector<MoveSpec> available_moves(const Decomposition& dec) {
 }
 
 std::vector<int> label_patches(const Decomposition& dec) {
+  const core::ScopedTimer timer("label_patches");
   const TriangleMesh base(dec.positions, dec.triangles);
   LayeredMesh lm(base, nullptr);
   std::vector<std::pair<Index, Index>> edges;
@@ -78,6 +80,7 @@ std::vector<int> label_patches(const Decomposition& dec) {
 
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
                       const criteria::Criterion& criterion, KernelKind kernel) {
+  const core::ScopedTimer timer(move.type == MoveType::A ? "a_move" : "s_move");
   const auto t0 = std::chrono::steady_clock::now();
   const int n_cycles = static_cast<int>(dec.cycles.size());
   if (move.cycle < 0 || move.cycle >= n_cycles)
