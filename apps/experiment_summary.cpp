@@ -2,6 +2,7 @@
 #include "apps/experiment_summary.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -85,6 +86,54 @@ nlohmann::json cross_evaluation(const fs::path& job) {
   return out;
 }
 
+// Least-squares fit log t = a log V + b log g + c over the ok rows with t,
+// V, g > 0; a (and b when the genus varies) are the empirical exponents.
+std::string scaling_fit(const std::vector<nlohmann::json>& rows, const std::string& column) {
+  std::vector<std::array<double, 3>> pts;
+  std::set<double> vs, gs;
+  for (const auto& r : rows) {
+    if (r.value("status", "") != "ok" || !r.contains(column) || !r[column].is_number()) continue;
+    const double t = r[column].get<double>(), v = r.value("vertices", 0.0),
+                 g = r.value("genus", 0.0);
+    if (t <= 0 || v <= 0 || g <= 0) continue;
+    pts.push_back({std::log(v), std::log(g), std::log(t)});
+    vs.insert(v);
+    gs.insert(g);
+  }
+  // A fit needs sizes spread over at least a factor 2.
+  if (pts.size() < 3 || vs.size() < 2 || *vs.rbegin() < 2 * *vs.begin()) return "";
+  const bool with_genus = gs.size() >= 2;
+  const int k = with_genus ? 3 : 2;
+  Eigen::MatrixXd A(pts.size(), k);
+  Eigen::VectorXd y(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    A(i, 0) = pts[i][0];
+    if (with_genus) A(i, 1) = pts[i][1];
+    A(i, k - 1) = 1;
+    y(i) = pts[i][2];
+  }
+  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd res = y - A * x;
+  const double mean = y.mean();
+  const double ss_tot = (y.array() - mean).square().sum();
+  const double r2 = ss_tot > 0 ? 1 - res.squaredNorm() / ss_tot : 1;
+  return fmt::format("| {} | {} | {:.2f} | {} | {:.3f} |\n", column, pts.size(), x(0),
+                     with_genus ? fmt::format("{:.2f}", x(1)) : "", r2);
+}
+
+std::string scaling_fit_section(const std::vector<nlohmann::json>& rows) {
+  std::string body;
+  for (const char* column : {"init_pd_s", "move_s", "search_s", "total_s"})
+    body += scaling_fit(rows, column);
+  if (body.empty()) return "";
+  return "\n## Scaling fit\n\nLeast squares of log t = a log V + b log g + c over the ok jobs "
+         "(V = input vertices, g = genus; b only when the genus varies). `init_pd_s` is the "
+         "initial decomposition (cut system, pants cycles, labeling), `move_s` the mean seconds "
+         "of one evaluated move.\n\n| time | jobs | a (V) | b (genus) | R^2 "
+         "|\n|---|---|---|---|---|\n" +
+         body;
+}
+
 }  // namespace
 
 SummaryCounts write_experiment_summary(const std::string& dir) {
@@ -92,8 +141,8 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   if (!fs::is_directory(jobs))
     throw ReadError(fmt::format("{}: no jobs folder (not an experiment output?)", dir));
   std::vector<nlohmann::json> rows;
-  static const std::vector<std::string> phases = {"read", "cut_system", "pants_cycles", "search",
-                                                  "total"};
+  static const std::vector<std::string> phases = {"read",         "checks", "cut_system",
+                                                  "pants_cycles", "search", "total"};
   for (const auto& e : fs::directory_iterator(jobs)) {
     if (!e.is_directory() || e.path().extension() == ".partial") continue;
     const nlohmann::json rec = read_or_null(e.path() / "job.json");
@@ -122,6 +171,22 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       row["search_status"] = s.value("status", "");
       const nlohmann::json t = dec.value("timings", nlohmann::json::object());
       for (const auto& ph : phases) row[ph + "_s"] = t.contains(ph) ? t[ph] : nlohmann::json();
+      row["init_pd_s"] =
+          t.value("cut_system", 0.0) + t.value("pants_cycles", 0.0) + t.value("labeling", 0.0);
+      // The profile's counters (framework/core/profile.h).
+      const nlohmann::json p = dec.value("profile", nlohmann::json::object());
+      if (!p.empty()) {
+        row["kernel_calls"] = p.value("kernel_calls", 0);
+        row["kernel_s"] = p.value("kernel_seconds", 0.0);
+        row["refinement_splits"] = p.value("refinement_splits", 0);
+        row["log_writing_s"] = p.value("log_writing_seconds", 0.0);
+        const double calls = p.value("a_move_calls", 0.0) + p.value("s_move_calls", 0.0);
+        row["move_s"] =
+            calls > 0
+                ? nlohmann::json((p.value("a_move_seconds", 0.0) + p.value("s_move_seconds", 0.0)) /
+                                 calls)
+                : nlohmann::json();
+      }
     }
     if (row["status"] == "ok") {
       const nlohmann::json evaluation = cross_evaluation(e.path());  // outlives the loop
@@ -147,7 +212,9 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   for (const auto& name : criteria::criterion_names()) columns.push_back("eval_" + name);
   columns.push_back("pants_area_cv");
   for (const auto& ph : phases) columns.push_back(ph + "_s");
-  for (const char* c : {"job_seconds", "peak_rss_mb", "error"}) columns.push_back(c);
+  for (const char* c : {"init_pd_s", "move_s", "kernel_calls", "kernel_s", "refinement_splits",
+                        "log_writing_s", "job_seconds", "peak_rss_mb", "error"})
+    columns.push_back(c);
 
   std::ostringstream tsv, md;
   SummaryCounts counts;
@@ -172,6 +239,7 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
     md << "\n";
   }
   md << fmt::format("\n{} jobs: {} ok, {} failed.\n", counts.jobs, counts.ok, counts.failed);
+  md << scaling_fit_section(rows);
   io::write_text_atomically((fs::path(dir) / "summary.tsv").string(), tsv.str());
   io::write_text_atomically((fs::path(dir) / "summary.md").string(), md.str());
   return counts;

@@ -7,6 +7,11 @@ Writes into DIR:
                      evaluated criterion, cell = mean change of the evaluated cost
                      relative to the length-optimized (or first) criterion's, per model
   time_vs_size.png   job time vs V (log-log) per strategy with the fitted exponent
+  time_vs_genus.png  initial-PD and per-move time vs genus (log-log), per size class,
+                     with the fitted exponents
+  cost_vs_time.png   best cost so far (relative to the initial PD) vs search time, one
+                     line per job, coloured by strategy, one panel per model (read from
+                     each job's trajectory.h5; needs python3-h5py)
 
 Usage: /usr/bin/python3 results/plot_experiment.py DIR
 Runs on Debian's python3 with python3-matplotlib and python3-numpy."""
@@ -130,6 +135,104 @@ def time_vs_size(rows, out):
     plt.close(fig)
 
 
+def time_vs_genus(rows, out):
+    ok = [r for r in rows if r["status"] == "ok" and num(r.get("genus")) > 0 and num(r.get("vertices")) > 0]
+    if len({num(r["genus"]) for r in ok}) < 2:
+        return
+    # Size classes: vertex counts within a factor 1.5 of each other share a line.
+    sizes = sorted({num(r["vertices"]) for r in ok})
+    classes = []
+    for v in sizes:
+        if classes and v <= classes[-1][0] * 1.5:
+            classes[-1][1].add(v)
+        else:
+            classes.append((v, {v}))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, column, title in ((axes[0], "init_pd_s", "initial decomposition (s)"),
+                              (axes[1], "move_s", "mean seconds per evaluated move")):
+        for base, members in classes:
+            pts = [(num(r["genus"]), num(r.get(column))) for r in ok if num(r["vertices"]) in members]
+            pts = [(g, t) for g, t in pts if t > 0]
+            if not pts:
+                continue
+            g = np.array([p[0] for p in pts])
+            t = np.array([p[1] for p in pts])
+            label = f"V ~ {int(base):,}"
+            if len(set(g)) >= 2:
+                slope, icpt = np.polyfit(np.log(g), np.log(t), 1)
+                label += f" (t ~ g^{slope:.2f})"
+                xs = np.linspace(np.log(g.min()), np.log(g.max()), 20)
+                ax.plot(np.exp(xs), np.exp(icpt + slope * xs), "--", lw=0.8)
+            ax.scatter(g, t, s=12, label=label)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("genus")
+        ax.set_ylabel(title)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "time_vs_genus.png"), dpi=120)
+    plt.close(fig)
+
+
+def trajectory_curve(path):
+    """(elapsed seconds, best total cost so far) of every logged step, or None."""
+    try:
+        import h5py
+    except ImportError:
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if "steps" not in f:
+                return None
+            steps = sorted(f["steps"].keys())
+            t = [float(f["steps"][s].attrs["elapsed"]) for s in steps]
+            c = [float(f["steps"][s].attrs["total_cost"]) for s in steps]
+    except (OSError, KeyError):
+        return None
+    best = np.minimum.accumulate(np.array(c))
+    return np.array(t), best
+
+
+def cost_vs_time(rows, out):
+    ok = [r for r in rows if r["status"] == "ok" and r.get("search") not in (None, "", "none")]
+    models = sorted({r["model"] for r in ok})[:12]
+    if not models:
+        return
+    strategies = sorted({r.get("search") or "greedy" for r in ok})
+    colours = {s: plt.cm.tab10(i % 10) for i, s in enumerate(strategies)}
+    cols = min(4, len(models))
+    nrows = (len(models) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(3.6 * cols, 2.8 * nrows), squeeze=False)
+    drawn = False
+    for k, m in enumerate(models):
+        ax = axes[k // cols][k % cols]
+        for r in ok:
+            if r["model"] != m:
+                continue
+            curve = trajectory_curve(os.path.join(out, "jobs", r["id"], "out", "trajectory.h5"))
+            if curve is None or len(curve[0]) == 0 or curve[1][0] == 0:
+                continue
+            t, best = curve
+            ax.step(np.maximum(t, 1e-4), best / best[0], where="post",
+                    color=colours[r.get("search") or "greedy"], lw=0.9, alpha=0.8)
+            drawn = True
+        ax.set_xscale("log")
+        ax.set_title(m, fontsize=8)
+        ax.set_xlabel("search time (s)", fontsize=7)
+        ax.set_ylabel("best cost / initial", fontsize=7)
+        ax.tick_params(labelsize=6)
+    for k in range(len(models), nrows * cols):
+        axes[k // cols][k % cols].axis("off")
+    if not drawn:
+        plt.close(fig)
+        return
+    handles = [plt.Line2D([], [], color=colours[s], label=s) for s in strategies]
+    fig.legend(handles=handles, loc="upper right", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cost_vs_time.png"), dpi=120)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_experiment.py DIR")
@@ -138,6 +241,8 @@ def main():
     reduction(rows, out)
     cross_eval(rows, out)
     time_vs_size(rows, out)
+    time_vs_genus(rows, out)
+    cost_vs_time(rows, out)
 
 
 if __name__ == "__main__":

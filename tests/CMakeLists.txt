@@ -10,3 +10,6 @@ target_compile_definitions(tailor_tests PRIVATE
 add_dependencies(tailor_tests tailor)
 include(GoogleTest)
 gtest_discover_tests(tailor_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The benchmark comparison script (results/compare_benchmarks.py) on synthetic files.
+add_test(NAME compare_benchmarks_script
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/compare_benchmarks_test.sh)

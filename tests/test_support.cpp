@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -58,6 +59,39 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::create_directories(path.parent_path());
   std::ofstream out(path, std::ios::binary);
   out << text;
+}
+
+std::vector<std::map<std::string, std::string>> read_tsv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string f;
+    while (std::getline(ss, f, '\t')) out.push_back(f);
+    if (!s.empty() && s.back() == '\t') out.push_back("");
+    return out;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<std::map<std::string, std::string>> without_timings(
+    std::vector<std::map<std::string, std::string>> rows) {
+  for (auto& r : rows)
+    for (auto it = r.begin(); it != r.end();)
+      it = (it->first.ends_with("_s") || it->first == "job_seconds" || it->first == "peak_rss_mb")
+               ? r.erase(it)
+               : std::next(it);
+  return rows;
 }
 
 nlohmann::json read_json(const std::filesystem::path& path) {

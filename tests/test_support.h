@@ -3,8 +3,10 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +27,13 @@ struct CommandResult {
 CommandResult run_shell(const std::string& command);
 /// Runs `tailor <args>` and captures its output.
 CommandResult run_cli(const std::string& args);
+
+/// Rows of a TSV file with a header line, as column -> cell.
+std::vector<std::map<std::string, std::string>> read_tsv(const std::filesystem::path& path);
+/// An experiment summary's rows without the columns that are timings or
+/// memory (`*_s`, job_seconds, peak_rss_mb), which differ from run to run.
+std::vector<std::map<std::string, std::string>> without_timings(
+    std::vector<std::map<std::string, std::string>> rows);
 
 /// Parses a JSON file (a test's output).
 nlohmann::json read_json(const std::filesystem::path& path);

@@ -24,40 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::map<std::string, std::string>> read_tsv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string f;
-    while (std::getline(ss, f, '\t')) out.push_back(f);
-    if (!s.empty() && s.back() == '\t') out.push_back("");
-    return out;
-  };
-  if (std::getline(in, line)) header = split(line);
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// The summary without its timing columns.
-std::vector<std::map<std::string, std::string>> without_timings(
-    std::vector<std::map<std::string, std::string>> rows) {
-  for (auto& r : rows)
-    for (auto it = r.begin(); it != r.end();)
-      it = (it->first.ends_with("_s") || it->first == "job_seconds" || it->first == "peak_rss_mb")
-               ? r.erase(it)
-               : std::next(it);
-  return rows;
-}
-
 int count(const std::string& text, const std::string& what) {
   int n = 0;
   for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
