@@ -12,11 +12,13 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/cross_evaluation.h"
 #include "apps/profile_output.h"
 #include "apps/run_options.h"
 #include "criteria/builtin.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
 #include "framework/pd/initial_decomposition.h"
@@ -34,6 +36,7 @@ namespace {
 struct DecomposeOptions {
   std::string input, out;
   std::string loops_file;
+  bool cross_evaluate = false;
   RunOptions run;
 };
 
@@ -188,6 +191,12 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
                     {"refinement_splits", stats.refinement_splits}};
   pd::write_decomposition_folder(d.out, dec, extra);
   if (o.profile) write_profile_table(d.out, profile, profile_values_now);
+  if (d.cross_evaluate)
+    io::write_text_atomically(
+        (std::filesystem::path(d.out) / "evaluation.json").string(),
+        cross_evaluation(refined, dec.cycles, dec.face_patch, static_cast<int>(dec.pants.size()))
+                .dump(1) +
+            "\n");
   double total = 0;
   for (const auto& [k, s] : dec.timings) total += s;
   log(fmt::format(
@@ -210,6 +219,10 @@ Runner add_decompose_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder")->required();
   sub->add_option("--loops", o->loops_file,
                   "Use these g loops as the cut system (text: one loop of vertex ids per line)");
+  sub->add_flag(
+      "--cross-evaluate", o->cross_evaluate,
+      "Also write DIR/evaluation.json: the result's cost under every built-in criterion "
+      "(default parameters) and the spread of its pants' areas (experiment jobs do this)");
   add_run_options(sub, o->run);
   return [o, sub] { return run_decompose(*o, *sub); };
 }

@@ -131,7 +131,8 @@ pid_t start_job(const ExperimentSuite& suite, const ExperimentJob& job, const st
                                    "--out",
                                    (partial / "out").string(),
                                    "--threads",
-                                   std::to_string(suite.threads)};
+                                   std::to_string(suite.threads),
+                                   "--cross-evaluate"};
   for (const auto& a : job.arguments()) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -314,17 +314,22 @@ ExperimentSuite read_suite(const std::string& path) {
           problems.push_back(fmt::format("{}: {}", where, p));
     }
   };
-  if (j.contains("grid")) {
-    const nlohmann::json& g = j["grid"];
+  // "grid": one {key: [values]} object, or a list of them (their union).
+  const nlohmann::json grids = !j.contains("grid")    ? nlohmann::json::array()
+                               : j["grid"].is_array() ? j["grid"]
+                                                      : nlohmann::json::array({j["grid"]});
+  for (std::size_t gi = 0; gi < grids.size(); ++gi) {
+    const nlohmann::json& g = grids[gi];
+    const std::string where = grids.size() > 1 ? fmt::format("grid[{}]", gi) : "grid";
     if (!g.is_object()) {
-      problems.push_back("'grid' must be an object of key: [values]");
+      problems.push_back(fmt::format("'{}' must be an object of key: [values]", where));
     } else {
-      check_config(g, "grid");
+      check_config(g, where);
       std::vector<nlohmann::json> product = {nlohmann::json::object()};
       for (const auto& [k, v] : g.items()) {
         if (!keys().count(k)) continue;
         const nlohmann::json values = v.is_array() ? v : nlohmann::json::array({v});
-        if (values.empty()) problems.push_back(fmt::format("grid: '{}' has no values", k));
+        if (values.empty()) problems.push_back(fmt::format("{}: '{}' has no values", where, k));
         std::vector<nlohmann::json> next;
         for (const auto& partial : product)
           for (const auto& x : values) {

@@ -10,16 +10,14 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <Eigen/Geometry>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "apps/cross_evaluation.h"
 #include "apps/experiment_suite.h"
 #include "criteria/builtin.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
-#include "framework/mesh/mesh_check.h"
-#include "framework/pd/decomposition_io.h"
-#include "framework/pd/validate.h"
 
 namespace tailor::apps {
 
@@ -45,44 +43,14 @@ std::string cell(const nlohmann::json& v) {
   return v.dump();
 }
 
-// Every built-in criterion's total cost of the job's final decomposition
-// (default parameters), and the spread of its pants' areas (coefficient of
-// variation), so a table can show how optimizing X changes Y. Computed once
-// per job and kept in jobs/<id>/evaluation.json.
-nlohmann::json cross_evaluation(const fs::path& job) {
-  const fs::path cache = job / "evaluation.json";
-  if (nlohmann::json j = read_or_null(cache); !j.is_null()) return j;
-  nlohmann::json out = nlohmann::json::object();
-  try {
-    const pd::DecompositionFile file =
-        pd::read_decomposition_json((job / "out" / "decomposition.json").string());
-    const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
-    const pd::ValidationReport r =
-        pd::validate_decomposition(m, file.cycles, &file.pants, &file.boundary_loops);
-    if (!r.valid) return out;
-    for (const std::string& name : criteria::criterion_names()) {
-      const auto criterion = criteria::make_criterion(name);
-      const auto fields = criterion->vertex_fields(m);
-      double total = criterion->patch_cost(m.positions(), m.triangles(), r.face_patch, r.n_patches);
-      for (const auto& cycle : file.cycles)
-        total += criterion->cycle_cost(m.positions(), fields, cycle);
-      out["eval_" + name] = total;
-    }
-    std::vector<double> area(r.n_patches, 0);
-    for (Index f = 0; f < m.n_faces(); ++f) {
-      const auto& t = m.triangle(f);
-      area[r.face_patch[f]] +=
-          0.5 *
-          (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
-    }
-    double mean = 0, var = 0;
-    for (double a : area) mean += a / area.size();
-    for (double a : area) var += (a - mean) * (a - mean) / area.size();
-    out["pants_area_cv"] = mean > 0 ? std::sqrt(var) / mean : 0.0;
-  } catch (const std::exception&) {
-    return out;  // an unreadable job: no evaluation
-  }
-  io::write_text_atomically(cache.string(), out.dump(1) + "\n");
+// The job's cross-evaluation: written by the job itself (decompose
+// --cross-evaluate), else computed once here and kept in jobs/<id>/evaluation.json.
+nlohmann::json job_evaluation(const fs::path& job) {
+  for (const fs::path& f : {job / "out" / "evaluation.json", job / "evaluation.json"})
+    if (nlohmann::json j = read_or_null(f); !j.is_null()) return j;
+  nlohmann::json out = cross_evaluation_of_folder((job / "out").string());
+  if (!out.empty())
+    io::write_text_atomically((job / "evaluation.json").string(), out.dump(1) + "\n");
   return out;
 }
 
@@ -189,7 +157,7 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       }
     }
     if (row["status"] == "ok") {
-      const nlohmann::json evaluation = cross_evaluation(e.path());  // outlives the loop
+      const nlohmann::json evaluation = job_evaluation(e.path());  // outlives the loop
       for (const auto& [k, v] : evaluation.items()) row[k] = v;
     }
     row["job_seconds"] = rec.value("seconds", 0.0);

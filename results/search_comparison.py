@@ -1,91 +1,71 @@
-#!/usr/bin/env python3
-"""Runs `tailor decompose` with each search strategy on every genus >= 2 model
-of a folder and writes a table of total cycle length and times.
+#!/usr/bin/python3
+"""The search-strategy table (results/search_comparison.{tsv,md}) from the summary of
+the search_comparison suite (experiments/suites/search_comparison.json: every
+genus >= 2 shared model with greedy, lookahead and beam under the length
+criterion). Run the suite and this script together with
+  /usr/bin/python3 results/run_suite.py search_comparison
 
-Usage: /usr/bin/python3 results/search_comparison.py [MODELS_DIR] [--out PREFIX]
+Usage: /usr/bin/python3 results/search_comparison.py SUMMARY.tsv [--out PREFIX]
 Writes PREFIX.tsv and PREFIX.md (default results/search_comparison).
-Runs on Debian's python3 (standard library only)."""
+Standard library only."""
 import argparse
 import csv
-import json
 import os
-import subprocess
-import sys
-import tempfile
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-
-STRATEGIES = [
-    ("greedy", []),
-    ("lookahead", ["--lookahead-depth", "2", "--max-steps", "10"]),
-    ("beam", ["--beam-width", "3", "--beam-depth", "10"]),
-]
+STRATEGIES = ["greedy", "lookahead", "beam"]
 
 
-def run(tailor, model, out, strategy, extra, time_limit):
-    cmd = [tailor, "decompose", model, "--out", out, "-q", "--no-log", "--search", strategy,
-           "--time-limit", str(time_limit)] + extra
-    t0 = time.time()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.time() - t0
-    if proc.returncode != 0:
-        return None, wall, proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"
-    with open(os.path.join(out, "decomposition.json")) as f:
-        return json.load(f), wall, ""
+def num(x, digits):
+    try:
+        return round(float(x), digits)
+    except (TypeError, ValueError):
+        return "-"
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("models", nargs="?", default=os.path.join(ROOT, "..", "shared", "models"))
+    ap.add_argument("summary")
     ap.add_argument("--out", default=os.path.join(HERE, "search_comparison"))
-    ap.add_argument("--tailor", default=os.path.join(ROOT, "build", "tailor"))
-    ap.add_argument("--time-limit", type=float, default=30.0, help="search seconds per run")
     args = ap.parse_args()
-    manifest = os.path.join(args.models, "MANIFEST.tsv")
-    if not os.path.exists(manifest):
-        sys.exit(f"error: {manifest} not found")
-    rows = []
-    with open(manifest) as f:
-        models = [r for r in csv.DictReader(f, delimiter="\t") if int(r["genus"]) >= 2]
-    tmp = tempfile.mkdtemp(prefix="tailor-search-")
-    for m in models:
-        path = os.path.join(args.models, m["file"])
-        row = {"model": m["file"], "vertices": m["vertices"], "genus": m["genus"], "boundaries": m["boundaries"]}
-        for strategy, extra in STRATEGIES:
-            out = os.path.join(tmp, f'{m["file"]}.{strategy}')
-            j, wall, err = run(args.tailor, path, out, strategy, extra, args.time_limit)
-            if j is None:
-                row[f"{strategy}_cost"] = "FAILED: " + err
-                continue
-            row["initial_cost"] = round(j["search"]["initial_cost"], 4)
-            row["initial_seconds"] = round(sum(v for k, v in j["timings"].items() if k not in ("search", "total")), 3)
-            row[f"{strategy}_cost"] = round(j["total_cost"], 4)
-            row[f"{strategy}_steps"] = j["search"]["accepted_steps"]
-            row[f"{strategy}_status"] = j["search"]["status"]
-            row[f"{strategy}_seconds"] = round(j["search"]["seconds"], 3)
-        rows.append(row)
-        print(row, flush=True)
+    with open(args.summary) as f:
+        jobs = list(csv.DictReader(f, delimiter="\t"))
+    by_model = {}
+    for j in jobs:
+        row = by_model.setdefault(j["model"], {"model": j["model"]})
+        s = j.get("search") or "greedy"
+        if j["status"] != "ok":
+            row[f"{s}_cost"] = "FAILED: " + j.get("error", "")
+            continue
+        row.update(vertices=j["vertices"], genus=j["genus"], boundaries=j["boundaries"],
+                   initial_cost=num(j["initial_cost"], 4))
+        init = sum(float(j.get(k) or 0) for k in ("read_s", "checks_s", "init_pd_s"))
+        row["initial_seconds"] = round(init, 3)
+        row[f"{s}_cost"] = num(j["final_cost"], 4)
+        row[f"{s}_steps"] = j["accepted_steps"]
+        row[f"{s}_status"] = j["search_status"]
+        row[f"{s}_seconds"] = num(j["search_s"], 3)
+    rows = sorted(by_model.values(), key=lambda r: r["model"])
     keys = ["model", "vertices", "genus", "boundaries", "initial_cost", "initial_seconds"]
-    for s, _ in STRATEGIES:
+    for s in STRATEGIES:
         keys += [f"{s}_cost", f"{s}_steps", f"{s}_status", f"{s}_seconds"]
     with open(args.out + ".tsv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys, delimiter="\t", extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=keys, delimiter="\t", extrasaction="ignore", restval="-")
         w.writeheader()
         w.writerows(rows)
     with open(args.out + ".md", "w") as f:
         f.write("Total cycle length (criterion `length`) of the initial decomposition and after each search,\n")
-        f.write(f"with search seconds (time limit {args.time_limit:g} s per run; lookahead depth 2 / 10 steps;\n")
-        f.write("beam width 3 / depth 10). Generated by results/search_comparison.py.\n\n")
+        f.write("with search seconds (time limit 30 s per run; lookahead depth 2 / 10 steps; beam width 3 /\n")
+        f.write("depth 10; one thread per job). Generated by `results/run_suite.py search_comparison` from\n")
+        f.write("experiments/suites/search_comparison.json.\n\n")
         f.write("| model | V | g | b | initial | init s | greedy | s | lookahead | s | beam | s |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write("| {model} | {vertices} | {genus} | {boundaries} | {ic} | {isec} | {g} | {gs} | {l} | {ls} | {b} | {bs} |\n".format(
-                ic=r.get("initial_cost", "-"), isec=r.get("initial_seconds", "-"),
-                g=r.get("greedy_cost", "-"), gs=r.get("greedy_seconds", "-"),
-                l=r.get("lookahead_cost", "-"), ls=r.get("lookahead_seconds", "-"),
-                b=r.get("beam_cost", "-"), bs=r.get("beam_seconds", "-"), **r))
+            cells = [r["model"], r.get("vertices", "-"), r.get("genus", "-"), r.get("boundaries", "-"),
+                     r.get("initial_cost", "-"), r.get("initial_seconds", "-")]
+            for s in STRATEGIES:
+                cells += [r.get(f"{s}_cost", "-"), r.get(f"{s}_seconds", "-")]
+            f.write("| " + " | ".join(str(c) for c in cells) + " |\n")
     print(f"wrote {args.out}.tsv and {args.out}.md")
 
 
