@@ -114,8 +114,8 @@ std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, con
   }
   // Largest first, so the last jobs to finish are short ones.
   std::stable_sort(todo.begin(), todo.end(), [](const ExperimentJob* a, const ExperimentJob* b) {
-    return a->cost_estimate != b->cost_estimate ? a->cost_estimate > b->cost_estimate
-                                                : a->id < b->id;
+    const double ca = a->cost_estimate(), cb = b->cost_estimate();
+    return ca != cb ? ca > cb : a->id < b->id;
   });
   return todo;
 }
@@ -125,14 +125,12 @@ pid_t start_job(const ExperimentSuite& suite, const ExperimentJob& job, const st
   std::error_code ec;
   fs::remove_all(partial, ec);
   fs::create_directories(partial);
-  std::vector<std::string> args = {"tailor",
-                                   "decompose",
-                                   job.model,
-                                   "--out",
-                                   (partial / "out").string(),
-                                   "--threads",
-                                   std::to_string(suite.threads),
-                                   "--cross-evaluate"};
+  std::vector<std::string> args = {"tailor", job.command};
+  for (const auto& in : job.inputs) args.push_back(in.path);
+  for (const auto& a : {std::string("--out"), (partial / "out").string(), std::string("--threads"),
+                        std::to_string(suite.threads)})
+    args.push_back(a);
+  if (job.command == "decompose") args.push_back("--cross-evaluate");
   for (const auto& a : job.arguments()) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -172,7 +170,8 @@ JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
                                   : fmt::format("killed by signal {}", WTERMSIG(status));
   nlohmann::json rec = {{"id", job.id},
                         {"suite", suite.name},
-                        {"model", job.model},
+                        {"command", job.command},
+                        {"model", job.label()},
                         {"model_sha256", job.model_sha256},
                         {"config", job.config},
                         {"repeat", job.repeat},
@@ -182,7 +181,11 @@ JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
                         {"error", out.error},
                         {"seconds", seconds},
                         {"peak_rss_kb", peak_rss_kb}};
-  if (!job.generate.is_null()) rec["generate"] = job.generate;
+  rec["models"] = nlohmann::json::array();
+  for (const auto& in : job.inputs) {
+    rec["models"].push_back(in.path);
+    if (!in.generate.is_null()) rec["generate"].push_back(in.generate);
+  }
   io::write_text_atomically((partial / "job.json").string(), rec.dump(1) + "\n");
   const fs::path final_dir = jobs_dir / job.id;
   std::error_code ec;
@@ -207,8 +210,8 @@ std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, i
   const int ran_here = done - counts.skipped;
   const double eta = ran_here > 0 ? elapsed / ran_here * (counts.total - done) : 0;
   return fmt::format("[{}/{}] {} {} {}: {} ({:.2f} s){}; {} failed, elapsed {:.1f} s, ETA {:.1f} s",
-                     done, counts.total, job.id, fs::path(job.model).filename().string(),
-                     job.config.dump(), outcome.ok ? "ok" : "FAILED", outcome.seconds,
+                     done, counts.total, job.id, job.label(), job.config.dump(),
+                     outcome.ok ? "ok" : "FAILED", outcome.seconds,
                      outcome.ok ? "" : ": " + outcome.error, counts.failed, elapsed, eta);
 }
 

@@ -28,7 +28,14 @@ struct KeyInfo {
   std::string flag;
   enum Kind { Name, Integer, Number } kind;
   std::vector<std::string> names;  // allowed values for Name
+  bool map_only = false;           // a `tailor map` option
+  bool multi_only = false;         // a `consistent` / `map` option
 };
+
+const std::vector<std::string>& commands() {
+  static const std::vector<std::string> c = {"decompose", "consistent", "map"};
+  return c;
+}
 
 const std::map<std::string, KeyInfo>& keys() {
   static const std::map<std::string, KeyInfo> k = {
@@ -46,6 +53,14 @@ const std::map<std::string, KeyInfo>& keys() {
       {"beam_width", {"--beam-width", KeyInfo::Integer, {}}},
       {"beam_depth", {"--beam-depth", KeyInfo::Integer, {}}},
       {"max_states", {"--max-states", KeyInfo::Integer, {}}},
+      {"loop_transfer",
+       {"--loop-transfer", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
+      {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
+      {"hexagon_sides", {"--hexagon-sides", KeyInfo::Name, {"curved", "straight"}, true}},
+      {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
+      {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
+      {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
+      {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
   };
   return k;
 }
@@ -222,19 +237,21 @@ double estimate_cost(const fs::path& file) {
 
 void prepare_models(ExperimentSuite& suite, const std::string& dir) {
   const fs::path models = fs::path(dir) / "models";
-  for (ExperimentJob& job : suite.jobs) {
-    if (job.generate.is_null()) continue;
-    const fs::path file = models / job.generated_name;
-    job.model = fs::absolute(file).string();
-    if (fs::exists(file)) continue;
-    fs::create_directories(models);
-    generate::GenusSurfaceOptions g{.genus = job.generate["genus"].get<int>(),
-                                    .target_vertices = job.generate["vertices"].get<std::int64_t>(),
-                                    .bend_degrees = job.generate.value("bend", 0.0),
-                                    .taper = job.generate.value("taper", 0.0)};
-    const generate::GeneratedSurface s = generate::generate_genus_surface(g);
-    io::write_ply(file.string(), s.positions, s.triangles);  // atomic
-  }
+  for (ExperimentJob& job : suite.jobs)
+    for (JobInput& in : job.inputs) {
+      if (in.generate.is_null()) continue;
+      const fs::path file = models / in.generated_name;
+      in.path = fs::absolute(file).string();
+      if (fs::exists(file)) continue;
+      fs::create_directories(models);
+      generate::GenusSurfaceOptions g{
+          .genus = in.generate["genus"].get<int>(),
+          .target_vertices = in.generate["vertices"].get<std::int64_t>(),
+          .bend_degrees = in.generate.value("bend", 0.0),
+          .taper = in.generate.value("taper", 0.0)};
+      const generate::GeneratedSurface surface = generate::generate_genus_surface(g);
+      io::write_ply(file.string(), surface.positions, surface.triangles);  // atomic
+    }
 }
 
 const std::vector<std::string>& experiment_config_keys() {
@@ -244,6 +261,22 @@ const std::vector<std::string>& experiment_config_keys() {
     return out;
   }();
   return k;
+}
+
+std::string JobInput::name() const {
+  return generate.is_null() ? fs::path(path).filename().string() : generated_name;
+}
+
+std::string ExperimentJob::label() const {
+  std::string out;
+  for (const auto& in : inputs) out += (out.empty() ? "" : "+") + in.name();
+  return out;
+}
+
+double ExperimentJob::cost_estimate() const {
+  double c = 0;
+  for (const auto& in : inputs) c += in.cost_estimate;
+  return c;
 }
 
 std::vector<std::string> ExperimentJob::arguments() const {
@@ -262,14 +295,23 @@ ExperimentSuite read_suite(const std::string& path) {
   suite.path = fs::absolute(path).string();
   const fs::path base = fs::absolute(path).parent_path();
   if (!j.is_object()) throw InvalidInput(fmt::format("{}: a suite is a JSON object", path));
-  static const std::set<std::string> top = {"name",    "models",  "grid",   "jobs",
-                                            "threads", "repeats", "comment"};
+  static const std::set<std::string> top = {"name", "command", "models",  "grid",
+                                            "jobs", "threads", "repeats", "comment"};
   for (const auto& [k, v] : j.items())
     if (!top.count(k))
       problems.push_back(
-          fmt::format("unknown key '{}' (a suite has name, models, grid, jobs, "
+          fmt::format("unknown key '{}' (a suite has name, command, models, grid, jobs, "
                       "threads, repeats, comment)",
                       k));
+  if (j.contains("command")) {
+    if (!j["command"].is_string() || std::find(commands().begin(), commands().end(),
+                                               j["command"].get<std::string>()) == commands().end())
+      problems.push_back(
+          fmt::format("'command' is decompose, consistent or map, not {}", j["command"].dump()));
+    else
+      suite.command = j["command"].get<std::string>();
+  }
+  const bool multi = suite.command != "decompose";
   suite.name = j.value("name", fs::path(path).stem().string());
   suite.threads =
       j.contains("threads") && j["threads"].is_number_integer() ? j["threads"].get<int>() : 1;
@@ -280,33 +322,89 @@ ExperimentSuite read_suite(const std::string& path) {
   if (j.contains("repeats") && (!j["repeats"].is_number_integer() || repeats < 1 || repeats > 1000))
     problems.push_back("'repeats' is an integer in 1..1000");
 
-  // Models.
-  std::vector<fs::path> models;
-  std::vector<nlohmann::json> generated;
-  if (!j.contains("models") || !j["models"].is_array() || j["models"].empty())
-    problems.push_back(
-        "'models' must be a non-empty list of files, folders, globs or {\"generate\": {...}}");
-  else
+  // Models: for decompose, files, folders, globs and generated entries; for
+  // consistent and map, tuples of files or generated entries (one each).
+  std::vector<std::vector<JobInput>> tuples;
+  auto file_input = [&](const fs::path& f) {
+    JobInput in;
+    in.path = fs::absolute(f).string();
+    in.sha256 = search::sha256_of_file(f.string());
+    in.cost_estimate = estimate_cost(f);
+    return in;
+  };
+  auto generated_input = [&](const nlohmann::json& g) {
+    JobInput in;
+    in.generate = g;
+    in.generated_name = generated_file_name(g);
+    in.sha256 = search::sha256_hex("tailor-generate " + g.dump());
+    in.cost_estimate = g["vertices"].get<double>() * std::max(1.0, g["genus"].get<double>());
+    return in;
+  };
+  if (!j.contains("models") || !j["models"].is_array() || j["models"].empty()) {
+    problems.push_back(multi ? "'models' must be a non-empty list of tuples [A, B, ...] of files "
+                               "or {\"generate\": {...}}"
+                             : "'models' must be a non-empty list of files, folders, globs or "
+                               "{\"generate\": {...}}");
+  } else if (!multi) {
     for (const auto& m : j["models"]) {
       if (m.is_object()) {
-        for (auto& g : expand_generated(m, problems)) generated.push_back(std::move(g));
+        for (const auto& g : expand_generated(m, problems)) tuples.push_back({generated_input(g)});
         continue;
       }
       if (!m.is_string()) {
         problems.push_back(fmt::format("models: {} is not a path", m.dump()));
         continue;
       }
-      for (const auto& f : expand_models(base, m.get<std::string>(), problems)) models.push_back(f);
+      for (const auto& f : expand_models(base, m.get<std::string>(), problems))
+        tuples.push_back({file_input(f)});
     }
+  } else {
+    for (const auto& t : j["models"]) {
+      const std::size_t need = suite.command == "map" ? 2 : 0;
+      if (!t.is_array() || t.size() < 2 || (need && t.size() != need)) {
+        problems.push_back(fmt::format("models: {} is not a tuple of {} models ({} suite)",
+                                       t.dump(), need ? "2" : "2 or more", suite.command));
+        continue;
+      }
+      std::vector<JobInput> tuple;
+      for (const auto& m : t) {
+        if (m.is_object()) {
+          const auto g = expand_generated(m, problems);
+          if (g.size() == 1)
+            tuple.push_back(generated_input(g[0]));
+          else if (!g.empty())
+            problems.push_back(fmt::format(
+                "models: {}: a tuple's generated model takes one value per key", m.dump()));
+        } else if (!m.is_string()) {
+          problems.push_back(fmt::format("models: {} is not a path", m.dump()));
+        } else {
+          const fs::path p = fs::path(m.get<std::string>()).is_absolute()
+                                 ? fs::path(m.get<std::string>())
+                                 : base / m.get<std::string>();
+          if (fs::is_regular_file(p))
+            tuple.push_back(file_input(p));
+          else
+            problems.push_back(fmt::format("models: '{}' is not a file (tuples name files)",
+                                           m.get<std::string>()));
+        }
+      }
+      if (tuple.size() == t.size()) tuples.push_back(std::move(tuple));
+    }
+  }
 
   // Configurations: the grid's product, plus the explicit list.
   std::vector<nlohmann::json> configs;
   auto check_config = [&](const nlohmann::json& c, const std::string& where) {
     for (const auto& [k, v] : c.items()) {
-      if (!keys().count(k)) {
+      const bool allowed = keys().count(k) && !(keys().at(k).map_only && suite.command != "map") &&
+                           !(keys().at(k).multi_only && !multi);
+      if (!allowed) {
         std::string all;
-        for (const auto& key : experiment_config_keys()) all += (all.empty() ? "" : ", ") + key;
-        problems.push_back(fmt::format("{}: unknown key '{}' (known: {})", where, k, all));
+        for (const auto& [key, info] : keys())
+          if (!(info.map_only && suite.command != "map") && !(info.multi_only && !multi))
+            all += (all.empty() ? "" : ", ") + key;
+        problems.push_back(fmt::format("{}: unknown key '{}' for a {} suite (known: {})", where, k,
+                                       suite.command, all));
         continue;
       }
       for (const auto& x : v.is_array() ? v : nlohmann::json::array({v}))
@@ -369,7 +467,17 @@ ExperimentSuite read_suite(const std::string& path) {
     throw InvalidInput(message);
   }
   std::set<std::string> ids;
-  auto add_jobs = [&](ExperimentJob proto) {
+  for (auto& tuple : tuples) {
+    ExperimentJob proto;
+    proto.command = suite.command;
+    proto.inputs = std::move(tuple);
+    if (proto.inputs.size() == 1) {
+      proto.model_sha256 = proto.inputs[0].sha256;
+    } else {
+      std::string joined = proto.command;
+      for (const auto& in : proto.inputs) joined += "\n" + in.sha256;
+      proto.model_sha256 = search::sha256_hex(joined);
+    }
     for (const auto& c : configs)
       for (int r = 0; r < repeats; ++r) {
         ExperimentJob job = proto;
@@ -379,21 +487,6 @@ ExperimentSuite read_suite(const std::string& path) {
                      .substr(0, 12);
         if (ids.insert(job.id).second) suite.jobs.push_back(std::move(job));
       }
-  };
-  for (const auto& m : models) {
-    ExperimentJob proto;
-    proto.model = fs::absolute(m).string();
-    proto.model_sha256 = search::sha256_of_file(m.string());
-    proto.cost_estimate = estimate_cost(m);
-    add_jobs(std::move(proto));
-  }
-  for (const auto& g : generated) {
-    ExperimentJob proto;
-    proto.generate = g;
-    proto.generated_name = generated_file_name(g);
-    proto.model_sha256 = search::sha256_hex("tailor-generate " + g.dump());
-    proto.cost_estimate = g["vertices"].get<double>() * std::max(1.0, g["genus"].get<double>());
-    add_jobs(std::move(proto));
   }
   return suite;
 }

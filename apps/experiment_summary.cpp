@@ -54,6 +54,41 @@ nlohmann::json job_evaluation(const fs::path& job) {
   return out;
 }
 
+const std::vector<std::string>& map_columns() {
+  static const std::vector<std::string> c = {"map_flipped_ab",  "map_flipped_ba", "map_unmapped_ab",
+                                             "map_unmapped_ba", "map_sd_ab",      "map_sd_ba",
+                                             "map_round_trip",  "map_eps_mean",   "map_s"};
+  return c;
+}
+
+// The quality of a map job (its metrics.json, see docs/mapping.md): flipped
+// and unmapped triangles/vertices and symmetric Dirichlet energy both ways,
+// the A->B->A round trip (mean, fraction of the bounding-box diagonal), the
+// mean flattening distortion eps of the chosen hexagon layout, seconds.
+void add_map_columns(const nlohmann::json& m, nlohmann::json& row) {
+  if (m.is_null()) return;
+  for (const auto& [dir, suffix] : {std::pair{"a_to_b", "ab"}, std::pair{"b_to_a", "ba"}}) {
+    const nlohmann::json mm =
+        m.value(dir, nlohmann::json::object()).value("metrics", nlohmann::json::object());
+    row[std::string("map_flipped_") + suffix] = mm.value("flipped_triangles", 0);
+    row[std::string("map_unmapped_") + suffix] = mm.value("unmapped_vertices", 0);
+    row[std::string("map_sd_") + suffix] = mm.value("symmetric_dirichlet", 0.0);
+  }
+  row["map_round_trip"] = m.value("a_to_b", nlohmann::json::object()).value("round_trip_mean", 0.0);
+  double eps = 0;
+  int n = 0;
+  for (const auto& h : m.value("half_patches", nlohmann::json::array())) {
+    const std::string layout = h.value("layout", "");
+    for (const char* side : {"eps_a", "eps_b"})
+      if (h.contains(side) && h[side].contains(layout)) {
+        eps += h[side][layout].get<double>();
+        ++n;
+      }
+  }
+  if (n > 0) row["map_eps_mean"] = eps / n;
+  row["map_s"] = m.value("seconds", 0.0);
+}
+
 // Least-squares fit log t = a log V + b log g + c over the ok rows with t,
 // V, g > 0; a (and b when the genus varies) are the empirical exponents.
 std::string scaling_fit(const std::vector<nlohmann::json>& rows, const std::string& column) {
@@ -122,14 +157,29 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       row[key] = rec["config"].contains(key) ? rec["config"][key] : nlohmann::json();
     row["repeat"] = rec.value("repeat", 0);
     row["status"] = rec.value("status", "");
-    const nlohmann::json dec = read_or_null(e.path() / "out" / "decomposition.json");
+    // A consistent or map job: the joint search in consistent.json, the sizes
+    // and timings of its first surface.
+    const std::string command = rec.value("command", "decompose");
+    row["command"] = command;
+    const fs::path out = e.path() / "out";
+    nlohmann::json dec, joint;
+    if (command == "decompose") {
+      dec = read_or_null(out / "decomposition.json");
+    } else {
+      joint = read_or_null(out / "consistent.json");
+      if (!joint.is_null() && !joint.value("surfaces", nlohmann::json::array()).empty())
+        dec = read_or_null(out / joint["surfaces"][0].value("decomposition", ""));
+    }
+    if (command == "map") add_map_columns(read_or_null(out / "metrics.json"), row);
     if (!dec.is_null()) {
       row["vertices"] = dec.value("input_vertices", 0);
       row["genus"] = dec.value("genus", 0);
       row["boundaries"] = dec.value("boundaries", 0);
-      const nlohmann::json s = dec.value("search", nlohmann::json::object());
+      const nlohmann::json s =
+          (joint.is_null() ? dec : joint).value("search", nlohmann::json::object());
       const double initial = s.value("initial_cost", 0.0),
-                   final_cost = dec.value("total_cost", 0.0);
+                   final_cost =
+                       joint.is_null() ? dec.value("total_cost", 0.0) : s.value("final_cost", 0.0);
       row["initial_cost"] = initial;
       row["final_cost"] = final_cost;
       const double reduction = initial > 0 ? 100 * (initial - final_cost) / initial : 0.0;
@@ -142,7 +192,8 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       row["init_pd_s"] =
           t.value("cut_system", 0.0) + t.value("pants_cycles", 0.0) + t.value("labeling", 0.0);
       // The profile's counters (framework/core/profile.h).
-      const nlohmann::json p = dec.value("profile", nlohmann::json::object());
+      const nlohmann::json p =
+          (joint.is_null() ? dec : joint).value("profile", nlohmann::json::object());
       if (!p.empty()) {
         row["kernel_calls"] = p.value("kernel_calls", 0);
         row["kernel_s"] = p.value("kernel_seconds", 0.0);
@@ -156,7 +207,7 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
                 : nlohmann::json();
       }
     }
-    if (row["status"] == "ok") {
+    if (row["status"] == "ok" && command == "decompose") {
       const nlohmann::json evaluation = job_evaluation(e.path());  // outlives the loop
       for (const auto& [k, v] : evaluation.items()) row[k] = v;
     }
@@ -168,7 +219,14 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return std::tie(a["model"], a["id"]) < std::tie(b["model"], b["id"]);
   });
-  std::vector<std::string> columns = {"id", "model", "vertices", "genus", "boundaries"};
+  auto any = [&](const std::string& c) {
+    return std::any_of(rows.begin(), rows.end(), [&](const auto& r) {
+      return r.contains(c) && !r[c].is_null() && r[c] != "decompose";
+    });
+  };
+  std::vector<std::string> columns = {"id"};
+  if (any("command")) columns.push_back("command");
+  for (const char* c : {"model", "vertices", "genus", "boundaries"}) columns.push_back(c);
   for (const auto& key : experiment_config_keys()) {
     const bool used =
         std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return !r[key].is_null(); });
@@ -177,8 +235,12 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   for (const char* c : {"repeat", "status", "search_status", "initial_cost", "final_cost",
                         "reduction_percent", "accepted_steps", "evaluated_moves"})
     columns.push_back(c);
-  for (const auto& name : criteria::criterion_names()) columns.push_back("eval_" + name);
-  columns.push_back("pants_area_cv");
+  if (any("eval_length")) {
+    for (const auto& name : criteria::criterion_names()) columns.push_back("eval_" + name);
+    columns.push_back("pants_area_cv");
+  }
+  for (const auto& c : map_columns())
+    if (any(c)) columns.push_back(c);
   for (const auto& ph : phases) columns.push_back(ph + "_s");
   for (const char* c : {"init_pd_s", "move_s", "kernel_calls", "kernel_s", "refinement_splits",
                         "log_writing_s", "job_seconds", "peak_rss_mb", "error"})

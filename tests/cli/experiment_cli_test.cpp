@@ -145,5 +145,69 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
             2);
 }
 
+TEST(ExperimentCli, ConsistentAndMapSuitesRunTuplesOfModels) {
+  const fs::path dir = scratch_dir("experiment_cli_tuples");
+  write_text(dir / "map.json", R"({"name": "maps", "command": "map",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 1800, "bend": 30}}]],
+      "grid": {"hexagon": ["arc-length", "optimized"], "search": "none"}})");
+  const fs::path maps = dir / "maps";
+  const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + maps.string() +
+                         " --jobs 2 --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_tsv(maps / "summary.tsv");
+  ASSERT_EQ(rows.size(), 2u);
+  double eps[2] = {0, 0};
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("command"), "map");
+    EXPECT_EQ(row.at("model"), "genus2_v1500.ply+genus2_v1800_bend30.ply");
+    EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+    EXPECT_EQ(row.at("map_flipped_ab"), "0");
+    EXPECT_EQ(row.at("map_flipped_ba"), "0");
+    EXPECT_EQ(row.at("map_unmapped_ab"), "0");
+    eps[row.at("hexagon") == "optimized"] = std::stod(row.at("map_eps_mean"));
+  }
+  EXPECT_LT(eps[1], eps[0]);  // Ceres improves on the arc-length layout
+  EXPECT_TRUE(fs::exists(maps / "models" / "genus2_v1800_bend30.ply"));
+
+  write_text(dir / "consistent.json", R"({"name": "joint", "command": "consistent",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 1200, "taper": 0.2}},
+                  {"generate": {"genus": 2, "vertices": 1800, "bend": 30}}]],
+      "grid": {"search": ["greedy", "beam"], "beam_depth": 3, "loop_transfer": "auto"}})");
+  const fs::path joint = dir / "joint";
+  const auto c = run_cli("experiment " + (dir / "consistent.json").string() + " --out " +
+                         joint.string() + " --no-plots");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const auto crows = read_tsv(joint / "summary.tsv");
+  ASSERT_EQ(crows.size(), 2u);
+  for (const auto& row : crows) {
+    EXPECT_EQ(row.at("command"), "consistent");
+    EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+    EXPECT_LE(std::stod(row.at("final_cost")), std::stod(row.at("initial_cost")) + 1e-9);
+  }
+  // Re-run: nothing to do.
+  const auto again = run_cli("experiment " + (dir / "consistent.json").string() + " --out " +
+                             joint.string() + " --no-plots");
+  EXPECT_NE(again.output.find("2 of 2 jobs already finished"), std::string::npos) << again.output;
+
+  // A map suite needs pairs, and map keys belong to map suites.
+  write_text(dir / "bad.json", R"({"command": "map", "models": [["a.off"]],
+      "grid": {"loop_transfer": "never"}})");
+  const auto bad =
+      run_cli("experiment " + (dir / "bad.json").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("is not a tuple of 2 models (map suite)"), std::string::npos)
+      << bad.output;
+  write_text(dir / "bad2.json", R"({"models": [{"generate": {"genus": 2, "vertices": 1000}}],
+      "grid": {"hexagon": "regular"}})");
+  const auto bad2 =
+      run_cli("experiment " + (dir / "bad2.json").string() + " --out " + (dir / "bad2").string());
+  EXPECT_EQ(bad2.exit_code, 2);
+  EXPECT_NE(bad2.output.find("unknown key 'hexagon' for a decompose suite"), std::string::npos)
+      << bad2.output;
+  EXPECT_FALSE(fs::exists(dir / "bad2"));
+}
+
 }  // namespace
 }  // namespace tailor::testing
