@@ -63,7 +63,10 @@ void plot(const std::string& dir, bool quiet) {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     std::cerr << fmt::format("warning: {} failed: no plots\n", script.string());
   else if (!quiet)
-    std::cerr << fmt::format("plots: {}/reduction.png, cross_eval.png, time_vs_size.png\n", dir);
+    std::cerr << fmt::format(
+        "plots: {}/reduction.png, cross_eval.png, time_vs_size.png, time_vs_genus.png, "
+        "cost_vs_time.png (those the jobs give data for)\n",
+        dir);
 }
 
 // 0 when every job succeeded, else 10 + the number of failed jobs (at most
