@@ -93,6 +93,7 @@ RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
     ++result.ran;
     ++done;
     if (!o.ok) ++result.failed;
+    result.finished_estimate += suite.jobs[index].cost_estimate();
     say(progress_line(suite.jobs[index], o, done, result,
                       std::chrono::duration<double>(Clock::now() - t0).count()));
   };

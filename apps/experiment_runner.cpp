@@ -111,6 +111,7 @@ std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, con
       continue;
     }
     todo.push_back(&job);
+    result->pending_estimate += job.cost_estimate();
   }
   // Largest first, so the last jobs to finish are short ones.
   std::stable_sort(todo.begin(), todo.end(), [](const ExperimentJob* a, const ExperimentJob* b) {
@@ -208,7 +209,10 @@ JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const
 std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
                           const RunnerResult& counts, double elapsed) {
   const int ran_here = done - counts.skipped;
-  const double eta = ran_here > 0 ? elapsed / ran_here * (counts.total - done) : 0;
+  const double left = counts.pending_estimate - counts.finished_estimate;
+  const double eta = counts.finished_estimate > 0 ? elapsed * left / counts.finished_estimate
+                     : ran_here > 0               ? elapsed / ran_here * (counts.total - done)
+                                                  : 0;
   return fmt::format("[{}/{}] {} {} {}: {} ({:.2f} s){}; {} failed, elapsed {:.1f} s, ETA {:.1f} s",
                      done, counts.total, job.id, job.label(), job.config.dump(),
                      outcome.ok ? "ok" : "FAILED", outcome.seconds,
@@ -270,6 +274,7 @@ RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
     ++result.ran;
     ++done;
     if (!outcome.ok) ++result.failed;
+    result.finished_estimate += r.job->cost_estimate();
     say(progress_line(*r.job, outcome, done, result,
                       std::chrono::duration<double>(Clock::now() - t0).count()));
   }

@@ -27,6 +27,9 @@ struct RunnerResult {
   int total = 0, skipped = 0, ran = 0, failed = 0;  // failed: among all jobs, recorded or new
   bool interrupted = false;                         // SIGINT / SIGTERM stopped the run
   double seconds = 0;
+  /// Cost estimates (ExperimentJob::cost_estimate) of the pending jobs and of
+  /// those finished in this run, for the ETA.
+  double pending_estimate = 0, finished_estimate = 0;
 };
 
 /// Creates DIR/jobs, writes DIR/suite.json (the suite as run) and the
@@ -55,7 +58,9 @@ JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
 /// start_job, wait, record_job.
 JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir);
 
-/// One progress line of a finished job.
+/// One progress line of a finished job (after `counts` took it into
+/// account). The ETA scales the elapsed time by the cost estimates of the
+/// jobs left over those finished, so largest-first order does not inflate it.
 std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
                           const RunnerResult& counts, double elapsed);
 
