@@ -191,11 +191,11 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   const search::SearchResult sr = strategy->run(initial, *criterion, sopts, observer.get());
   const double search_seconds = since(ts);
   if (o.search != "none")
-    log(
-        fmt::format("search {}: {} after {} accepted steps, {} moves evaluated; best is step {} "
-                    "with summed total {:.6g} ({:.2f} s)",
-                    o.search, search::to_string(sr.status), sr.accepted_steps, sr.evaluated,
-                    sr.best_step, sr.best.total_cost, search_seconds));
+    log(fmt::format(
+        "search {}: {} after {} accepted steps, {} moves evaluated ({} reused); best is step {} "
+        "with summed total {:.6g} ({:.2f} s)",
+        o.search, search::to_string(sr.status), sr.accepted_steps, sr.evaluated, sr.reused,
+        sr.best_step, sr.best.total_cost, search_seconds));
 
   // Self-check before the outputs are written: every surface valid, same PD-graph.
   std::vector<pd::Decomposition> decs;
@@ -233,6 +233,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                                 {"status", search::to_string(sr.status)},
                                 {"accepted_steps", sr.accepted_steps},
                                 {"evaluated", sr.evaluated},
+                                {"reused", sr.reused},
                                 {"best_step", sr.best_step},
                                 {"initial_cost", initial.total_cost},
                                 {"final_cost", sr.best.total_cost},

@@ -146,12 +146,12 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   dec.timings = initial.timings;
   dec.timings.push_back({"search", search_seconds});
   if (o.search != "none")
-    log(
-        fmt::format("search {}: {} after {} accepted steps, {} moves evaluated; best is step {} "
-                    "with total {:.6g} "
-                    "({:.2f} s)",
-                    o.search, search::to_string(sr.status), sr.accepted_steps, sr.evaluated,
-                    sr.best_step, dec.total_cost, search_seconds));
+    log(fmt::format(
+        "search {}: {} after {} accepted steps, {} moves evaluated ({} reused); best is step {} "
+        "with total {:.6g} "
+        "({:.2f} s)",
+        o.search, search::to_string(sr.status), sr.accepted_steps, sr.evaluated, sr.reused,
+        sr.best_step, dec.total_cost, search_seconds));
 
   // Self-check before the outputs are written.
   const auto tv = std::chrono::steady_clock::now();
@@ -178,6 +178,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
                      {"status", search::to_string(sr.status)},
                      {"accepted_steps", sr.accepted_steps},
                      {"evaluated", sr.evaluated},
+                     {"reused", sr.reused},
                      {"best_step", sr.best_step},
                      {"initial_cost", initial.total_cost},
                      {"seconds", search_seconds}};

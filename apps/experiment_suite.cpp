@@ -53,6 +53,7 @@ const std::map<std::string, KeyInfo>& keys() {
       {"beam_width", {"--beam-width", KeyInfo::Integer, {}}},
       {"beam_depth", {"--beam-depth", KeyInfo::Integer, {}}},
       {"max_states", {"--max-states", KeyInfo::Integer, {}}},
+      {"incremental", {"--incremental", KeyInfo::Name, {"on", "off"}}},
       {"loop_transfer",
        {"--loop-transfer", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
       {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
@@ -269,7 +270,10 @@ std::string JobInput::name() const {
 
 std::string ExperimentJob::label() const {
   std::string out;
-  for (const auto& in : inputs) out += (out.empty() ? "" : "+") + in.name();
+  for (const auto& in : inputs) {
+    if (!out.empty()) out += '+';
+    out += in.name();
+  }
   return out;
 }
 

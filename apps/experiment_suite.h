@@ -52,7 +52,7 @@ struct ExperimentSuite {
   std::string path;  // the suite file
   std::string name;
   std::string command = "decompose";  // of every job
-  int threads = 1;  // --threads of every job
+  int threads = 1;                    // --threads of every job
   std::vector<ExperimentJob> jobs;
 };
 

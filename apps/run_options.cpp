@@ -50,6 +50,11 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
   sub->add_option("--beam-depth", so.beam_depth, "Depth limit (beam)")->capture_default_str();
   sub->add_option("--max-states", so.max_states, "States explored at most (exhaustive)")
       ->capture_default_str();
+  sub->add_option("--incremental", o.incremental,
+                  "Incremental search: on (moves whose pants the last move left unchanged keep "
+                  "their result) | off (every move evaluated from every state; the same search, "
+                  "slower)")
+      ->capture_default_str();
   sub->add_option("--log", o.log_path, "Trajectory log (HDF5); default DIR/trajectory.h5");
   sub->add_flag("--no-log", o.no_log, "Do not write a trajectory log");
   sub->add_flag("--profile", o.profile,
@@ -102,6 +107,9 @@ criteria::CriterionOptions criterion_options(const RunOptions& o, const CLI::App
 search::SearchOptions search_options(const RunOptions& o) {
   search::SearchOptions s = o.search_options;
   s.kernel = pd::parse_kernel(o.kernel);
+  if (o.incremental != "on" && o.incremental != "off")
+    throw InvalidInput(fmt::format("--incremental must be on or off, not '{}'", o.incremental));
+  s.incremental = o.incremental == "on";
   std::string why;
   if (!s.is_valid(&why)) throw InvalidInput(why);
   return s;
@@ -129,6 +137,7 @@ nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criter
           {"beam_width", sopts.beam_width},
           {"beam_depth", sopts.beam_depth},
           {"max_states", sopts.max_states},
+          {"incremental", sopts.incremental},
           {"kernel", o.kernel},
           {"pairing", o.pairing},
           {"pairing_candidates", o.pairing_candidates},

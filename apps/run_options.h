@@ -29,6 +29,7 @@ struct RunOptions {
   bool no_log = false;
   bool profile = false;  // DIR/profile.h5: every kernel call
   std::string kernel = "fast";
+  std::string incremental = "on";
   std::string pairing = "nearest";
   int pairing_candidates = 3;
   int cut_roots = 4;

@@ -27,6 +27,8 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
       for (std::size_t b = 0; b < beam.size(); ++b)
         if (beam[b] == greedy) {
           auto* c = const_cast<Candidate*>(best_candidate(per_state[b], true));
+          while (c && (d.materialize(*c), !c->ok))
+            c = const_cast<Candidate*>(best_candidate(per_state[b], true));
           if (c && improves(c->cost, d.state(greedy)->total_cost)) greedy_child = c;
         }
       if (!greedy_child) greedy_alive = false;
@@ -39,7 +41,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
                      [](const Candidate* a, const Candidate* b) { return a->cost < b->cost; });
     std::vector<int> next;
     if (greedy_child) {
-      const int existing = d.step_of(*greedy_child->state);
+      const int existing = d.step_of(*greedy_child);
       if (existing >= 0) {
         greedy = existing;
         if (std::find(beam.begin(), beam.end(), existing) != beam.end()) next.push_back(existing);
@@ -52,10 +54,12 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
     for (Candidate* c : pool) {
       if (static_cast<int>(next.size()) >= options.beam_width) break;
       if (c == greedy_child) continue;
-      if (d.visited(*c->state)) {  // reached twice within this depth
+      if (d.visited(*c)) {  // reached twice within this depth
         c->outcome = Outcome::Visited;
         continue;
       }
+      d.materialize(*c);
+      if (!c->ok) continue;
       c->outcome = Outcome::Accepted;
       next.push_back(d.accept(*c));
     }

@@ -28,11 +28,13 @@ SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::C
     queue.pop_front();
     std::vector<Candidate> cands = d.expand(s);
     for (Candidate& c : cands) {
-      if (!c.ok || d.visited(*c.state)) {
+      if (!c.ok || d.visited(c)) {
         if (c.ok) c.outcome = Outcome::Visited;
         continue;
       }
       if (d.n_steps() >= options.max_states) break;
+      d.materialize(c);
+      if (!c.ok) continue;
       c.outcome = Outcome::Accepted;
       queue.push_back(d.accept(c));
     }

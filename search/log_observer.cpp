@@ -103,7 +103,7 @@ void LoggingObserver::on_candidates(const std::vector<Candidate>& rows) {
                       .outcome = c.outcome};
     if (surfaces_.size() > 1) {
       if (c.ok)
-        r.surface_costs = c.state->surface_costs();
+        r.surface_costs = c.surface_costs;
       else
         r.surface_costs.assign(surfaces_.size(), std::nan(""));
     }

@@ -15,8 +15,13 @@ double min_reachable(SearchDriver& d, const std::shared_ptr<const SearchState>& 
   std::vector<Candidate> cands = d.evaluate(state, from_step);
   for (Candidate& c : cands) {
     if (c.outcome == Outcome::Rejected) c.outcome = Outcome::Lookahead;
-    if (c.ok && c.outcome != Outcome::Visited)
-      best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
+    if (!c.ok || c.outcome == Outcome::Visited) continue;
+    if (depth == 1) {
+      best = std::min(best, c.cost);  // a leaf: its cost is enough (no state needed)
+    } else {
+      d.materialize(c);
+      if (c.ok) best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
+    }
   }
   d.report(cands);
   return best;
@@ -35,7 +40,11 @@ SearchResult LookaheadSearch::run(const SearchState& initial, const criteria::Cr
         Candidate* first = nullptr;
         for (Candidate& c : cands) {
           if (!c.ok || c.outcome == Outcome::Visited) continue;
-          const double v = min_reachable(d, c.state, options.lookahead_depth - 1, cur);
+          if (options.lookahead_depth > 1) d.materialize(c);
+          if (!c.ok) continue;
+          const double v = options.lookahead_depth > 1
+                               ? min_reachable(d, c.state, options.lookahead_depth - 1, cur)
+                               : c.cost;
           if (v < best_seq) {  // ties: the earlier first move
             best_seq = v;
             first = &c;

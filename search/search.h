@@ -8,6 +8,7 @@
 // and the state's cost is the weighted sum of theirs.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,12 @@ struct SearchOptions {
   /// Cycles no move may replace (e.g. the cycles bounding surgery pairs, so
   /// each pair stays one pants with its two holes).
   std::vector<int> frozen_cycles;
+  /// Incremental search: after a move, the moves whose pants it left
+  /// unchanged keep their result (cost change, failure) instead of being
+  /// evaluated again; a kept move is applied for real only when a strategy
+  /// takes it. Off: every move is evaluated from every state (for ablations
+  /// and to check that both give the same search).
+  bool incremental = true;
   /// One line per step for long runs; may be empty.
   std::function<void(const std::string&)> progress;
   bool is_valid(std::string* why) const;
@@ -45,6 +52,8 @@ struct SearchOptions {
 struct SearchState {
   std::vector<std::shared_ptr<const pd::Decomposition>> surfaces;
   double total_cost = 0;  // sum over surfaces of weight * that surface's total cost
+  /// Set by the search driver to tell its states apart (0: not one of its states).
+  std::uint64_t serial = 0;
 
   int n_surfaces() const { return static_cast<int>(surfaces.size()); }
   const pd::Decomposition& surface(int k) const { return *surfaces[k]; }
@@ -66,7 +75,19 @@ struct Candidate {
   double cost = 0;      // total cost of the resulting state (when ok)
   double seconds = 0;   // evaluation time, summed over surfaces
   Outcome outcome = Outcome::Rejected;
+  /// The resulting state; null for a reused candidate until
+  /// SearchDriver::materialize() (strategies call it before using the state).
   std::shared_ptr<const SearchState> state;
+  /// The state the move applies to.
+  std::shared_ptr<const SearchState> origin;
+  /// Each surface's total cost of the result (when ok).
+  std::vector<double> surface_costs;
+  /// The result's isomorphism-class key (see state_key), for visited checks
+  /// without the state.
+  std::vector<std::size_t> key;
+  /// Incremental search: the result was carried over from the origin's
+  /// parent (the move's pants were unchanged), not evaluated again.
+  bool reused = false;
 };
 
 /// A state the search accepted (kept): the initial one is step 0.
@@ -91,7 +112,8 @@ struct SearchResult {
   SearchState best;
   int best_step = 0;
   int accepted_steps = 0;  // states accepted after the initial one
-  int evaluated = 0;       // candidates evaluated
+  int evaluated = 0;       // candidates evaluated (computed or reused)
+  int reused = 0;          // of those, carried over by incremental search
   SearchStatus status = SearchStatus::None;
   double seconds = 0;
   /// The best state's decomposition of surface k.

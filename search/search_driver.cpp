@@ -9,6 +9,8 @@
 #include <tbb/parallel_for.h>
 
 #include "framework/core/error.h"
+#include "framework/core/profile.h"
+#include "framework/pd/pd_graph.h"
 
 namespace tailor::search {
 
@@ -35,6 +37,24 @@ std::vector<double> SearchState::surface_costs() const {
 }
 
 namespace {
+
+// The part of a decomposition's total that is not its cycles' costs, summed
+// in cycle order as the total was (exactly 0 for cycle-only criteria).
+double patch_part(const pd::Decomposition& d) {
+  double cycles = 0;
+  for (double c : d.cycle_costs) cycles += c;
+  return d.total_cost - cycles;
+}
+
+// The total of `d` with cycle `cycle` costing `cost` and the patch part
+// changed by `patch_delta`, summed as pd::apply_move sums it.
+double total_with(const pd::Decomposition& d, int cycle, double cost, double patch_delta) {
+  double total = 0;
+  for (std::size_t c = 0; c < d.cycle_costs.size(); ++c)
+    total += static_cast<int>(c) == cycle ? cost : d.cycle_costs[c];
+  const double patch = patch_part(d) + patch_delta;
+  return patch == 0 ? total : total + patch;
+}
 
 double weighted_total(const std::vector<double>& costs, const std::vector<double>& weights) {
   double t = 0;
@@ -77,6 +97,12 @@ SearchState make_state(std::vector<pd::Decomposition> surfaces,
 }
 
 std::vector<std::size_t> state_key(const pd::Decomposition& dec) {
+  std::vector<std::size_t> key = cycle_keys(dec);
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+std::vector<std::size_t> cycle_keys(const pd::Decomposition& dec) {
   std::vector<std::size_t> key;
   for (std::size_t c = 0; c < dec.cycles.size(); ++c) {
     std::vector<pd::Index> original;
@@ -87,7 +113,6 @@ std::vector<std::size_t> state_key(const pd::Decomposition& dec) {
     for (pd::Index v : original) h = h * 1000003u ^ std::hash<pd::Index>()(v);
     key.push_back(h);
   }
-  std::sort(key.begin(), key.end());
   return key;
 }
 
@@ -124,7 +149,9 @@ int SearchDriver::start(const SearchState& initial) {
                                    options_.surface_weights.size(), initial.n_surfaces()));
   SearchStep s;
   s.index = 0;
-  s.state = std::make_shared<const SearchState>(initial);
+  SearchState copy = initial;
+  copy.serial = next_serial_++;
+  s.state = std::make_shared<const SearchState>(std::move(copy));
   s.elapsed = elapsed();
   steps_.push_back(s);
   mark_visited(initial);
@@ -142,6 +169,25 @@ int SearchDriver::step_of(const SearchState& state) const {
   return it == step_of_key_.end() ? -1 : it->second;
 }
 
+int SearchDriver::step_of(const Candidate& c) const {
+  const auto it = step_of_key_.find(c.key);
+  return it == step_of_key_.end() ? -1 : it->second;
+}
+
+std::shared_ptr<const SearchState> SearchDriver::adopt(SearchState state,
+                                                       std::uint64_t parent_serial,
+                                                       const pd::MoveSpec& move) {
+  state.serial = next_serial_++;
+  // The pants the move replaced: those on both sides of its cycle (one for
+  // an S-move), the same indices in the new state.
+  const pd::Decomposition& d = state.surface(0);
+  const pd::PdGraph graph =
+      pd::build_pd_graph(d.pants, static_cast<int>(d.cycles.size()), d.boundaries);
+  const pd::PdGraphEdge& e = graph.edges[move.cycle];
+  lineage_[state.serial] = {parent_serial, {e.left.pants, e.right.pants}};
+  return std::make_shared<const SearchState>(std::move(state));
+}
+
 std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const SearchState>& from,
                                               int step) {
   // The PD-graphs of all surfaces are isomorphic, so surface 0's moves are everyone's.
@@ -152,44 +198,149 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
              options_.frozen_cycles.end();
     });
   const int n_surfaces = from->n_surfaces();
+  const pd::Decomposition& d0 = from->surface(0);
+  const pd::PdGraph graph =
+      pd::build_pd_graph(d0.pants, static_cast<int>(d0.cycles.size()), d0.boundaries);
+
+  // Incremental search: the moves whose pants the last move left unchanged
+  // keep their record from the parent state.
+  std::vector<const MoveRecord*> kept(moves.size(), nullptr);
+  if (options_.incremental && criterion_.moves_are_local()) {
+    const auto lin = lineage_.find(from->serial);
+    const auto parent = lin == lineage_.end() ? records_.end() : records_.find(lin->second.parent);
+    if (parent != records_.end()) {
+      const std::vector<int>& changed = lin->second.changed_pants;
+      auto is_changed = [&](int p) {
+        return std::find(changed.begin(), changed.end(), p) != changed.end();
+      };
+      for (std::size_t i = 0; i < moves.size(); ++i) {
+        const pd::PdGraphEdge& e = graph.edges[moves[i].cycle];
+        if (is_changed(e.left.pants) || is_changed(e.right.pants)) continue;
+        for (const MoveRecord& r : parent->second)
+          if (r.move.type == moves[i].type && r.move.cycle == moves[i].cycle &&
+              r.move.alternative == moves[i].alternative)
+            kept[i] = &r;
+      }
+    }
+  }
+  std::vector<std::size_t> todo;  // (move, surface) tasks to evaluate
+  for (std::size_t i = 0; i < moves.size(); ++i)
+    if (!kept[i])
+      for (int k = 0; k < n_surfaces; ++k) todo.push_back(i * n_surfaces + k);
   std::vector<pd::MoveResult> results(moves.size() * n_surfaces);
-  tbb::parallel_for(std::size_t(0), results.size(), [&](std::size_t t) {
-    const std::size_t i = t / n_surfaces, k = t % n_surfaces;
-    results[t] =
+  tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t t) {
+    const std::size_t i = todo[t] / n_surfaces, k = todo[t] % n_surfaces;
+    results[todo[t]] =
         pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel);
   });
+
+  std::vector<std::vector<std::size_t>> from_keys;  // per surface, per cycle
+  for (int k = 0; k < n_surfaces; ++k) from_keys.push_back(cycle_keys(from->surface(k)));
+  // A result's class key: `from`'s cycle keys with the moved cycle's replaced.
+  auto key_of = [&](int cycle, const std::vector<std::size_t>& moved) {
+    std::vector<std::size_t> key;
+    for (int k = 0; k < n_surfaces; ++k) {
+      std::vector<std::size_t> ck = from_keys[k];
+      ck[cycle] = moved[k];
+      std::sort(ck.begin(), ck.end());
+      key.insert(key.end(), ck.begin(), ck.end());
+      key.push_back(~std::size_t(0));  // as state_key(SearchState)
+    }
+    return key;
+  };
+
   std::vector<Candidate> out(moves.size());
+  std::vector<MoveRecord> records(moves.size());
   for (std::size_t i = 0; i < moves.size(); ++i) {
     Candidate& c = out[i];
+    MoveRecord& rec = records[i];
     c.from_step = step;
     c.move = moves[i];
-    c.ok = true;
-    auto state = std::make_shared<SearchState>();
-    std::vector<double> costs;
-    for (int k = 0; k < n_surfaces; ++k) {
-      pd::MoveResult& r = results[i * n_surfaces + k];
-      c.seconds += r.seconds;
-      if (!r.ok) {
-        c.ok = false;
-        if (c.failure.empty())
-          c.failure = n_surfaces > 1 ? fmt::format("surface {}: {}", k, r.failure) : r.failure;
-        continue;
+    c.origin = from;
+    if (kept[i]) {
+      rec = *kept[i];
+      c.reused = true;
+      c.ok = rec.ok;
+      c.failure = rec.failure;
+      if (c.ok)
+        for (int k = 0; k < n_surfaces; ++k)
+          c.surface_costs.push_back(total_with(from->surface(k), moves[i].cycle,
+                                               rec.new_cycle_cost[k], rec.patch_delta[k]));
+    } else {
+      rec.move = moves[i];
+      rec.ok = true;
+      auto state = SearchState{};
+      for (int k = 0; k < n_surfaces; ++k) {
+        pd::MoveResult& r = results[i * n_surfaces + k];
+        c.seconds += r.seconds;
+        if (!r.ok) {
+          rec.ok = false;
+          if (rec.failure.empty())
+            rec.failure = n_surfaces > 1 ? fmt::format("surface {}: {}", k, r.failure) : r.failure;
+          continue;
+        }
+        c.surface_costs.push_back(r.result.total_cost);
+        rec.new_cycle_cost.push_back(r.result.cycle_costs[moves[i].cycle]);
+        rec.patch_delta.push_back(patch_part(r.result) - patch_part(from->surface(k)));
+        rec.moved_cycle_key.push_back(cycle_keys(r.result)[moves[i].cycle]);
+        state.surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
       }
-      costs.push_back(r.result.total_cost);
-      state->surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
+      c.ok = rec.ok;
+      c.failure = rec.failure;
+      if (c.ok) {
+        state.total_cost = weighted_total(c.surface_costs, options_.surface_weights);
+        c.state = adopt(std::move(state), from->serial, moves[i]);
+      }
     }
     if (c.ok) {
-      state->total_cost = weighted_total(costs, options_.surface_weights);
-      c.cost = state->total_cost;
-      c.state = std::move(state);
-      c.outcome = visited(*c.state) ? Outcome::Visited : Outcome::Rejected;
+      c.cost = weighted_total(c.surface_costs, options_.surface_weights);
+      c.key = key_of(moves[i].cycle, rec.moved_cycle_key);
+      c.outcome = visited(c) ? Outcome::Visited : Outcome::Rejected;
     } else {
+      c.surface_costs.clear();
       c.cost = std::nan("");
       c.outcome = Outcome::Failed;
     }
   }
+  records_[from->serial] = std::move(records);
+  const int n_reused = static_cast<int>(
+      std::count_if(out.begin(), out.end(), [](const Candidate& c) { return c.reused; }));
   evaluated_ += static_cast<int>(out.size());
+  reused_ += n_reused;
+  core::profile_count("moves_reused", n_reused);
   return out;
+}
+
+void SearchDriver::materialize(Candidate& c) {
+  if (c.state || !c.ok) return;
+  const SearchState& from = *c.origin;
+  const int n = from.n_surfaces();
+  std::vector<pd::MoveResult> results(n);
+  tbb::parallel_for(0, n, [&](int k) {
+    results[k] = pd::apply_move(from.surface(k), c.move, criterion_, options_.kernel);
+  });
+  SearchState state;
+  std::vector<double> costs;
+  for (int k = 0; k < n; ++k) {
+    c.seconds += results[k].seconds;
+    if (!results[k].ok) {
+      // The reused result said it works: a region assumption broke. Keep going.
+      c.ok = false;
+      c.failure = fmt::format("{}reused move failed when applied: {}",
+                              n > 1 ? fmt::format("surface {}: ", k) : "", results[k].failure);
+      c.outcome = Outcome::Failed;
+      c.cost = std::nan("");
+      return;
+    }
+    costs.push_back(results[k].result.total_cost);
+    state.surfaces.push_back(
+        std::make_shared<const pd::Decomposition>(std::move(results[k].result)));
+  }
+  state.total_cost = weighted_total(costs, options_.surface_weights);
+  c.surface_costs = costs;
+  c.cost = state.total_cost;  // the same as predicted up to rounding
+  c.state = adopt(std::move(state), from.serial, c.move);
+  core::profile_count("moves_materialized");
 }
 
 int SearchDriver::accept(const Candidate& c) {
@@ -223,6 +374,7 @@ void SearchDriver::finish(SearchResult& r) const {
   r.best_step = best;
   r.accepted_steps = n_steps() - 1;
   r.evaluated = evaluated_;
+  r.reused = reused_;
   r.seconds = elapsed();
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <set>
@@ -21,6 +22,8 @@ namespace tailor::search {
 std::vector<std::size_t> state_key(const pd::Decomposition& dec);
 /// The same for a joint state: the surfaces' keys in surface order.
 std::vector<std::size_t> state_key(const SearchState& state);
+/// One key entry per cycle of `dec`, in cycle order (state_key sorts them).
+std::vector<std::size_t> cycle_keys(const pd::Decomposition& dec);
 
 class SearchDriver {
  public:
@@ -35,11 +38,19 @@ class SearchDriver {
   /// failures Outcome::Failed; the rest Outcome::Rejected until one is accepted.
   std::vector<Candidate> expand(int step);
   /// Evaluates every move of any state (e.g. inside a lookahead), reported
-  /// as evaluated from accepted step `from_step`.
+  /// as evaluated from accepted step `from_step`. Incremental search: when
+  /// `state` came from a move on a state evaluated before, the moves whose
+  /// pants that move left unchanged are reused (Candidate::reused, no state
+  /// yet); the others are evaluated in parallel.
   std::vector<Candidate> evaluate(const std::shared_ptr<const SearchState>& state, int from_step);
+  /// Gives a reused candidate its state by applying its move to its origin.
+  /// Should that fail after all, the candidate becomes Failed (ok = false).
+  void materialize(Candidate& c);
   /// The accepted step holding a state of the same class, or -1.
   int step_of(const SearchState& state) const;
-  /// Accepts candidate `c` (evaluated from its from_step) as a new step.
+  int step_of(const Candidate& c) const;
+  /// Accepts candidate `c` (evaluated from its from_step) as a new step; its
+  /// state must exist (materialize() first).
   int accept(const Candidate& c);
   /// Reports a batch of candidates to the observer (after outcomes are final).
   void report(const std::vector<Candidate>& rows);
@@ -49,8 +60,10 @@ class SearchDriver {
   bool out_of_time() const;
   double elapsed() const;
   int evaluated() const { return evaluated_; }
+  int reused() const { return reused_; }
   void mark_visited(const SearchState& s) { visited_.insert(state_key(s)); }
   bool visited(const SearchState& s) const { return visited_.count(state_key(s)) > 0; }
+  bool visited(const Candidate& c) const { return visited_.count(c.key) > 0; }
   void progress(const std::string& line) const {
     if (options_.progress) options_.progress(line);
   }
@@ -68,7 +81,31 @@ class SearchDriver {
   std::map<std::vector<std::size_t>, int> step_of_key_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_accept_;
-  int evaluated_ = 0;
+  int evaluated_ = 0, reused_ = 0;
+
+  // Incremental search. A state made by a move records its parent and the
+  // pants the move replaced; an evaluated state records every move's result
+  // in a few numbers, which its children reuse for moves whose pants were
+  // not replaced (their region, hence their result, is the same).
+  struct Lineage {
+    std::uint64_t parent = 0;
+    std::vector<int> changed_pants;
+  };
+  struct MoveRecord {
+    pd::MoveSpec move;
+    bool ok = false;
+    std::string failure;
+    // Per surface: the new cycle's cost and the change of the patch cost, so
+    // a reused result's total is summed exactly as a computed one is (equal
+    // states reached in another order must tie exactly, e.g. in a lookahead).
+    std::vector<double> new_cycle_cost, patch_delta;
+    std::vector<std::size_t> moved_cycle_key;  // per surface: the new cycle's key entry
+  };
+  std::shared_ptr<const SearchState> adopt(SearchState state, std::uint64_t parent,
+                                           const pd::MoveSpec& move);
+  std::uint64_t next_serial_ = 1;
+  std::map<std::uint64_t, Lineage> lineage_;
+  std::map<std::uint64_t, std::vector<MoveRecord>> records_;
 };
 
 /// Whether `a` is a strictly better cost than `b` (relative tolerance, so

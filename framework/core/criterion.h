@@ -50,6 +50,13 @@ class Criterion {
                             const std::vector<int>& /*face_patch*/, int /*n_patches*/) const {
     return 0;
   }
+  /// Whether a move's change of the total cost depends only on the region it
+  /// replaces (the pants around its cycle): true for cycle costs and for patch
+  /// costs that are sums of per-pants terms. The search then carries a move's
+  /// result over to the next state when that state changed other pants
+  /// (incremental search). A criterion whose patch cost couples all pants
+  /// (e.g. the spread of their areas) must return false.
+  virtual bool moves_are_local() const { return true; }
   /// The configuration as JSON text (for logs); default: just the name.
   virtual std::string config_json() const { return "{\"name\": \"" + name() + "\"}"; }
 

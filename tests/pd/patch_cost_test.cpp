@@ -19,6 +19,7 @@ namespace {
 class AreaBalanceCriterion final : public criteria::Criterion {
  public:
   std::string name() const override { return "test-area-balance"; }
+  bool moves_are_local() const override { return false; }  // the spread couples all pants
   double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                      const criteria::VertexField&, const criteria::VertexField&) const override {
     return (a - b).norm();
