@@ -186,6 +186,7 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
       row["reduction_percent"] = std::abs(reduction) < 1e-9 ? 0.0 : reduction;
       row["accepted_steps"] = s.value("accepted_steps", 0);
       row["evaluated_moves"] = s.value("evaluated", 0);
+      row["reused_moves"] = s.value("reused", 0);
       row["search_status"] = s.value("status", "");
       const nlohmann::json t = dec.value("timings", nlohmann::json::object());
       for (const auto& ph : phases) row[ph + "_s"] = t.contains(ph) ? t[ph] : nlohmann::json();
@@ -233,7 +234,7 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
     if (used) columns.push_back(key);
   }
   for (const char* c : {"repeat", "status", "search_status", "initial_cost", "final_cost",
-                        "reduction_percent", "accepted_steps", "evaluated_moves"})
+                        "reduction_percent", "accepted_steps", "evaluated_moves", "reused_moves"})
     columns.push_back(c);
   if (any("eval_length")) {
     for (const auto& name : criteria::criterion_names()) columns.push_back("eval_" + name);

@@ -23,8 +23,9 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 # Suites whose timings are the result run one job at a time.
-TIMING_SUITES = {"scaling", "scaling_moves"}
-TABLES = {"search_comparison": "search_comparison.py"}
+TIMING_SUITES = {"scaling", "scaling_moves", "incremental"}
+TABLES = {"search_comparison": "search_comparison.py", "ablation": "ablation_table.py",
+          "incremental": "incremental_table.py"}
 
 
 def main():
