@@ -12,19 +12,11 @@
 #include "framework/pd/validate.h"
 #include "pd/pd_test_support.h"
 #include "search/search.h"
+#include "search/search_test_support.h"
 #include "test_support.h"
 
 namespace tailor::search {
 namespace {
-
-struct Recorder : SearchObserver {
-  std::vector<SearchStep> steps;
-  std::vector<Candidate> candidates;
-  void on_step(const SearchStep& s) override { steps.push_back(s); }
-  void on_candidates(const std::vector<Candidate>& rows) override {
-    candidates.insert(candidates.end(), rows.begin(), rows.end());
-  }
-};
 
 void expect_valid(const SearchState& s) {
   ASSERT_EQ(s.n_surfaces(), 1);
