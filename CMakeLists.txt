@@ -65,12 +65,15 @@ if(TAILOR_BUILD_BENCHMARKS)
   tailor_require(benchmark libbenchmark-dev)
 endif()
 
-# Core library: every .cpp under framework/, criteria/ and search/.
+# Core library: every .cpp under framework/, criteria/ and search/. An object
+# library, so every program links all of it: criteria and strategies register
+# themselves from their own files (framework/core/registry.h), which a static
+# archive would drop when nothing else references them.
 file(GLOB_RECURSE TAILOR_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/framework/*.cpp
   ${PROJECT_SOURCE_DIR}/criteria/*.cpp
   ${PROJECT_SOURCE_DIR}/search/*.cpp)
-add_library(tailor_core STATIC ${TAILOR_SOURCES})
+add_library(tailor_core OBJECT ${TAILOR_SOURCES})
 target_include_directories(tailor_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tailor_core PUBLIC
   Eigen3::Eigen TBB::tbb OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt

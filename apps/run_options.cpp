@@ -6,23 +6,17 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "criteria/registry.h"
 #include "framework/core/error.h"
 #include "framework/io/json_file.h"
+#include "search/registry.h"
 
 namespace tailor::apps {
 
-namespace {
-
-std::string joined(const std::vector<std::string>& names, const char* sep = " | ") {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : sep) + n;
-  return s;
-}
-
-}  // namespace
-
 void add_run_options(CLI::App* sub, RunOptions& o) {
-  sub->add_option("--criterion", o.criterion, "Criterion: " + joined(criteria::criterion_names()))
+  // Choices and help come from the registries (criteria/registry.h, search/registry.h).
+  sub->add_option("--criterion", o.criterion,
+                  "Criterion: " + criteria::CriterionRegistry::instance().help())
       ->capture_default_str();
   sub->add_option("--criterion-config", o.criterion_config,
                   "JSON file with criterion options (alpha_m, alpha_s, symmetry_plane, "
@@ -35,7 +29,8 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
                   "Symmetry plane px,py,pz,nx,ny,nz (estimated from the mesh when not given)")
       ->delimiter(',')
       ->expected(6);
-  sub->add_option("--search", o.search, "Search strategy: " + joined(search::strategy_names()))
+  sub->add_option("--search", o.search,
+                  "Search strategy: " + search::StrategyRegistry::instance().help())
       ->capture_default_str();
   auto& so = o.search_options;
   sub->add_option("--max-steps", so.max_steps, "Accepted moves at most (greedy, lookahead)")

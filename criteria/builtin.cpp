@@ -1,5 +1,5 @@
-// The registry of built-in criteria and the (de)serialization and validation
-// of their shared options.
+// The criteria registry's lookups, the two length criteria's registrations,
+// and the (de)serialization and validation of the shared options.
 #include "criteria/builtin.h"
 
 #include <cmath>
@@ -7,9 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "criteria/combined.h"
-#include "criteria/minima.h"
-#include "criteria/symmetry.h"
+#include "criteria/registry.h"
 #include "framework/core/error.h"
 
 namespace tailor::criteria {
@@ -27,15 +25,14 @@ double number(const nlohmann::json& value, const std::string& key) {
   return value.get<double>();
 }
 
-// "a, b, c". (fmt::join here triggers a GCC 12 -Wstringop-overflow false
-// positive inside fmt 9.)
-std::string joined_names() {
-  std::string out;
-  for (const std::string& n : criterion_names()) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 }  // namespace
+
+TAILOR_REGISTER_CRITERION(
+        .name = "length", .description = "Euclidean edge length", .rank = 0,
+        .make = [](const CriterionOptions&) { return std::make_unique<LengthCriterion>(); });
+TAILOR_REGISTER_CRITERION(
+        .name = "length2", .description = "squared edge length", .rank = 1,
+        .make = [](const CriterionOptions&) { return std::make_unique<SquaredLengthCriterion>(); });
 
 bool CriterionOptions::is_valid(std::string* why) const {
   if (!std::isfinite(alpha_m) || alpha_m < 0)
@@ -100,21 +97,17 @@ nlohmann::json CriterionOptions::to_json() const {
   return j;
 }
 
-std::vector<std::string> criterion_names() {
-  return {"length", "length2", "minima", "symmetry", "combined"};
-}
+std::vector<std::string> criterion_names() { return CriterionRegistry::instance().names(); }
 
 std::unique_ptr<Criterion> make_criterion(const std::string& name,
                                           const CriterionOptions& options) {
   std::string why;
   if (!options.is_valid(&why))
     throw InvalidInput(fmt::format("criterion '{}': invalid options: {}", name, why));
-  if (name == "length") return std::make_unique<LengthCriterion>();
-  if (name == "length2") return std::make_unique<SquaredLengthCriterion>();
-  if (name == "minima") return std::make_unique<MinimaCriterion>(options);
-  if (name == "symmetry") return std::make_unique<SymmetryCriterion>(options);
-  if (name == "combined") return std::make_unique<CombinedCriterion>(options);
-  throw InvalidInput(fmt::format("unknown criterion '{}' (known: {})", name, joined_names()));
+  const CriterionRegistry& registry = CriterionRegistry::instance();
+  if (const auto* entry = registry.find(name)) return entry->make(options);
+  throw InvalidInput(
+      fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
 }
 
 }  // namespace tailor::criteria

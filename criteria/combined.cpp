@@ -6,9 +6,21 @@
 #include <nlohmann/json.hpp>
 
 #include "criteria/curvature.h"
+#include "criteria/registry.h"
 #include "framework/core/error.h"
 
 namespace tailor::criteria {
+
+TAILOR_REGISTER_CRITERION(
+        .name = "minima", .description = "cycles along concave creases (minima rule)", .rank = 2,
+        .make = [](const CriterionOptions& o) { return std::make_unique<MinimaCriterion>(o); });
+TAILOR_REGISTER_CRITERION(
+        .name = "symmetry", .description = "cycles near the symmetry plane", .rank = 3,
+        .make = [](const CriterionOptions& o) { return std::make_unique<SymmetryCriterion>(o); });
+TAILOR_REGISTER_CRITERION(
+        .name = "combined", .description = "length x minima^alpha_m x symmetry^alpha_s (eq. 1)",
+        .rank = 4,
+        .make = [](const CriterionOptions& o) { return std::make_unique<CombinedCriterion>(o); });
 namespace {
 
 // ((fa + fb) / 2)^alpha of one slot, fields clamped so weights stay positive.

@@ -2,9 +2,14 @@
 // alone past the depth limit), so the result is never worse than greedy's.
 #include <algorithm>
 
+#include "search/registry.h"
 #include "search/strategies.h"
 
 namespace tailor::search {
+
+TAILOR_REGISTER_STRATEGY(
+        .name = "beam", .description = "the --beam-width cheapest states per depth, then greedy",
+        .rank = 3, .make = [] { return std::make_unique<BeamSearch>(); });
 
 SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                              const SearchOptions& options, SearchObserver* observer) const {

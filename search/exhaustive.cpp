@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "search/registry.h"
 #include "search/strategies.h"
 
 namespace tailor::search {
@@ -55,19 +56,20 @@ SearchResult NoSearch::run(const SearchState& initial, const criteria::Criterion
   return r;
 }
 
-std::vector<std::string> strategy_names() {
-  return {"none", "greedy", "lookahead", "beam", "exhaustive"};
-}
+TAILOR_REGISTER_STRATEGY(
+        .name = "none", .description = "the initial decomposition", .rank = 0,
+        .make = [] { return std::make_unique<NoSearch>(); });
+TAILOR_REGISTER_STRATEGY(
+        .name = "exhaustive", .description = "breadth-first until --max-states, the best of them",
+        .rank = 4, .make = [] { return std::make_unique<ExhaustiveSearch>(); });
+
+std::vector<std::string> strategy_names() { return StrategyRegistry::instance().names(); }
 
 std::unique_ptr<SearchStrategy> make_strategy(const std::string& name) {
-  if (name == "none") return std::make_unique<NoSearch>();
-  if (name == "greedy") return std::make_unique<GreedySearch>();
-  if (name == "lookahead") return std::make_unique<LookaheadSearch>();
-  if (name == "beam") return std::make_unique<BeamSearch>();
-  if (name == "exhaustive") return std::make_unique<ExhaustiveSearch>();
-  std::string known;  // a manual join: fmt::join trips a false GCC 12 -Wstringop-overflow
-  for (const auto& n : strategy_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InvalidInput(fmt::format("unknown search strategy '{}' (known: {})", name, known));
+  const StrategyRegistry& registry = StrategyRegistry::instance();
+  if (const auto* entry = registry.find(name)) return entry->make();
+  throw InvalidInput(
+      fmt::format("unknown search strategy '{}' (known: {})", name, registry.joined_names()));
 }
 
 }  // namespace tailor::search

@@ -1,8 +1,13 @@
 // The paper's greedy search (§3.2): take the best improving move until none
 // improves.
+#include "search/registry.h"
 #include "search/strategies.h"
 
 namespace tailor::search {
+
+TAILOR_REGISTER_STRATEGY(
+        .name = "greedy", .description = "the cheapest improving move until none improves",
+        .rank = 1, .make = [] { return std::make_unique<GreedySearch>(); });
 
 const Candidate* best_candidate(const std::vector<Candidate>& cands, bool include_visited) {
   const Candidate* best = nullptr;

@@ -1,9 +1,15 @@
 // Lookahead search: each decision looks `lookahead_depth` moves ahead.
 #include <limits>
 
+#include "search/registry.h"
 #include "search/strategies.h"
 
 namespace tailor::search {
+
+TAILOR_REGISTER_STRATEGY(
+        .name = "lookahead",
+        .description = "the first move of the cheapest --lookahead-depth sequence", .rank = 2,
+        .make = [] { return std::make_unique<LookaheadSearch>(); });
 namespace {
 
 // The lowest cost reachable from `state` within `depth` more moves

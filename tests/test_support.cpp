@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "criteria/builtin.h"
 #include "framework/mesh/mesh_check.h"
+#include "search/search.h"
 
 namespace tailor::testing {
 
@@ -93,6 +95,16 @@ std::vector<std::map<std::string, std::string>> without_timings(
                : std::next(it);
   return rows;
 }
+
+namespace {
+std::vector<std::string> without_examples(std::vector<std::string> names) {
+  std::erase_if(names, [](const std::string& n) { return n.rfind("example-", 0) == 0; });
+  return names;
+}
+}  // namespace
+
+std::vector<std::string> cli_criteria() { return without_examples(criteria::criterion_names()); }
+std::vector<std::string> cli_strategies() { return without_examples(search::strategy_names()); }
 
 nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);

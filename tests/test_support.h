@@ -35,6 +35,12 @@ std::vector<std::map<std::string, std::string>> read_tsv(const std::filesystem::
 std::vector<std::map<std::string, std::string>> without_timings(
     std::vector<std::map<std::string, std::string>> rows);
 
+/// The registered criteria / strategies that the `tailor` binary has: the
+/// registries' names without the test binary's own example plugins
+/// (tests/extending, named "example-...").
+std::vector<std::string> cli_criteria();
+std::vector<std::string> cli_strategies();
+
 /// Parses a JSON file (a test's output).
 nlohmann::json read_json(const std::filesystem::path& path);
 

@@ -149,7 +149,7 @@ TEST(ConsistentCli, ValidateRejectsAFolderWhoseSurfacesDisagree) {
 TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
   const fs::path dir = scratch_dir("consistent_strategies");
   const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
-  for (const std::string& s : search::strategy_names()) {
+  for (const std::string& s : cli_strategies()) {
     SCOPED_TRACE(s);
     const fs::path out = dir / ("out_" + s);
     const auto r =
@@ -171,7 +171,7 @@ TEST(ConsistentCli, EveryCriterionPairingAndKernel) {
   const fs::path dir = scratch_dir("consistent_choices");
   const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
   std::vector<std::string> options;
-  for (const std::string& c : criteria::criterion_names()) options.push_back("--criterion " + c);
+  for (const std::string& c : cli_criteria()) options.push_back("--criterion " + c);
   for (const char* p : {"nearest", "order", "cheapest"})
     options.push_back(std::string("--pairing ") + p);
   for (const char* k : {"fast", "reference"}) options.push_back(std::string("--kernel ") + k);
@@ -275,7 +275,7 @@ TEST(SurgeryCli, DecomposeAGenusZeroSurfaceWithSurgery) {
   write_text(dir / "plan.json",
              R"({"points": [{"vertex": 0}, {"vertex": 1}, {"xyz": [0, 0, 1]}, {"vertex": 3}],
                  "pairs": [[0, 2]]})");
-  for (const std::string& strategy : search::strategy_names()) {
+  for (const std::string& strategy : cli_strategies()) {
     SCOPED_TRACE(strategy);
     const fs::path out = dir / ("out_" + strategy);
     const auto r = run_cli("decompose -q " + mesh.string() + " --out " + out.string() +

@@ -55,13 +55,13 @@ void run_and_check(const std::string& name, const std::string& options) {
 }
 
 TEST(EveryChoiceCli, EveryStrategyWithTheDefaultLog) {
-  for (const std::string& s : search::strategy_names())
+  for (const std::string& s : cli_strategies())
     run_and_check("strategy_" + s,
                   "--search " + s + " --max-steps 3 --max-states 6 --beam-depth 2");
 }
 
 TEST(EveryChoiceCli, EveryCriterionWithTheDefaultLog) {
-  for (const std::string& c : criteria::criterion_names())
+  for (const std::string& c : cli_criteria())
     run_and_check("criterion_" + c, "--criterion " + c + " --max-steps 2");
 }
 

@@ -60,7 +60,7 @@ TEST(ProfileCli, DecomposeRecordsPhasesCountsAndKernelCalls) {
   // Cross-evaluation: every criterion; under `length` (no patch term, no
   // fields) its own value is the decomposition's total.
   const auto ev = read_json(out / "evaluation.json");
-  for (const auto& name : criteria::criterion_names()) EXPECT_TRUE(ev.contains("eval_" + name));
+  for (const auto& name : cli_criteria()) EXPECT_TRUE(ev.contains("eval_" + name));
   EXPECT_NEAR(ev.at("eval_length").get<double>(), dec.at("total_cost").get<double>(),
               1e-9 * dec.at("total_cost").get<double>());
   EXPECT_GE(ev.at("pants_area_cv").get<double>(), 0);

@@ -47,8 +47,11 @@ TEST(Criteria, DefaultOptionsAreValid) {
 }
 
 TEST(Criteria, RegistryKnowsAllNamesAndKeepsTheOldCallForm) {
+  // The built-ins first, in their rank order (plugins such as the tests'
+  // examples, rank 100, come after them).
   const std::vector<std::string> names = criterion_names();
-  EXPECT_EQ(names,
+  ASSERT_GE(names.size(), 5u);
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 5),
             (std::vector<std::string>{"length", "length2", "minima", "symmetry", "combined"}));
   for (const std::string& n : names) EXPECT_EQ(make_criterion(n)->name(), n);
   const std::string plain = "length";
@@ -127,7 +130,9 @@ TEST(Criteria, WeightsPositiveAndFiniteOnEveryEdge) {
       for_each_edge(m, [&](Index a, Index b) {
         const double w = c->weight(m.positions(), fields, a, b);
         ASSERT_TRUE(w > 0 && std::isfinite(w)) << name << " edge " << a << "-" << b << ": " << w;
-        if (name != "length2") {
+        // The built-ins' field factors are at most 1 (the examples of
+        // tests/extending are other weights).
+        if (name != "length2" && name.rfind("example-", 0) != 0) {
           ASSERT_LE(w, m.edge_length(a, b) * (1 + 1e-12)) << name;
         }
         ++edges;

@@ -1,7 +1,9 @@
 # libFuzzer targets, one per mesh reader (clang only; see scripts/fuzz.sh).
 # They link only the readers, checks and topology (framework/io, mesh,
-# topology), so the sanitized fuzz build compiles a fraction of the project.
+# topology, and the profile counters the mesh loader adds to), so the
+# sanitized fuzz build compiles a fraction of the project.
 file(GLOB TAILOR_READER_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/framework/core/profile.cpp
   ${PROJECT_SOURCE_DIR}/framework/io/*.cpp
   ${PROJECT_SOURCE_DIR}/framework/mesh/*.cpp
   ${PROJECT_SOURCE_DIR}/framework/topology/*.cpp)

@@ -1,0 +1,90 @@
+// A registry of named plugins (criteria, search strategies): each one
+// registers itself from its own source file with a name, a one-line
+// description, a rank that orders the listing, and a factory. The CLI's
+// choices, help text and error messages, the experiment suites' checks and
+// the cross-evaluation read the registry, so adding a plugin is one new file
+// (see docs/extending.md). Registration runs during static initialization
+// (the core library is linked whole, so no registering file is dropped);
+// lookups come after main() starts.
+#pragma once
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tailor::core {
+
+template <class Factory>
+class Registry {
+ public:
+  struct Entry {
+    std::string name;         // as the CLI and logs spell it
+    std::string description;  // one line, for --help
+    int rank = 100;           // listing order (then by name); built-ins use 0..99
+    Factory make;
+  };
+
+  static Registry& instance() {
+    static Registry registry;
+    return registry;
+  }
+
+  /// Adds a plugin. \throw std::logic_error on an empty or duplicate name.
+  bool add(Entry entry) {
+    if (entry.name.empty()) throw std::logic_error("a plugin needs a name");
+    if (find(entry.name))
+      throw std::logic_error("two plugins are registered as '" + entry.name + "'");
+    entries_.push_back(std::move(entry));
+    std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+      return a.rank != b.rank ? a.rank < b.rank : a.name < b.name;
+    });
+    return true;
+  }
+
+  /// The plugin called `name`, or null.
+  const Entry* find(std::string_view name) const {
+    for (const Entry& e : entries_)
+      if (e.name == name) return &e;
+    return nullptr;
+  }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const Entry& e : entries_) out.push_back(e.name);
+    return out;
+  }
+
+  /// "a, b, c" (for error messages).
+  std::string joined_names() const {
+    std::string out;
+    for (const Entry& e : entries_) {
+      if (!out.empty()) out += ", ";
+      out += e.name;
+    }
+    return out;
+  }
+
+  /// "a (what a does) | b (what b does)" (for --help).
+  std::string help() const {
+    std::string out;
+    for (const Entry& e : entries_) {
+      if (!out.empty()) out += " | ";
+      out += e.name;
+      if (!e.description.empty()) out += " (" + e.description + ")";
+    }
+    return out;
+  }
+
+ private:
+  Registry() = default;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace tailor::core
+
+#define TAILOR_REGISTRY_CONCAT_INNER(a, b) a##b
+#define TAILOR_REGISTRY_CONCAT(a, b) TAILOR_REGISTRY_CONCAT_INNER(a, b)
