@@ -72,5 +72,19 @@ TEST(EveryChoiceCli, EveryKernelAndPairingWithTheDefaultLog) {
     run_and_check(std::string("pairing_") + p, std::string("--max-steps 2 --pairing ") + p);
 }
 
+TEST(EveryChoiceCli, IncrementalOnAndOffWithTheDefaultLogAndProfile) {
+  for (const char* i : {"on", "off"})
+    for (const char* s : {"greedy", "lookahead", "beam"})
+      run_and_check(std::string("incremental_") + i + "_" + s,
+                    std::string("--max-steps 3 --beam-depth 2 --profile --cross-evaluate "
+                                "--incremental ") +
+                        i + " --search " + s);
+  const auto bad =
+      run_cli("decompose -q " + shared_mesh().string() + " --out " +
+              (scratch_dir("every_choice_bad") / "out").string() + " --incremental maybe");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--incremental must be on or off"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace tailor::testing

@@ -75,7 +75,8 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   }
   EXPECT_EQ(ok, 8);
   EXPECT_TRUE(fs::exists(out / "summary.md"));
-  for (const char* png : {"reduction.png", "cross_eval.png", "time_vs_size.png"})
+  for (const char* png : {"reduction.png", "cross_eval.png", "time_vs_size.png",
+                          "time_vs_genus.png", "cost_vs_time.png"})
     EXPECT_TRUE(fs::exists(out / png)) << png << "\n" << r.output;
   EXPECT_TRUE(fs::exists(out / "suite.json"));
 
