@@ -1,6 +1,9 @@
 // Cutting along edges via a union-find over face corners (see cut_mesh.h):
 // corners at a vertex are merged across every uncut interior edge; each
-// resulting class is one vertex of the cut mesh.
+// resulting class is one vertex of the cut mesh. Only a vertex on a cut edge
+// can split, so only the corners at such vertices take part; every other
+// vertex keeps its id and its corners untouched (most of the mesh: a cut
+// touches a few cycles' vertices).
 #include "framework/pd/cut_mesh.h"
 
 #include <algorithm>
@@ -24,13 +27,16 @@ CutResult cut_along_edges(const TriangleMesh& m,
                           const std::vector<std::pair<Index, Index>>& edges) {
   const core::ScopedTimer timer("cut_along_edges");
   const Index nh = m.n_halfedges();
+  const Index nv = m.n_vertices();
   std::vector<char> is_cut(nh, 0);
+  std::vector<char> on_cut(nv, 0);  // endpoint of a cut edge: its corners may split
   for (const auto& [a, b] : edges) {
     const Index h = m.find_edge(a, b);
     if (h == mesh::kInvalid) throw AlgorithmError("cut_along_edges: not an edge of the mesh");
     is_cut[h] = 1;
     const Index o = m.opposite(h);
     if (o != mesh::kInvalid) is_cut[o] = 1;
+    on_cut[a] = on_cut[b] = 1;
   }
   // Union-find over corners (corner c = halfedge c, at vertex tail(c)).
   std::vector<Index> parent(nh);
@@ -48,11 +54,10 @@ CutResult cut_along_edges(const TriangleMesh& m,
     const Index o = m.opposite(h);
     if (o == mesh::kInvalid || o < h || is_cut[h]) continue;
     // h: a->b in face f, o: b->a in face g. Corner of a in f is h; in g it is next(o).
-    unite(h, TriangleMesh::next(o));
-    unite(TriangleMesh::next(h), o);
+    if (on_cut[m.tail(h)]) unite(h, TriangleMesh::next(o));
+    if (on_cut[m.tail(o)]) unite(TriangleMesh::next(h), o);
   }
   // Assign ids: the first class seen at a vertex keeps its id.
-  const Index nv = m.n_vertices();
   std::vector<Index> class_id(nh, mesh::kInvalid);
   std::vector<Index> first_root(nv, mesh::kInvalid);
   std::vector<Index> to_parent(nv);
@@ -60,6 +65,7 @@ CutResult cut_along_edges(const TriangleMesh& m,
   Index next_id = nv;
   std::vector<std::array<Index, 3>> tris = m.triangles();
   for (Index c = 0; c < nh; ++c) {
+    if (!on_cut[m.tail(c)]) continue;  // one class: the vertex itself (tris already say so)
     const Index root = find(c);
     if (class_id[root] == mesh::kInvalid) {
       const Index v = m.tail(c);
