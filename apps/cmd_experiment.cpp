@@ -36,6 +36,7 @@ struct ExperimentOptions {
   std::string shard;  // "K/N"
   bool retry_failed = false;
   bool no_plots = false;
+  bool dry_run = false;
   bool quiet = false;
 };
 
@@ -90,8 +91,9 @@ int run_experiment(const ExperimentOptions& o) {
                     c.ok, c.failed, o.summarize));
     return failed_status(c.failed);
   }
-  if (o.suite.empty() || o.out.empty())
-    throw InvalidInput("experiment needs SUITE.json and --out DIR (or --summarize DIR)");
+  if (o.suite.empty() || (o.out.empty() && !o.dry_run))
+    throw InvalidInput(
+        "experiment needs SUITE.json and --out DIR (or --dry-run, or --summarize DIR)");
   if (o.jobs < 1 || o.jobs > 256)
     throw InvalidInput(fmt::format("--jobs must be in 1..256, not {}", o.jobs));
   ExperimentSuite suite;
@@ -115,6 +117,23 @@ int run_experiment(const ExperimentOptions& o) {
       if (static_cast<int>(i % n) == k - 1) suite.jobs.push_back(std::move(all[i]));
     log(fmt::format("experiment {}: shard {} of {}: {} of {} jobs", suite.name, k, n,
                     suite.jobs.size(), all.size()));
+  }
+  if (o.dry_run) {
+    // The jobs as they would run (largest first), and nothing written.
+    std::vector<const ExperimentJob*> order;
+    for (const ExperimentJob& j : suite.jobs) order.push_back(&j);
+    std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
+      return a->cost_estimate() > b->cost_estimate();
+    });
+    if (rank0)
+      for (const ExperimentJob* j : order)
+        std::cout << fmt::format("{}\t{}\t{}\t{}\t{:.3g}\n", j->id, j->command, j->label(),
+                                 j->config.dump(), j->cost_estimate());
+    log(
+        fmt::format("experiment {}: {} jobs (id, command, models, configuration, work estimate "
+                    "V x genus); nothing run",
+                    suite.name, suite.jobs.size()));
+    return 0;
   }
   const RunnerOptions ropts{.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log};
   RunnerResult r;
@@ -167,6 +186,9 @@ Runner add_experiment_command(CLI::App& app) {
                   "Only rebuild DIR's summary from its jobs (no suite, no --out)");
   sub->add_flag("--no-plots", o->no_plots,
                 "Do not draw the summary's plots (results/plot_experiment.py, matplotlib)");
+  sub->add_flag("--dry-run", o->dry_run,
+                "Check the suite and list its jobs (largest first: id, command, models, "
+                "configuration, work estimate) on stdout without running anything");
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   return [o] { return run_experiment(*o); };
 }

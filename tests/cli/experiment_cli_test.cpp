@@ -153,6 +153,13 @@ TEST(ExperimentCli, ConsistentAndMapSuitesRunTuplesOfModels) {
                   {"generate": {"genus": 2, "vertices": 1800, "bend": 30}}]],
       "grid": {"hexagon": ["arc-length", "optimized"], "search": "none"}})");
   const fs::path maps = dir / "maps";
+  // --dry-run lists the jobs on stdout and writes nothing.
+  const auto listed = run_shell(std::string(TAILOR_CLI) + " experiment -q --dry-run " +
+                                (dir / "map.json").string() + " 2>/dev/null");
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_EQ(count(listed.output, "\tmap\tgenus2_v1500.ply+genus2_v1800_bend30.ply\t"), 2)
+      << listed.output;
+  EXPECT_FALSE(fs::exists(maps));
   const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + maps.string() +
                          " --jobs 2 --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
