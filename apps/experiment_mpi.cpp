@@ -21,6 +21,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/core/error.h"
+
 namespace tailor::apps {
 
 namespace {
@@ -44,7 +46,12 @@ void worker(ExperimentSuite& suite, const std::string& dir, RunnerResult& result
     int index = -1;
     MPI_Recv(&index, 1, MPI_INT, 0, kAssign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (index < 0) return;
-    const JobOutcome o = run_job(suite, suite.jobs[index], dir);
+    JobOutcome o;
+    try {
+      o = run_job(suite, suite.jobs[index], dir);
+    } catch (const std::exception& e) {  // e.g. the job could not be started: a failed job
+      o = {.ok = false, .error = e.what()};
+    }
     ++result.ran;
     if (!o.ok) ++result.failed;
     send_result(index, o);
@@ -70,8 +77,22 @@ MpiSession::~MpiSession() { MPI_Finalize(); }
 RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
                            const RunnerOptions& options, const MpiSession& mpi) {
   RunnerResult result;
-  if (mpi.rank() == 0) prepare_run_folder(suite, dir);
-  MPI_Barrier(MPI_COMM_WORLD);  // DIR and the generated models exist now
+  // Rank 0 prepares DIR and the generated models and tells the others
+  // whether it could (so a bad DIR ends every rank, not just rank 0).
+  int prepared = 1;
+  std::string why;
+  if (mpi.rank() == 0) try {
+      prepare_run_folder(suite, dir);
+    } catch (const std::exception& e) {
+      prepared = 0;
+      why = e.what();
+    }
+  MPI_Bcast(&prepared, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!prepared) {
+    if (mpi.rank() == 0) throw InvalidInput(why);
+    result.failed = -1;  // nothing ran; rank 0 reports why
+    return result;
+  }
   if (mpi.rank() != 0) {
     prepare_models(suite, dir);  // only sets the paths: rank 0 wrote the files
     worker(suite, dir, result);

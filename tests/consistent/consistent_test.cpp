@@ -216,6 +216,40 @@ TEST(Consistent, ThreeSurfacesSearchedTogetherStayConsistent) {
   EXPECT_LE(beam.best.total_cost, greedy.best.total_cost * (1 + 1e-12));
 }
 
+// Incremental search on a joint state (a move is reused only when it is
+// reusable on every surface: the pants are the same on all) is the same
+// search as full re-evaluation, with surface weights too.
+TEST(Consistent, JointIncrementalSearchIsTheSameSearch) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(asymmetric_surface(4, 3000));
+  ms.push_back(moved(asymmetric_surface(4, 3500), random_similarity(4)));
+  criteria::LengthCriterion length;
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+  const search::SearchState start = search::make_state(init.decompositions, {1.0, 2.5});
+  for (const char* strategy : {"greedy", "beam"}) {
+    SCOPED_TRACE(strategy);
+    search::SearchOptions o{.beam_width = 2, .beam_depth = 4, .surface_weights = {1.0, 2.5}};
+    Recorder full_rec, inc_rec;
+    o.incremental = false;
+    const search::SearchResult full =
+        search::make_strategy(strategy)->run(start, length, o, &full_rec);
+    o.incremental = true;
+    const search::SearchResult inc =
+        search::make_strategy(strategy)->run(start, length, o, &inc_rec);
+    EXPECT_EQ(full.reused, 0);
+    if (full.accepted_steps > 1) {
+      EXPECT_GT(inc.reused, 0);
+    }
+    ASSERT_EQ(full_rec.steps.size(), inc_rec.steps.size());
+    for (std::size_t i = 0; i < full_rec.steps.size(); ++i) {
+      EXPECT_EQ(full_rec.steps[i].move.cycle, inc_rec.steps[i].move.cycle) << "step " << i;
+      EXPECT_NEAR(full_rec.steps[i].state->total_cost, inc_rec.steps[i].state->total_cost,
+                  1e-9 * full_rec.steps[i].state->total_cost);
+    }
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(full.best_surface(k).cycles, inc.best_surface(k).cycles);
+  }
+}
+
 TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
   std::vector<mesh::TriangleMesh> ms;
   ms.push_back(asymmetric_surface(3, 2500));
