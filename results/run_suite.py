@@ -23,7 +23,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 # Suites whose timings are the result run one job at a time.
-TIMING_SUITES = {"scaling", "scaling_moves", "incremental"}
+TIMING_SUITES = {"scaling", "incremental"}
 TABLES = {"search_comparison": "search_comparison.py", "ablation": "ablation_table.py",
           "incremental": "incremental_table.py"}
 
