@@ -122,9 +122,7 @@ int run_experiment(const ExperimentOptions& o) {
     // The jobs as they would run (largest first), and nothing written.
     std::vector<const ExperimentJob*> order;
     for (const ExperimentJob& j : suite.jobs) order.push_back(&j);
-    std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
-      return a->cost_estimate() > b->cost_estimate();
-    });
+    sort_largest_first(order);
     if (rank0)
       for (const ExperimentJob* j : order)
         std::cout << fmt::format("{}\t{}\t{}\t{}\t{:.3g}\n", j->id, j->command, j->label(),

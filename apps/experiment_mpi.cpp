@@ -109,14 +109,9 @@ RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
   std::deque<int> queue;
   for (const ExperimentJob* j : todo) queue.push_back(static_cast<int>(j - suite.jobs.data()));
   const auto t0 = Clock::now();
-  int done = result.skipped;
   auto finished = [&](int index, const JobOutcome& o) {
-    ++result.ran;
-    ++done;
-    if (!o.ok) ++result.failed;
-    result.finished_estimate += suite.jobs[index].cost_estimate();
-    say(progress_line(suite.jobs[index], o, done, result,
-                      std::chrono::duration<double>(Clock::now() - t0).count()));
+    say(count_finished(result, suite.jobs[index], o,
+                       std::chrono::duration<double>(Clock::now() - t0).count()));
   };
   // Rank 0's own job, run alongside the hand-out.
   int own = -1;
@@ -129,7 +124,13 @@ RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
       own = queue.front();
       queue.pop_front();
       own_start = Clock::now();
-      own_pid = start_job(suite, suite.jobs[own], dir);
+      try {
+        own_pid = start_job(suite, suite.jobs[own], dir);
+      } catch (const std::exception& e) {  // a job that cannot start is a failed job
+        finished(own, {.ok = false, .error = e.what()});
+        own = -1;
+        continue;
+      }
     }
     if (own >= 0) {
       int status = 0;

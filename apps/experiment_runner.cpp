@@ -97,6 +97,13 @@ void prepare_run_folder(ExperimentSuite& suite, const std::string& dir) {
   prepare_models(suite, dir);
 }
 
+void sort_largest_first(std::vector<const ExperimentJob*>& jobs) {
+  std::stable_sort(jobs.begin(), jobs.end(), [](const ExperimentJob* a, const ExperimentJob* b) {
+    const double ca = a->cost_estimate(), cb = b->cost_estimate();
+    return ca != cb ? ca > cb : a->id < b->id;
+  });
+}
+
 std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, const std::string& dir,
                                                bool retry_failed, RunnerResult* result) {
   const fs::path jobs_dir = fs::path(dir) / "jobs";
@@ -113,11 +120,7 @@ std::vector<const ExperimentJob*> pending_jobs(const ExperimentSuite& suite, con
     todo.push_back(&job);
     result->pending_estimate += job.cost_estimate();
   }
-  // Largest first, so the last jobs to finish are short ones.
-  std::stable_sort(todo.begin(), todo.end(), [](const ExperimentJob* a, const ExperimentJob* b) {
-    const double ca = a->cost_estimate(), cb = b->cost_estimate();
-    return ca != cb ? ca > cb : a->id < b->id;
-  });
+  sort_largest_first(todo);  // so the last jobs to finish are short ones
   return todo;
 }
 
@@ -206,9 +209,12 @@ JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const
                     std::chrono::duration<double>(Clock::now() - start).count());
 }
 
-std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
-                          const RunnerResult& counts, double elapsed) {
-  const int ran_here = done - counts.skipped;
+std::string count_finished(RunnerResult& counts, const ExperimentJob& job,
+                           const JobOutcome& outcome, double elapsed) {
+  ++counts.ran;
+  if (!outcome.ok) ++counts.failed;
+  counts.finished_estimate += job.cost_estimate();
+  const int ran_here = counts.ran, done = counts.skipped + counts.ran;
   const double left = counts.pending_estimate - counts.finished_estimate;
   const double eta = counts.finished_estimate > 0 ? elapsed * left / counts.finished_estimate
                      : ran_here > 0               ? elapsed / ran_here * (counts.total - done)
@@ -239,7 +245,6 @@ RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
   };
   std::map<pid_t, Running> running;
   std::size_t next = 0;
-  int done = result.skipped;
   const int parallel = std::max(1, options.parallel);
   while (next < todo.size() || !running.empty()) {
     while (g_stop_signal == 0 && next < todo.size() &&
@@ -271,12 +276,8 @@ RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
     const JobOutcome outcome =
         record_job(suite, *r.job, dir, status, usage.ru_maxrss,
                    std::chrono::duration<double>(Clock::now() - r.start).count());
-    ++result.ran;
-    ++done;
-    if (!outcome.ok) ++result.failed;
-    result.finished_estimate += r.job->cost_estimate();
-    say(progress_line(*r.job, outcome, done, result,
-                      std::chrono::duration<double>(Clock::now() - t0).count()));
+    say(count_finished(result, *r.job, outcome,
+                       std::chrono::duration<double>(Clock::now() - t0).count()));
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;

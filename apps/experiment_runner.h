@@ -58,11 +58,14 @@ JobOutcome record_job(const ExperimentSuite& suite, const ExperimentJob& job,
 /// start_job, wait, record_job.
 JobOutcome run_job(const ExperimentSuite& suite, const ExperimentJob& job, const std::string& dir);
 
-/// One progress line of a finished job (after `counts` took it into
-/// account). The ETA scales the elapsed time by the cost estimates of the
-/// jobs left over those finished, so largest-first order does not inflate it.
-std::string progress_line(const ExperimentJob& job, const JobOutcome& outcome, int done,
-                          const RunnerResult& counts, double elapsed);
+/// Counts a job finished in this run into `counts` and returns its progress
+/// line. The ETA scales the elapsed time by the cost estimates of the jobs
+/// left over those finished, so largest-first order does not inflate it.
+std::string count_finished(RunnerResult& counts, const ExperimentJob& job,
+                           const JobOutcome& outcome, double elapsed);
+
+/// Orders jobs largest cost estimate first (ties by id): the run order.
+void sort_largest_first(std::vector<const ExperimentJob*>& jobs);
 
 /// Runs every pending job locally, `options.parallel` at a time. On SIGINT
 /// or SIGTERM the running jobs are stopped and left as .partial folders

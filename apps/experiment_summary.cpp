@@ -220,19 +220,18 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return std::tie(a["model"], a["id"]) < std::tie(b["model"], b["id"]);
   });
+  // Optional columns appear when some row has a value.
   auto any = [&](const std::string& c) {
-    return std::any_of(rows.begin(), rows.end(), [&](const auto& r) {
-      return r.contains(c) && !r[c].is_null() && r[c] != "decompose";
-    });
+    return std::any_of(rows.begin(), rows.end(),
+                       [&](const auto& r) { return r.contains(c) && !r[c].is_null(); });
   };
   std::vector<std::string> columns = {"id"};
-  if (any("command")) columns.push_back("command");
+  if (std::any_of(rows.begin(), rows.end(),
+                  [](const auto& r) { return r["command"] != "decompose"; }))
+    columns.push_back("command");
   for (const char* c : {"model", "vertices", "genus", "boundaries"}) columns.push_back(c);
-  for (const auto& key : experiment_config_keys()) {
-    const bool used =
-        std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return !r[key].is_null(); });
-    if (used) columns.push_back(key);
-  }
+  for (const auto& key : experiment_config_keys())
+    if (any(key)) columns.push_back(key);
   for (const char* c : {"repeat", "status", "search_status", "initial_cost", "final_cost",
                         "reduction_percent", "accepted_steps", "evaluated_moves", "reused_moves"})
     columns.push_back(c);

@@ -20,8 +20,5 @@ using CriterionRegistry = core::Registry<CriterionFactory>;
 /// In a criterion's .cpp, at namespace scope:
 ///   TAILOR_REGISTER_CRITERION(.name = "mine", .description = "what it prefers",
 ///                             .rank = 100, .make = [](const CriterionOptions& o) {...});
-#define TAILOR_REGISTER_CRITERION(...)                                                         \
-  namespace {                                                                                  \
-  [[maybe_unused]] const bool TAILOR_REGISTRY_CONCAT(tailor_criterion_registered_, __LINE__) = \
-      ::tailor::criteria::CriterionRegistry::instance().add({__VA_ARGS__});                    \
-  }
+#define TAILOR_REGISTER_CRITERION(...) \
+  TAILOR_REGISTER_PLUGIN(::tailor::criteria::CriterionRegistry, __VA_ARGS__)

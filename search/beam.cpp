@@ -32,7 +32,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
       for (std::size_t b = 0; b < beam.size(); ++b)
         if (beam[b] == greedy) {
           auto* c = const_cast<Candidate*>(best_candidate(per_state[b], true));
-          while (c && (d.materialize(*c), !c->ok))
+          while (c && !d.materialize(*c))
             c = const_cast<Candidate*>(best_candidate(per_state[b], true));
           if (c && improves(c->cost, d.state(greedy)->total_cost)) greedy_child = c;
         }
@@ -63,8 +63,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
         c->outcome = Outcome::Visited;
         continue;
       }
-      d.materialize(*c);
-      if (!c->ok) continue;
+      if (!d.materialize(*c)) continue;
       c->outcome = Outcome::Accepted;
       next.push_back(d.accept(*c));
     }

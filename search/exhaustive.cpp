@@ -34,8 +34,7 @@ SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::C
         continue;
       }
       if (d.n_steps() >= options.max_states) break;
-      d.materialize(c);
-      if (!c.ok) continue;
+      if (!d.materialize(c)) continue;
       c.outcome = Outcome::Accepted;
       queue.push_back(d.accept(c));
     }

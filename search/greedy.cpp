@@ -29,7 +29,7 @@ int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose,
     std::vector<Candidate> cands = d.expand(cur);
     Candidate* pick = choose(cands, cur);
     // A reused pick gets its state now; should it fail after all, choose again.
-    while (pick && (d.materialize(*pick), !pick->ok)) pick = choose(cands, cur);
+    while (pick && !d.materialize(*pick)) pick = choose(cands, cur);
     if (pick) pick->outcome = Outcome::Accepted;
     d.report(cands);
     if (!pick) {

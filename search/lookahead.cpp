@@ -24,9 +24,8 @@ double min_reachable(SearchDriver& d, const std::shared_ptr<const SearchState>& 
     if (!c.ok || c.outcome == Outcome::Visited) continue;
     if (depth == 1) {
       best = std::min(best, c.cost);  // a leaf: its cost is enough (no state needed)
-    } else {
-      d.materialize(c);
-      if (c.ok) best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
+    } else if (d.materialize(c)) {
+      best = std::min(best, min_reachable(d, c.state, depth - 1, from_step));
     }
   }
   d.report(cands);
@@ -46,8 +45,7 @@ SearchResult LookaheadSearch::run(const SearchState& initial, const criteria::Cr
         Candidate* first = nullptr;
         for (Candidate& c : cands) {
           if (!c.ok || c.outcome == Outcome::Visited) continue;
-          if (options.lookahead_depth > 1) d.materialize(c);
-          if (!c.ok) continue;
+          if (options.lookahead_depth > 1 && !d.materialize(c)) continue;
           const double v = options.lookahead_depth > 1
                                ? min_reachable(d, c.state, options.lookahead_depth - 1, cur)
                                : c.cost;

@@ -20,8 +20,5 @@ using StrategyRegistry = core::Registry<StrategyFactory>;
 /// In a strategy's .cpp, at namespace scope:
 ///   TAILOR_REGISTER_STRATEGY(.name = "mine", .description = "what it does",
 ///                            .rank = 100, .make = [] { return std::make_unique<Mine>(); });
-#define TAILOR_REGISTER_STRATEGY(...)                                                         \
-  namespace {                                                                                 \
-  [[maybe_unused]] const bool TAILOR_REGISTRY_CONCAT(tailor_strategy_registered_, __LINE__) = \
-      ::tailor::search::StrategyRegistry::instance().add({__VA_ARGS__});                      \
-  }
+#define TAILOR_REGISTER_STRATEGY(...) \
+  TAILOR_REGISTER_PLUGIN(::tailor::search::StrategyRegistry, __VA_ARGS__)

@@ -102,17 +102,20 @@ std::vector<std::size_t> state_key(const pd::Decomposition& dec) {
   return key;
 }
 
+std::size_t cycle_key(const pd::Decomposition& dec, int c) {
+  std::vector<pd::Index> original;
+  for (pd::Index v : dec.cycles[c])
+    if (v < dec.input_vertices) original.push_back(v);
+  std::sort(original.begin(), original.end());
+  std::size_t h = std::hash<long long>()(std::llround(dec.cycle_costs[c] * 1e6));
+  for (pd::Index v : original) h = h * 1000003u ^ std::hash<pd::Index>()(v);
+  return h;
+}
+
 std::vector<std::size_t> cycle_keys(const pd::Decomposition& dec) {
   std::vector<std::size_t> key;
-  for (std::size_t c = 0; c < dec.cycles.size(); ++c) {
-    std::vector<pd::Index> original;
-    for (pd::Index v : dec.cycles[c])
-      if (v < dec.input_vertices) original.push_back(v);
-    std::sort(original.begin(), original.end());
-    std::size_t h = std::hash<long long>()(std::llround(dec.cycle_costs[c] * 1e6));
-    for (pd::Index v : original) h = h * 1000003u ^ std::hash<pd::Index>()(v);
-    key.push_back(h);
-  }
+  for (std::size_t c = 0; c < dec.cycles.size(); ++c)
+    key.push_back(cycle_key(dec, static_cast<int>(c)));
   return key;
 }
 
@@ -174,17 +177,28 @@ int SearchDriver::step_of(const Candidate& c) const {
   return it == step_of_key_.end() ? -1 : it->second;
 }
 
+namespace {
+
+// The PD-graph of a state (surface 0's: all surfaces' are the same).
+pd::PdGraph graph_of(const SearchState& s) {
+  const pd::Decomposition& d = s.surface(0);
+  return pd::build_pd_graph(d.pants, static_cast<int>(d.cycles.size()), d.boundaries);
+}
+
+// The pants a move on `cycle` replaces: those on both sides of the cycle
+// (one for an S-move); the result keeps their indices.
+std::vector<int> replaced_pants(const pd::PdGraph& graph, int cycle) {
+  const pd::PdGraphEdge& e = graph.edges[cycle];
+  return {e.left.pants, e.right.pants};
+}
+
+}  // namespace
+
 std::shared_ptr<const SearchState> SearchDriver::adopt(SearchState state,
                                                        std::uint64_t parent_serial,
-                                                       const pd::MoveSpec& move) {
+                                                       std::vector<int> changed_pants) {
   state.serial = next_serial_++;
-  // The pants the move replaced: those on both sides of its cycle (one for
-  // an S-move), the same indices in the new state.
-  const pd::Decomposition& d = state.surface(0);
-  const pd::PdGraph graph =
-      pd::build_pd_graph(d.pants, static_cast<int>(d.cycles.size()), d.boundaries);
-  const pd::PdGraphEdge& e = graph.edges[move.cycle];
-  lineage_[state.serial] = {parent_serial, {e.left.pants, e.right.pants}};
+  lineage_[state.serial] = {parent_serial, std::move(changed_pants)};
   return std::make_shared<const SearchState>(std::move(state));
 }
 
@@ -198,9 +212,7 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
              options_.frozen_cycles.end();
     });
   const int n_surfaces = from->n_surfaces();
-  const pd::Decomposition& d0 = from->surface(0);
-  const pd::PdGraph graph =
-      pd::build_pd_graph(d0.pants, static_cast<int>(d0.cycles.size()), d0.boundaries);
+  const pd::PdGraph graph = graph_of(*from);
 
   // Incremental search: the moves whose pants the last move left unchanged
   // keep their record from the parent state.
@@ -218,8 +230,10 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
         if (is_changed(e.left.pants) || is_changed(e.right.pants)) continue;
         for (const MoveRecord& r : parent->second)
           if (r.move.type == moves[i].type && r.move.cycle == moves[i].cycle &&
-              r.move.alternative == moves[i].alternative)
+              r.move.alternative == moves[i].alternative) {
             kept[i] = &r;
+            break;
+          }
       }
     }
   }
@@ -282,14 +296,14 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
         c.surface_costs.push_back(r.result.total_cost);
         rec.new_cycle_cost.push_back(r.result.cycle_costs[moves[i].cycle]);
         rec.patch_delta.push_back(patch_part(r.result) - patch_part(from->surface(k)));
-        rec.moved_cycle_key.push_back(cycle_keys(r.result)[moves[i].cycle]);
+        rec.moved_cycle_key.push_back(cycle_key(r.result, moves[i].cycle));
         state.surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
       }
       c.ok = rec.ok;
       c.failure = rec.failure;
       if (c.ok) {
         state.total_cost = weighted_total(c.surface_costs, options_.surface_weights);
-        c.state = adopt(std::move(state), from->serial, moves[i]);
+        c.state = adopt(std::move(state), from->serial, replaced_pants(graph, moves[i].cycle));
       }
     }
     if (c.ok) {
@@ -311,8 +325,8 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
   return out;
 }
 
-void SearchDriver::materialize(Candidate& c) {
-  if (c.state || !c.ok) return;
+bool SearchDriver::materialize(Candidate& c) {
+  if (c.state || !c.ok) return c.ok;
   const SearchState& from = *c.origin;
   const int n = from.n_surfaces();
   std::vector<pd::MoveResult> results(n);
@@ -330,7 +344,7 @@ void SearchDriver::materialize(Candidate& c) {
                               n > 1 ? fmt::format("surface {}: ", k) : "", results[k].failure);
       c.outcome = Outcome::Failed;
       c.cost = std::nan("");
-      return;
+      return false;
     }
     costs.push_back(results[k].result.total_cost);
     state.surfaces.push_back(
@@ -339,8 +353,9 @@ void SearchDriver::materialize(Candidate& c) {
   state.total_cost = weighted_total(costs, options_.surface_weights);
   c.surface_costs = costs;
   c.cost = state.total_cost;  // the same as predicted up to rounding
-  c.state = adopt(std::move(state), from.serial, c.move);
+  c.state = adopt(std::move(state), from.serial, replaced_pants(graph_of(from), c.move.cycle));
   core::profile_count("moves_materialized");
+  return true;
 }
 
 int SearchDriver::accept(const Candidate& c) {

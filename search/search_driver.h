@@ -24,6 +24,8 @@ std::vector<std::size_t> state_key(const pd::Decomposition& dec);
 std::vector<std::size_t> state_key(const SearchState& state);
 /// One key entry per cycle of `dec`, in cycle order (state_key sorts them).
 std::vector<std::size_t> cycle_keys(const pd::Decomposition& dec);
+/// The key entry of cycle `c` alone.
+std::size_t cycle_key(const pd::Decomposition& dec, int c);
 
 class SearchDriver {
  public:
@@ -45,7 +47,8 @@ class SearchDriver {
   std::vector<Candidate> evaluate(const std::shared_ptr<const SearchState>& state, int from_step);
   /// Gives a reused candidate its state by applying its move to its origin.
   /// Should that fail after all, the candidate becomes Failed (ok = false).
-  void materialize(Candidate& c);
+  /// Returns c.ok: whether the candidate can be taken.
+  bool materialize(Candidate& c);
   /// The accepted step holding a state of the same class, or -1.
   int step_of(const SearchState& state) const;
   int step_of(const Candidate& c) const;
@@ -102,7 +105,7 @@ class SearchDriver {
     std::vector<std::size_t> moved_cycle_key;  // per surface: the new cycle's key entry
   };
   std::shared_ptr<const SearchState> adopt(SearchState state, std::uint64_t parent,
-                                           const pd::MoveSpec& move);
+                                           std::vector<int> changed_pants);
   std::uint64_t next_serial_ = 1;
   std::map<std::uint64_t, Lineage> lineage_;
   std::map<std::uint64_t, std::vector<MoveRecord>> records_;

@@ -9,25 +9,24 @@ namespace {
 std::atomic<Profile*> g_active{nullptr};
 }  // namespace
 
-void Profile::add(std::string_view name, double amount) {
-  std::lock_guard<std::mutex> lock(mutex_);
+void Profile::add_locked(std::string_view name, double amount) {
   auto it = counters_.find(name);
   if (it == counters_.end()) it = counters_.emplace(std::string(name), 0.0).first;
   it->second += amount;
 }
 
+void Profile::add(std::string_view name, double amount) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  add_locked(name, amount);
+}
+
 void Profile::add_kernel_call(const KernelCall& call) {
   std::lock_guard<std::mutex> lock(mutex_);
-  auto bump = [&](std::string_view name, double amount) {
-    auto it = counters_.find(name);
-    if (it == counters_.end()) it = counters_.emplace(std::string(name), 0.0).first;
-    it->second += amount;
-  };
-  bump("kernel_calls", 1);
-  bump("kernel_seconds", call.seconds);
-  bump("kernel_nodes", static_cast<double>(call.nodes));
-  bump("kernel_searches", static_cast<double>(call.searches));
-  bump("kernel_settled", static_cast<double>(call.settled));
+  add_locked("kernel_calls", 1);
+  add_locked("kernel_seconds", call.seconds);
+  add_locked("kernel_nodes", static_cast<double>(call.nodes));
+  add_locked("kernel_searches", static_cast<double>(call.searches));
+  add_locked("kernel_settled", static_cast<double>(call.settled));
   if (record_calls_) calls_.push_back(call);
 }
 

@@ -48,6 +48,7 @@ class Profile {
   bool records_calls() const { return record_calls_; }
 
  private:
+  void add_locked(std::string_view name, double amount);  // mutex_ held
   mutable std::mutex mutex_;
   std::map<std::string, double, std::less<>> counters_;
   std::vector<KernelCall> calls_;

@@ -59,28 +59,22 @@ class Registry {
   }
 
   /// "a, b, c" (for error messages).
-  std::string joined_names() const {
-    std::string out;
-    for (const Entry& e : entries_) {
-      if (!out.empty()) out += ", ";
-      out += e.name;
-    }
-    return out;
-  }
+  std::string joined_names() const { return joined(", ", false); }
 
   /// "a (what a does) | b (what b does)" (for --help).
-  std::string help() const {
-    std::string out;
-    for (const Entry& e : entries_) {
-      if (!out.empty()) out += " | ";
-      out += e.name;
-      if (!e.description.empty()) out += " (" + e.description + ")";
-    }
-    return out;
-  }
+  std::string help() const { return joined(" | ", true); }
 
  private:
   Registry() = default;
+  std::string joined(const char* separator, bool with_descriptions) const {
+    std::string out;
+    for (const Entry& e : entries_) {
+      if (!out.empty()) out += separator;
+      out += e.name;
+      if (with_descriptions && !e.description.empty()) out += " (" + e.description + ")";
+    }
+    return out;
+  }
   std::vector<Entry> entries_;
 };
 
@@ -88,3 +82,12 @@ class Registry {
 
 #define TAILOR_REGISTRY_CONCAT_INNER(a, b) a##b
 #define TAILOR_REGISTRY_CONCAT(a, b) TAILOR_REGISTRY_CONCAT_INNER(a, b)
+
+/// Adds an entry {.name, .description, .rank, .make} to REGISTRY during
+/// static initialization; the per-kind macros (TAILOR_REGISTER_CRITERION,
+/// TAILOR_REGISTER_STRATEGY) name the registry.
+#define TAILOR_REGISTER_PLUGIN(REGISTRY, ...)                                               \
+  namespace {                                                                               \
+  [[maybe_unused]] const bool TAILOR_REGISTRY_CONCAT(tailor_plugin_registered_, __LINE__) = \
+      REGISTRY::instance().add({__VA_ARGS__});                                              \
+  }
