@@ -134,6 +134,16 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   consistent::ConsistentResult init =
       consistent::consistent_initial_decomposition(ptrs, *criterion, copt);
   for (const auto& w : init.correspondence.warnings) log("warning: " + w);
+  const bool torn = !init.tears.empty();
+  if (torn && c.refuse_torn_handles)
+    throw InvalidInput(
+        "the surfaces have different genus: their consistent decomposition tears handles "
+        "(tailor consistent does it), but maps between torn and untorn surfaces are not "
+        "supported yet");
+  for (int k = 0; k < n && torn; ++k)
+    if (!init.tears[k].empty())
+      log(fmt::format("surface {}: {} handle{} torn to stand for surgery pairs", k,
+                      init.tears[k].loops.size(), init.tears[k].loops.size() == 1 ? "" : "s"));
   for (int k = 1; k < n; ++k)
     if (init.correspondence.mode == "automatic")
       log(fmt::format(
@@ -215,6 +225,33 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     dec.timings.push_back({"self_check", since(tv)});
     decs.push_back(std::move(dec));
   }
+  // Torn surfaces are written glued back: each torn handle is a cycle again.
+  std::vector<pd::Decomposition> written;
+  std::vector<std::vector<consistent::TornCycle>> torn_cycles(n);
+  for (int k = 0; k < n; ++k) {
+    if (!torn || init.tears[k].empty()) continue;
+    if (written.empty()) written.resize(n);
+    const auto tv = std::chrono::steady_clock::now();
+    written[k] = consistent::glue_torn_handles(decs[k], init.tears[k], *criterion);
+    const pd::Decomposition& g = written[k];
+    const pd::ValidationReport report = pd::validate_decomposition(
+        mesh::TriangleMesh(g.positions, g.triangles), g.cycles, &g.pants, &g.boundary_loops);
+    if (!report.valid)
+      throw AlgorithmError(
+          fmt::format("internal check failed on surface {} with its torn handles glued back: {}", k,
+                      report.reason));
+    const int shared = static_cast<int>(decs[k].cycles.size());
+    for (int t = 0; t < static_cast<int>(init.tears[k].loops.size()); ++t)
+      torn_cycles[k].push_back({.cycle = shared + t,
+                                .left_boundary = g.boundaries + 2 * t,
+                                .right_boundary = g.boundaries + 2 * t + 1});
+    if (consistent::torn_pants(g.pants, static_cast<int>(g.cycles.size()), torn_cycles[k]) !=
+        decs[0].pants)
+      throw AlgorithmError(fmt::format(
+          "internal check failed: surface {} with its torn handles glued back is not consistent",
+          k));
+    written[k].timings.back().second += since(tv);
+  }
   if (trajectory) observer->write_final_mesh(sr.best);
   core::profile_count("moves_evaluated", sr.evaluated);
   const std::map<std::string, double> profile_now =
@@ -239,8 +276,10 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                                 {"final_cost", sr.best.total_cost},
                                 {"seconds", search_seconds}};
   for (int k = 0; k < n; ++k) {
+    const pd::Decomposition& out_dec =
+        written.empty() || written[k].positions.empty() ? decs[k] : written[k];
     const pd::PdGraph graph = pd::build_pd_graph(
-        decs[k].pants, static_cast<int>(decs[k].cycles.size()), decs[k].boundaries);
+        out_dec.pants, static_cast<int>(out_dec.cycles.size()), out_dec.boundaries);
     nlohmann::json extra;
     extra["input"] = fs::absolute(c.inputs[k]).string();
     extra["search"] = search_json;
@@ -252,13 +291,30 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     extra["trajectory"] = log_path.empty() ? nlohmann::json() : nlohmann::json(log_path);
     if (!copt.surgery.empty()) {
       const consistent::SurfaceCorrespondence& sc = init.correspondence.surfaces[k];
+      // The pairs the holes form: the plan's, then every torn handle's two sides.
+      nlohmann::json pairs = copt.surgery[k].to_json()["pairs"];
+      const int own_points = static_cast<int>(copt.surgery[k].points.size());
+      for (int t = 0; t < static_cast<int>(torn_cycles[k].size()); ++t)
+        pairs.push_back({own_points + 2 * t, own_points + 2 * t + 1});
       extra["surgery"] = {{"plan", copt.surgery[k].to_json()},
                           {"vertices", sc.surgery_vertices},
                           {"snap_distance", init.surgery[k].snap_distance},
                           {"rings_refined", init.surgery[k].rings_refined},
                           {"hole_boundaries", sc.hole_boundaries},
-                          {"pairs", copt.surgery[k].to_json()["pairs"]},
+                          {"pairs", pairs},
                           {"pair_cycles", sc.pair_cycles}};
+    }
+    if (!torn_cycles[k].empty()) {
+      nlohmann::json t = nlohmann::json::array();
+      for (std::size_t h = 0; h < torn_cycles[k].size(); ++h)
+        t.push_back({{"cycle", torn_cycles[k][h].cycle},
+                     {"left_boundary", torn_cycles[k][h].left_boundary},
+                     {"right_boundary", torn_cycles[k][h].right_boundary},
+                     {"pair_cycle", init.correspondence.surfaces[k].pair_cycles.at(
+                                        init.correspondence.surfaces[k].pair_cycles.size() -
+                                        torn_cycles[k].size() + h)},
+                     {"pair_distance", init.tears[k].pair_distance[h]}});
+      extra["torn_handles"] = t;
     }
     extra["pd_graph"] = graph.to_string();
     extra["self_loops"] = graph.n_self_loops();
@@ -266,7 +322,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     extra["stats"] = {{"kernel_searches", init.stats[k].kernel_searches},
                       {"kernel_settled", init.stats[k].kernel_settled},
                       {"refinement_splits", init.stats[k].refinement_splits}};
-    pd::write_decomposition_folder(folders[k], decs[k], extra);
+    pd::write_decomposition_folder(folders[k], out_dec, extra);
   }
   io::write_text_atomically((fs::path(c.out) / "correspondence.json").string(),
                             init.correspondence.to_json(names).dump(1) + "\n");
@@ -279,6 +335,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                                    {"decomposition", names[k] + "/decomposition.json"},
                                    {"initial_cost", initial_costs[k]},
                                    {"final_cost", decs[k].total_cost},
+                                   {"torn_handles", torn_cycles[k].size()},
                                    {"weight", c.weights.empty() ? 1.0 : c.weights[k]}});
   summary["search"] = search_json;
   summary["correspondence"] = "correspondence.json";

@@ -52,6 +52,7 @@ map::MapSurface surface_of(const ConsistentOutputs& run, int k) {
 
 int run_map(const MapCliOptions& m, const CLI::App& app) {
   ConsistentCliOptions c = m.consistent;
+  c.refuse_torn_handles = true;
   if (!m.from.empty()) {
     if (!c.inputs.empty())
       throw InvalidInput("map --from DIR takes no meshes (they are the ones DIR was made of)");

@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "apps/validate_map.h"
+#include "framework/consistent/handle_tearing.h"
 #include "framework/core/error.h"
 #include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
@@ -152,6 +153,18 @@ int run_validate_log(const ValidateOptions& o) {
   return 0;
 }
 
+// The torn handles a decomposition.json records (none for most surfaces).
+// \throw nlohmann::json::exception for a malformed record.
+std::vector<consistent::TornCycle> torn_cycles_of(const nlohmann::json& j) {
+  std::vector<consistent::TornCycle> cycles;
+  if (j.contains("torn_handles"))
+    for (const auto& t : j.at("torn_handles"))
+      cycles.push_back({.cycle = t.at("cycle").get<int>(),
+                        .left_boundary = t.at("left_boundary").get<int>(),
+                        .right_boundary = t.at("right_boundary").get<int>()});
+  return cycles;
+}
+
 // Surgery recorded in a decomposition.json: every hole is a boundary of the
 // mesh, and every pair is one pants [hole a, hole b, its cycle].
 std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants>& pants,
@@ -221,12 +234,29 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
     std::cerr << fmt::format("invalid: {}: malformed ({})\n", summary.string(), e.what());
     return 1;
   }
+  // Surfaces of different genus: a torn handle's cycle stands for two holes
+  // of the others, so each surface is compared as it was torn.
+  std::vector<std::vector<pd::Pants>> torn(files.size());
+  std::vector<std::size_t> shared_cycles(files.size());
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::vector<consistent::TornCycle> cycles;
+    try {
+      cycles = torn_cycles_of(files[k].json);
+      torn[k] =
+          consistent::torn_pants(files[k].pants, static_cast<int>(files[k].cycles.size()), cycles);
+    } catch (const std::exception& e) {
+      std::cerr << fmt::format("invalid: {}: surface {}: malformed torn_handles ({})\n",
+                               summary.string(), k, e.what());
+      return 1;
+    }
+    shared_cycles[k] = files[k].cycles.size() - cycles.size();
+  }
   for (std::size_t k = 1; k < files.size(); ++k) {
     std::string problem;
-    if (files[k].cycles.size() != files[0].cycles.size())
-      problem = fmt::format("{} cycles against {} on surface 0", files[k].cycles.size(),
-                            files[0].cycles.size());
-    else if (files[k].pants != files[0].pants)
+    if (shared_cycles[k] != shared_cycles[0])
+      problem = fmt::format("{} cycles against {} on surface 0 (torn handles not counted)",
+                            shared_cycles[k], shared_cycles[0]);
+    else if (torn[k] != torn[0])
       problem = "its pants have other boundary slots than surface 0's (another PD-graph)";
     if (!problem.empty()) {
       std::cerr << fmt::format("invalid: {}: surface {} is not consistent: {}\n", summary.string(),
@@ -292,8 +322,20 @@ int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile*
     return 1;
   }
   if (file.json.contains("surgery")) {
+    // A torn handle's two sides are holes of the surgery record: check the
+    // pants as the torn surface has them.
+    std::vector<pd::Pants> pants = file.pants;
+    pd::ValidationReport torn_report = r;
+    try {
+      const std::vector<consistent::TornCycle> torn = torn_cycles_of(file.json);
+      pants = consistent::torn_pants(file.pants, static_cast<int>(file.cycles.size()), torn);
+      torn_report.boundaries += 2 * static_cast<int>(torn.size());
+    } catch (const std::exception& e) {
+      std::cerr << fmt::format("invalid: {}: malformed torn_handles ({})\n", path, e.what());
+      return 1;
+    }
     const std::string problem =
-        surgery_problem(file.json.at("surgery"), file.pants, r, file.boundary_loops);
+        surgery_problem(file.json.at("surgery"), pants, torn_report, file.boundary_loops);
     if (!problem.empty()) {
       std::cerr << fmt::format("invalid: {}: surgery: {}\n", path, problem);
       return 1;

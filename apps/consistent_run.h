@@ -23,6 +23,9 @@ struct ConsistentCliOptions {
   std::vector<double> weights;
   std::string loop_transfer = "auto";
   RunOptions run;
+  /// Refuse (one line, before any output) surfaces that would need torn
+  /// handles (different genus): the map stage cannot use them yet.
+  bool refuse_torn_handles = false;
 };
 
 /// Registers the meshes, --out and the consistent options on `sub`; with

@@ -81,6 +81,11 @@ ConsistentOutputs load_consistent_outputs(const std::string& dir) {
       out.inputs.push_back(input);
       out.meshes.push_back(mesh::load_mesh(input, read_options));
       const pd::DecompositionFile file = pd::read_decomposition_json(json_path);
+      if (file.json.contains("torn_handles"))
+        throw InvalidInput(fmt::format(
+            "{}: the surfaces have different genus (this one's handles were torn to match the "
+            "other's surgery pairs): maps between torn and untorn surfaces are not supported yet",
+            json_path));
       const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
       const pd::ValidationReport report =
           pd::validate_decomposition(m, file.cycles, &file.pants, &file.boundary_loops);

@@ -141,10 +141,14 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
     e["loop_direction_agreement"] = s.loop_agreement;
     e["boundary_centroid_distance"] = s.boundary_distance;
     e["loops"] = s.loops;
-    if (!s.surgery_vertices.empty()) {
+    if (!s.surgery_vertices.empty() || !s.pair_cycles.empty()) {
       e["surgery_vertices"] = s.surgery_vertices;
       e["hole_boundaries"] = s.hole_boundaries;
       e["pair_cycles"] = s.pair_cycles;
+    }
+    if (!s.torn_loops.empty()) {
+      e["torn_loops"] = loops_json(s.torn_loops);
+      e["torn_pair_distance"] = s.torn_pair_distance;
     }
     surfs.push_back(e);
   }
@@ -263,29 +267,10 @@ ConsistentResult consistent_initial_decomposition(
   // Surgery first: the holes are boundaries of the surfaces decomposed.
   ConsistentResult result;
   std::vector<const mesh::TriangleMesh*> work = meshes;
-  // Plans with the same number of points correspond point by point (holes
-  // come last, in point order). Plans of different sizes are allowed without
-  // pairs, e.g. holes punched in one surface to match another's own
-  // boundaries: their holes are then matched like boundaries, by geometry.
-  bool points_correspond = true;
-  for (const SurgeryPlan& plan : options.surgery)
-    points_correspond = points_correspond &&
-                        plan.points.size() == options.surgery[0].points.size() &&
-                        plan.pairs == options.surgery[0].pairs;
-  const int n_points = options.surgery.empty() || !points_correspond
-                           ? 0
-                           : static_cast<int>(options.surgery[0].points.size());
   if (!options.surgery.empty()) {
     if (static_cast<int>(options.surgery.size()) != n)
       throw InvalidInput(
           fmt::format("{} surgery plans for {} surfaces", options.surgery.size(), n));
-    if (!points_correspond)
-      for (int k = 0; k < n; ++k)
-        if (!options.surgery[k].pairs.empty())
-          throw InvalidInput(
-              fmt::format("surface {} has {} surgery points, surface 0 has {}: surgery pairs need "
-                          "corresponding points (the same number, the same pairs) on every surface",
-                          k, options.surgery[k].points.size(), options.surgery[0].points.size()));
     result.surgery.resize(n);
     tbb::parallel_for(0, n, [&](int k) {
       try {
@@ -296,34 +281,127 @@ ConsistentResult consistent_initial_decomposition(
     });
     for (int k = 0; k < n; ++k) work[k] = &result.surgery[k].mesh;
   }
+  std::vector<topology::SurfaceType> types;
+  for (int k = 0; k < n; ++k) types.push_back(topology::compute_topology(*work[k]).type);
+
+  // Different genus: a surface of genus g_min + t tears t handles, which
+  // stand for the surgery pairs the lowest-genus surfaces have beyond its own
+  // (handle_tearing.h). Its effective plan is its own points and pairs, then
+  // both sides of every torn handle as a pair of holes.
+  int g_min = types[0].genus, g_max = types[0].genus;
+  for (const auto& t : types) g_min = std::min(g_min, t.genus), g_max = std::max(g_max, t.genus);
+  std::vector<int> tear_count(n);  // handles surface k tears
+  for (int k = 0; k < n; ++k) tear_count[k] = types[k].genus - g_min;
+  auto points_of_plan = [&](int k) {
+    return options.surgery.empty() ? 0 : static_cast<int>(options.surgery[k].points.size());
+  };
+  auto effective_pairs = [&](int k) {
+    std::vector<std::pair<int, int>> pairs;
+    if (!options.surgery.empty()) pairs = options.surgery[k].pairs;
+    const int own = points_of_plan(k);
+    for (int t = 0; t < tear_count[k]; ++t) pairs.push_back({own + 2 * t, own + 2 * t + 1});
+    return pairs;
+  };
+  auto effective_holes = [&](int k) { return points_of_plan(k) + 2 * tear_count[k]; };
+  if (g_min != g_max) {
+    int low = 0, high = 0;
+    for (int k = 0; k < n; ++k) {
+      if (types[k].genus < types[low].genus) low = k;
+      if (types[k].genus > types[high].genus) high = k;
+    }
+    const int missing = types[high].genus - types[low].genus;
+    if (options.surgery.empty())
+      throw InvalidInput(fmt::format(
+          "surface {} has genus {} and surface {} genus {}: the lower-genus surface needs {} "
+          "surgery pair{} standing for the missing handle{} (--surgery with one plan per surface, "
+          "{{\"surfaces\": [...]}}, the pairs on surface {})",
+          low, types[low].genus, high, types[high].genus, missing, missing == 1 ? "" : "s",
+          missing == 1 ? "" : "s", low));
+    for (int k = 1; k < n; ++k)
+      if (effective_pairs(k) != effective_pairs(0) || effective_holes(k) != effective_holes(0))
+        throw InvalidInput(fmt::format(
+            "surface {} (genus {}, {} surgery points, {} pairs) and surface 0 (genus {}, {} "
+            "points, {} pairs) do not match: a surface of genus {} + t tears t handles that "
+            "stand for the last t pairs of a genus-{} surface, so it needs the same points and "
+            "pairs as that surface without those last t pairs and their points",
+            k, types[k].genus, points_of_plan(k), options.surgery[k].pairs.size(), types[0].genus,
+            points_of_plan(0), options.surgery[0].pairs.size(), g_min, g_min));
+    result.tears.resize(n);
+    tbb::parallel_for(0, n, [&](int k) {
+      const int tears = tear_count[k];
+      if (tears == 0) {
+        result.tears[k] = tear_handles(*work[k], criterion, options.initial.cut_system, {});
+        return;
+      }
+      // Each torn pair's points, from the first surface that has it as holes,
+      // carried into this surface's frame.
+      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pts;
+      const int own_pairs = static_cast<int>(options.surgery[k].pairs.size());
+      for (int t = 0; t < tears; ++t) {
+        const int q = own_pairs + t;
+        int r = 0;
+        while (static_cast<int>(options.surgery[r].pairs.size()) <= q) ++r;
+        const Similarity r_to_k =
+            landmarks
+                ? landmark_alignment(*meshes[k], *meshes[r], (*landmarks)[k], (*landmarks)[r], r)
+                      .b_to_a
+                : align_surfaces(*work[k], *work[r], options.alignment).b_to_a;
+        const auto [a, b] = options.surgery[r].pairs[q];
+        const SurgeryResult& sr = result.surgery[r];
+        pts.push_back({r_to_k.apply(meshes[r]->position(sr.vertex_of_point[a])),
+                       r_to_k.apply(meshes[r]->position(sr.vertex_of_point[b]))});
+      }
+      try {
+        result.tears[k] = tear_handles(*work[k], criterion, options.initial.cut_system, pts);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
+      }
+    });
+    for (int k = 0; k < n; ++k) {
+      work[k] = &result.tears[k].torn;
+      for (const auto& [left, right] : result.tears[k].sides) {
+        result.surgery[k].hole_loops.push_back(left);
+        result.surgery[k].hole_loops.push_back(right);
+      }
+      types[k] = topology::compute_topology(*work[k]).type;
+    }
+  }
+
+  // Plans with the same number of holes and the same pairs correspond hole by
+  // hole (holes come last, in point order, torn sides after them). Plans of
+  // different sizes are allowed without pairs, e.g. holes punched in one
+  // surface to match another's own boundaries: their holes are then matched
+  // like boundaries, by geometry.
+  bool points_correspond = true;
+  for (int k = 0; k < n && !options.surgery.empty(); ++k)
+    points_correspond = points_correspond && effective_holes(k) == effective_holes(0) &&
+                        effective_pairs(k) == effective_pairs(0);
+  const int n_points = options.surgery.empty() || !points_correspond ? 0 : effective_holes(0);
+  if (!points_correspond)
+    for (int k = 0; k < n; ++k)
+      if (!options.surgery[k].pairs.empty())
+        throw InvalidInput(
+            fmt::format("surface {} has {} surgery points, surface 0 has {}: surgery pairs need "
+                        "corresponding points (the same number, the same pairs) on every surface",
+                        k, options.surgery[k].points.size(), options.surgery[0].points.size()));
 
   // Same topology on every surface.
-  std::vector<topology::SurfaceType> types;
-  for (int k = 0; k < n; ++k) {
-    types.push_back(topology::compute_topology(*work[k]).type);
+  for (int k = 0; k < n; ++k)
     if (!types[k].admits_pants_decomposition())
       throw InvalidInput(
           fmt::format("surface {} is a {}: it has no pants decomposition ({})", k,
                       types[k].why_no_decomposition(),
                       n_points > 0 ? "more surgery points are needed"
                                    : "surgery points (--surgery) would make it decomposable"));
-  }
   for (int k = 1; k < n; ++k)
     if (types[k].genus != types[0].genus || types[k].boundaries != types[0].boundaries)
       throw InvalidInput(fmt::format(
-          "surface {} has genus {} and {} boundaries, surface 0 genus {} and {}: a consistent "
-          "decomposition needs the same topology: {}",
-          k, types[k].genus, types[k].boundaries, types[0].genus, types[0].boundaries,
-          types[k].genus != types[0].genus
-              ? fmt::format("the lower-genus surface would need {} surgery pair{} standing for the "
-                            "missing handle{}, which this version does not match to handles yet",
-                            std::abs(types[k].genus - types[0].genus),
-                            std::abs(types[k].genus - types[0].genus) == 1 ? "" : "s",
-                            std::abs(types[k].genus - types[0].genus) == 1 ? "" : "s")
-              : fmt::format("surface {} would need {} more boundaries: give both surfaces surgery "
-                            "points so that their boundary counts agree",
-                            types[k].boundaries < types[0].boundaries ? k : 0,
-                            std::abs(types[k].boundaries - types[0].boundaries))));
+          "surface {} has {} boundaries and surface 0 {}: a consistent decomposition needs the "
+          "same number: surface {} would need {} more: give both surfaces surgery points so that "
+          "their boundary counts agree",
+          k, types[k].boundaries, types[0].boundaries,
+          types[k].boundaries < types[0].boundaries ? k : 0,
+          std::abs(types[k].boundaries - types[0].boundaries)));
   const int g = types[0].genus, b = types[0].boundaries;
 
   // Phase 1: cut systems (given or computed), in parallel over surfaces.
@@ -546,10 +624,10 @@ ConsistentResult consistent_initial_decomposition(
     if (given && !given->pairing.empty())
       corr.pairing = dec[0]->cut_pants(given->pairing);
     else
-      corr.pairing = dec[0]->cut_pants(
-          n_points ? surgery_pairing_prefix(g, b, n_points, options.surgery[0].pairs)
-                   : std::vector<std::pair<int, int>>{},
-          false);
+      corr.pairing =
+          dec[0]->cut_pants(n_points ? surgery_pairing_prefix(g, b, n_points, effective_pairs(0))
+                                     : std::vector<std::pair<int, int>>{},
+                            false);
   } catch (const InvalidInput& e) {
     throw InvalidInput(fmt::format("surface 0: {}", e.what()));
   }
@@ -569,8 +647,18 @@ ConsistentResult consistent_initial_decomposition(
     s.surgery_vertices = result.surgery[k].vertex_of_point;
     for (const auto& hole : result.surgery[k].hole_loops)
       s.hole_boundaries.push_back(find_same_loop(dec[k]->boundary_loops(), hole));
-    for (std::size_t q = 0; q < options.surgery[k].pairs.size(); ++q)
+    for (std::size_t q = 0; q < effective_pairs(k).size(); ++q)
       s.pair_cycles.push_back(g + static_cast<int>(q));  // the cycle of Algorithm 1's step q
+    if (!result.tears.empty()) {
+      s.torn_loops = result.tears[k].loops;
+      s.torn_pair_distance = result.tears[k].pair_distance;
+      for (std::size_t t = 0; t < s.torn_pair_distance.size(); ++t)
+        if (s.torn_pair_distance[t] > 3)
+          corr.warnings.push_back(fmt::format(
+              "surface {}: torn handle {} is {:.1f} loop sizes from the surgery pair it stands "
+              "for: the pair may sit far from any handle; check the points or the alignment",
+              k, t, s.torn_pair_distance[t]));
+    }
   }
   result.stats.resize(n);
   for (int k = 0; k < n; ++k) result.decompositions.push_back(dec[k]->finish(&result.stats[k]));

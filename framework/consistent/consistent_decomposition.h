@@ -19,6 +19,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "framework/consistent/alignment.h"
+#include "framework/consistent/handle_tearing.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
@@ -56,6 +57,13 @@ struct SurfaceCorrespondence {
   std::vector<Index> surgery_vertices;
   std::vector<int> hole_boundaries;
   std::vector<int> pair_cycles;
+  /// Different genus: the handles of this surface torn to stand for another
+  /// surface's surgery pairs (see handle_tearing.h), in the order of the pairs
+  /// they stand for (after this surface's own pairs). Loops in the vertex ids
+  /// of the untorn (possibly refined) surface, directed so that the left side
+  /// corresponds to the pair's first hole.
+  std::vector<std::vector<Index>> torn_loops;
+  std::vector<double> torn_pair_distance;  // per torn loop: see TearResult::pair_distance
 };
 
 struct Correspondence {
@@ -116,13 +124,19 @@ struct ConsistentResult {
   std::vector<pd::Decomposition> decompositions;  // one per surface, consistent
   /// Per surface with surgery: the punched mesh the decomposition is of.
   std::vector<SurgeryResult> surgery;
+  /// Per surface when genera differ: its torn handles; the decomposition is
+  /// then of tears[k].torn, and glue_torn_handles() gives the surface's own.
+  std::vector<TearResult> tears;
   Correspondence correspondence;
   std::vector<pd::InitialDecompositionStats> stats;
   double seconds = 0;
 };
 
 /// Consistent initial decompositions of `meshes` (N >= 2, same genus and
-/// number of boundaries).
+/// number of boundaries after surgery; or different genus, where every
+/// surface of genus g_min + t has t handles torn to stand for the surgery
+/// pairs that the others have beyond its own: plans of the same points count
+/// and pairs once the torn pairs are appended, see handle_tearing.h).
 /// \throw InvalidInput when the topologies differ (naming what would be
 /// needed), a surface admits no decomposition, given loops or a given
 /// correspondence do not fit the surfaces.
