@@ -194,8 +194,9 @@ std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants
       for (const pd::Pants& p : pants) {
         int hits = 0;
         for (const auto& s : p.slots)
-          hits += s.boundary == holes[a] || s.boundary == holes[b] || s.cycle == cycles[q];
-        found = found || hits == 3;
+          hits += (!s.is_cycle() && (s.boundary == holes[a] || s.boundary == holes[b])) ||
+                  (cycles[q] >= 0 && s.cycle == cycles[q]);
+        found = found || hits == (cycles[q] >= 0 ? 3 : 2);  // -1: the surface is one pants
       }
       if (!found)
         return fmt::format("pair {} (holes {} and {}) is not one pants with cycle {}", q, holes[a],
@@ -238,6 +239,7 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
   // of the others, so each surface is compared as it was torn.
   std::vector<std::vector<pd::Pants>> torn(files.size());
   std::vector<std::size_t> shared_cycles(files.size());
+  bool any_torn = false;
   for (std::size_t k = 0; k < files.size(); ++k) {
     std::vector<consistent::TornCycle> cycles;
     try {
@@ -250,6 +252,7 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
       return 1;
     }
     shared_cycles[k] = files[k].cycles.size() - cycles.size();
+    any_torn = any_torn || !cycles.empty();
   }
   for (std::size_t k = 1; k < files.size(); ++k) {
     std::string problem;
@@ -265,8 +268,9 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
     }
   }
   if (!o.quiet)
-    std::cout << fmt::format("valid: {}: {} consistent decompositions (same PD-graph)\n",
-                             summary.string(), files.size());
+    std::cout << fmt::format("valid: {}: {} consistent decompositions (same PD-graph{})\n",
+                             summary.string(), files.size(),
+                             any_torn ? ", torn handles as the others' surgery holes" : "");
   return 0;
 }
 
@@ -299,6 +303,16 @@ int run_validate(const ValidateOptions& o) {
   if (o.step >= 0) {
     std::cerr << "invalid: --step applies to trajectory logs (.h5)\n";
     return 1;
+  }
+  if (std::filesystem::is_directory(o.input)) {  // a `decompose` output folder
+    const std::filesystem::path dec = std::filesystem::path(o.input) / "decomposition.json";
+    if (!std::filesystem::exists(dec)) {
+      std::cerr << fmt::format(
+          "invalid: {}: not a Tailor output folder (no decomposition.json or consistent.json)\n",
+          o.input);
+      return 1;
+    }
+    return run_validate_one(dec.string(), o.quiet, nullptr);
   }
   return run_validate_one(o.input, o.quiet, nullptr);
 }

@@ -647,8 +647,7 @@ ConsistentResult consistent_initial_decomposition(
     s.surgery_vertices = result.surgery[k].vertex_of_point;
     for (const auto& hole : result.surgery[k].hole_loops)
       s.hole_boundaries.push_back(find_same_loop(dec[k]->boundary_loops(), hole));
-    for (std::size_t q = 0; q < effective_pairs(k).size(); ++q)
-      s.pair_cycles.push_back(g + static_cast<int>(q));  // the cycle of Algorithm 1's step q
+    s.pair_cycles = surgery_pair_cycles(g, b, effective_pairs(k));
     if (!result.tears.empty()) {
       s.torn_loops = result.tears[k].loops;
       s.torn_pair_distance = result.tears[k].pair_distance;

@@ -258,6 +258,7 @@ std::vector<std::pair<int, int>> surgery_pairing_prefix(
   int next_label = 2000000;
   std::vector<std::pair<int, int>> out;
   for (const auto& [a, b] : pairs) {
+    if (W.size() <= 3) break;  // the last pants holds the remaining pair (see surgery_pair_cycles)
     const auto ia = std::find(W.begin(), W.end(), 1000000 + a) - W.begin();
     const auto ib = std::find(W.begin(), W.end(), 1000000 + b) - W.begin();
     const int i = static_cast<int>(std::min(ia, ib)), j = static_cast<int>(std::max(ia, ib));
@@ -265,6 +266,22 @@ std::vector<std::pair<int, int>> surgery_pairing_prefix(
     W.erase(W.begin() + j);
     W.erase(W.begin() + i);
     W.push_back(next_label++);
+  }
+  return out;
+}
+
+std::vector<int> surgery_pair_cycles(int genus, int boundaries,
+                                     const std::vector<std::pair<int, int>>& pairs) {
+  const int steps = 2 * genus + boundaries - 3;
+  std::vector<int> out;
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    if (static_cast<int>(q) < steps) {
+      out.push_back(genus + static_cast<int>(q));  // the cycle of Algorithm 1's step q
+      continue;
+    }
+    // Every step was a pair's: the last pants holds this pair and the cycle
+    // of the step before (none when the surface is one pants).
+    out.push_back(steps > 0 ? genus + steps - 1 : -1);
   }
   return out;
 }
@@ -329,8 +346,7 @@ SurgeryDecomposition decompose_with_surgery(const mesh::TriangleMesh& mesh,
   d.cut_pants(surgery_pairing_prefix(type.genus, type.boundaries, n_points, plan.pairs), false);
   out.decomposition = d.finish(stats);
   for (int p = 0; p < n_points; ++p) out.hole_boundaries.push_back(type.boundaries - n_points + p);
-  for (std::size_t q = 0; q < plan.pairs.size(); ++q)
-    out.pair_cycles.push_back(type.genus + static_cast<int>(q));
+  out.pair_cycles = surgery_pair_cycles(type.genus, type.boundaries, plan.pairs);
   return out;
 }
 

@@ -94,6 +94,14 @@ std::vector<int> holes_last_order(const std::vector<std::vector<Index>>& loops,
 std::vector<std::pair<int, int>> surgery_pairing_prefix(
     int genus, int boundaries, int n_points, const std::vector<std::pair<int, int>>& pairs);
 
+/// The cycle w3 of every pair after the prefix above: cycle genus + q for
+/// the pair joined in step q. When the pairs outnumber Algorithm 1's steps
+/// (genus 0 with four holes in two pairs, or three holes in one) the last
+/// pair is the last pants, bounded by the cycle of the step before, or by
+/// none (-1) when the surface is a single pants.
+std::vector<int> surgery_pair_cycles(int genus, int boundaries,
+                                     const std::vector<std::pair<int, int>>& pairs);
+
 /// A single surface's initial decomposition after surgery: the holes are its
 /// last boundaries (in point order) and every pair is joined first, so pair q
 /// is bounded by cycle g + q and [hole a, hole b, cycle g + q] is a pants.

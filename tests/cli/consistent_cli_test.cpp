@@ -328,5 +328,47 @@ TEST(SurgeryCli, ConsistentGenusOneSurfacesWithSurgery) {
   EXPECT_EQ(mismatch.exit_code, 1);
 }
 
+TEST(SurgeryCli, ConsistentSurfacesOfDifferentGenus) {
+  // Genus 3 against genus 2 with a surgery pair: surface 0 tears a handle,
+  // its folder holds a decomposition of the genus-3 surface whose torn cycle
+  // stands for the pair's two holes; validate checks them as torn.
+  const fs::path dir = scratch_dir("surgery_genus");
+  const fs::path g3 = generated(dir, 3, 2000), g2 = generated(dir, 2, 1800);
+  write_text(dir / "plan.json",
+             R"({"surfaces": [{"points": []}, {"points": [5, 900], "pairs": [[0, 1]]}]})");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("consistent " + g3.string() + " " + g2.string() + " --out " +
+                         out.string() + " --surgery " + (dir / "plan.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 handle torn"), std::string::npos) << r.output;
+  const auto v = run_cli("validate " + out.string());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_EQ(run_cli("validate -q " + (out / "trajectory.h5").string()).exit_code, 0);
+  const nlohmann::json summary = read_json(out / "consistent.json");
+  const fs::path dec0 = out / summary["surfaces"][0]["decomposition"].get<std::string>();
+  const fs::path dec1 = out / summary["surfaces"][1]["decomposition"].get<std::string>();
+  nlohmann::json j0 = read_json(dec0);
+  const nlohmann::json j1 = read_json(dec1);
+  EXPECT_EQ(j0["genus"], 3);
+  EXPECT_EQ(j0["cycles"].size(), j1["cycles"].size() + 1);
+  ASSERT_EQ(j0["torn_handles"].size(), 1u);
+  EXPECT_EQ(j0["torn_handles"][0]["cycle"], j1["cycles"].size());
+  EXPECT_EQ(summary["surfaces"][0]["torn_handles"], 1);
+  const nlohmann::json corr = read_json(out / "correspondence.json");
+  EXPECT_EQ(corr["surfaces"][0]["torn_loops"].size(), 1u);
+  // A tampered record (the torn cycle named wrong) is caught.
+  j0["torn_handles"][0]["cycle"] = 0;
+  write_text(dec0, j0.dump());
+  const auto bad = run_cli("validate " + out.string());
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("torn"), std::string::npos) << bad.output;
+  // A map of such surfaces is refused before it writes anything.
+  const auto map = run_cli("map " + g3.string() + " " + g2.string() + " --out " +
+                           (dir / "map").string() + " --surgery " + (dir / "plan.json").string());
+  EXPECT_EQ(map.exit_code, 2) << map.output;
+  EXPECT_NE(map.output.find("different genus"), std::string::npos) << map.output;
+  EXPECT_FALSE(fs::exists(dir / "map"));
+}
+
 }  // namespace
 }  // namespace tailor::testing

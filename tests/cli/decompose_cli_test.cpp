@@ -34,6 +34,11 @@ TEST(DecomposeCli, WritesAllOutputsAndValidates) {
   const auto v = run_cli("validate " + (dir / "out" / "decomposition.json").string());
   EXPECT_EQ(v.exit_code, 0) << v.output;
   EXPECT_NE(v.output.find("valid"), std::string::npos);
+  // The folder itself validates too; a folder that is not Tailor output gets one line.
+  EXPECT_EQ(run_cli("validate " + (dir / "out").string()).exit_code, 0);
+  const auto not_output = run_cli("validate " + dir.string());
+  EXPECT_EQ(not_output.exit_code, 1);
+  EXPECT_NE(not_output.output.find("not a Tailor output folder"), std::string::npos);
   // No temporary folders are left next to the output.
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
