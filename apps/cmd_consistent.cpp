@@ -126,6 +126,13 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                     topo.type.genus, topo.type.boundaries));
   }
   const double read_seconds = since(t0);
+  for (int k = 1; k < n && c.refuse_torn_handles; ++k)
+    if (types[k].genus != types[0].genus)
+      throw InvalidInput(fmt::format(
+          "the surfaces have different genus ({} and {}): a map needs the same genus (tailor "
+          "consistent matches them by tearing handles, but maps between torn and untorn "
+          "surfaces are not supported yet)",
+          types[0].genus, types[k].genus));
 
   std::unique_ptr<criteria::Criterion> criterion = criteria::make_criterion(o.criterion, copts);
   copt.initial.progress = [&](const std::string& s) { log("  surface 0: " + s); };
