@@ -4,15 +4,20 @@
 // Ceres-optimized hexagons, smoothing) for a generated genus-3 chain of ~30K
 // vertices and a bent, tapered one of ~28K; the map alone on the searched
 // decompositions per hexagon layout; and the corner optimization per
-// half-patch pair (counters: mean and max seconds of the pairs).
+// half-patch pair (counters: mean and max seconds of the pairs); the
+// per-triangle map metrics at 1 thread and at every core.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+
+#include <omp.h>
+#include <Eigen/Geometry>
 
 #include "criteria/builtin.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/generate/genus_surface.h"
 #include "framework/map/cross_map.h"
+#include "framework/map/map_metrics.h"
 #include "search/search.h"
 
 namespace tailor {
@@ -104,6 +109,43 @@ void BM_MapOnlyGenus3(benchmark::State& state) {
   report(state, m);
 }
 BENCHMARK(BM_MapOnlyGenus3)->Unit(benchmark::kMillisecond)->DenseRange(0, 2)->Iterations(2);
+
+// The per-triangle map metrics (an OpenMP loop over faces) at 1M vertices, at
+// 1 thread (the serial loop) and at every core: a generated surface mapped
+// onto a rotated, anisotropically scaled copy of itself.
+void BM_MapMetrics(benchmark::State& state) {
+  static const mesh::TriangleMesh m = [] {
+    auto s = generate::generate_genus_surface({.genus = 3, .target_vertices = 1000000});
+    return mesh::TriangleMesh(std::move(s.positions), std::move(s.triangles));
+  }();
+  static const std::vector<Eigen::Vector3d> image = [] {
+    const Eigen::Matrix3d a = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                              Eigen::Vector3d(1.3, 0.9, 1.1).asDiagonal();
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& p : m.positions()) out.push_back(a * p);
+    return out;
+  }();
+  static const std::vector<mesh::Index> image_face = [] {
+    std::vector<mesh::Index> out(m.n_vertices());
+    for (mesh::Index v = 0; v < m.n_vertices(); ++v)
+      out[v] = mesh::TriangleMesh::face(m.vertex_halfedge(v));
+    return out;
+  }();
+  const int threads = state.range(0) > 0 ? static_cast<int>(state.range(0)) : omp_get_num_procs();
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  map::MapMetrics metrics;
+  for (auto _ : state) {
+    metrics =
+        map::map_metrics(m.positions(), m.triangles(), image, image_face, image, m.triangles());
+    benchmark::DoNotOptimize(metrics.symmetric_dirichlet);
+  }
+  omp_set_num_threads(before);
+  state.counters["threads"] = threads;
+  state.counters["faces"] = m.n_faces();
+  state.counters["flipped"] = metrics.flipped;
+}
+BENCHMARK(BM_MapMetrics)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace tailor

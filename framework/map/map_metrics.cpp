@@ -1,8 +1,10 @@
-// Per-triangle Jacobians of the map between source triangles and their images.
+// Per-triangle Jacobians of the map between source triangles and their images
+// (an OpenMP loop over faces, reduced in face order: thread-count independent).
 #include "framework/map/map_metrics.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -13,7 +15,9 @@ namespace tailor::map {
 std::vector<Eigen::Vector3d> face_normals(const std::vector<Eigen::Vector3d>& p,
                                           const std::vector<std::array<Index, 3>>& tris) {
   std::vector<Eigen::Vector3d> n(tris.size());
-  for (std::size_t f = 0; f < tris.size(); ++f) {
+  const std::int64_t n_faces = static_cast<std::int64_t>(tris.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < n_faces; ++f) {
     const auto& t = tris[f];
     n[f] = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
     const double l = n[f].norm();
@@ -50,10 +54,66 @@ Eigen::Matrix2d in_plane(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 
 double surface_area(const std::vector<Eigen::Vector3d>& p,
                     const std::vector<std::array<Index, 3>>& tris) {
+  // Areas in parallel, summed in face order (the same sum for any thread count).
+  const std::int64_t n_faces = static_cast<std::int64_t>(tris.size());
+  std::vector<double> area(tris.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < n_faces; ++f)
+    area[f] = triangle_area(p[tris[f][0]], p[tris[f][1]], p[tris[f][2]]);
   double s = 0;
-  for (const auto& t : tris) s += triangle_area(p[t[0]], p[t[1]], p[t[2]]);
+  for (double a : area) s += a;
   return s;
 }
+
+namespace {
+
+// One source triangle's share of the metrics.
+struct FaceMetric {
+  enum Kind : unsigned char { Skipped, Degenerate, Flipped, Measured } kind = Skipped;
+  double image_area = 0;  // counted whenever the image is finite
+  double area = 0, dirichlet = 0, conformal = 0;
+};
+
+FaceMetric face_metric(const std::vector<Eigen::Vector3d>& sp, const std::array<Index, 3>& t,
+                       const std::vector<Eigen::Vector3d>& image,
+                       const std::vector<Index>& image_face,
+                       const std::vector<Eigen::Vector3d>& target_normals, double scale) {
+  FaceMetric r;
+  const Eigen::Vector3d &a = image[t[0]], &b = image[t[1]], &c = image[t[2]];
+  if (!a.allFinite() || !b.allFinite() || !c.allFinite()) return r;
+  const Eigen::Vector3d cross = (b - a).cross(c - a);
+  r.image_area = 0.5 * cross.norm();
+  Eigen::Vector3d target_n = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    if (image_face[t[i]] >= 0) target_n += target_normals[image_face[t[i]]];
+  const double area_s = triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
+  if (!(area_s > 0)) return r;
+  if (!(cross.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) {
+    r.kind = FaceMetric::Degenerate;
+    return r;
+  }
+  if (cross.dot(target_n) <= 0) {
+    r.kind = FaceMetric::Flipped;
+    return r;
+  }
+  const Eigen::Vector3d ns = (sp[t[1]] - sp[t[0]]).cross(sp[t[2]] - sp[t[0]]).normalized();
+  const Eigen::Matrix2d S = in_plane(sp[t[0]], sp[t[1]], sp[t[2]], ns);
+  const Eigen::Matrix2d I = in_plane(a, b, c, cross.normalized()) * scale;
+  const Eigen::Matrix2d J = I * S.inverse();
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
+  const double s1 = svd.singularValues()[0], s2 = svd.singularValues()[1];
+  if (!(s2 > 0)) {
+    r.kind = FaceMetric::Degenerate;
+    return r;
+  }
+  r.kind = FaceMetric::Measured;
+  r.area = area_s;
+  r.dirichlet = s1 * s1 + s2 * s2 + 1 / (s1 * s1) + 1 / (s2 * s2);
+  r.conformal = s1 / s2;
+  return r;
+}
+
+}  // namespace
 
 MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
                        const std::vector<std::array<Index, 3>>& st,
@@ -66,53 +126,47 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
   const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
   const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
   const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
+  // Per triangle in parallel (OpenMP: a data-parallel loop over faces), then
+  // summed in face order, so the metrics are the same for any thread count.
+  const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
+  std::vector<FaceMetric> per_face(st.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < n_faces; ++f)
+    per_face[f] = face_metric(sp, st[f], image, image_face, target_normals, scale);
   double image_area = 0, weight = 0, sd = 0, conf = 0;
   std::vector<double> conformal;
   conformal.reserve(st.size());
-  for (const auto& t : st) {
-    const Eigen::Vector3d &a = image[t[0]], &b = image[t[1]], &c = image[t[2]];
-    if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    image_area += 0.5 * cross.norm();
-    Eigen::Vector3d target_n = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i)
-      if (image_face[t[i]] >= 0) target_n += target_normals[image_face[t[i]]];
-    const double area_s = triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
-    if (!(area_s > 0)) continue;
-    if (!(cross.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) {
-      ++m.degenerate;
-      ++m.flipped;
-      continue;
+  for (const FaceMetric& r : per_face) {
+    image_area += r.image_area;
+    switch (r.kind) {
+      case FaceMetric::Skipped:
+        break;
+      case FaceMetric::Degenerate:
+        ++m.degenerate;
+        ++m.flipped;
+        break;
+      case FaceMetric::Flipped:
+        ++m.flipped;
+        break;
+      case FaceMetric::Measured:
+        sd += r.area * r.dirichlet;
+        conf += r.area * r.conformal;
+        weight += r.area;
+        conformal.push_back(r.conformal);
+        break;
     }
-    if (cross.dot(target_n) <= 0) {
-      ++m.flipped;
-      continue;
-    }
-    const Eigen::Vector3d ns = (sp[t[1]] - sp[t[0]]).cross(sp[t[2]] - sp[t[0]]).normalized();
-    const Eigen::Matrix2d S = in_plane(sp[t[0]], sp[t[1]], sp[t[2]], ns);
-    const Eigen::Matrix2d I = in_plane(a, b, c, cross.normalized()) * scale;
-    const Eigen::Matrix2d J = I * S.inverse();
-    const Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
-    const double s1 = svd.singularValues()[0], s2 = svd.singularValues()[1];
-    if (!(s2 > 0)) {
-      ++m.degenerate;
-      ++m.flipped;
-      continue;
-    }
-    const double e = s1 * s1 + s2 * s2 + 1 / (s1 * s1) + 1 / (s2 * s2);
-    sd += area_s * e;
-    conf += area_s * s1 / s2;
-    weight += area_s;
-    conformal.push_back(s1 / s2);
   }
   if (weight > 0) {
     m.symmetric_dirichlet = sd / weight;
     m.conformal_mean = conf / weight;
   }
   if (!conformal.empty()) {
-    std::sort(conformal.begin(), conformal.end());
-    m.conformal_max = conformal.back();
-    m.conformal_p95 = conformal[static_cast<std::size_t>(0.95 * (conformal.size() - 1))];
+    // Order statistics in linear time (a full sort was the loop's serial half).
+    const auto k = conformal.begin() +
+                   static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(conformal.size() - 1));
+    std::nth_element(conformal.begin(), k, conformal.end());
+    m.conformal_p95 = *k;
+    m.conformal_max = *std::max_element(k, conformal.end());
   }
   m.coverage = target_area > 0 ? image_area / target_area : 0;
   return m;

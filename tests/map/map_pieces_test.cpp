@@ -18,7 +18,9 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "criteria/builtin.h"
 #include "framework/consistent/consistent_decomposition.h"
@@ -29,6 +31,7 @@
 #include "framework/map/harmonic.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
+#include "framework/map/map_metrics.h"
 #include "framework/map/pants_patch.h"
 #include "framework/map/seams.h"
 #include "framework/mesh/mesh_check.h"
@@ -844,6 +847,47 @@ TEST_F(GenusTwoPair, MapOntoAMovedRescaledCopyIsAnIsometry) {
       for (const std::string& s : map.curve_anchor_source) EXPECT_EQ(s, "alignment");
     }
   }
+}
+
+}  // namespace
+}  // namespace tailor::map
+
+namespace tailor::map {
+namespace {
+
+TEST(MapMetrics, KnownDistortionAndTheSameForAnyThreadCount) {
+  // A surface mapped onto a copy of itself stretched by 2 along x: every
+  // triangle's conformal distortion s1 / s2 lies in [1, 2].
+  const mesh::TriangleMesh m = testing::generated_surface(2, 3000);
+  std::vector<Eigen::Vector3d> stretched;
+  for (const auto& p : m.positions()) stretched.emplace_back(2 * p.x(), p.y(), p.z());
+  std::vector<Index> image_face(m.n_vertices());
+  for (Index v = 0; v < m.n_vertices(); ++v)
+    image_face[v] = mesh::TriangleMesh::face(m.vertex_halfedge(v));
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const MapMetrics one =
+      map_metrics(m.positions(), m.triangles(), stretched, image_face, stretched, m.triangles());
+  omp_set_num_threads(2);
+  const MapMetrics two =
+      map_metrics(m.positions(), m.triangles(), stretched, image_face, stretched, m.triangles());
+  omp_set_num_threads(before);
+  EXPECT_EQ(one.to_json(), two.to_json()) << "bitwise the same at 1 and 2 threads";
+  EXPECT_EQ(one.flipped, 0);
+  EXPECT_EQ(one.unmapped, 0);
+  EXPECT_NEAR(one.coverage, 1.0, 1e-12);
+  EXPECT_GT(one.conformal_max, 1.2);
+  EXPECT_LE(one.conformal_max, 2.0 + 1e-9);  // at most the stretch
+  EXPECT_LE(one.conformal_p95, one.conformal_max);
+  EXPECT_GE(one.conformal_mean, 1.0);
+  EXPECT_GT(one.symmetric_dirichlet, 4.0);  // 4 is the isometry's value
+  // Onto the same surface oriented the other way: every image faces against
+  // the target's normals.
+  std::vector<std::array<Index, 3>> reversed = m.triangles();
+  for (auto& t : reversed) std::swap(t[1], t[2]);
+  const MapMetrics flipped =
+      map_metrics(m.positions(), m.triangles(), m.positions(), image_face, m.positions(), reversed);
+  EXPECT_EQ(flipped.flipped, m.n_faces());
 }
 
 }  // namespace
