@@ -18,5 +18,7 @@ Runner add_consistent_command(CLI::App& app);
 Runner add_map_command(CLI::App& app);
 Runner add_morph_command(CLI::App& app);
 Runner add_experiment_command(CLI::App& app);
+Runner add_view_command(CLI::App& app);
+Runner add_render_command(CLI::App& app);
 
 }  // namespace tailor::apps

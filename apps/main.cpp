@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   runners["map"] = tailor::apps::add_map_command(app);
   runners["morph"] = tailor::apps::add_morph_command(app);
   runners["experiment"] = tailor::apps::add_experiment_command(app);
+  runners["view"] = tailor::apps::add_view_command(app);
+  runners["render"] = tailor::apps::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

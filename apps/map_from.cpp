@@ -31,32 +31,6 @@ consistent::Similarity similarity_from_json(const nlohmann::json& j) {
   return s;
 }
 
-// The recomputed patch of every face, renumbered to the claimed pants with
-// the same boundary slots.
-std::vector<int> pants_of_faces(const pd::ValidationReport& r, const std::vector<pd::Pants>& pants,
-                                const std::string& path) {
-  std::vector<int> pants_of_patch(r.patch_slots.size(), -1);
-  std::vector<char> taken(pants.size(), 0);
-  for (std::size_t i = 0; i < r.patch_slots.size(); ++i) {
-    std::vector<pd::BoundaryRef> a = r.patch_slots[i];
-    std::sort(a.begin(), a.end());
-    for (std::size_t p = 0; p < pants.size() && pants_of_patch[i] < 0; ++p) {
-      std::vector<pd::BoundaryRef> b(pants[p].slots.begin(), pants[p].slots.end());
-      for (auto& x : b)
-        if (!x.is_cycle()) x.side = 0;
-      for (auto& x : a)
-        if (!x.is_cycle()) x.side = 0;
-      std::sort(b.begin(), b.end());
-      if (a == b && !taken[p]) pants_of_patch[i] = static_cast<int>(p), taken[p] = 1;
-    }
-    if (pants_of_patch[i] < 0)
-      throw InvalidInput(fmt::format("{}: a patch matches none of the recorded pants", path));
-  }
-  std::vector<int> out(r.face_patch.size());
-  for (std::size_t f = 0; f < out.size(); ++f) out[f] = pants_of_patch[r.face_patch[f]];
-  return out;
-}
-
 }  // namespace
 
 ConsistentOutputs load_consistent_outputs(const std::string& dir) {
@@ -99,7 +73,11 @@ ConsistentOutputs load_consistent_outputs(const std::string& dir) {
       dec.genus = report.genus;
       dec.boundaries = report.boundaries;
       dec.input_vertices = file.json.value("input_vertices", m.n_vertices());
-      dec.face_patch = pants_of_faces(report, file.pants, json_path);
+      try {
+        dec.face_patch = pd::pants_of_faces(report, file.pants);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput(fmt::format("{}: {}", json_path, e.what()));
+      }
       out.decompositions.push_back(std::move(dec));
       out.folders.push_back((root / surfaces[k].at("folder").get<std::string>()).string());
 

@@ -11,7 +11,13 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev libpng-dev
   libopenmpi-dev openmpi-bin
   python3 python3-h5py python3-numpy python3-matplotlib
+  chromium
 )
+# The viewer's bundle and headless renderer need Node.js and npm (their npm
+# packages install from apps/viewer/package-lock.json at build time). A
+# machine that already has them (e.g. from another Debian source) keeps its own.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

@@ -1,12 +1,13 @@
 # GoogleTest suite: every *_test.cpp below tests/, one executable, run by ctest.
 file(GLOB_RECURSE TAILOR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(tailor_tests ${TAILOR_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp)
-target_link_libraries(tailor_tests PRIVATE tailor_core GTest::gtest GTest::gtest_main)
+target_link_libraries(tailor_tests PRIVATE tailor_core GTest::gtest GTest::gtest_main PNG::PNG)
 target_include_directories(tailor_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Tests that run the CLI find it here; shared models are found relative to the source tree.
 target_compile_definitions(tailor_tests PRIVATE
   TAILOR_CLI="$<TARGET_FILE:tailor>"
-  TAILOR_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+  TAILOR_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp"
+  TAILOR_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(tailor_tests tailor)
 include(GoogleTest)
 gtest_discover_tests(tailor_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "framework/core/error.h"
 #include "framework/pd/cut_mesh.h"
 #include "framework/topology/topology.h"
 
@@ -149,6 +150,28 @@ ValidationReport validate_decomposition(const mesh::TriangleMesh& m,
   }
   r.valid = true;
   return r;
+}
+
+std::vector<int> pants_of_faces(const ValidationReport& r, const std::vector<Pants>& pants) {
+  auto canonical = [](std::vector<BoundaryRef> slots) {
+    for (auto& x : slots)
+      if (!x.is_cycle()) x.side = 0;
+    std::sort(slots.begin(), slots.end());
+    return slots;
+  };
+  std::vector<int> pants_of_patch(r.patch_slots.size(), -1);
+  std::vector<char> taken(pants.size(), 0);
+  for (std::size_t i = 0; i < r.patch_slots.size(); ++i) {
+    const std::vector<BoundaryRef> a = canonical(r.patch_slots[i]);
+    for (std::size_t p = 0; p < pants.size() && pants_of_patch[i] < 0; ++p)
+      if (!taken[p] &&
+          a == canonical(std::vector<BoundaryRef>(pants[p].slots.begin(), pants[p].slots.end())))
+        pants_of_patch[i] = static_cast<int>(p), taken[p] = 1;
+    if (pants_of_patch[i] < 0) throw InvalidInput("a patch matches none of the recorded pants");
+  }
+  std::vector<int> out(r.face_patch.size());
+  for (std::size_t f = 0; f < out.size(); ++f) out[f] = pants_of_patch[r.face_patch[f]];
+  return out;
 }
 
 }  // namespace tailor::pd

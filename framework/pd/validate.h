@@ -33,4 +33,9 @@ ValidationReport validate_decomposition(
     const std::vector<Pants>* claimed = nullptr,
     const std::vector<std::vector<Index>>* boundary_loops = nullptr);
 
+/// The pants index of every face: the report's recomputed patches matched to
+/// `pants` by their boundary slots (as sets). \throw InvalidInput when a
+/// patch matches none of them.
+std::vector<int> pants_of_faces(const ValidationReport& report, const std::vector<Pants>& pants);
+
 }  // namespace tailor::pd

@@ -1,0 +1,432 @@
+// Viewer page data and HTML (see view_page.h).
+#include "apps/view_page.h"
+
+#include <openssl/evp.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "framework/core/error.h"
+#include "framework/io/colors.h"
+#include "framework/io/json_file.h"
+#include "framework/mesh/mesh_check.h"
+#include "framework/pd/decomposition_io.h"
+#include "framework/pd/pd_graph.h"
+#include "framework/pd/validate.h"
+#include "framework/topology/topology.h"
+#include "search/trajectory_log.h"
+#include "search/vocabulary.h"
+
+#ifndef TAILOR_VIEWER_BUILD_DIR
+#define TAILOR_VIEWER_BUILD_DIR ""
+#endif
+
+namespace tailor::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using mesh::Index;
+
+template <class T>
+std::string base64_of(const std::vector<T>& values) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+  const std::size_t n = values.size() * sizeof(T);
+  std::string out(4 * ((n + 2) / 3) + 1, '\0');
+  // EVP_EncodeBlock takes an int length: encode in chunks of a multiple of 3.
+  constexpr std::size_t chunk = 3 << 20;
+  std::size_t written = 0;
+  for (std::size_t at = 0; at < n; at += chunk) {
+    const int len = static_cast<int>(std::min(chunk, n - at));
+    written +=
+        EVP_EncodeBlock(reinterpret_cast<unsigned char*>(out.data()) + written, bytes + at, len);
+  }
+  out.resize(written);
+  return out;
+}
+
+std::string positions_b64(const std::vector<Eigen::Vector3d>& p) {
+  std::vector<float> f;
+  f.reserve(3 * p.size());
+  for (const auto& x : p)
+    for (int i = 0; i < 3; ++i) f.push_back(static_cast<float>(x[i]));
+  return base64_of(f);
+}
+
+template <class Tri>
+std::string faces_b64(const std::vector<Tri>& t) {
+  std::vector<std::uint32_t> f;
+  f.reserve(3 * t.size());
+  for (const auto& x : t)
+    for (int i = 0; i < 3; ++i) f.push_back(static_cast<std::uint32_t>(x[i]));
+  return base64_of(f);
+}
+
+template <class Loop>
+std::string loop_b64(const Loop& l) {
+  std::vector<std::uint32_t> v(l.begin(), l.end());
+  return base64_of(v);
+}
+
+std::string labels_b64(const std::vector<int>& labels) {
+  std::vector<std::int32_t> v(labels.begin(), labels.end());
+  return base64_of(v);
+}
+
+nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+// The pants of every face of a state, recomputed from its mesh and cycles.
+// A logged step's faces use only some of the run's vertices (refinement adds
+// more later): the mesh is restricted to the used ones, faces keep their order.
+std::vector<int> face_pants_of(const std::vector<Eigen::Vector3d>& positions,
+                               const std::vector<std::array<Index, 3>>& faces,
+                               std::vector<std::vector<Index>> cycles,
+                               const std::vector<pd::Pants>& pants,
+                               const std::vector<std::vector<Index>>* boundary_loops,
+                               const std::string& where) {
+  std::vector<Index> new_id(positions.size(), mesh::kInvalid);
+  std::vector<Eigen::Vector3d> used;
+  std::vector<std::array<Index, 3>> tris = faces;
+  for (auto& t : tris)
+    for (Index& v : t) {
+      if (v < 0 || v >= static_cast<Index>(positions.size()))
+        throw ReadError(fmt::format("{}: a face uses a vertex outside the mesh", where));
+      if (new_id[v] == mesh::kInvalid)
+        new_id[v] = static_cast<Index>(used.size()), used.push_back(positions[v]);
+      v = new_id[v];
+    }
+  auto remap = [&](std::vector<std::vector<Index>>& loops) {
+    for (auto& l : loops)
+      for (Index& v : l) {
+        if (v < 0 || v >= static_cast<Index>(new_id.size()) || new_id[v] == mesh::kInvalid)
+          throw ReadError(fmt::format("{}: a cycle or boundary uses a vertex no face has", where));
+        v = new_id[v];
+      }
+  };
+  remap(cycles);
+  std::vector<std::vector<Index>> loops;
+  if (boundary_loops) loops = *boundary_loops, remap(loops);
+  const pd::ValidationReport r = pd::validate_decomposition(
+      mesh::TriangleMesh(used, tris), cycles, &pants, boundary_loops ? &loops : nullptr);
+  if (!r.valid)
+    throw InvalidInput(fmt::format("{}: not a valid decomposition: {}", where, r.reason));
+  try {
+    return pd::pants_of_faces(r, pants);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("{}: {}", where, e.what()));
+  }
+}
+
+std::vector<pd::Pants> pants_of_records(const std::vector<std::array<search::SlotRecord, 3>>& rec) {
+  std::vector<pd::Pants> out(rec.size());
+  for (std::size_t p = 0; p < rec.size(); ++p)
+    for (int i = 0; i < 3; ++i)
+      out[p].slots[i] = {
+          .cycle = rec[p][i].cycle, .side = rec[p][i].side, .boundary = rec[p][i].boundary};
+  return out;
+}
+
+nlohmann::json graph_json(const std::vector<pd::Pants>& pants, int n_cycles, int n_boundaries,
+                          const std::vector<int>& holes) {
+  const pd::PdGraph g = pd::build_pd_graph(pants, n_cycles, n_boundaries);
+  nlohmann::json edges = nlohmann::json::array(), dangling = nlohmann::json::array();
+  for (std::size_t c = 0; c < g.edges.size(); ++c)
+    edges.push_back({{"cycle", c}, {"a", g.edges[c].left.pants}, {"b", g.edges[c].right.pants}});
+  for (std::size_t b = 0; b < g.dangling.size(); ++b)
+    dangling.push_back(
+        {{"boundary", b},
+         {"pants", g.dangling[b].pants},
+         {"hole", std::find(holes.begin(), holes.end(), static_cast<int>(b)) != holes.end()}});
+  return {
+      {"nodes", pants.size()}, {"edges", edges}, {"dangling", dangling}, {"text", g.to_string()}};
+}
+
+struct SurfaceSource {
+  std::string name;
+  std::string decomposition_json;  // may be empty (a log alone)
+  int log_surface = 0;
+  bool name_from_input = false;  // a decompose folder: name it after its input
+};
+
+// Surgery holes a decomposition.json names (boundary indices).
+std::vector<int> holes_of(const nlohmann::json& j) {
+  std::vector<int> holes;
+  if (j.contains("surgery") && j.at("surgery").contains("hole_boundaries"))
+    for (const auto& h : j.at("surgery").at("hole_boundaries"))
+      if (h.is_number_integer()) holes.push_back(h.get<int>());
+  return holes;
+}
+
+nlohmann::json boundaries_json(const std::vector<std::vector<Index>>& loops,
+                               const std::vector<int>& holes,
+                               std::size_t first_hole_of_torn = static_cast<std::size_t>(-1)) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t b = 0; b < loops.size(); ++b) {
+    const bool hole = std::find(holes.begin(), holes.end(), static_cast<int>(b)) != holes.end() ||
+                      b >= first_hole_of_torn;
+    out.push_back({{"vertices", loop_b64(loops[b])}, {"hole", hole}});
+  }
+  return out;
+}
+
+// A surface from its decomposition folder alone (no log).
+nlohmann::json surface_from_folder(const SurfaceSource& src, std::vector<pd::Pants>* pants_out,
+                                   nlohmann::json* graph) {
+  const pd::DecompositionFile file = pd::read_decomposition_json(src.decomposition_json);
+  const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
+  std::vector<std::vector<Index>> loops = file.boundary_loops;
+  if (loops.empty()) loops = topology::boundary_loops(m);
+  const std::vector<int> face_pants = face_pants_of(
+      m.positions(), m.triangles(), file.cycles, file.pants,
+      file.boundary_loops.empty() ? nullptr : &file.boundary_loops, src.decomposition_json);
+  const std::vector<double> costs = file.json.value("cycle_costs", std::vector<double>{});
+  nlohmann::json cycles = nlohmann::json::array();
+  for (std::size_t c = 0; c < file.cycles.size(); ++c)
+    cycles.push_back({{"vertices", loop_b64(file.cycles[c])},
+                      {"cost", c < costs.size() ? number_or_null(costs[c]) : nlohmann::json()}});
+  const std::vector<int> holes = holes_of(file.json);
+  if (graph)
+    *graph = graph_json(file.pants, static_cast<int>(file.cycles.size()),
+                        static_cast<int>(loops.size()), holes);
+  if (pants_out) *pants_out = file.pants;
+  std::string name = src.name;
+  if (src.name_from_input && file.json.contains("input") && file.json.at("input").is_string())
+    name = fs::path(file.json.at("input").get<std::string>()).stem().string();
+  return {{"name", name},
+          {"positions", positions_b64(m.positions())},
+          {"faces", faces_b64(m.triangles())},
+          {"face_pants", labels_b64(face_pants)},
+          {"cycles", cycles},
+          {"boundaries", boundaries_json(loops, holes)},
+          {"genus", file.json.value("genus", 0)},
+          {"total_cost", file.json.value("total_cost", 0.0)}};
+}
+
+// Surfaces and steps from a trajectory log (single or joint).
+void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
+             const ViewOptions& options, nlohmann::json& data) {
+  const search::TrajectoryContents first = search::read_trajectory_mesh(log, 0);
+  const int n = first.n_surfaces;
+  if (first.n_steps == 0) throw ReadError(fmt::format("{}: the log has no steps", log));
+  nlohmann::json surfaces = nlohmann::json::array();
+  nlohmann::json steps = nlohmann::json::array();
+  for (int s = 0; s < first.n_steps; ++s) steps.push_back({{"surfaces", nlohmann::json::array()}});
+  long long budget = options.label_budget_faces;
+  for (int k = 0; k < n; ++k) {
+    const search::TrajectoryContents c = k == 0 ? first : search::read_trajectory_mesh(log, k);
+    const std::vector<std::vector<Index>>* loops =
+        c.boundary_loops.empty() ? nullptr : &c.boundary_loops;
+    std::vector<int> holes;
+    std::string name = fs::path(c.input_path).stem().string();
+    for (const SurfaceSource& src : sources)
+      if (src.log_surface == k && !src.decomposition_json.empty()) {
+        if (sources.size() > 1) name = src.name;  // consistent folders: "<k>-<stem>"
+        // Holes are named by the folder's record; torn sides (a torn surface's
+        // log has the torn mesh) are the boundaries after the folder's own.
+        const nlohmann::json j = io::read_json_file(src.decomposition_json, "decomposition");
+        holes = holes_of(j);
+        if (j.contains("torn_handles"))
+          for (const auto& t : j.at("torn_handles"))
+            holes.push_back(t.at("left_boundary").get<int>()),
+                holes.push_back(t.at("right_boundary").get<int>());
+      }
+    std::vector<std::array<Index, 3>> faces = c.faces, previous_faces;
+    std::vector<int> last_labels;
+    for (int s = 0; s < c.n_steps; ++s) {
+      const search::LoggedStep st = search::read_trajectory_step(log, s, k);
+      const std::vector<std::array<Index, 3>>& step_faces = st.faces.empty() ? c.faces : st.faces;
+      nlohmann::json e;
+      nlohmann::json cycles = nlohmann::json::array();
+      std::vector<std::vector<Index>> cyc;
+      for (const auto& cy : st.cycles) {
+        cycles.push_back(loop_b64(cy));
+        cyc.emplace_back(cy.begin(), cy.end());
+      }
+      e["cycles"] = cycles;
+      nlohmann::json costs = nlohmann::json::array();
+      for (double x : st.cycle_costs) costs.push_back(number_or_null(x));
+      e["cycle_costs"] = costs;
+      e["total_cost"] = st.total_cost;
+      if (s == 0 || step_faces != previous_faces) e["faces"] = faces_b64(step_faces);
+      const bool last = s + 1 == c.n_steps;
+      budget -= static_cast<long long>(step_faces.size());
+      if (budget >= 0 || last) {
+        last_labels = face_pants_of(c.positions, step_faces, cyc, pants_of_records(st.pants), loops,
+                                    fmt::format("{}: step {} of surface {}", log, s, k));
+        e["face_pants"] = labels_b64(last_labels);
+      }
+      previous_faces = step_faces;
+      if (k == 0) {
+        steps[s]["index"] = s;
+        steps[s]["move"] = std::string(search::to_string(st.move));
+        steps[s]["moved_cycle"] = st.moved_cycle;
+        steps[s]["alternative"] = st.alternative;
+        steps[s]["total_cost"] = st.joint_total_cost;
+        steps[s]["elapsed"] = st.elapsed;
+      }
+      steps[s]["surfaces"].push_back(e);
+      if (last) {
+        const std::vector<pd::Pants> pants = pants_of_records(st.pants);
+        if (k == 0)
+          data["graph"] = graph_json(
+              pants, static_cast<int>(cyc.size()),
+              static_cast<int>(
+                  loops ? loops->size()
+                        : topology::boundary_loops(mesh::TriangleMesh(c.positions, step_faces))
+                              .size()),
+              holes);
+        std::vector<std::vector<Index>> bl =
+            loops ? *loops : topology::boundary_loops(mesh::TriangleMesh(c.positions, step_faces));
+        nlohmann::json cyc_json = nlohmann::json::array();
+        for (std::size_t i = 0; i < cyc.size(); ++i)
+          cyc_json.push_back({{"vertices", loop_b64(cyc[i])},
+                              {"cost", i < st.cycle_costs.size() ? number_or_null(st.cycle_costs[i])
+                                                                 : nlohmann::json()}});
+        surfaces.push_back({{"name", name},
+                            {"positions", positions_b64(c.positions)},
+                            {"faces", faces_b64(step_faces)},
+                            {"face_pants", labels_b64(last_labels)},
+                            {"cycles", cyc_json},
+                            {"boundaries", boundaries_json(bl, holes)},
+                            {"genus", c.genus},
+                            {"total_cost", st.total_cost}});
+      }
+    }
+  }
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const search::CandidateRecord& r : search::read_trajectory_candidates(log))
+    candidates.push_back({{"step", r.step},
+                          {"cycle", r.cycle},
+                          {"move", std::string(search::to_string(r.move))},
+                          {"alternative", r.alternative},
+                          {"cost", number_or_null(r.cost)},
+                          {"outcome", std::string(search::to_string(r.outcome))}});
+  data["surfaces"] = surfaces;
+  data["search"] = {
+      {"steps", steps}, {"candidates", candidates}, {"status", first.status}, {"log", log}};
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(fmt::format("the viewer is incomplete: cannot read {}", path));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void replace_once(std::string& text, const std::string& marker, const std::string& with) {
+  const std::size_t at = text.find(marker);
+  if (at == std::string::npos)
+    throw InvalidInput(fmt::format("viewer template: no {} marker", marker));
+  text.replace(at, marker.size(), with);
+}
+
+// Text that may sit inside a <script> element: no "</script" can end it
+// early ("<\/" means "</" in JSON strings and in JavaScript strings).
+std::string script_safe(std::string s) {
+  for (std::size_t at = s.find("</"); at != std::string::npos; at = s.find("</", at + 1)) {
+    std::string next = s.substr(at + 2, 6);
+    for (char& ch : next) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (next == "script") s.replace(at, 2, "<\\/");
+  }
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
+  const fs::path in(input);
+  nlohmann::json data;
+  data["schema"] = "tailor-view";
+  data["schema_version"] = 1;
+  std::vector<SurfaceSource> sources;
+  std::string log;
+  if (fs::is_regular_file(in) && in.extension() == ".h5") {
+    log = input;
+    data["kind"] = "search";
+  } else if (fs::is_directory(in) && fs::exists(in / "consistent.json")) {
+    const nlohmann::json summary =
+        io::read_json_file((in / "consistent.json").string(), "consistent summary");
+    if (summary.value("schema", "") != "tailor-consistent")
+      throw InvalidInput(fmt::format(
+          "{}: not a Tailor consistent folder (consistent.json has another schema)", input));
+    int k = 0;
+    for (const auto& s : summary.at("surfaces"))
+      sources.push_back({s.value("folder", std::to_string(k)),
+                         (in / s.at("decomposition").get<std::string>()).string(), k}),
+          ++k;
+    data["kind"] = fs::exists(in / "metrics.json") ? "map" : "consistent";
+    if (fs::exists(in / "trajectory.h5")) log = (in / "trajectory.h5").string();
+  } else if (fs::is_directory(in) && fs::exists(in / "decomposition.json")) {
+    sources.push_back({in.filename().string(), (in / "decomposition.json").string(), 0, true});
+    data["kind"] = "decomposition";
+    const nlohmann::json j =
+        io::read_json_file((in / "decomposition.json").string(), "decomposition");
+    // The folder's own log first (a copied folder), else the one it records.
+    if (fs::exists(in / "trajectory.h5"))
+      log = (in / "trajectory.h5").string();
+    else if (j.contains("trajectory") && j.at("trajectory").is_string() &&
+             fs::exists(j.at("trajectory").get<std::string>()))
+      log = j.at("trajectory").get<std::string>();
+  } else if (fs::exists(in)) {
+    throw InvalidInput(
+        fmt::format("{}: not Tailor output (want a folder with decomposition.json or "
+                    "consistent.json, or a trajectory .h5)",
+                    input));
+  } else {
+    throw ReadError(fmt::format("{}: no such file or folder", input));
+  }
+  if (options.no_search && !sources.empty()) log.clear();
+  if (!log.empty()) {
+    add_log(log, sources, options, data);
+  } else {
+    nlohmann::json surfaces = nlohmann::json::array();
+    nlohmann::json graph;
+    for (std::size_t k = 0; k < sources.size(); ++k)
+      surfaces.push_back(surface_from_folder(sources[k], nullptr, k == 0 ? &graph : nullptr));
+    data["surfaces"] = surfaces;
+    data["graph"] = graph;
+  }
+  const int n_pants = data["graph"].value("nodes", 0);
+  nlohmann::json palette = nlohmann::json::array();
+  for (int p = 0; p < n_pants; ++p) {
+    const auto c = io::distinct_color(p);
+    palette.push_back({c[0], c[1], c[2]});
+  }
+  data["palette"] = palette;
+  std::string names;
+  for (const auto& s : data["surfaces"])
+    names += (names.empty() ? "" : " / ") + s.value("name", std::string());
+  data["title"] =
+      fmt::format("{} of {}: {} pants", data["kind"].get<std::string>(), names, n_pants);
+  return data;
+}
+
+std::string viewer_dir() {
+  const char* env = std::getenv("TAILOR_VIEWER_DIR");
+  const std::string dir = env && *env ? env : TAILOR_VIEWER_BUILD_DIR;
+  if (dir.empty() || !fs::exists(fs::path(dir) / "viewer.bundle.js"))
+    throw InvalidInput(
+        "the viewer was not built (it needs Node.js and npm: run scripts/install-deps.sh, then "
+        "rebuild), "
+        "or set TAILOR_VIEWER_DIR to a built viewer folder");
+  return dir;
+}
+
+std::string view_page_html(const nlohmann::json& data) {
+  const std::string dir = viewer_dir();
+  std::string page = read_text((fs::path(dir) / "page.html").string());
+  replace_once(page, "/*TAILOR_DATA*/", script_safe(data.dump()));
+  replace_once(page, "/*TAILOR_VIEWER*/",
+               script_safe(read_text((fs::path(dir) / "viewer.bundle.js").string())));
+  return page;
+}
+
+}  // namespace tailor::apps

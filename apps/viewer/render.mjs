@@ -1,0 +1,39 @@
+// Headless rendering of a Tailor viewer page with Debian's chromium, driven
+// by playwright-core (no browser download): `tailor render` calls
+//   node render.mjs PAGE.html PREFIX VIEWS WIDTH HEIGHT [CHROMIUM]
+// and gets PREFIX_<view>.png per view (comma-separated VIEWS), each written to
+// a temporary name and renamed. Exit 1 with one line on any failure.
+import { chromium } from 'playwright-core';
+import { renameSync, writeFileSync } from 'node:fs';
+import { pathToFileURL } from 'node:url';
+
+const [page_path, prefix, view_list, width, height, executable] = process.argv.slice(2);
+const fail = (msg) => { console.error(`render: ${msg}`); process.exit(1); };
+if (!page_path || !prefix) fail('usage: render.mjs PAGE.html PREFIX VIEWS WIDTH HEIGHT [CHROMIUM]');
+
+const browserArgs = ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox'];
+
+let browser;
+try {
+  browser = await chromium.launch({ executablePath: executable || '/usr/bin/chromium', args: browserArgs });
+  const page = await browser.newPage({ viewport: { width: Number(width), height: Number(height) } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(pathToFileURL(page_path).href);
+  await page.waitForFunction(() => window.tailorViewer && (window.tailorViewer.ready || window.tailorViewer.errors.length), null, { timeout: 60000 });
+  if (errors.length) fail(`the page reported: ${errors[0]}`);
+  for (const view of view_list.split(',')) {
+    await page.evaluate((v) => window.tailorViewer.setView(v), view);
+    const png = await page.locator('#viewport canvas').screenshot();
+    const out = `${prefix}_${view}.png`;
+    writeFileSync(`${out}.partial`, png);
+    renameSync(`${out}.partial`, out);
+    console.log(out);
+  }
+  if (errors.length) fail(`the page reported: ${errors[0]}`);
+} catch (e) {
+  fail(String(e.message || e).split('\n')[0]);
+} finally {
+  if (browser) await browser.close();
+}
