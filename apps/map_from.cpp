@@ -17,8 +17,6 @@ namespace tailor::apps {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 consistent::Similarity similarity_from_json(const nlohmann::json& j) {
   consistent::Similarity s;
   s.scale = j.at("scale").get<double>();
@@ -31,7 +29,7 @@ consistent::Similarity similarity_from_json(const nlohmann::json& j) {
   return s;
 }
 
-}  // namespace
+namespace {}  // namespace
 
 ConsistentOutputs load_consistent_outputs(const std::string& dir) {
   const fs::path root(dir);

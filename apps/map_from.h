@@ -16,4 +16,7 @@ namespace tailor::apps {
 /// \throw ReadError / InvalidInput with one line.
 ConsistentOutputs load_consistent_outputs(const std::string& dir);
 
+/// A correspondence.json "to_first" object. \throw InvalidInput when malformed.
+consistent::Similarity similarity_from_json(const nlohmann::json& j);
+
 }  // namespace tailor::apps

@@ -12,9 +12,13 @@
 
 #include <fmt/format.h>
 
+#include "apps/map_from.h"
+#include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/colors.h"
+#include "framework/io/hdf5_file.h"
 #include "framework/io/json_file.h"
+#include "framework/map/map_metrics.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
 #include "framework/pd/pd_graph.h"
@@ -313,6 +317,128 @@ void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
       {"steps", steps}, {"candidates", candidates}, {"status", first.status}, {"log", log}};
 }
 
+std::string float_b64(const std::vector<double>& values) {
+  std::vector<float> f(values.begin(), values.end());
+  return base64_of(f);
+}
+
+// Per face of a map's input mesh: the pants of the decomposition's faces
+// around its corners (majority; the decomposition's mesh is the input
+// refined, with surgery holes punched, so input vertices keep a vertex there).
+std::vector<int> input_face_pants(const mesh::TriangleMesh& input,
+                                  const std::string& decomposition_json) {
+  const pd::DecompositionFile file = pd::read_decomposition_json(decomposition_json);
+  const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
+  const std::vector<int> face_pants = face_pants_of(
+      m.positions(), m.triangles(), file.cycles, file.pants,
+      file.boundary_loops.empty() ? nullptr : &file.boundary_loops, decomposition_json);
+  std::vector<int> vertex_pants(m.n_vertices(), -1);
+  for (Index f = 0; f < m.n_faces(); ++f)
+    for (Index v : m.triangle(f))
+      if (vertex_pants[v] < 0) vertex_pants[v] = face_pants[f];
+  std::vector<Index> to_decomposition(input.n_vertices());
+  for (Index v = 0; v < input.n_vertices(); ++v)
+    to_decomposition[v] = v < m.n_vertices() ? v : mesh::kInvalid;
+  if (file.json.contains("surgery"))
+    to_decomposition =
+        consistent::apply_surgery(
+            input, consistent::SurgeryPlan::from_json(file.json.at("surgery").at("plan")))
+            .old_to_new;
+  std::vector<int> out(input.n_faces(), -1);
+  for (Index f = 0; f < input.n_faces(); ++f) {
+    int label[3];
+    for (int i = 0; i < 3; ++i) {
+      const Index d = to_decomposition[input.triangle(f)[i]];
+      label[i] = d >= 0 && d < m.n_vertices() ? vertex_pants[d] : -1;
+    }
+    out[f] = label[1] >= 0 && label[1] == label[2] ? label[1]
+             : label[0] >= 0                       ? label[0]
+             : label[1] >= 0                       ? label[1]
+                                                   : label[2];
+  }
+  return out;
+}
+
+// A map folder's surfaces: the input meshes with their images on the other
+// surface (the morph), the map's distortion per face and the pants labels,
+// plus the flattened hexagons (flattening/pants_NNN.png).
+void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlohmann::json& data) {
+  const nlohmann::json metrics = io::read_json_file((dir / "metrics.json").string(), "map metrics");
+  if (metrics.value("schema", "") != "tailor-map")
+    throw InvalidInput(
+        fmt::format("{}: not a map's metrics.json", (dir / "metrics.json").string()));
+  if (sources.size() != 2)
+    throw InvalidInput(fmt::format("{}: a map folder has two surfaces", dir.string()));
+  const io::H5Reader h5((dir / metrics.at("files").at("map").get<std::string>()).string());
+  const std::array<std::string, 2> side = {"a", "b"};
+  std::array<mesh::TriangleMesh, 2> meshes;
+  for (int k = 0; k < 2; ++k)
+    meshes[k] = mesh::load_mesh(metrics.at("surfaces").at(side[k]).at("input").get<std::string>());
+  // The morph moves each surface onto its images brought into its own frame
+  // (the alignment of the correspondence), so it is a change of shape, not a
+  // rigid motion of one surface onto the other's place.
+  const nlohmann::json corr =
+      io::read_json_file((dir / "correspondence.json").string(), "correspondence");
+  consistent::Similarity b_to_a;
+  try {
+    b_to_a = similarity_from_json(corr.at("surfaces").at(1).at("to_first"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(fmt::format("{}: no alignment of surface 1 ({})",
+                                   (dir / "correspondence.json").string(), e.what()));
+  }
+  const std::array<consistent::Similarity, 2> into_own = {b_to_a, b_to_a.inverse()};
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (int k = 0; k < 2; ++k) {
+    const int o = 1 - k;
+    const std::string group = side[k] + "_to_" + side[o];
+    std::size_t rows = 0, cols = 0;
+    const std::vector<double> pos = h5.read_f64(group + "/position", &rows, &cols);
+    const std::vector<std::int32_t> face = h5.read_i32(group + "/face", &rows, &cols);
+    if (pos.size() != 3 * static_cast<std::size_t>(meshes[k].n_vertices()) ||
+        face.size() != static_cast<std::size_t>(meshes[k].n_vertices()))
+      throw InvalidInput(
+          fmt::format("{}: the map has {} images for {} vertices (the inputs changed?)",
+                      dir.string(), face.size(), meshes[k].n_vertices()));
+    std::vector<Eigen::Vector3d> image(meshes[k].n_vertices()), morph(meshes[k].n_vertices());
+    for (Index v = 0; v < meshes[k].n_vertices(); ++v) {
+      image[v] = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};
+      morph[v] = image[v].allFinite() ? into_own[k].apply(image[v]) : image[v];
+    }
+    const std::vector<Index> image_face(face.begin(), face.end());
+    const std::vector<double> distortion =
+        map::face_distortion(meshes[k].positions(), meshes[k].triangles(), image, image_face,
+                             meshes[o].positions(), meshes[o].triangles());
+    surfaces.push_back(
+        {{"name", metrics.at("surfaces").at(side[k]).value("name", side[k])},
+         {"positions", positions_b64(meshes[k].positions())},
+         {"faces", faces_b64(meshes[k].triangles())},
+         {"face_pants", labels_b64(input_face_pants(meshes[k], sources[k].decomposition_json))},
+         {"face_distortion", float_b64(distortion)},
+         {"morph_target", positions_b64(morph)},
+         {"morph_frame", k},
+         {"cycles", nlohmann::json::array()},
+         {"boundaries", boundaries_json(topology::boundary_loops(meshes[k]), {})}});
+  }
+  data["surfaces"] = surfaces;
+  nlohmann::json flattening = nlohmann::json::array();
+  const int n_pants = data["graph"].value("nodes", 0);
+  for (int p = 0; p < n_pants; ++p) {
+    const fs::path png = dir / "flattening" / fmt::format("pants_{:03d}.png", p);
+    if (!fs::exists(png)) continue;
+    std::ifstream in(png, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    flattening.push_back(
+        {{"pants", p}, {"png", base64_of(std::vector<char>(bytes.begin(), bytes.end()))}});
+  }
+  auto summary = [&](const std::string& d) {
+    const nlohmann::json& m = metrics.at(d);
+    return nlohmann::json{{"metrics", m.value("metrics", nlohmann::json())},
+                          {"round_trip_mean", m.value("round_trip_mean", 0.0)}};
+  };
+  data["map"] = {
+      {"a_to_b", summary("a_to_b")}, {"b_to_a", summary("b_to_a")}, {"flattening", flattening}};
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(fmt::format("the viewer is incomplete: cannot read {}", path));
@@ -384,6 +510,9 @@ nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
     throw ReadError(fmt::format("{}: no such file or folder", input));
   }
   if (options.no_search && !sources.empty()) log.clear();
+  // A map page shows the input surfaces through the map (the decompositions'
+  // search is `tailor view DIR/trajectory.h5`).
+  if (data["kind"] == "map") log.clear();
   if (!log.empty()) {
     add_log(log, sources, options, data);
   } else {
@@ -394,6 +523,7 @@ nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
     data["surfaces"] = surfaces;
     data["graph"] = graph;
   }
+  if (data["kind"] == "map") add_map(in, sources, data);
   const int n_pants = data["graph"].value("nodes", 0);
   nlohmann::json palette = nlohmann::json::array();
   for (int p = 0; p < n_pants; ++p) {

@@ -26,7 +26,7 @@ try {
   result.steps = await page.evaluate(() => window.tailorViewer.steps);
   // Colours: unlit, from the front and the back; a pants colour counts when
   // at least 20 pixels show it exactly.
-  await page.evaluate(() => window.tailorViewer.setLighting(false));
+  await page.evaluate(() => { window.tailorViewer.setColourMode('pants'); window.tailorViewer.setLighting(false); });
   const palette = await page.evaluate(() => window.tailorViewer.palette);
   const seen = new Set();
   for (const view of ['front', 'back', 'top', 'bottom', 'left', 'right']) {
@@ -49,6 +49,15 @@ try {
     hits.forEach((h, p) => { if (h >= 20) seen.add(p); });
   }
   result.pants_colours_seen = seen.size;
+  // A map page: the morph slider moves the surfaces (drawn positions change).
+  result.has_morph = await page.evaluate(() => window.tailorViewer.hasMorph);
+  if (result.has_morph) {
+    const before = await page.evaluate(() => window.tailorViewer.drawnExtent());
+    await page.evaluate(() => { const el = document.getElementById('morph'); el.value = 100; el.dispatchEvent(new Event('input')); });
+    result.morph_moved = JSON.stringify(before) !== JSON.stringify(await page.evaluate(() => window.tailorViewer.drawnExtent()));
+    result.morph = await page.evaluate(() => window.tailorViewer.morph);
+  }
+  result.hexagon_pants = await page.evaluate(() => window.tailorViewer.hexagonPants);
   result.step_cycles = [];
   for (let k = 0; k < result.steps; ++k) {
     await page.evaluate((s) => { const el = document.getElementById('step'); el.value = s; el.dispatchEvent(new Event('input')); }, k);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -170,6 +171,27 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
   }
   m.coverage = target_area > 0 ? image_area / target_area : 0;
   return m;
+}
+
+std::vector<double> face_distortion(const std::vector<Eigen::Vector3d>& sp,
+                                    const std::vector<std::array<Index, 3>>& st,
+                                    const std::vector<Eigen::Vector3d>& image,
+                                    const std::vector<Index>& image_face,
+                                    const std::vector<Eigen::Vector3d>& tp,
+                                    const std::vector<std::array<Index, 3>>& tt) {
+  const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
+  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
+  const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
+  const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
+  std::vector<double> out(st.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < n_faces; ++f) {
+    const FaceMetric r = face_metric(sp, st[f], image, image_face, target_normals, scale);
+    out[f] = r.kind == FaceMetric::Measured  ? r.conformal
+             : r.kind == FaceMetric::Skipped ? std::numeric_limits<double>::quiet_NaN()
+                                             : std::numeric_limits<double>::infinity();
+  }
+  return out;
 }
 
 }  // namespace tailor::map

@@ -40,6 +40,16 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& source_positions,
                        const std::vector<Eigen::Vector3d>& target_positions,
                        const std::vector<std::array<Index, 3>>& target_triangles);
 
+/// Per source triangle its conformal distortion sigma1 / sigma2 (1 =
+/// conformal) under the map, +infinity where its image is flipped or
+/// degenerate, NaN where a corner is unmapped (arguments as map_metrics).
+std::vector<double> face_distortion(const std::vector<Eigen::Vector3d>& source_positions,
+                                    const std::vector<std::array<Index, 3>>& source_triangles,
+                                    const std::vector<Eigen::Vector3d>& image,
+                                    const std::vector<Index>& image_face,
+                                    const std::vector<Eigen::Vector3d>& target_positions,
+                                    const std::vector<std::array<Index, 3>>& target_triangles);
+
 /// Summed area of the triangles.
 double surface_area(const std::vector<Eigen::Vector3d>& positions,
                     const std::vector<std::array<Index, 3>>& triangles);

@@ -149,6 +149,28 @@ TEST(ViewCli, SharedModelAndConsistentPagesInChromium) {
   expect_steps_follow_the_log(f, dir / "fertility" / "trajectory.h5", 1);
 }
 
+TEST(ViewCli, MapPageWithDistortionMorphAndHexagons) {
+  const fs::path dir = scratch_dir("view_map");
+  const fs::path a = generated(dir, 2, 2000);
+  const fs::path b = dir / "bent.off";
+  ASSERT_EQ(run_cli("generate --genus 2 --vertices 2600 --bend 30 --taper 0.1 --out " + b.string())
+                .exit_code,
+            0);
+  ASSERT_EQ(run_cli("map -q " + a.string() + " " + b.string() + " --out " + (dir / "m").string())
+                .exit_code,
+            0);
+  const auto v = run_cli("view " + (dir / "m").string());
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("map (2 surfaces"), std::string::npos) << v.output;
+  if (!browser_available()) GTEST_SKIP() << "chromium or the built viewer is missing";
+  const nlohmann::json c = check_page(dir / "m" / "view.html");
+  expect_clean_page(c, "map");
+  EXPECT_TRUE(c["has_morph"].get<bool>());
+  EXPECT_TRUE(c["morph_moved"].get<bool>()) << "the morph slider moves the surfaces";
+  EXPECT_EQ(c["morph"], 1);
+  EXPECT_EQ(c["hexagon_pants"].size(), c["pants"].get<std::size_t>()) << "every pants' hexagons";
+}
+
 TEST(ViewCli, RenderWritesNonBlankPngs) {
   const fs::path dir = scratch_dir("view_render");
   const fs::path m = generated(dir, 2, 2000);

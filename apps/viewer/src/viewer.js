@@ -30,6 +30,7 @@ const api = {
   highlighted: null, // {type: 'pants'|'cycle', index}
   morph: 0,
 };
+// api.morph is read by the tests after moving the slider.
 window.tailorViewer = api;
 
 // Palette entries are sRGB bytes (the colours of patches.ply); three.js keeps
@@ -99,7 +100,7 @@ const surfaces = data.surfaces.map((s, k) => {
   return surface;
 });
 
-let colourMode = 'pants'; // 'pants' | 'distortion'
+let colourMode = data.kind === 'map' ? 'distortion' : 'pants'; // 'pants' | 'distortion'
 
 function faceColour(s, f) {
   if (colourMode === 'distortion' && s.distortion) return distortionColour(s.distortion[f]);
@@ -110,9 +111,11 @@ function faceColour(s, f) {
   return c;
 }
 
-// Blue (no distortion) to yellow to red (the data's 95th percentile or more).
+// Conformal distortion sigma1 / sigma2: blue at 1 (conformal), yellow at 1.5,
+// red at 2 or more and for flipped images; grey where unmapped.
 function distortionColour(v) {
-  const t = Math.max(0, Math.min(1, v));
+  if (Number.isNaN(v)) return new THREE.Color(0.6, 0.6, 0.6);
+  const t = Math.max(0, Math.min(1, v - 1));
   const stops = [new THREE.Color(0.2, 0.3, 0.8), new THREE.Color(0.95, 0.9, 0.3), new THREE.Color(0.85, 0.1, 0.1)];
   return t < 0.5 ? stops[0].clone().lerp(stops[1], t * 2) : stops[1].clone().lerp(stops[2], (t - 0.5) * 2);
 }
@@ -154,7 +157,10 @@ function morphedPositions(s) {
   if (!s.target || api.morph <= 0) return s.positions;
   const out = new Float32Array(s.positions.length);
   const t = api.morph;
-  for (let i = 0; i < out.length; ++i) out[i] = (1 - t) * s.positions[i] + t * s.target[i];
+  for (let i = 0; i < out.length; ++i) {
+    const y = s.target[i];
+    out[i] = Number.isFinite(y) ? (1 - t) * s.positions[i] + t * y : s.positions[i]; // unmapped: stays
+  }
   return out;
 }
 
@@ -521,6 +527,8 @@ function drawLegend() {
   if (n > 64) html += `… (${n} pants)`;
   html += '<div class="keys"><span class="key cycle"></span>cycle <span class="key moved"></span>moved cycle ' +
     '<span class="key boundary"></span>boundary <span class="key hole"></span>surgery hole</div>';
+  if (data.map)
+    html += '<div class="keys">distortion σ1/σ2: <span class="ramp"></span> 1 … 2+ (grey: unmapped)</div>';
   legend.innerHTML = html;
 }
 
@@ -555,7 +563,30 @@ function setup() {
     morphPanel.style.display = 'none';
   }
   const colourSelect = document.getElementById('colour-mode');
+  const mapPanel = document.getElementById('map-panel');
+  if (data.map) {
+    mapPanel.style.display = 'block';
+    const m = data.map;
+    const fmt = (x) => (x === undefined || x === null ? '–' : Number(x).toPrecision(4));
+    document.getElementById('map-metrics').innerHTML = ['a_to_b', 'b_to_a'].map((d) =>
+      `<tr><td>${d.replace('_to_', ' → ')}</td><td>${m[d].metrics.flipped_triangles}</td>` +
+      `<td>${fmt(m[d].metrics.symmetric_dirichlet)}</td><td>${fmt(m[d].metrics.conformal_p95)}</td>` +
+      `<td>${fmt(100 * m[d].round_trip_mean)} %</td></tr>`).join('');
+    const pick = document.getElementById('hexagon-pants');
+    const img = document.getElementById('hexagons');
+    pick.innerHTML = m.flattening.map((f) => `<option value="${f.pants}">pants ${f.pants}</option>`).join('');
+    const show = () => {
+      const f = m.flattening.find((x) => String(x.pants) === pick.value);
+      img.src = f ? `data:image/png;base64,${f.png}` : '';
+      if (f) highlight({ type: 'pants', index: f.pants });
+    };
+    pick.addEventListener('change', show);
+    if (m.flattening.length) img.src = `data:image/png;base64,${m.flattening[0].png}`;
+  } else {
+    mapPanel.style.display = 'none';
+  }
   if (surfaces.some((s) => s.distortion)) {
+    colourSelect.value = colourMode;
     colourSelect.style.display = 'inline';
     colourSelect.addEventListener('change', () => setColourMode(colourSelect.value));
   } else {
@@ -606,9 +637,26 @@ Object.assign(api, {
   palette: data.palette,
   pantsCount: data.graph ? data.graph.nodes : 0,
   steps: steps ? steps.length : 0,
+  hasMorph: surfaces.some((s) => s.target),
+  hexagonPants: data.map ? data.map.flattening.map((f) => f.pants) : [],
   // The cycles drawn now, as vertex-id arrays per surface (tests read them back).
   shownCycles: () => surfaces.map((s) => (s.shownCycles || []).map((c) => Array.from(c.vertices))),
   renderNow: () => renderer.render(scene, camera),
+  // The drawn meshes' bounding boxes (tests check that the morph moves them).
+  drawnExtent: () => surfaces.map((s) => {
+    s.mesh.geometry.computeBoundingBox();
+    const b = s.mesh.geometry.boundingBox;
+    return [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].map((x) => Number(x.toFixed(5)));
+  }),
+  renderNow: () => renderer.render(scene, camera),
+  // The drawn meshes' bounding boxes (tests check that the morph moves them).
+  drawnExtent: () => surfaces.map((s) => {
+    s.mesh.geometry.computeBoundingBox();
+    const b = s.mesh.geometry.boundingBox;
+    return [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].map((x) => Number(x.toFixed(5)));
+  }),
+  debugMesh: () => surfaces.map((s) => { const a = s.mesh.geometry.getAttribute("position").array; const r = [[1e9,-1e9],[1e9,-1e9],[1e9,-1e9]]; for (let i = 0; i < a.length; ++i) { const j = i % 3; r[j] = [Math.min(r[j][0], a[i]), Math.max(r[j][1], a[i])]; } return r; }),
+  debugSurfaces: () => surfaces.map((s) => { const a = s.positions, t = s.target; let zs = [1e9, -1e9], tz = [1e9, -1e9]; for (let i = 2; i < a.length; i += 3) { zs = [Math.min(zs[0], a[i]), Math.max(zs[1], a[i])]; if (t) tz = [Math.min(tz[0], t[i]), Math.max(tz[1], t[i])]; } return { zs, tz }; }),
 });
 
 try {
