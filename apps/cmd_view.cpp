@@ -33,6 +33,7 @@ namespace fs = std::filesystem;
 
 struct ViewCliOptions {
   std::string input, out;
+  int step = -1;
   bool no_search = false;
   bool quiet = false;
 };
@@ -42,6 +43,7 @@ struct RenderCliOptions {
   std::string views = "front";
   std::string size = "1200x800";
   std::string chromium;
+  int step = -1;
   bool no_search = false;
   bool quiet = false;
 };
@@ -104,6 +106,17 @@ int run_process(const std::vector<std::string>& argv, const std::string& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+// --step K: the page opens at step K (checked against the log's steps).
+void set_initial_step(nlohmann::json& data, int step) {
+  if (step < 0) return;
+  if (!data.contains("search"))
+    throw InvalidInput("--step: this output has no search trajectory to step through");
+  const int n = static_cast<int>(data["search"]["steps"].size());
+  if (step >= n)
+    throw InvalidInput(fmt::format("--step {}: the search has steps 0..{}", step, n - 1));
+  data["initial_step"] = step;
+}
+
 std::string last_line(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
@@ -126,10 +139,12 @@ Runner add_view_command(CLI::App& app) {
                   "The page to write (default DIR/view.html, or LOG.html next to a log)");
   sub->add_flag("--no-search", o->no_search,
                 "Leave out the search trajectory even when the folder has one");
+  sub->add_option("--step", o->step, "Open at this step of the search (default: the last)");
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   return [o] {
     const auto t0 = std::chrono::steady_clock::now();
-    const nlohmann::json data = view_data(o->input, {.no_search = o->no_search});
+    nlohmann::json data = view_data(o->input, {.no_search = o->no_search});
+    set_initial_step(data, o->step);
     const std::string html = view_page_html(data);
     const std::string out = o->out.empty() ? default_page_path(o->input) : o->out;
     if (auto parent = fs::path(out).parent_path(); !parent.empty()) fs::create_directories(parent);
@@ -160,6 +175,8 @@ Runner add_render_command(CLI::App& app) {
                   fmt::format("The chromium executable (default $TAILOR_CHROMIUM or {})",
                               TAILOR_CHROMIUM_EXECUTABLE));
   sub->add_flag("--no-search", o->no_search, "Leave out the search trajectory");
+  sub->add_option("--step", o->step,
+                  "Render this step of the search (default: the last; 0 = the initial PD)");
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   return [o] {
     const auto t0 = std::chrono::steady_clock::now();
@@ -176,7 +193,8 @@ Runner add_render_command(CLI::App& app) {
                       "scripts/install-deps.sh, or give --chromium)",
                       chromium));
     const std::string dir = viewer_dir();
-    const nlohmann::json data = view_data(o->input, {.no_search = o->no_search});
+    nlohmann::json data = view_data(o->input, {.no_search = o->no_search});
+    set_initial_step(data, o->step);
     // The page goes to a private temporary folder, removed afterwards.
     std::string tmpl = (fs::temp_directory_path() / "tailor-render-XXXXXX").string();
     if (!mkdtemp(tmpl.data())) throw AlgorithmError("render: cannot create a temporary folder");

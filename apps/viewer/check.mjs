@@ -58,6 +58,15 @@ try {
     result.morph = await page.evaluate(() => window.tailorViewer.morph);
   }
   result.hexagon_pants = await page.evaluate(() => window.tailorViewer.hexagonPants);
+  // Linked highlighting: a click on a PD-graph node selects that pants in
+  // both views (the node is marked, the page's state says so).
+  const nodes = await page.locator('#graph circle.node').count();
+  if (nodes > 0) {
+    await page.locator('#graph circle.node').last().click();
+    result.clicked_node = await page.evaluate(() => window.tailorViewer.highlighted);
+    result.node_marked = await page.locator('#graph circle.node.selected').count();
+  }
+  result.initial_step = await page.evaluate(() => window.tailorViewer.step);
   result.step_cycles = [];
   for (let k = 0; k < result.steps; ++k) {
     await page.evaluate((s) => { const el = document.getElementById('step'); el.value = s; el.dispatchEvent(new Event('input')); }, k);

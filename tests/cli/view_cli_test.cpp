@@ -115,6 +115,20 @@ TEST(ViewCli, DecompositionWithItsSearchInChromium) {
   const nlohmann::json c = check_page(page);
   expect_clean_page(c, "decomposition");
   EXPECT_EQ(c["pants"], 4);
+  EXPECT_EQ(c["initial_step"], c["steps"].get<int>() - 1) << "opens at the last step";
+  EXPECT_EQ(c["clicked_node"]["type"], "pants");
+  EXPECT_EQ(c["clicked_node"]["index"], 3);
+  EXPECT_EQ(c["node_marked"], 1);
+  // --step opens the page at that step; a step the log lacks is refused.
+  ASSERT_EQ(
+      run_cli("view -q " + (dir / "d").string() + " --step 0 --out " + (dir / "s0.html").string())
+          .exit_code,
+      0);
+  EXPECT_EQ(check_page(dir / "s0.html")["initial_step"], 0);
+  const auto bad_step =
+      run_cli("view " + (dir / "d").string() + " --step 999 --out " + (dir / "x.html").string());
+  EXPECT_EQ(bad_step.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "x.html"));
   expect_steps_follow_the_log(c, dir / "d" / "trajectory.h5", 1);
   const nlohmann::json plain = check_page(dir / "plain.html");
   expect_clean_page(plain, "decomposition");

@@ -549,7 +549,8 @@ function setup() {
     slider.max = steps.length - 1;
     slider.addEventListener('input', () => showStep(Number(slider.value)));
     panel.style.display = 'block';
-    showStep(steps.length - 1);
+    // The page opens at the step `tailor view --step K` asked for (default: the last).
+    showStep(Number.isInteger(data.initial_step) && data.initial_step >= 0 ? data.initial_step : steps.length - 1);
   } else {
     panel.style.display = 'none';
     showStep(0);
