@@ -10,5 +10,7 @@ mkdir -p "$(dirname "$out")"
 ./build/tailor info out/genus3.off
 ./build/tailor decompose out/genus3.off --out "$out"
 ./build/tailor validate "$out/decomposition.json"
+./build/tailor view "$out"
 echo "outputs: $out/decomposition.json (cycles, pants, costs), $out/mesh.off (the mesh the cycles index into),"
-echo "         $out/patches.ply (per-face patch ids and colors), $out/cycles.obj (cycles as polylines)"
+echo "         $out/patches.ply (per-face patch ids and colors), $out/cycles.obj (cycles as polylines),"
+echo "         $out/view.html (open in a browser: the pants, cycles, PD-graph and the search step by step)"

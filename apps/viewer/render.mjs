@@ -23,6 +23,7 @@ try {
   await page.goto(pathToFileURL(page_path).href);
   await page.waitForFunction(() => window.tailorViewer && (window.tailorViewer.ready || window.tailorViewer.errors.length), null, { timeout: 60000 });
   if (errors.length) fail(`the page reported: ${errors[0]}`);
+  await page.evaluate(() => window.tailorViewer.setRenderMode(true));
   for (const view of view_list.split(',')) {
     await page.evaluate((v) => window.tailorViewer.setView(v), view);
     const png = await page.locator('#viewport canvas').screenshot();

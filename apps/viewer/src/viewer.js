@@ -233,7 +233,7 @@ function fitCamera(direction) {
   const radius = 0.5 * size.length();
   const d = (direction || new THREE.Vector3(0, 0, 1)).clone().normalize();
   const distance = radius / Math.sin((camera.fov * Math.PI) / 360);
-  camera.position.copy(centre).addScaledVector(d, distance * 1.05);
+  camera.position.copy(centre).addScaledVector(d, distance * 0.85);  // the box diagonal over-estimates
   camera.up.set(0, 1, 0);
   if (Math.abs(d.y) > 0.99) camera.up.set(0, 0, -Math.sign(d.y));
   camera.near = distance / 100;
@@ -627,7 +627,16 @@ function setColourMode(mode) {
   renderer.render(scene, camera);
 }
 
+// Render mode (tailor render): the surfaces alone, filling the window.
+function setRenderMode(on) {
+  document.body.classList.toggle('render', on);
+  resize();
+  fitCamera(camera.position.clone().sub(controls.target));
+  renderer.render(scene, camera);
+}
+
 Object.assign(api, {
+  setRenderMode,
   setStep: (k) => { showStep(k); renderer.render(scene, camera); },
   setView,
   setLighting,
