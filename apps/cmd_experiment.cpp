@@ -18,6 +18,7 @@
 
 #include "apps/commands.h"
 #include "apps/experiment_mpi.h"
+#include "apps/experiment_pictures.h"
 #include "apps/experiment_runner.h"
 #include "apps/experiment_suite.h"
 #include "apps/experiment_summary.h"
@@ -36,6 +37,7 @@ struct ExperimentOptions {
   std::string shard;  // "K/N"
   bool retry_failed = false;
   bool no_plots = false;
+  int renders = 0;  // models whose best job is rendered into the summary
   bool dry_run = false;
   bool quiet = false;
 };
@@ -87,6 +89,7 @@ int run_experiment(const ExperimentOptions& o) {
       throw InvalidInput("--summarize DIR takes no suite and no --out");
     const SummaryCounts c = write_experiment_summary(o.summarize);
     if (!o.no_plots) plot(o.summarize, o.quiet);
+    add_summary_pictures(o.summarize, o.renders, o.quiet);
     log(fmt::format("summary of {} jobs ({} ok, {} failed): {}/summary.tsv, summary.md", c.jobs,
                     c.ok, c.failed, o.summarize));
     return failed_status(c.failed);
@@ -159,6 +162,7 @@ int run_experiment(const ExperimentOptions& o) {
   }
   const SummaryCounts c = write_experiment_summary(o.out);
   if (!o.no_plots) plot(o.out, o.quiet);
+  add_summary_pictures(o.out, o.renders, o.quiet);
   log(
       fmt::format("experiment {}: {} jobs ({} run now, {} skipped), {} failed, {:.1f} s; wrote "
                   "{}/summary.tsv and summary.md",
@@ -184,6 +188,11 @@ Runner add_experiment_command(CLI::App& app) {
                   "Only rebuild DIR's summary from its jobs (no suite, no --out)");
   sub->add_flag("--no-plots", o->no_plots,
                 "Do not draw the summary's plots (results/plot_experiment.py, matplotlib)");
+  sub->add_option("--renders", o->renders,
+                  "Render the best job of the first N models before and after its search into "
+                  "DIR/pictures/ and show them in summary.md (headless chromium; 0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   sub->add_flag("--dry-run", o->dry_run,
                 "Check the suite and list its jobs (largest first: id, command, models, "
                 "configuration, work estimate) on stdout without running anything");

@@ -200,6 +200,37 @@ TEST(ViewCli, RenderWritesNonBlankPngs) {
   }
 }
 
+TEST(ViewCli, ExperimentSummaryShowsRendersOfTheBestJobs) {
+  const fs::path dir = scratch_dir("view_experiment");
+  generated(dir, 2, 1500);
+  generated(dir, 3, 2000);
+  write_text(dir / "suite.json", R"({"name": "pictures", "models": ["g*.off"],
+      "grid": {"criterion": ["length"], "search": ["greedy", "none"]}, "threads": 1})");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("experiment -q " + (dir / "suite.json").string() + " --out " +
+                         out.string() + " --no-plots --renders 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (!browser_available()) GTEST_SKIP() << "chromium or the built viewer is missing";
+  std::ifstream in(out / "summary.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(md.find("## Pictures"), std::string::npos) << md;
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(out / "pictures")) {
+    ++pngs;
+    EXPECT_NE(md.find("pictures/" + e.path().filename().string()), std::string::npos) << e.path();
+    EXPECT_GT(non_white_pixels(e.path()), 480 * 360 / 50) << e.path();
+  }
+  EXPECT_EQ(pngs, 2) << "one model (--renders 1): its best job before and after the search";
+  // --summarize redraws them, with a different count.
+  ASSERT_EQ(
+      run_cli("experiment -q --summarize " + out.string() + " --no-plots --renders 2").exit_code,
+      0);
+  pngs = 0;
+  for (const auto& e : fs::directory_iterator(out / "pictures"))
+    pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 4);
+}
+
 TEST(ViewCli, BadInputsGetOneLineAndNoPage) {
   const fs::path dir = scratch_dir("view_bad");
   fs::create_directories(dir / "empty");
