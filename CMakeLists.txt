@@ -54,6 +54,7 @@ tailor_require(HDF5 libhdf5-dev COMPONENTS C)  # the log uses the C API only
 tailor_require(OpenSSL libssl-dev)  # SHA-256 of inputs (libcrypto's EVP)
 tailor_require(CGAL libcgal-dev)
 tailor_require(PNG libpng-dev)  # result pictures (flattened hexagons)
+tailor_require(ZLIB zlib1g-dev)  # gzip of the viewer pages' buffers (apps/view_page.cpp)
 tailor_require(CLI11 libcli11-dev)
 tailor_require(nlohmann_json nlohmann-json3-dev)
 tailor_require(fmt libfmt-dev)

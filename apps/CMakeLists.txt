@@ -1,7 +1,7 @@
 # The `tailor` command line: thin wrappers that parse options and call the library.
 file(GLOB TAILOR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(tailor ${TAILOR_APP_SOURCES})
-target_link_libraries(tailor PRIVATE tailor_core CLI11::CLI11 MPI::MPI_C)
+target_link_libraries(tailor PRIVATE tailor_core CLI11::CLI11 MPI::MPI_C ZLIB::ZLIB)
 set_target_properties(tailor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The browser viewer (apps/viewer): its npm packages install from the
@@ -28,7 +28,7 @@ if(TAILOR_NODE AND TAILOR_NPM)
            ${TAILOR_VIEWER_OUT}/render.mjs ${TAILOR_VIEWER_OUT}/check.mjs
     COMMAND ${CMAKE_COMMAND} -E copy ${TAILOR_VIEWER_SRC}/src/viewer.js ${TAILOR_VIEWER_OUT}/viewer.js
     COMMAND ${TAILOR_VIEWER_OUT}/node_modules/.bin/esbuild ${TAILOR_VIEWER_OUT}/viewer.js --bundle
-            --minify --format=iife --target=es2020 --log-level=warning
+            --minify --format=esm --target=es2022 --log-level=warning
             --outfile=${TAILOR_VIEWER_OUT}/viewer.bundle.js
     COMMAND ${CMAKE_COMMAND} -E copy ${TAILOR_VIEWER_SRC}/src/page.html ${TAILOR_VIEWER_SRC}/render.mjs
             ${TAILOR_VIEWER_SRC}/check.mjs ${TAILOR_VIEWER_OUT}/

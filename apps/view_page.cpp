@@ -2,6 +2,7 @@
 #include "apps/view_page.h"
 
 #include <openssl/evp.h>
+#include <zlib.h>
 
 #include <cctype>
 #include <cmath>
@@ -37,10 +38,7 @@ namespace {
 namespace fs = std::filesystem;
 using mesh::Index;
 
-template <class T>
-std::string base64_of(const std::vector<T>& values) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-  const std::size_t n = values.size() * sizeof(T);
+std::string base64_of_bytes(const unsigned char* bytes, std::size_t n) {
   std::string out(4 * ((n + 2) / 3) + 1, '\0');
   // EVP_EncodeBlock takes an int length: encode in chunks of a multiple of 3.
   constexpr std::size_t chunk = 3 << 20;
@@ -52,6 +50,36 @@ std::string base64_of(const std::vector<T>& values) {
   }
   out.resize(written);
   return out;
+}
+
+// gzip (zlib's deflate with a gzip header) of n bytes.
+std::string gzip_of_bytes(const unsigned char* bytes, std::size_t n) {
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw AlgorithmError("view: cannot start zlib");
+  std::string out(deflateBound(&z, static_cast<uLong>(n)), '\0');
+  z.next_in = const_cast<unsigned char*>(bytes);
+  z.avail_in = static_cast<uInt>(n);
+  z.next_out = reinterpret_cast<unsigned char*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  const int rc = deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END) throw AlgorithmError("view: zlib could not compress a buffer");
+  return out;
+}
+
+// A typed array for the page: base64, and gzipped first ("gz:" prefix) when
+// large (the page inflates it with the browser's DecompressionStream), which
+// shrinks a mesh's page three- to fourfold and so the time the browser takes to
+// read it (a PNG is not: it is compressed already).
+template <class T>
+std::string base64_of(const std::vector<T>& values) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+  const std::size_t n = values.size() * sizeof(T);
+  if (n < (1u << 16) || n > (1ull << 31)) return base64_of_bytes(bytes, n);
+  const std::string z = gzip_of_bytes(bytes, n);
+  return "gz:" + base64_of_bytes(reinterpret_cast<const unsigned char*>(z.data()), z.size());
 }
 
 std::string positions_b64(const std::vector<Eigen::Vector3d>& p) {
@@ -258,13 +286,21 @@ void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
       for (double x : st.cycle_costs) costs.push_back(number_or_null(x));
       e["cycle_costs"] = costs;
       e["total_cost"] = st.total_cost;
-      if (s == 0 || step_faces != previous_faces) e["faces"] = faces_b64(step_faces);
+      // A step's own faces only where they change, and never the final
+      // faces again (the surface has them): "faces_final" stands for them.
+      if (s == 0 || step_faces != previous_faces) {
+        if (step_faces == c.faces)
+          e["faces_final"] = true;
+        else
+          e["faces"] = faces_b64(step_faces);
+      }
       const bool last = s + 1 == c.n_steps;
       budget -= static_cast<long long>(step_faces.size());
       if (budget >= 0 || last) {
         last_labels = face_pants_of(c.positions, step_faces, cyc, pants_of_records(st.pants), loops,
                                     fmt::format("{}: step {} of surface {}", log, s, k));
-        e["face_pants"] = labels_b64(last_labels);
+        // The last step's labels are the surface's own (not repeated).
+        if (!last) e["face_pants"] = labels_b64(last_labels);
       }
       previous_faces = step_faces;
       if (k == 0) {
@@ -428,7 +464,9 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
     std::ifstream in(png, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     flattening.push_back(
-        {{"pants", p}, {"png", base64_of(std::vector<char>(bytes.begin(), bytes.end()))}});
+        {{"pants", p},
+         {"png",
+          base64_of_bytes(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size())}});
   }
   auto summary = [&](const std::string& d) {
     const nlohmann::json& m = metrics.at(d);

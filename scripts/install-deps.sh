@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libtbb-dev libceres-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev libpng-dev zlib1g-dev
   libopenmpi-dev openmpi-bin
   python3 python3-h5py python3-numpy python3-matplotlib
   chromium

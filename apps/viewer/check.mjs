@@ -21,6 +21,7 @@ try {
   await page.goto(pathToFileURL(page_path).href);
   await page.waitForFunction(() => window.tailorViewer && (window.tailorViewer.ready || window.tailorViewer.errors.length), null, { timeout: 60000 });
   result.load_seconds = (Date.now() - t0) / 1000;
+  result.page_timings = await page.evaluate(() => window.tailorViewer.timings);
   result.kind = await page.evaluate(() => window.tailorViewer.kind);
   result.pants = await page.evaluate(() => window.tailorViewer.pantsCount);
   result.steps = await page.evaluate(() => window.tailorViewer.steps);

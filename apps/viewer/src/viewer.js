@@ -13,15 +13,62 @@ import { forceSimulation, forceLink, forceManyBody, forceCenter, forceCollide } 
 
 // ---- data ----
 
-function decode(b64, Type) {
-  if (!b64) return new Type(0);
+// Base64 to a typed array: the browser's native decoder where it has one
+// (Uint8Array.fromBase64), else atob.
+function base64Bytes(b64) {
+  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(b64);
   const bin = atob(b64);
   const bytes = new Uint8Array(bin.length);
   for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
-  return new Type(bytes.buffer);
+  return bytes;
 }
 
+// Large buffers come gzipped ("gz:" + base64): inflated once, before the
+// page is built, by the browser's DecompressionStream.
+async function inflateBuffers(node) {
+  const jobs = [];
+  const visit = (obj) => {
+    for (const key of Object.keys(obj)) {
+      const v = obj[key];
+      if (typeof v === 'string' && v.startsWith('gz:')) {
+        const stream = new Blob([base64Bytes(v.slice(3))]).stream().pipeThrough(new DecompressionStream('gzip'));
+        jobs.push(new Response(stream).arrayBuffer().then((buf) => { obj[key] = new Uint8Array(buf); }));
+      } else if (v && typeof v === 'object') {
+        visit(v);
+      }
+    }
+  };
+  visit(node);
+  await Promise.all(jobs);
+}
+
+function decode(b64, Type) {
+  if (!b64) return new Type(0);
+  let bytes;
+  if (b64 instanceof Uint8Array) {
+    bytes = b64;
+  } else if (typeof Uint8Array.fromBase64 === 'function') {
+    bytes = Uint8Array.fromBase64(b64);
+  } else {
+    const bin = atob(b64);
+    bytes = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+  }
+  return new Type(bytes.buffer, bytes.byteOffset, bytes.byteLength / Type.BYTES_PER_ELEMENT);
+}
+
+// Seconds per phase of the load (the first: from navigation to this script).
+const timings = { until_script: performance.now() / 1000 };
+let phaseStart = performance.now();
+function phase(name) {
+  const now = performance.now();
+  timings[name] = (now - phaseStart) / 1000;
+  phaseStart = now;
+}
 const data = JSON.parse(document.getElementById('tailor-data').textContent);
+phase('parse');
+await inflateBuffers(data);
+phase('inflate');
 const api = {
   ready: false,
   errors: [],
@@ -452,7 +499,10 @@ function showStep(k, rebuild = true) {
     if (rebuild) {
       // The mesh of step k: its own faces when refinement changed them.
       let faces = null;
-      for (let j = k; j >= 0 && !faces; --j) faces = steps[j].surfaces[i].faceList;
+      for (let j = k; j >= 0 && !faces; --j) {
+        const sj = steps[j].surfaces[i];
+        faces = sj.faces_final ? s.baseFaces : sj.faceList;
+      }
       s.faces = faces || s.baseFaces;
       s.facePants = ss.facePants || s.baseFacePants;
       buildMesh(s);
@@ -537,7 +587,7 @@ function setup() {
   for (const s of surfaces) {
     s.baseFaces = s.faces;
     s.baseFacePants = s.facePants;
-    buildMesh(s);
+    if (!steps) buildMesh(s);  // a search page builds the mesh of the step it opens at
     buildBoundaries(s);
   }
   resize();
@@ -670,8 +720,12 @@ Object.assign(api, {
 });
 
 try {
+  phase('decode');
   setup();
+  phase('build');
   renderer.render(scene, camera);
+  phase('first_frame');
+  api.timings = timings;
   api.ready = true;
 } catch (e) {
   api.errors.push(String(e && e.stack ? e.stack : e));
