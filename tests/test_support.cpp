@@ -111,6 +111,15 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
+std::filesystem::path generated_surface_file(const std::filesystem::path& dir, int genus,
+                                             int vertices) {
+  const std::filesystem::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
+  const auto r = run_cli(
+      fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices, p.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return p;
+}
+
 void write_equator_surgery_plan(const std::filesystem::path& mesh_path,
                                 const std::filesystem::path& plan) {
   const mesh::TriangleMesh m = mesh::load_mesh(mesh_path.string());

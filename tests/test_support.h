@@ -41,6 +41,9 @@ std::vector<std::map<std::string, std::string>> without_timings(
 std::vector<std::string> cli_criteria();
 std::vector<std::string> cli_strategies();
 
+/// `tailor generate --genus G --vertices N` into DIR/g<G>_<N>.off (expects success).
+std::filesystem::path generated_surface_file(const std::filesystem::path& dir, int genus,
+                                             int vertices);
 /// Parses a JSON file (a test's output).
 nlohmann::json read_json(const std::filesystem::path& path);
 

@@ -114,6 +114,26 @@ FaceMetric face_metric(const std::vector<Eigen::Vector3d>& sp, const std::array<
   return r;
 }
 
+// Every source triangle's share, in parallel (OpenMP: a data-parallel loop
+// over faces); callers reduce in face order, so results do not depend on the
+// thread count.
+std::vector<FaceMetric> per_face_metrics(const std::vector<Eigen::Vector3d>& sp,
+                                         const std::vector<std::array<Index, 3>>& st,
+                                         const std::vector<Eigen::Vector3d>& image,
+                                         const std::vector<Index>& image_face,
+                                         const std::vector<Eigen::Vector3d>& tp,
+                                         const std::vector<std::array<Index, 3>>& tt) {
+  const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
+  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
+  const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
+  const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
+  std::vector<FaceMetric> per_face(st.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < n_faces; ++f)
+    per_face[f] = face_metric(sp, st[f], image, image_face, target_normals, scale);
+  return per_face;
+}
+
 }  // namespace
 
 MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
@@ -124,16 +144,8 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
   MapMetrics m;
   for (const auto& x : image)
     if (!x.allFinite()) ++m.unmapped;
-  const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
-  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
-  const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
-  // Per triangle in parallel (OpenMP: a data-parallel loop over faces), then
-  // summed in face order, so the metrics are the same for any thread count.
-  const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
-  std::vector<FaceMetric> per_face(st.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t f = 0; f < n_faces; ++f)
-    per_face[f] = face_metric(sp, st[f], image, image_face, target_normals, scale);
+  const double target_area = surface_area(tp, tt);
+  const std::vector<FaceMetric> per_face = per_face_metrics(sp, st, image, image_face, tp, tt);
   double image_area = 0, weight = 0, sd = 0, conf = 0;
   std::vector<double> conformal;
   conformal.reserve(st.size());
@@ -179,18 +191,12 @@ std::vector<double> face_distortion(const std::vector<Eigen::Vector3d>& sp,
                                     const std::vector<Index>& image_face,
                                     const std::vector<Eigen::Vector3d>& tp,
                                     const std::vector<std::array<Index, 3>>& tt) {
-  const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
-  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
-  const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
-  const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
-  std::vector<double> out(st.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t f = 0; f < n_faces; ++f) {
-    const FaceMetric r = face_metric(sp, st[f], image, image_face, target_normals, scale);
-    out[f] = r.kind == FaceMetric::Measured  ? r.conformal
-             : r.kind == FaceMetric::Skipped ? std::numeric_limits<double>::quiet_NaN()
-                                             : std::numeric_limits<double>::infinity();
-  }
+  const std::vector<FaceMetric> per_face = per_face_metrics(sp, st, image, image_face, tp, tt);
+  std::vector<double> out(per_face.size());
+  for (std::size_t f = 0; f < out.size(); ++f)
+    out[f] = per_face[f].kind == FaceMetric::Measured  ? per_face[f].conformal
+             : per_face[f].kind == FaceMetric::Skipped ? std::numeric_limits<double>::quiet_NaN()
+                                                       : std::numeric_limits<double>::infinity();
   return out;
 }
 

@@ -22,15 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path generated(const fs::path& dir, int genus, int vertices) {
-  const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
-  EXPECT_EQ(run_cli(fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices,
-                                p.string()))
-                .exit_code,
-            0);
-  return p;
-}
-
 // Checks a consistent output folder: a folder per surface that validates,
 // the shared log valid (every surface, same PD-graph), the summary files.
 void expect_valid_output(const fs::path& out, int n_surfaces) {
@@ -62,7 +53,7 @@ void expect_valid_output(const fs::path& out, int n_surfaces) {
 
 TEST(ConsistentCli, DefaultsOnTwoSurfacesAndARepeatFromTheCorrespondence) {
   const fs::path dir = scratch_dir("consistent_defaults");
-  const fs::path a = generated(dir, 3, 2500), b = generated(dir, 3, 4000);
+  const fs::path a = generated_surface_file(dir, 3, 2500), b = generated_surface_file(dir, 3, 4000);
   const fs::path out = dir / "out";
   const auto r = run_cli("consistent " + a.string() + " " + b.string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -103,7 +94,7 @@ TEST(ConsistentCli, DefaultsOnTwoSurfacesAndARepeatFromTheCorrespondence) {
 
 TEST(ConsistentCli, LandmarksOnlyCorrespondence) {
   const fs::path dir = scratch_dir("consistent_landmarks");
-  const fs::path a = generated(dir, 2, 2000), b = generated(dir, 2, 3000);
+  const fs::path a = generated_surface_file(dir, 2, 2000), b = generated_surface_file(dir, 2, 3000);
   const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
   std::string pts;
   for (mesh::Index v : {3, 700, 1400, 1900}) {
@@ -129,8 +120,8 @@ TEST(ConsistentCli, LandmarksOnlyCorrespondence) {
 
 TEST(ConsistentCli, ValidateRejectsAFolderWhoseSurfacesDisagree) {
   const fs::path dir = scratch_dir("consistent_disagree");
-  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2000),
-                 c = generated(dir, 3, 1500);
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2000),
+                 c = generated_surface_file(dir, 3, 1500);
   const fs::path out = dir / "out";
   ASSERT_EQ(run_cli("consistent -q " + a.string() + " " + b.string() + " --out " + out.string() +
                     " --search none")
@@ -148,7 +139,7 @@ TEST(ConsistentCli, ValidateRejectsAFolderWhoseSurfacesDisagree) {
 
 TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
   const fs::path dir = scratch_dir("consistent_strategies");
-  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2200);
   for (const std::string& s : cli_strategies()) {
     SCOPED_TRACE(s);
     const fs::path out = dir / ("out_" + s);
@@ -169,7 +160,7 @@ TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
 
 TEST(ConsistentCli, EveryCriterionPairingAndKernel) {
   const fs::path dir = scratch_dir("consistent_choices");
-  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2200);
   std::vector<std::string> options;
   for (const std::string& c : cli_criteria()) options.push_back("--criterion " + c);
   for (const char* p : {"nearest", "order", "cheapest"})
@@ -187,8 +178,8 @@ TEST(ConsistentCli, EveryCriterionPairingAndKernel) {
 
 TEST(ConsistentCli, ThreeSurfacesWithWeights) {
   const fs::path dir = scratch_dir("consistent_three");
-  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2500),
-                 c = generated(dir, 2, 3500);
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500),
+                 c = generated_surface_file(dir, 2, 3500);
   const fs::path out = dir / "out";
   const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " " + c.string() +
                          " --out " + out.string() + " --weights 1,2,0.5 --threads 1");
@@ -203,8 +194,9 @@ TEST(ConsistentCli, ThreeSurfacesWithWeights) {
 
 TEST(ConsistentCli, BadInputsGetOneLineAndNoOutput) {
   const fs::path dir = scratch_dir("consistent_bad");
-  const fs::path g2 = generated(dir, 2, 1500), g3 = generated(dir, 3, 1500),
-                 g1 = generated(dir, 1, 1500);
+  const fs::path g2 = generated_surface_file(dir, 2, 1500),
+                 g3 = generated_surface_file(dir, 3, 1500),
+                 g1 = generated_surface_file(dir, 1, 1500);
   write_text(dir / "one.loops", "0 1 2\n");
   write_text(dir / "two.loops", "0 1 2\n3 4 5\n");
   struct Case {
@@ -254,7 +246,7 @@ TEST(ConsistentCli, SharedModelPairsValidate) {
     expect_valid_output(out, static_cast<int>(set.size()));
   }
   // A triple: two real models and a generated surface of the same genus.
-  const fs::path g4 = generated(dir, 4, 4000);
+  const fs::path g4 = generated_surface_file(dir, 4, 4000);
   const fs::path out = dir / "triple";
   const auto r = run_cli("consistent -q " + (*models / "fertility.off").string() + " " +
                          (*models / "fertility_10k.off").string() + " " + g4.string() + " --out " +
@@ -312,7 +304,7 @@ TEST(SurgeryCli, DecomposeAGenusZeroSurfaceWithSurgery) {
 
 TEST(SurgeryCli, ConsistentGenusOneSurfacesWithSurgery) {
   const fs::path dir = scratch_dir("surgery_consistent");
-  const fs::path a = generated(dir, 1, 2000), b = generated(dir, 1, 3500);
+  const fs::path a = generated_surface_file(dir, 1, 2000), b = generated_surface_file(dir, 1, 3500);
   write_equator_surgery_plan(a, dir / "plan.json");  // two points on the outer equator, a pair
   const fs::path out = dir / "out";
   const auto r = run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
@@ -333,7 +325,8 @@ TEST(SurgeryCli, ConsistentSurfacesOfDifferentGenus) {
   // its folder holds a decomposition of the genus-3 surface whose torn cycle
   // stands for the pair's two holes; validate checks them as torn.
   const fs::path dir = scratch_dir("surgery_genus");
-  const fs::path g3 = generated(dir, 3, 2000), g2 = generated(dir, 2, 1800);
+  const fs::path g3 = generated_surface_file(dir, 3, 2000),
+                 g2 = generated_surface_file(dir, 2, 1800);
   write_text(dir / "plan.json",
              R"({"surfaces": [{"points": []}, {"points": [5, 900], "pairs": [[0, 1]]}]})");
   const fs::path out = dir / "out";

@@ -21,14 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path generate_surface(const fs::path& dir, int genus, int vertices) {
-  const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
-  const auto r = run_cli(
-      fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices, p.string()));
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return p;
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -134,7 +126,7 @@ nlohmann::json expect_map_outputs(const fs::path& out, const fs::path& a, const 
 
 TEST(MapCli, DefaultsWriteTheMapBothWaysAndTheConsistentOutputs) {
   const fs::path dir = scratch_dir("map_defaults");
-  const fs::path a = generate_surface(dir, 2, 3000), b = generate_surface(dir, 2, 4000);
+  const fs::path a = generated_surface_file(dir, 2, 3000), b = generated_surface_file(dir, 2, 4000);
   const fs::path out = dir / "out";
   const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -171,7 +163,7 @@ TEST(MapCli, DefaultsWriteTheMapBothWaysAndTheConsistentOutputs) {
 
 TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   const fs::path dir = scratch_dir("map_layouts");
-  const fs::path a = generate_surface(dir, 2, 3000), b = generate_surface(dir, 2, 4000);
+  const fs::path a = generated_surface_file(dir, 2, 3000), b = generated_surface_file(dir, 2, 4000);
   for (const std::string layout : {"regular", "arc-length", "optimized"}) {
     SCOPED_TRACE(layout);
     const fs::path out = dir / ("out_" + layout);
@@ -219,7 +211,8 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
 
 TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
   const fs::path dir = scratch_dir("map_bad");
-  const fs::path g2 = generate_surface(dir, 2, 1500), g3 = generate_surface(dir, 3, 1500);
+  const fs::path g2 = generated_surface_file(dir, 2, 1500),
+                 g3 = generated_surface_file(dir, 3, 1500);
   const std::string pair = g2.string() + " " + g2.string();
   struct Case {
     std::string args, fragment;
@@ -263,7 +256,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
 
 TEST(MapCli, SurgeryPairMapsEveryVertex) {
   const fs::path dir = scratch_dir("map_surgery");
-  const fs::path a = generate_surface(dir, 1, 2000), b = generate_surface(dir, 1, 3500);
+  const fs::path a = generated_surface_file(dir, 1, 2000), b = generated_surface_file(dir, 1, 3500);
   write_equator_surgery_plan(a, dir / "plan.json");  // two points on the outer equator, a pair
   const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
   const fs::path out = dir / "out";

@@ -80,18 +80,9 @@ long long non_white_pixels(const fs::path& png_path) {
   return n;
 }
 
-fs::path generated(const fs::path& dir, int genus, int vertices) {
-  const fs::path p = dir / fmt::format("g{}_{}.off", genus, vertices);
-  EXPECT_EQ(run_cli(fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices,
-                                p.string()))
-                .exit_code,
-            0);
-  return p;
-}
-
 TEST(ViewCli, DecompositionWithItsSearchInChromium) {
   const fs::path dir = scratch_dir("view_decomposition");
-  const fs::path m = generated(dir, 3, 3000);
+  const fs::path m = generated_surface_file(dir, 3, 3000);
   ASSERT_EQ(run_cli("decompose -q " + m.string() + " --out " + (dir / "d").string()).exit_code, 0);
   const auto v = run_cli("view " + (dir / "d").string());
   ASSERT_EQ(v.exit_code, 0) << v.output;
@@ -140,7 +131,7 @@ TEST(ViewCli, DecompositionWithItsSearchInChromium) {
 
 TEST(ViewCli, SharedModelAndConsistentPagesInChromium) {
   const fs::path dir = scratch_dir("view_consistent");
-  const fs::path a = generated(dir, 2, 1500), b = generated(dir, 2, 2200);
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2200);
   ASSERT_EQ(run_cli("consistent -q " + a.string() + " " + b.string() + " --out " +
                     (dir / "pair").string())
                 .exit_code,
@@ -165,7 +156,7 @@ TEST(ViewCli, SharedModelAndConsistentPagesInChromium) {
 
 TEST(ViewCli, MapPageWithDistortionMorphAndHexagons) {
   const fs::path dir = scratch_dir("view_map");
-  const fs::path a = generated(dir, 2, 2000);
+  const fs::path a = generated_surface_file(dir, 2, 2000);
   const fs::path b = dir / "bent.off";
   ASSERT_EQ(run_cli("generate --genus 2 --vertices 2600 --bend 30 --taper 0.1 --out " + b.string())
                 .exit_code,
@@ -187,7 +178,7 @@ TEST(ViewCli, MapPageWithDistortionMorphAndHexagons) {
 
 TEST(ViewCli, RenderWritesNonBlankPngs) {
   const fs::path dir = scratch_dir("view_render");
-  const fs::path m = generated(dir, 2, 2000);
+  const fs::path m = generated_surface_file(dir, 2, 2000);
   ASSERT_EQ(run_cli("decompose -q " + m.string() + " --out " + (dir / "d").string()).exit_code, 0);
   if (!browser_available()) GTEST_SKIP() << "chromium or the built viewer is missing";
   const auto r = run_cli("render " + (dir / "d").string() + " --out " +
@@ -202,8 +193,8 @@ TEST(ViewCli, RenderWritesNonBlankPngs) {
 
 TEST(ViewCli, ExperimentSummaryShowsRendersOfTheBestJobs) {
   const fs::path dir = scratch_dir("view_experiment");
-  generated(dir, 2, 1500);
-  generated(dir, 3, 2000);
+  generated_surface_file(dir, 2, 1500);
+  generated_surface_file(dir, 3, 2000);
   write_text(dir / "suite.json", R"({"name": "pictures", "models": ["g*.off"],
       "grid": {"criterion": ["length"], "search": ["greedy", "none"]}, "threads": 1})");
   const fs::path out = dir / "out";
@@ -234,7 +225,7 @@ TEST(ViewCli, ExperimentSummaryShowsRendersOfTheBestJobs) {
 TEST(ViewCli, BadInputsGetOneLineAndNoPage) {
   const fs::path dir = scratch_dir("view_bad");
   fs::create_directories(dir / "empty");
-  const fs::path m = generated(dir, 2, 1500);
+  const fs::path m = generated_surface_file(dir, 2, 1500);
   ASSERT_EQ(run_cli("decompose -q " + m.string() + " --out " + (dir / "d").string()).exit_code, 0);
   // A truncated log next to a good decomposition.
   fs::copy(dir / "d", dir / "cut", fs::copy_options::recursive);
