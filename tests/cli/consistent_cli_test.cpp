@@ -349,6 +349,10 @@ TEST(SurgeryCli, ConsistentSurfacesOfDifferentGenus) {
   EXPECT_EQ(summary["surfaces"][0]["torn_handles"], 1);
   const nlohmann::json corr = read_json(out / "correspondence.json");
   EXPECT_EQ(corr["surfaces"][0]["torn_loops"].size(), 1u);
+  // Its page shows the surfaces as searched (the torn one torn), with no error.
+  const auto view = run_cli("view -q " + out.string());
+  EXPECT_EQ(view.exit_code, 0) << view.output;
+  EXPECT_TRUE(fs::exists(out / "view.html"));
   // A tampered record (the torn cycle named wrong) is caught.
   j0["torn_handles"][0]["cycle"] = 0;
   write_text(dec0, j0.dump());

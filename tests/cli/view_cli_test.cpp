@@ -181,10 +181,11 @@ TEST(ViewCli, RenderWritesNonBlankPngs) {
   const fs::path m = generated_surface_file(dir, 2, 2000);
   ASSERT_EQ(run_cli("decompose -q " + m.string() + " --out " + (dir / "d").string()).exit_code, 0);
   if (!browser_available()) GTEST_SKIP() << "chromium or the built viewer is missing";
-  const auto r = run_cli("render " + (dir / "d").string() + " --out " +
-                         (dir / "shots" / "d").string() + " --views front,back,iso --size 640x480");
+  const auto r =
+      run_cli("render " + (dir / "d").string() + " --out " + (dir / "shots" / "d").string() +
+              " --views front,back,left,right,top,bottom,iso --size 640x480");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* view : {"front", "back", "iso"}) {
+  for (const char* view : {"front", "back", "left", "right", "top", "bottom", "iso"}) {
     const fs::path png = dir / "shots" / fmt::format("d_{}.png", view);
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_GT(non_white_pixels(png), 640 * 480 / 50) << png << ": the surface is drawn";
