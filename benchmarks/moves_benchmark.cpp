@@ -11,6 +11,7 @@
 #include "criteria/builtin.h"
 #include "framework/generate/genus_surface.h"
 #include "framework/mesh/mesh_check.h"
+#include "framework/pd/homotopic_cycle.h"
 #include "framework/pd/initial_decomposition.h"
 #include "framework/pd/moves.h"
 #include "search/search.h"
@@ -74,6 +75,25 @@ BENCHMARK_CAPTURE(BM_SMove, joint_21k, "joint.off")->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(BM_AMove, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SMove, generated_g3_28k, "gen:3:28000")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AMove, fertility_4k, "fertility.off")->Unit(benchmark::kMillisecond);
+
+// Moves in their region (issue 11, item 3): one A-move at 60K vertices for
+// genus 3 and genus 12, cycles traced in the region's own mesh (Arg 1, the
+// default) or on the whole mesh (Arg 0, the earlier way), in one run.
+void BM_AMoveRegion(benchmark::State& state, const char* key) {
+  const bool before = pd::region_tracing();
+  pd::set_region_tracing(state.range(0) != 0);
+  state.SetLabel(state.range(0) ? "region" : "whole mesh");
+  run_moves(state, key, pd::MoveType::A);
+  pd::set_region_tracing(before);
+}
+BENCHMARK_CAPTURE(BM_AMoveRegion, generated_g3_60k, "gen:3:60000")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AMoveRegion, generated_g12_60k, "gen:12:60000")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_GreedySearch(benchmark::State& state, const char* key) {
   const pd::Decomposition* dec = initial_for(key);

@@ -2,7 +2,9 @@
 #include "framework/pd/homotopic_cycle.h"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -54,14 +56,15 @@ std::vector<LevelLoop> loops_of_level(const LayeredMesh& lm, int level, const Lo
   return out;
 }
 
+namespace {
+
 // Shortest cycle homotopic to w_i o w_j inside the region bounded by
 // `region_loops` (level-1 vertex lists), via paper §2.3. Leaves the mesh with
-// two levels (refined).
-TraceResult trace_homotopic_cycle(LayeredMesh& lm,
-                                  const std::vector<std::vector<Index>>& region_loops, int i, int j,
-                                  KernelKind kernel,
-                                  const std::function<void(const SlicedGraph&)>& on_graph) {
-  const core::ScopedTimer timer("trace_cycle");
+// two levels (refined). Runs on whatever mesh it is given: the public entry
+// point below gives it the region alone.
+TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops,
+                          int i, int j, KernelKind kernel,
+                          const std::function<void(const SlicedGraph&)>& on_graph) {
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.
@@ -197,6 +200,108 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
   r.settled = kr.settled;
   r.splits = lm.splits() - splits_at_start;
   lm.pop();
+  return r;
+}
+
+std::atomic<bool> trace_regions_separately{true};
+
+}  // namespace
+
+void set_region_tracing(bool on) { trace_regions_separately = on; }
+bool region_tracing() { return trace_regions_separately; }
+
+// The region's faces are copied into a mesh of their own (vertices and faces
+// renumbered in increasing order, so every search visits them in the same
+// order and breaks ties the same way as on the whole mesh), the cycle is
+// traced there, and its refinement splits are replayed on `lm` in order (the
+// same edges at the same midpoints, so the same new vertices). The cost is
+// the region's size, not the mesh's.
+TraceResult trace_homotopic_cycle(LayeredMesh& lm,
+                                  const std::vector<std::vector<Index>>& region_loops, int i, int j,
+                                  KernelKind kernel,
+                                  const std::function<void(const SlicedGraph&)>& on_graph) {
+  const core::ScopedTimer timer("trace_cycle");
+  if (lm.n_levels() != 2) throw AlgorithmError("homotopic cycle: expects a mesh with two levels");
+  const TriangleMesh& m1 = lm.level(1);
+  std::optional<core::ScopedTimer> copy_timer(std::in_place, "trace_region_copy");
+  const Index start = m1.find_halfedge(region_loops.at(0).at(0), region_loops.at(0).at(1));
+  if (start == mesh::kInvalid) throw AlgorithmError("homotopic cycle: region loop 0 is not a loop");
+  // The region: the faces reachable from the first loop's face across interior edges.
+  std::vector<char> in_region(m1.n_faces(), 0);
+  std::vector<Index> faces = {TriangleMesh::face(start)}, stack = faces;
+  in_region[faces[0]] = 1;
+  while (!stack.empty()) {
+    const Index f = stack.back();
+    stack.pop_back();
+    for (int c = 0; c < 3; ++c) {
+      const Index o = m1.opposite(3 * f + c);
+      if (o == mesh::kInvalid || in_region[TriangleMesh::face(o)]) continue;
+      in_region[TriangleMesh::face(o)] = 1;
+      faces.push_back(TriangleMesh::face(o));
+      stack.push_back(TriangleMesh::face(o));
+    }
+  }
+  // A region of more than a third of the mesh (low genus, the initial
+  // decomposition's first steps) is traced in place: there the copy costs
+  // more than it saves (measured: BM_AMoveRegion). Both ways give the same
+  // cycle and the same splits.
+  if (!region_tracing() || 3 * faces.size() > static_cast<std::size_t>(m1.n_faces())) {
+    copy_timer.reset();
+    return trace_in_mesh(lm, region_loops, i, j, kernel, on_graph);
+  }
+  std::sort(faces.begin(), faces.end());
+  std::vector<Index> vertices;  // local id -> level-1 id
+  vertices.reserve(faces.size() / 2 + 3);
+  for (Index f : faces)
+    for (Index v : m1.triangle(f)) vertices.push_back(v);
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::vector<Index> local(m1.n_vertices(), mesh::kInvalid);
+  for (std::size_t k = 0; k < vertices.size(); ++k) local[vertices[k]] = static_cast<Index>(k);
+  std::vector<Eigen::Vector3d> positions;
+  positions.reserve(vertices.size());
+  for (Index v : vertices) positions.push_back(m1.position(v));
+  std::vector<std::array<Index, 3>> triangles;
+  triangles.reserve(faces.size());
+  for (Index f : faces) {
+    const auto& t = m1.triangle(f);
+    triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+  }
+  // The twins are level 1's, renumbered (no pairing of halfedges).
+  std::vector<Index> local_face(faces.back() + 1, mesh::kInvalid);
+  for (std::size_t k = 0; k < faces.size(); ++k) local_face[faces[k]] = static_cast<Index>(k);
+  std::vector<Index> opposite(3 * faces.size(), mesh::kInvalid);
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const Index o = m1.opposite(3 * faces[k] + c);
+      if (o != mesh::kInvalid) opposite[3 * k + c] = 3 * local_face[TriangleMesh::face(o)] + o % 3;
+    }
+  std::vector<criteria::VertexField> fields;
+  if (!lm.fields().empty())
+    for (Index v : vertices) fields.push_back(lm.fields()[lm.to_base(1, v)]);
+  LayeredMesh region(
+      TriangleMesh(std::move(positions), std::move(triangles), std::move(opposite)),
+      &lm.criterion(), std::move(fields));
+  region.push_cut({});  // level 1: the region as it is
+  std::vector<std::vector<Index>> loops = region_loops;
+  for (auto& l : loops)
+    for (Index& v : l) {
+      if (local[v] == mesh::kInvalid)
+        throw AlgorithmError("homotopic cycle: a loop leaves the region");
+      v = local[v];
+    }
+  copy_timer.reset();
+  TraceResult r = trace_in_mesh(region, loops, i, j, kernel, on_graph);
+  const core::ScopedTimer replay_timer("trace_region_replay");
+  // Replay the region's splits on the whole mesh, extending both maps.
+  std::vector<Index> face_of = std::move(faces);
+  for (Index h : region.split_log()) {
+    const Index global_h = 3 * face_of[TriangleMesh::face(h)] + h % 3;
+    vertices.push_back(lm.split_edge(global_h, false));
+    face_of.push_back(lm.level(1).n_faces() - 2);
+    face_of.push_back(lm.level(1).n_faces() - 1);
+  }
+  for (Index& v : r.cycle) v = vertices[v];
   return r;
 }
 

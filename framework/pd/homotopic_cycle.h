@@ -103,9 +103,18 @@ struct TraceResult {
 /// its two sides by gamma and take the shortest path across gamma. Expects
 /// exactly two levels; leaves two levels (refined). `on_graph` (optional) is
 /// called with the sliced region before the kernel runs.
+/// The region's faces are traced in a mesh of their own and the splits
+/// replayed on `lm`, so the cost follows the region's size; the cycle and the
+/// splits are the same as when tracing on the whole mesh.
 TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph = {});
+
+/// Whether trace_homotopic_cycle copies regions into meshes of their own (the
+/// default) or traces on the whole mesh (the earlier way; for benchmarks that
+/// compare the two in one run, and the test that they agree). Process-wide.
+void set_region_tracing(bool on);
+bool region_tracing();
 
 }  // namespace tailor::pd

@@ -38,7 +38,8 @@ void LayeredMesh::pop() {
   levels_.pop_back();
 }
 
-Index LayeredMesh::split_edge(Index h) {
+Index LayeredMesh::split_edge(Index h, bool count) {
+  split_log_.push_back(h);
   // Same halfedge id at every level (faces and corners are shared).
   Index created = mesh::kInvalid;
   Index below = mesh::kInvalid;
@@ -59,7 +60,7 @@ Index LayeredMesh::split_edge(Index h) {
     created = v;
   }
   ++splits_;
-  core::profile_count("refinement_splits");
+  if (count) core::profile_count("refinement_splits");
   return created;
 }
 

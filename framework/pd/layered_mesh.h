@@ -35,8 +35,13 @@ class LayeredMesh {
   void pop();
 
   /// Splits the interior edge of top-level halfedge h at every level.
-  /// Returns the new top-level vertex.
-  Index split_edge(Index h);
+  /// Returns the new top-level vertex. Every split is logged (split_log()).
+  /// `count` false: not counted in the profile (a split replayed from a
+  /// region's own mesh, counted there).
+  Index split_edge(Index h, bool count = true);
+  /// The halfedge of every split so far, in order (faces and corners are
+  /// shared by the levels, so one id names the edge at every level).
+  const std::vector<Index>& split_log() const { return split_log_; }
 
   /// Splits every interior edge of the top level whose two endpoints are
   /// boundary vertices or satisfy `is_wall` (top-level ids), except edges
@@ -70,6 +75,7 @@ class LayeredMesh {
   const criteria::Criterion* criterion_;
   std::vector<criteria::VertexField> fields_;
   int splits_ = 0;
+  std::vector<Index> split_log_;
 };
 
 template <class IsWall, class IsWallEdge, class InRegion>
