@@ -111,9 +111,10 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph = {});
 
-/// Whether trace_homotopic_cycle copies regions into meshes of their own (the
-/// default) or traces on the whole mesh (the earlier way; for benchmarks that
-/// compare the two in one run, and the test that they agree). Process-wide.
+/// Whether trace_homotopic_cycle and apply_move work on copies of their
+/// regions (the default) or on the whole mesh (the earlier way; for the
+/// benchmarks that compare the two in one run, and the test that they give
+/// the same results). Process-wide.
 void set_region_tracing(bool on);
 bool region_tracing();
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -78,9 +79,16 @@ std::vector<int> label_patches(const Decomposition& dec) {
   return label_patches_from_cut(dec.pants, lm, identifier_for(dec, dec.cycles, base.n_vertices()));
 }
 
-MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
-                      const criteria::Criterion& criterion, KernelKind kernel) {
-  const core::ScopedTimer timer(move.type == MoveType::A ? "a_move" : "s_move");
+namespace {
+
+// The move on `dec`, which is the whole decomposition or (with `only_pants`)
+// the sub-decomposition of the pants the move changes: then only those pants'
+// faces are labelled (labels are pants indices of `dec`), and the costs are
+// left to the caller. `split_log` (optional) receives the refinement splits
+// in order (halfedges of dec's mesh and of the faces the splits add).
+MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
+                   const criteria::Criterion& criterion, KernelKind kernel,
+                   const std::vector<int>* only_pants, std::vector<Index>* split_log) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n_cycles = static_cast<int>(dec.cycles.size());
   if (move.cycle < 0 || move.cycle >= n_cycles)
@@ -222,6 +230,19 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
       pants_a.slots[2] = side_b;
       out.pants[edge.left.pants] = pants_a;
     }
+    if (split_log) *split_log = lm.split_log();
+    if (only_pants) {
+      // Level 1 is cut along every cycle of the region: label its patches
+      // with the region's pants.
+      std::vector<Pants> region_pants;
+      for (int p : *only_pants) region_pants.push_back(out.pants[p]);
+      out.face_patch = label_patches_from_cut(region_pants, lm, id_final);
+      for (int& label : out.face_patch) label = (*only_pants)[label];
+      result.result = std::move(out);
+      result.ok = true;
+      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return result;
+    }
     out.cycle_costs[c] = criterion.cycle_cost(out.positions, out.fields, out.cycles[c]);
     out.total_cost = 0;
     for (double x : out.cycle_costs) out.total_cost += x;
@@ -237,6 +258,228 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+// The part of `dec` a move on `cycle` reads and writes: the faces of the
+// pants on its sides, renumbered in increasing order (so searches break ties
+// as on the whole mesh), with the cycles and boundaries that bound them (the
+// others become empty, indices are kept) and every pants record.
+struct PantsRegion {
+  Decomposition sub;
+  std::vector<Index> vertex_of;  // local vertex -> dec's
+  std::vector<Index> face_of;    // local face -> dec's
+  std::vector<int> pants;        // the region's pants (dec's indices)
+};
+
+// The id cut_along_edges gives the region's copy of every vertex when the
+// whole mesh is cut along every cycle but `skip` (cut_all_but): the wedge of
+// a cycle vertex with the lowest corner keeps the vertex's id, every other
+// wedge gets a new id after all vertices, in the order of their lowest
+// corners. Ordering the region's vertices by these ids makes every search
+// on the region visit them in the order it would on the whole mesh.
+std::vector<Index> level1_ids_of_region(const Decomposition& dec, const std::vector<char>& in_pants,
+                                        int skip) {
+  const auto& tri = dec.triangles;
+  const auto& opp = dec.opposite;
+  const Index n_base = static_cast<Index>(dec.positions.size());
+  auto tail = [&](Index h) { return tri[h / 3][h % 3]; };
+  auto prev = [](Index h) { return h - h % 3 + (h % 3 + 2) % 3; };
+  std::vector<Index> corner(n_base, mesh::kInvalid);  // a corner at each cycle vertex
+  std::vector<char> on_cycle(n_base, 0);
+  for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c)
+    if (c != skip)
+      for (Index v : dec.cycles[c]) on_cycle[v] = 1;
+  for (Index h = 0; h < static_cast<Index>(3 * tri.size()); ++h)
+    if (on_cycle[tail(h)] && corner[tail(h)] == mesh::kInvalid) corner[tail(h)] = h;
+  // Per cycle vertex: the lowest corner of each of its two wedges, and which
+  // wedge is the region's (-1: neither).
+  struct Wedges {
+    Index v;
+    Index low[2];
+    int region;
+  };
+  std::vector<Wedges> wedges;
+  std::vector<Index> later;  // lowest corners of the wedges that get new ids
+  for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
+    if (c == skip) continue;
+    const auto& cyc = dec.cycles[c];
+    const std::size_t n = cyc.size();
+    for (std::size_t p = 0; p < n; ++p) {
+      const Index v = cyc[p], a = cyc[(p + 1) % n], b = cyc[(p + n - 1) % n];
+      constexpr Index kNone = std::numeric_limits<Index>::max();
+      Wedges w{v, {kNone, kNone}, -1};
+      int side = 0;
+      const Index start = corner[v];
+      Index h = start;
+      do {
+        w.low[side] = std::min(w.low[side], h);
+        if (in_pants[dec.face_patch[h / 3]]) w.region = side;
+        const Index y = tail(prev(h));  // the edge (v, y) is crossed next
+        h = opp[prev(h)];
+        if (y == a || y == b) side = 1 - side;
+      } while (h != start && h != mesh::kInvalid);
+      later.push_back(std::max(w.low[0], w.low[1]));
+      if (w.region >= 0) wedges.push_back(w);
+    }
+  }
+  std::sort(later.begin(), later.end());
+  std::vector<Index> id(n_base);
+  for (Index v = 0; v < n_base; ++v) id[v] = v;
+  for (const Wedges& w : wedges) {
+    const Index mine = w.low[w.region];
+    if (mine > w.low[1 - w.region])
+      id[w.v] = n_base + static_cast<Index>(std::lower_bound(later.begin(), later.end(), mine) -
+                                            later.begin());
+  }
+  return id;
+}
+
+PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, int skip) {
+  PantsRegion r;
+  r.pants = pants;
+  std::vector<char> in_pants(dec.pants.size(), 0);
+  for (int p : pants) in_pants[p] = 1;
+  for (Index f = 0; f < static_cast<Index>(dec.triangles.size()); ++f)
+    if (in_pants[dec.face_patch[f]]) r.face_of.push_back(f);
+  std::vector<Index> local(dec.positions.size(), mesh::kInvalid);
+  for (Index f : r.face_of)
+    for (Index v : dec.triangles[f])
+      if (local[v] == mesh::kInvalid) local[v] = 0, r.vertex_of.push_back(v);
+  // Local ids in the order of the whole mesh's level-1 ids.
+  const std::vector<Index> level1 = level1_ids_of_region(dec, in_pants, skip);
+  std::sort(r.vertex_of.begin(), r.vertex_of.end(),
+            [&](Index a, Index b) { return level1[a] < level1[b]; });
+  for (std::size_t k = 0; k < r.vertex_of.size(); ++k)
+    local[r.vertex_of[k]] = static_cast<Index>(k);
+  Decomposition& s = r.sub;
+  s.positions.reserve(r.vertex_of.size());
+  for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
+  if (!dec.fields.empty())
+    for (Index v : r.vertex_of) s.fields.push_back(dec.fields[v]);
+  std::vector<Index> local_face(dec.triangles.size(), mesh::kInvalid);
+  for (std::size_t k = 0; k < r.face_of.size(); ++k)
+    local_face[r.face_of[k]] = static_cast<Index>(k);
+  for (Index f : r.face_of) {
+    const auto& t = dec.triangles[f];
+    s.triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+    s.face_patch.push_back(dec.face_patch[f]);
+  }
+  if (dec.opposite.size() == 3 * dec.triangles.size()) {  // twins renumbered, no pairing
+    s.opposite.assign(3 * r.face_of.size(), mesh::kInvalid);
+    for (std::size_t k = 0; k < r.face_of.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        const Index o = dec.opposite[3 * r.face_of[k] + c];
+        if (o != mesh::kInvalid && local_face[o / 3] != mesh::kInvalid)
+          s.opposite[3 * k + c] = 3 * local_face[o / 3] + o % 3;
+      }
+  }
+  auto mapped = [&](const std::vector<Index>& loop) {
+    std::vector<Index> out;
+    if (loop.empty() || local[loop[0]] == mesh::kInvalid) return out;  // not this region's
+    for (Index v : loop) out.push_back(local[v]);
+    return out;
+  };
+  for (const auto& c : dec.cycles) s.cycles.push_back(mapped(c));
+  for (const auto& b : dec.boundary_loops) s.boundary_loops.push_back(mapped(b));
+  s.pants = dec.pants;
+  s.cycle_costs = dec.cycle_costs;
+  s.input_vertices = dec.input_vertices;
+  s.genus = dec.genus;
+  s.boundaries = dec.boundaries;
+  s.criterion = dec.criterion;
+  return r;
+}
+
+// The region's result put back into the whole decomposition: its splits
+// replayed on dec's mesh (same edges, same midpoints, fields averaged the same
+// way), its faces' labels and the new cycle mapped back, the costs summed.
+MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResult local,
+                  const std::vector<Index>& split_log, int cycle,
+                  const criteria::Criterion& criterion) {
+  TriangleMesh mesh = dec.opposite.size() == 3 * dec.triangles.size()
+                          ? TriangleMesh(dec.positions, dec.triangles, dec.opposite)
+                          : TriangleMesh(dec.positions, dec.triangles);
+  std::vector<criteria::VertexField> fields = dec.fields;
+  std::vector<Index> vertex_of = region.vertex_of, face_of = region.face_of;
+  for (Index h : split_log) {
+    const Index g = 3 * face_of[h / 3] + h % 3;
+    const Index a = mesh.tail(g), b = mesh.head(g);
+    vertex_of.push_back(mesh.split_edge(g));
+    if (!fields.empty()) {
+      criteria::VertexField f;
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.5 * (fields[a][i] + fields[b][i]);
+      fields.push_back(f);
+    }
+    face_of.push_back(mesh.n_faces() - 2);
+    face_of.push_back(mesh.n_faces() - 1);
+  }
+  const Decomposition& sub = local.result;
+  Decomposition out;
+  out.input_vertices = dec.input_vertices;
+  out.genus = dec.genus;
+  out.boundaries = dec.boundaries;
+  out.boundary_loops = dec.boundary_loops;
+  out.criterion = dec.criterion;
+  out.pants = sub.pants;
+  out.timings = dec.timings;
+  out.cycles = dec.cycles;
+  out.cycles[cycle].clear();
+  for (Index v : sub.cycles[cycle]) out.cycles[cycle].push_back(vertex_of[v]);
+  out.face_patch = dec.face_patch;
+  out.face_patch.resize(mesh.n_faces(), -1);
+  for (std::size_t k = 0; k < face_of.size(); ++k) out.face_patch[face_of[k]] = sub.face_patch[k];
+  out.positions = mesh.positions();
+  out.triangles = mesh.triangles();
+  out.opposite = mesh.opposite_table();
+  out.fields = std::move(fields);
+  out.cycle_costs = dec.cycle_costs;
+  out.cycle_costs[cycle] = criterion.cycle_cost(out.positions, out.fields, out.cycles[cycle]);
+  out.total_cost = 0;
+  for (double x : out.cycle_costs) out.total_cost += x;
+  out.total_cost += criterion.patch_cost(out.positions, out.triangles, out.face_patch,
+                                         static_cast<int>(out.pants.size()));
+  local.result = std::move(out);
+  return local;
+}
+
+}  // namespace
+
+MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
+                      const criteria::Criterion& criterion, KernelKind kernel) {
+  const core::ScopedTimer timer(move.type == MoveType::A ? "a_move" : "s_move");
+  const auto t0 = std::chrono::steady_clock::now();
+  // The region path needs every face's pants (a decomposition read back
+  // without labels takes the whole-mesh path).
+  const bool labelled = dec.face_patch.size() == dec.triangles.size() &&
+                        std::all_of(dec.face_patch.begin(), dec.face_patch.end(), [&](int p) {
+                          return p >= 0 && p < static_cast<int>(dec.pants.size());
+                        });
+  if (!region_tracing() || !labelled || dec.opposite.size() != 3 * dec.triangles.size() ||
+      move.cycle < 0 || move.cycle >= static_cast<int>(dec.cycles.size()))
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr);
+  const PdGraph graph =
+      build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
+  const PdGraphEdge& edge = graph.edges[move.cycle];
+  std::vector<int> pants = {edge.left.pants};
+  if (!edge.is_self_loop()) pants.push_back(edge.right.pants);
+  // A region with another cycle inside (two pants sharing two cycles, or a
+  // self-loop next to the move) takes the whole-mesh path: its cut would
+  // number that cycle's copies differently from the whole mesh's.
+  auto in_region = [&](int p) { return std::find(pants.begin(), pants.end(), p) != pants.end(); };
+  for (int d = 0; d < static_cast<int>(graph.edges.size()); ++d)
+    if (d != move.cycle && in_region(graph.edges[d].left.pants) &&
+        in_region(graph.edges[d].right.pants))
+      return move_on(dec, move, criterion, kernel, nullptr, nullptr);
+  const PantsRegion region = region_of(dec, pants, move.cycle);
+  std::vector<Index> split_log;
+  MoveResult local = move_on(region.sub, move, criterion, kernel, &region.pants, &split_log);
+  if (!local.ok) {
+    local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return local;
+  }
+  MoveResult r = splice(dec, region, std::move(local), split_log, move.cycle, criterion);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 }  // namespace tailor::pd

@@ -1,9 +1,11 @@
-// Cycles traced in their region's own mesh (trace_homotopic_cycle's default)
-// are the cycles traced on the whole mesh, with the same refinement: the
-// region copy keeps the order of vertices and faces, so every search breaks
-// ties the same way. Checked on the initial decomposition and on every move
-// of generated surfaces of genus 3 to 10 (regions from a half to a tenth of
-// the mesh) and a real model when ../shared/models is present.
+// Moves in their region (the default): a move copies the pants it changes
+// into a decomposition of their own, in the whole mesh's level-1 vertex
+// order, and traces cycles in their region's own mesh; the result is the
+// whole-mesh move's, with the same refinement, cycles, labels and costs
+// (every search breaks ties the same way). Checked on the initial
+// decomposition and on every move of generated surfaces of genus 3 to 10
+// (regions from a half to a tenth of the mesh) and a real model when
+// ../shared/models is present.
 #include <gtest/gtest.h>
 
 #include "criteria/builtin.h"
