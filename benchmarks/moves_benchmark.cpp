@@ -95,6 +95,58 @@ BENCHMARK_CAPTURE(BM_AMoveRegion, generated_g12_60k, "gen:12:60000")
     ->Arg(0)
     ->Unit(benchmark::kMillisecond);
 
+// The whole default greedy search (incremental, every thread) on the
+// generated genus-12 60K surface, moves in their region or on the whole
+// mesh, in one run; the same final cost either way.
+void BM_GreedyRegion(benchmark::State& state, const char* key) {
+  const pd::Decomposition* dec = initial_for(key);
+  const bool before = pd::region_tracing();
+  pd::set_region_tracing(state.range(0) != 0);
+  state.SetLabel(state.range(0) ? "region" : "whole mesh");
+  criteria::LengthCriterion length;
+  search::SearchResult r;
+  for (auto _ : state) {
+    r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
+    benchmark::DoNotOptimize(r.best.total_cost);
+  }
+  pd::set_region_tracing(before);
+  state.counters["steps"] = r.accepted_steps;
+  state.counters["final_cost"] = r.best.total_cost;
+}
+BENCHMARK_CAPTURE(BM_GreedyRegion, generated_g12_60k, "gen:12:60000")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+// End to end (initial decomposition, then the default greedy search) on the
+// generated genus-12 60K surface: today's way (moves in their region,
+// incremental search; Arg 1) against the way before both (whole-mesh moves,
+// every candidate re-evaluated every step; Arg 0), in one run.
+void BM_EndToEndGreedy(benchmark::State& state) {
+  static const mesh::TriangleMesh m = [] {
+    auto s = generate::generate_genus_surface({.genus = 12, .target_vertices = 60000});
+    return mesh::TriangleMesh(std::move(s.positions), std::move(s.triangles));
+  }();
+  const bool now = state.range(0) != 0;
+  const bool before = pd::region_tracing();
+  pd::set_region_tracing(now);
+  state.SetLabel(now ? "region moves, incremental" : "whole-mesh moves, full re-evaluation");
+  criteria::LengthCriterion length;
+  search::SearchOptions options;
+  options.incremental = now;
+  search::SearchResult r;
+  for (auto _ : state) {
+    const pd::Decomposition dec = pd::initial_decomposition(m, length);
+    r = search::make_strategy("greedy")->run(dec, length, options, nullptr);
+    benchmark::DoNotOptimize(r.best.total_cost);
+  }
+  pd::set_region_tracing(before);
+  state.counters["steps"] = r.accepted_steps;
+  state.counters["final_cost"] = r.best.total_cost;
+}
+BENCHMARK(BM_EndToEndGreedy)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_GreedySearch(benchmark::State& state, const char* key) {
   const pd::Decomposition* dec = initial_for(key);
   if (!dec) {
