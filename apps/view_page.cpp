@@ -539,6 +539,16 @@ nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
     else if (j.contains("trajectory") && j.at("trajectory").is_string() &&
              fs::exists(j.at("trajectory").get<std::string>()))
       log = j.at("trajectory").get<std::string>();
+  } else if (fs::is_directory(in) && fs::exists(in / "jobs") && fs::exists(in / "summary.md")) {
+    throw InvalidInput(fmt::format(
+        "{}: an experiment folder: view one job's output (DIR/jobs/<id>/out), or see summary.md "
+        "(with --renders N it shows pictures of the best jobs)",
+        input));
+  } else if (fs::is_directory(in) && fs::exists(in / "morph.json")) {
+    throw InvalidInput(
+        fmt::format("{}: a morph's frames: view the map folder it was made from (its page has "
+                    "the morph slider)",
+                    input));
   } else if (fs::exists(in)) {
     throw InvalidInput(
         fmt::format("{}: not Tailor output (want a folder with decomposition.json or "

@@ -226,6 +226,10 @@ TEST(ViewCli, ExperimentSummaryShowsRendersOfTheBestJobs) {
 TEST(ViewCli, BadInputsGetOneLineAndNoPage) {
   const fs::path dir = scratch_dir("view_bad");
   fs::create_directories(dir / "empty");
+  fs::create_directories(dir / "experiment" / "jobs");
+  write_text(dir / "experiment" / "summary.md", "# summary\n");
+  fs::create_directories(dir / "frames");
+  write_text(dir / "frames" / "morph.json", "{}");
   const fs::path m = generated_surface_file(dir, 2, 1500);
   ASSERT_EQ(run_cli("decompose -q " + m.string() + " --out " + (dir / "d").string()).exit_code, 0);
   // A truncated log next to a good decomposition.
@@ -238,6 +242,10 @@ TEST(ViewCli, BadInputsGetOneLineAndNoPage) {
   const std::vector<Case> cases = {
       {"view " + (dir / "empty").string(), "not Tailor output",
        (dir / "empty" / "view.html").string(), 2},
+      {"view " + (dir / "experiment").string(), "an experiment folder",
+       (dir / "experiment" / "view.html").string(), 2},
+      {"view " + (dir / "frames").string(), "a morph's frames",
+       (dir / "frames" / "view.html").string(), 2},
       {"view " + (dir / "missing").string(), "no such file",
        (dir / "missing" / "view.html").string(), 1},
       {"view " + m.string(), "not Tailor output", (dir / "g2_1500.html").string(), 2},
