@@ -39,8 +39,16 @@ class LoopIdentifier {
     for (std::size_t p = 0; p < cyc.size(); ++p) pos_[cyc[p]] = static_cast<int>(p);
   }
   const std::vector<std::vector<Index>>& cycles() const { return cycles_; }
+  /// Vertex `copy` is the other side's copy of cycle vertex `same` (a mesh
+  /// cut open along a cycle in its base): it identifies as `same`.
+  void add_alias(Index copy, Index same) {
+    if (static_cast<Index>(alias_.size()) <= copy) alias_.resize(copy + 1, -1);
+    alias_[copy] = same;
+  }
   /// Identifies a loop given by base ids of two consecutive vertices.
   BoundaryRef identify(Index b0, Index b1) const {
+    b0 = resolve(b0);
+    b1 = resolve(b1);
     BoundaryRef r;
     if (b0 < static_cast<Index>(boundary_of_.size()) && boundary_of_[b0] >= 0) {
       r.boundary = boundary_of_[b0];
@@ -68,7 +76,11 @@ class LoopIdentifier {
       boundary_of_.resize(n, -1);
     }
   }
+  Index resolve(Index v) const {
+    return v >= 0 && v < static_cast<Index>(alias_.size()) && alias_[v] >= 0 ? alias_[v] : v;
+  }
   std::vector<int> cycle_of_, pos_, boundary_of_;
+  std::vector<Index> alias_;
   std::vector<std::vector<Index>> cycles_;
 };
 

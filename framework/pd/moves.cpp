@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -88,7 +89,15 @@ namespace {
 // in order (halfedges of dec's mesh and of the faces the splits add).
 MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
                    const criteria::Criterion& criterion, KernelKind kernel,
-                   const std::vector<int>* only_pants, std::vector<Index>* split_log) {
+                   const std::vector<int>* only_pants, std::vector<Index>* split_log,
+                   const std::vector<std::pair<Index, Index>>* aliases = nullptr) {
+  // Loop identification, with the other sides of cycles inside a region.
+  auto identifier = [&](const std::vector<std::vector<Index>>& cycles, Index n_base) {
+    LoopIdentifier id = identifier_for(dec, cycles, n_base);
+    if (aliases)
+      for (const auto& [copy, same] : *aliases) id.add_alias(copy, same);
+    return id;
+  };
   const auto t0 = std::chrono::steady_clock::now();
   const int n_cycles = static_cast<int>(dec.cycles.size());
   if (move.cycle < 0 || move.cycle >= n_cycles)
@@ -110,7 +119,7 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
     LayeredMesh lm = cut_all_but(dec, criterion, c);
     std::vector<std::vector<Index>> cycles_without = dec.cycles;
     cycles_without[c].clear();
-    const LoopIdentifier id = identifier_for(dec, cycles_without, lm.base().n_vertices());
+    const LoopIdentifier id = identifier(cycles_without, lm.base().n_vertices());
     int comps = 0;
     std::vector<int> face_comp = face_components(lm.level(1), &comps);
     std::vector<LevelLoop> loops = loops_of_level(lm, 1, id, face_comp);
@@ -180,7 +189,7 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
     // Sides of the new cycle: cut it at level 1 and see which side faces a1 (or G).
     lm.cut_top(edges_of(new_cycle, true));
     face_comp = face_components(lm.level(1), &comps);
-    const LoopIdentifier id_new = identifier_for(dec, new_cycles, lm.base().n_vertices());
+    const LoopIdentifier id_new = identifier(new_cycles, lm.base().n_vertices());
     loops = loops_of_level(lm, 1, id_new, face_comp);
     int comp_a = -1;
     for (const auto& l : loops)
@@ -202,7 +211,7 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
     LoopIdentifier id_final = id_new;
     if (move.type == MoveType::A && side_a.side < 0) {
       std::reverse(new_cycles[c].begin(), new_cycles[c].end());
-      id_final = identifier_for(dec, new_cycles, lm.base().n_vertices());
+      id_final = identifier(new_cycles, lm.base().n_vertices());
       side_a.side = +1;
       side_b.side = -1;
     }
@@ -269,69 +278,80 @@ struct PantsRegion {
   std::vector<Index> vertex_of;  // local vertex -> dec's
   std::vector<Index> face_of;    // local face -> dec's
   std::vector<int> pants;        // the region's pants (dec's indices)
+  /// Local vertices that are the other side of a cycle inside the region:
+  /// (copy, the vertex the cycle lists).
+  std::vector<std::pair<Index, Index>> aliases;
 };
 
-// The id cut_along_edges gives the region's copy of every vertex when the
-// whole mesh is cut along every cycle but `skip` (cut_all_but): the wedge of
-// a cycle vertex with the lowest corner keeps the vertex's id, every other
-// wedge gets a new id after all vertices, in the order of their lowest
-// corners. Ordering the region's vertices by these ids makes every search
-// on the region visit them in the order it would on the whole mesh.
-std::vector<Index> level1_ids_of_region(const Decomposition& dec, const std::vector<char>& in_pants,
-                                        int skip) {
+// How cut_along_edges numbers the whole mesh cut along every cycle but
+// `skip` (cut_all_but): a cycle vertex's wedge with the lowest corner keeps
+// the vertex's id, every other wedge gets a new id after all vertices, in the
+// order of their lowest corners. Read off the cycles' fans, without cutting.
+struct CutNumbering {
+  Index n_base = 0;
+  std::vector<Index> wedge_low;   // per corner at a cycle vertex: its wedge's lowest corner
+  std::vector<Index> vertex_low;  // per cycle vertex: its lowest corner
+  std::vector<Index> left;        // per cycle vertex: its corner left of the cycle's next edge
+  std::vector<Index> later;       // sorted lowest corners of the wedges that get new ids
+  /// The level-1 id of the vertex at corner h (of vertex v).
+  Index id(Index h, Index v) const {
+    const Index low = wedge_low[h];
+    if (low == mesh::kInvalid || low == vertex_low[v]) return v;
+    return n_base +
+           static_cast<Index>(std::lower_bound(later.begin(), later.end(), low) - later.begin());
+  }
+};
+
+CutNumbering cut_numbering(const Decomposition& dec, int skip) {
   const auto& tri = dec.triangles;
   const auto& opp = dec.opposite;
-  const Index n_base = static_cast<Index>(dec.positions.size());
+  CutNumbering n;
+  n.n_base = static_cast<Index>(dec.positions.size());
   auto tail = [&](Index h) { return tri[h / 3][h % 3]; };
+  auto head = [&](Index h) { return tri[h / 3][(h % 3 + 1) % 3]; };
   auto prev = [](Index h) { return h - h % 3 + (h % 3 + 2) % 3; };
-  std::vector<Index> corner(n_base, mesh::kInvalid);  // a corner at each cycle vertex
-  std::vector<char> on_cycle(n_base, 0);
+  const Index n_corners = static_cast<Index>(3 * tri.size());
+  std::vector<Index> corner(n.n_base, mesh::kInvalid);  // a corner at each cycle vertex
+  std::vector<char> on_cycle(n.n_base, 0);
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c)
     if (c != skip)
       for (Index v : dec.cycles[c]) on_cycle[v] = 1;
-  for (Index h = 0; h < static_cast<Index>(3 * tri.size()); ++h)
+  for (Index h = 0; h < n_corners; ++h)
     if (on_cycle[tail(h)] && corner[tail(h)] == mesh::kInvalid) corner[tail(h)] = h;
-  // Per cycle vertex: the lowest corner of each of its two wedges, and which
-  // wedge is the region's (-1: neither).
-  struct Wedges {
-    Index v;
-    Index low[2];
-    int region;
-  };
-  std::vector<Wedges> wedges;
-  std::vector<Index> later;  // lowest corners of the wedges that get new ids
+  n.wedge_low.assign(n_corners, mesh::kInvalid);
+  n.vertex_low.assign(n.n_base, mesh::kInvalid);
+  n.left.assign(n.n_base, mesh::kInvalid);
+  constexpr Index kNone = std::numeric_limits<Index>::max();
+  std::vector<Index> fan;
+  std::vector<int> side_of;
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
     if (c == skip) continue;
     const auto& cyc = dec.cycles[c];
-    const std::size_t n = cyc.size();
-    for (std::size_t p = 0; p < n; ++p) {
-      const Index v = cyc[p], a = cyc[(p + 1) % n], b = cyc[(p + n - 1) % n];
-      constexpr Index kNone = std::numeric_limits<Index>::max();
-      Wedges w{v, {kNone, kNone}, -1};
+    const std::size_t len = cyc.size();
+    for (std::size_t p = 0; p < len; ++p) {
+      const Index v = cyc[p], a = cyc[(p + 1) % len], b = cyc[(p + len - 1) % len];
+      Index low[2] = {kNone, kNone};
+      fan.clear();
+      side_of.clear();
       int side = 0;
       const Index start = corner[v];
       Index h = start;
       do {
-        w.low[side] = std::min(w.low[side], h);
-        if (in_pants[dec.face_patch[h / 3]]) w.region = side;
+        fan.push_back(h);
+        side_of.push_back(side);
+        low[side] = std::min(low[side], h);
+        if (head(h) == a) n.left[v] = h;
         const Index y = tail(prev(h));  // the edge (v, y) is crossed next
         h = opp[prev(h)];
         if (y == a || y == b) side = 1 - side;
       } while (h != start && h != mesh::kInvalid);
-      later.push_back(std::max(w.low[0], w.low[1]));
-      if (w.region >= 0) wedges.push_back(w);
+      for (std::size_t k = 0; k < fan.size(); ++k) n.wedge_low[fan[k]] = low[side_of[k]];
+      n.vertex_low[v] = std::min(low[0], low[1]);
+      n.later.push_back(std::max(low[0], low[1]));
     }
   }
-  std::sort(later.begin(), later.end());
-  std::vector<Index> id(n_base);
-  for (Index v = 0; v < n_base; ++v) id[v] = v;
-  for (const Wedges& w : wedges) {
-    const Index mine = w.low[w.region];
-    if (mine > w.low[1 - w.region])
-      id[w.v] = n_base + static_cast<Index>(std::lower_bound(later.begin(), later.end(), mine) -
-                                            later.begin());
-  }
-  return id;
+  std::sort(n.later.begin(), n.later.end());
+  return n;
 }
 
 PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, int skip) {
@@ -341,46 +361,84 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   for (int p : pants) in_pants[p] = 1;
   for (Index f = 0; f < static_cast<Index>(dec.triangles.size()); ++f)
     if (in_pants[dec.face_patch[f]]) r.face_of.push_back(f);
-  std::vector<Index> local(dec.positions.size(), mesh::kInvalid);
+  // Every corner's vertex as the whole mesh's cut numbers it; local ids in
+  // that order (so searches on the region visit vertices as on the whole
+  // mesh). A cycle inside the region gets two local vertices per vertex,
+  // the region's mesh is cut open along it.
+  const CutNumbering numbering = cut_numbering(dec, skip);
+  std::vector<std::pair<Index, Index>> keys;  // (level-1 id, base vertex)
+  keys.reserve(3 * r.face_of.size());
   for (Index f : r.face_of)
-    for (Index v : dec.triangles[f])
-      if (local[v] == mesh::kInvalid) local[v] = 0, r.vertex_of.push_back(v);
-  // Local ids in the order of the whole mesh's level-1 ids.
-  const std::vector<Index> level1 = level1_ids_of_region(dec, in_pants, skip);
-  std::sort(r.vertex_of.begin(), r.vertex_of.end(),
-            [&](Index a, Index b) { return level1[a] < level1[b]; });
-  for (std::size_t k = 0; k < r.vertex_of.size(); ++k)
-    local[r.vertex_of[k]] = static_cast<Index>(k);
+    for (int i = 0; i < 3; ++i) {
+      const Index v = dec.triangles[f][i];
+      keys.push_back({numbering.id(3 * f + i, v), v});
+    }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  auto local_of = [&](Index key) {
+    return static_cast<Index>(
+        std::lower_bound(keys.begin(), keys.end(), std::pair<Index, Index>{key, -1}) -
+        keys.begin());
+  };
+  for (const auto& k : keys) r.vertex_of.push_back(k.second);
   Decomposition& s = r.sub;
-  s.positions.reserve(r.vertex_of.size());
+  s.positions.reserve(keys.size());
   for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
   if (!dec.fields.empty())
     for (Index v : r.vertex_of) s.fields.push_back(dec.fields[v]);
   std::vector<Index> local_face(dec.triangles.size(), mesh::kInvalid);
   for (std::size_t k = 0; k < r.face_of.size(); ++k)
     local_face[r.face_of[k]] = static_cast<Index>(k);
+  auto local_corner = [&](Index h) {
+    return local_of(numbering.id(h, dec.triangles[h / 3][h % 3]));
+  };
   for (Index f : r.face_of) {
-    const auto& t = dec.triangles[f];
-    s.triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+    s.triangles.push_back({local_corner(3 * f), local_corner(3 * f + 1), local_corner(3 * f + 2)});
     s.face_patch.push_back(dec.face_patch[f]);
   }
-  if (dec.opposite.size() == 3 * dec.triangles.size()) {  // twins renumbered, no pairing
-    s.opposite.assign(3 * r.face_of.size(), mesh::kInvalid);
-    for (std::size_t k = 0; k < r.face_of.size(); ++k)
-      for (int c = 0; c < 3; ++c) {
-        const Index o = dec.opposite[3 * r.face_of[k] + c];
-        if (o != mesh::kInvalid && local_face[o / 3] != mesh::kInvalid)
-          s.opposite[3 * k + c] = 3 * local_face[o / 3] + o % 3;
-      }
-  }
-  auto mapped = [&](const std::vector<Index>& loop) {
+  // Twins renumbered; none across a cycle (they are the cut's boundary).
+  s.opposite.assign(3 * r.face_of.size(), mesh::kInvalid);
+  for (std::size_t k = 0; k < r.face_of.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const Index o = dec.opposite[3 * r.face_of[k] + c];
+      if (o == mesh::kInvalid || local_face[o / 3] == mesh::kInvalid) continue;
+      const Index lo = 3 * local_face[o / 3] + o % 3;
+      const auto& t = s.triangles[k];
+      const auto& u = s.triangles[lo / 3];
+      if (t[c] == u[(o % 3 + 1) % 3] && t[(c + 1) % 3] == u[o % 3]) s.opposite[3 * k + c] = lo;
+    }
+  // Cycles in local ids: a cycle inside the region by its left side's
+  // vertices (its right side's are aliases), a bounding one by the region's
+  // side, cycle `skip` (not cut) as it is; the others are not the region's.
+  std::unordered_map<Index, std::vector<Index>> locals;  // base vertex -> its local vertices
+  for (std::size_t k = 0; k < keys.size(); ++k)
+    locals[keys[k].second].push_back(static_cast<Index>(k));
+  for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
+    const auto& cyc = dec.cycles[c];
     std::vector<Index> out;
-    if (loop.empty() || local[loop[0]] == mesh::kInvalid) return out;  // not this region's
-    for (Index v : loop) out.push_back(local[v]);
-    return out;
-  };
-  for (const auto& c : dec.cycles) s.cycles.push_back(mapped(c));
-  for (const auto& b : dec.boundary_loops) s.boundary_loops.push_back(mapped(b));
+    if (!cyc.empty() && locals.count(cyc[0])) {
+      for (Index v : cyc) {
+        const std::vector<Index>& here = locals.at(v);
+        const Index h_left = c == skip ? mesh::kInvalid : numbering.left[v];
+        if (h_left != mesh::kInvalid && local_face[h_left / 3] != mesh::kInvalid) {
+          const Index l = local_of(numbering.id(h_left, v));
+          out.push_back(l);
+          for (Index x : here)
+            if (x != l) r.aliases.push_back({x, l});
+        } else {
+          out.push_back(here.at(0));
+        }
+      }
+    }
+    s.cycles.push_back(std::move(out));
+  }
+  for (const auto& b : dec.boundary_loops) {
+    std::vector<Index> out;
+    if (!b.empty() && local_face.size() &&
+        std::binary_search(keys.begin(), keys.end(), std::pair<Index, Index>{b[0], b[0]}))
+      for (Index v : b) out.push_back(local_of(v));
+    s.boundary_loops.push_back(std::move(out));
+  }
   s.pants = dec.pants;
   s.cycle_costs = dec.cycle_costs;
   s.input_vertices = dec.input_vertices;
@@ -462,17 +520,10 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   const PdGraphEdge& edge = graph.edges[move.cycle];
   std::vector<int> pants = {edge.left.pants};
   if (!edge.is_self_loop()) pants.push_back(edge.right.pants);
-  // A region with another cycle inside (two pants sharing two cycles, or a
-  // self-loop next to the move) takes the whole-mesh path: its cut would
-  // number that cycle's copies differently from the whole mesh's.
-  auto in_region = [&](int p) { return std::find(pants.begin(), pants.end(), p) != pants.end(); };
-  for (int d = 0; d < static_cast<int>(graph.edges.size()); ++d)
-    if (d != move.cycle && in_region(graph.edges[d].left.pants) &&
-        in_region(graph.edges[d].right.pants))
-      return move_on(dec, move, criterion, kernel, nullptr, nullptr);
   const PantsRegion region = region_of(dec, pants, move.cycle);
   std::vector<Index> split_log;
-  MoveResult local = move_on(region.sub, move, criterion, kernel, &region.pants, &split_log);
+  MoveResult local =
+      move_on(region.sub, move, criterion, kernel, &region.pants, &split_log, &region.aliases);
   if (!local.ok) {
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return local;

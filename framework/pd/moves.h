@@ -46,8 +46,9 @@ struct MoveResult {
 /// decomposition of their own (vertices in the order the whole mesh's cut
 /// would number them, so the result is the whole-mesh move's), the move runs
 /// there, and its refinement, labels and new cycle are put back: the cost
-/// follows the two pants' size. Moves next to another cycle inside the same
-/// two pants take the whole-mesh path. Never throws for geometric failures (they are
+/// follows the two pants' size (a cycle inside the two pants, such as a second
+/// cycle they share or a self-loop, is cut open in the copy, its two sides
+/// identified as one cycle). Never throws for geometric failures (they are
 /// reported in `failure`); throws InvalidInput for a move that does not
 /// exist (bad cycle index, A-move on a self-loop, S-move on a non-loop).
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
