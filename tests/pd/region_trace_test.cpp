@@ -4,8 +4,8 @@
 // whole-mesh move's, with the same refinement, cycles, labels and costs
 // (every search breaks ties the same way). Checked on the initial
 // decomposition and on every move of generated surfaces of genus 3 to 10
-// (regions from a half to a tenth of the mesh) and a real model when
-// ../shared/models is present.
+// (regions from a half to a tenth of the mesh) and of real models (closed, with
+// boundaries, a CAD mesh with many exact ties) when ../shared/models is present.
 #include <gtest/gtest.h>
 
 #include "criteria/builtin.h"
@@ -69,10 +69,15 @@ TEST(RegionTrace, SameCyclesAsOnTheWholeMeshOnGeneratedSurfaces) {
   }
 }
 
-TEST(RegionTrace, SameCyclesAsOnTheWholeMeshOnARealModel) {
+TEST(RegionTrace, SameCyclesAsOnTheWholeMeshOnRealModels) {
   const auto dir = testing::shared_models_dir();
   if (!dir) GTEST_SKIP() << "../shared/models not found";
-  check_surface(mesh::load_mesh((*dir / "fertility.off").string()));
+  // A closed model, models with boundaries, and a CAD mesh (many exact ties).
+  for (const char* name :
+       {"fertility.off", "hand_868_holes2.off", "double_torus_3holes.off", "joint_small.off"}) {
+    SCOPED_TRACE(name);
+    check_surface(mesh::load_mesh((*dir / name).string()));
+  }
 }
 
 }  // namespace
