@@ -284,57 +284,53 @@ struct PantsRegion {
 };
 
 // How cut_along_edges numbers the whole mesh cut along every cycle but
-// `skip` (cut_all_but): a cycle vertex's wedge with the lowest corner keeps
-// the vertex's id, every other wedge gets a new id after all vertices, in the
-// order of their lowest corners. Read off the cycles' fans, without cutting.
+// `skip` (cut_all_but), for the corners of the region's faces: a cycle
+// vertex's wedge with the lowest corner keeps the vertex's id, every other
+// wedge gets a new id after all vertices, in the order of their lowest
+// corners, so n_base + (lowest corner) orders those the same way. Read off
+// the fans of the region's cycle vertices, without cutting.
 struct CutNumbering {
-  Index n_base = 0;
-  std::vector<Index> wedge_low;   // per corner at a cycle vertex: its wedge's lowest corner
-  std::vector<Index> vertex_low;  // per cycle vertex: its lowest corner
-  std::vector<Index> left;        // per cycle vertex: its corner left of the cycle's next edge
-  std::vector<Index> later;       // sorted lowest corners of the wedges that get new ids
-  /// The level-1 id of the vertex at corner h (of vertex v).
-  Index id(Index h, Index v) const {
-    const Index low = wedge_low[h];
-    if (low == mesh::kInvalid || low == vertex_low[v]) return v;
-    return n_base +
-           static_cast<Index>(std::lower_bound(later.begin(), later.end(), low) - later.begin());
-  }
+  std::vector<Index> key;   // per region corner (3 local face + i): its vertex's order key
+  std::vector<Index> left;  // per base vertex on a cycle: its corner left of the cycle's next edge
 };
 
-CutNumbering cut_numbering(const Decomposition& dec, int skip) {
+CutNumbering cut_numbering(const Decomposition& dec, int skip, const std::vector<Index>& faces,
+                           const std::vector<Index>& local_face) {
   const auto& tri = dec.triangles;
   const auto& opp = dec.opposite;
-  CutNumbering n;
-  n.n_base = static_cast<Index>(dec.positions.size());
+  const Index n_base = static_cast<Index>(dec.positions.size());
   auto tail = [&](Index h) { return tri[h / 3][h % 3]; };
   auto head = [&](Index h) { return tri[h / 3][(h % 3 + 1) % 3]; };
   auto prev = [](Index h) { return h - h % 3 + (h % 3 + 2) % 3; };
-  const Index n_corners = static_cast<Index>(3 * tri.size());
-  std::vector<Index> corner(n.n_base, mesh::kInvalid);  // a corner at each cycle vertex
-  std::vector<char> on_cycle(n.n_base, 0);
-  for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c)
-    if (c != skip)
-      for (Index v : dec.cycles[c]) on_cycle[v] = 1;
-  for (Index h = 0; h < n_corners; ++h)
-    if (on_cycle[tail(h)] && corner[tail(h)] == mesh::kInvalid) corner[tail(h)] = h;
-  n.wedge_low.assign(n_corners, mesh::kInvalid);
-  n.vertex_low.assign(n.n_base, mesh::kInvalid);
-  n.left.assign(n.n_base, mesh::kInvalid);
-  constexpr Index kNone = std::numeric_limits<Index>::max();
-  std::vector<Index> fan;
-  std::vector<int> side_of;
+  CutNumbering n;
+  n.key.resize(3 * faces.size());
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int i = 0; i < 3; ++i) n.key[3 * k + i] = tri[faces[k]][i];
+  n.left.assign(n_base, mesh::kInvalid);
+  // Every cycle vertex (cycles but skip) with its two neighbours on the cycle.
+  std::vector<std::pair<Index, Index>> neighbours(n_base, {mesh::kInvalid, mesh::kInvalid});
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
     if (c == skip) continue;
     const auto& cyc = dec.cycles[c];
     const std::size_t len = cyc.size();
-    for (std::size_t p = 0; p < len; ++p) {
-      const Index v = cyc[p], a = cyc[(p + 1) % len], b = cyc[(p + len - 1) % len];
+    for (std::size_t p = 0; p < len; ++p)
+      neighbours[cyc[p]] = {cyc[(p + 1) % len], cyc[(p + len - 1) % len]};
+  }
+  constexpr Index kNone = std::numeric_limits<Index>::max();
+  std::vector<Index> fan;
+  std::vector<int> side_of;
+  std::vector<char> done(n_base, 0);
+  for (Index f : faces)
+    for (int i = 0; i < 3; ++i) {
+      const Index v = tri[f][i];
+      const auto [a, b] = neighbours[v];
+      if (a == mesh::kInvalid || done[v]) continue;
+      done[v] = 1;
       Index low[2] = {kNone, kNone};
       fan.clear();
       side_of.clear();
       int side = 0;
-      const Index start = corner[v];
+      const Index start = 3 * f + i;
       Index h = start;
       do {
         fan.push_back(h);
@@ -345,12 +341,13 @@ CutNumbering cut_numbering(const Decomposition& dec, int skip) {
         h = opp[prev(h)];
         if (y == a || y == b) side = 1 - side;
       } while (h != start && h != mesh::kInvalid);
-      for (std::size_t k = 0; k < fan.size(); ++k) n.wedge_low[fan[k]] = low[side_of[k]];
-      n.vertex_low[v] = std::min(low[0], low[1]);
-      n.later.push_back(std::max(low[0], low[1]));
+      const int first = low[0] < low[1] ? 0 : 1;
+      for (std::size_t k = 0; k < fan.size(); ++k) {
+        const Index lf = local_face[fan[k] / 3];
+        if (side_of[k] != first && lf != mesh::kInvalid)
+          n.key[3 * lf + fan[k] % 3] = n_base + low[side_of[k]];
+      }
     }
-  }
-  std::sort(n.later.begin(), n.later.end());
   return n;
 }
 
@@ -365,14 +362,15 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   // that order (so searches on the region visit vertices as on the whole
   // mesh). A cycle inside the region gets two local vertices per vertex,
   // the region's mesh is cut open along it.
-  const CutNumbering numbering = cut_numbering(dec, skip);
-  std::vector<std::pair<Index, Index>> keys;  // (level-1 id, base vertex)
+  std::vector<Index> local_face(dec.triangles.size(), mesh::kInvalid);
+  for (std::size_t k = 0; k < r.face_of.size(); ++k)
+    local_face[r.face_of[k]] = static_cast<Index>(k);
+  const CutNumbering numbering = cut_numbering(dec, skip, r.face_of, local_face);
+  std::vector<std::pair<Index, Index>> keys;  // (level-1 order key, base vertex)
   keys.reserve(3 * r.face_of.size());
-  for (Index f : r.face_of)
-    for (int i = 0; i < 3; ++i) {
-      const Index v = dec.triangles[f][i];
-      keys.push_back({numbering.id(3 * f + i, v), v});
-    }
+  for (std::size_t k = 0; k < r.face_of.size(); ++k)
+    for (int i = 0; i < 3; ++i)
+      keys.push_back({numbering.key[3 * k + i], dec.triangles[r.face_of[k]][i]});
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   auto local_of = [&](Index key) {
@@ -386,15 +384,10 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
   if (!dec.fields.empty())
     for (Index v : r.vertex_of) s.fields.push_back(dec.fields[v]);
-  std::vector<Index> local_face(dec.triangles.size(), mesh::kInvalid);
-  for (std::size_t k = 0; k < r.face_of.size(); ++k)
-    local_face[r.face_of[k]] = static_cast<Index>(k);
-  auto local_corner = [&](Index h) {
-    return local_of(numbering.id(h, dec.triangles[h / 3][h % 3]));
-  };
-  for (Index f : r.face_of) {
-    s.triangles.push_back({local_corner(3 * f), local_corner(3 * f + 1), local_corner(3 * f + 2)});
-    s.face_patch.push_back(dec.face_patch[f]);
+  for (std::size_t k = 0; k < r.face_of.size(); ++k) {
+    s.triangles.push_back({local_of(numbering.key[3 * k]), local_of(numbering.key[3 * k + 1]),
+                           local_of(numbering.key[3 * k + 2])});
+    s.face_patch.push_back(dec.face_patch[r.face_of[k]]);
   }
   // Twins renumbered; none across a cycle (they are the cut's boundary).
   s.opposite.assign(3 * r.face_of.size(), mesh::kInvalid);
@@ -421,7 +414,7 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
         const std::vector<Index>& here = locals.at(v);
         const Index h_left = c == skip ? mesh::kInvalid : numbering.left[v];
         if (h_left != mesh::kInvalid && local_face[h_left / 3] != mesh::kInvalid) {
-          const Index l = local_of(numbering.id(h_left, v));
+          const Index l = local_of(numbering.key[3 * local_face[h_left / 3] + h_left % 3]);
           out.push_back(l);
           for (Index x : here)
             if (x != l) r.aliases.push_back({x, l});
@@ -520,6 +513,13 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   const PdGraphEdge& edge = graph.edges[move.cycle];
   std::vector<int> pants = {edge.left.pants};
   if (!edge.is_self_loop()) pants.push_back(edge.right.pants);
+  auto in_region = [&](int p) { return std::find(pants.begin(), pants.end(), p) != pants.end(); };
+  // Two pants that are more than a third of the mesh (low genus) are moved
+  // in place: there the copy costs more than it saves (BM_AMoveRegion).
+  std::size_t region_faces = 0;
+  for (int p : dec.face_patch) region_faces += in_region(p);
+  if (3 * region_faces > dec.triangles.size())
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr);
   const PantsRegion region = region_of(dec, pants, move.cycle);
   std::vector<Index> split_log;
   MoveResult local =
