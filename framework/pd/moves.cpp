@@ -43,6 +43,21 @@ LoopIdentifier identifier_for(const Decomposition& dec,
   return id;
 }
 
+// A decomposition with `dec`'s small parts (topology, boundaries, pants,
+// costs, timings) and no mesh: what a move's output starts from.
+Decomposition small_parts_of(const Decomposition& dec) {
+  Decomposition out;
+  out.input_vertices = dec.input_vertices;
+  out.genus = dec.genus;
+  out.boundaries = dec.boundaries;
+  out.boundary_loops = dec.boundary_loops;
+  out.criterion = dec.criterion;
+  out.pants = dec.pants;
+  out.cycle_costs = dec.cycle_costs;
+  out.timings = dec.timings;
+  return out;
+}
+
 std::array<BoundaryRef, 2> other_slots(const Pants& p, int slot) {
   std::array<BoundaryRef, 2> out;
   int k = 0;
@@ -215,15 +230,8 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
       side_a.side = +1;
       side_b.side = -1;
     }
-    Decomposition out;  // the small parts of `dec`, the mesh from lm (no copy of dec's mesh)
-    out.input_vertices = dec.input_vertices;
-    out.genus = dec.genus;
-    out.boundaries = dec.boundaries;
-    out.boundary_loops = dec.boundary_loops;
-    out.criterion = dec.criterion;
-    out.pants = dec.pants;
-    out.cycle_costs = dec.cycle_costs;
-    out.timings = dec.timings;
+    // The small parts of `dec`, the mesh from lm (no copy of dec's mesh).
+    Decomposition out = small_parts_of(dec);
     out.positions = lm.base().positions();
     out.triangles = lm.base().triangles();
     out.opposite = lm.base().opposite_table();
@@ -379,7 +387,9 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
         keys.begin());
   };
   for (const auto& k : keys) r.vertex_of.push_back(k.second);
+  r.sub = small_parts_of(dec);
   Decomposition& s = r.sub;
+  s.boundary_loops.clear();  // mapped below
   s.positions.reserve(keys.size());
   for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
   if (!dec.fields.empty())
@@ -432,12 +442,6 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
       for (Index v : b) out.push_back(local_of(v));
     s.boundary_loops.push_back(std::move(out));
   }
-  s.pants = dec.pants;
-  s.cycle_costs = dec.cycle_costs;
-  s.input_vertices = dec.input_vertices;
-  s.genus = dec.genus;
-  s.boundaries = dec.boundaries;
-  s.criterion = dec.criterion;
   return r;
 }
 
@@ -465,14 +469,8 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
     face_of.push_back(mesh.n_faces() - 1);
   }
   const Decomposition& sub = local.result;
-  Decomposition out;
-  out.input_vertices = dec.input_vertices;
-  out.genus = dec.genus;
-  out.boundaries = dec.boundaries;
-  out.boundary_loops = dec.boundary_loops;
-  out.criterion = dec.criterion;
+  Decomposition out = small_parts_of(dec);
   out.pants = sub.pants;
-  out.timings = dec.timings;
   out.cycles = dec.cycles;
   out.cycles[cycle].clear();
   for (Index v : sub.cycles[cycle]) out.cycles[cycle].push_back(vertex_of[v]);
@@ -483,7 +481,6 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
   out.triangles = mesh.triangles();
   out.opposite = mesh.opposite_table();
   out.fields = std::move(fields);
-  out.cycle_costs = dec.cycle_costs;
   out.cycle_costs[cycle] = criterion.cycle_cost(out.positions, out.fields, out.cycles[cycle]);
   out.total_cost = 0;
   for (double x : out.cycle_costs) out.total_cost += x;
