@@ -3,11 +3,8 @@
 // map), and `tailor render DIR --out PREFIX`: PNGs of the same page rendered
 // headlessly by Debian's chromium (apps/viewer/render.mjs, playwright-core).
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <fmt/format.h>
 

@@ -187,6 +187,16 @@ struct SurfaceSource {
   bool name_from_input = false;  // a decompose folder: name it after its input
 };
 
+// The cycles with their costs (null where unknown or not finite).
+template <class Loop>
+nlohmann::json cycles_json(const std::vector<Loop>& cycles, const std::vector<double>& costs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+    out.push_back({{"vertices", loop_b64(cycles[c])},
+                   {"cost", c < costs.size() ? number_or_null(costs[c]) : nlohmann::json()}});
+  return out;
+}
+
 // Surgery holes a decomposition.json names (boundary indices).
 std::vector<int> holes_of(const nlohmann::json& j) {
   std::vector<int> holes;
@@ -197,20 +207,17 @@ std::vector<int> holes_of(const nlohmann::json& j) {
 }
 
 nlohmann::json boundaries_json(const std::vector<std::vector<Index>>& loops,
-                               const std::vector<int>& holes,
-                               std::size_t first_hole_of_torn = static_cast<std::size_t>(-1)) {
+                               const std::vector<int>& holes) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t b = 0; b < loops.size(); ++b) {
-    const bool hole = std::find(holes.begin(), holes.end(), static_cast<int>(b)) != holes.end() ||
-                      b >= first_hole_of_torn;
+    const bool hole = std::find(holes.begin(), holes.end(), static_cast<int>(b)) != holes.end();
     out.push_back({{"vertices", loop_b64(loops[b])}, {"hole", hole}});
   }
   return out;
 }
 
 // A surface from its decomposition folder alone (no log).
-nlohmann::json surface_from_folder(const SurfaceSource& src, std::vector<pd::Pants>* pants_out,
-                                   nlohmann::json* graph) {
+nlohmann::json surface_from_folder(const SurfaceSource& src, nlohmann::json* graph) {
   const pd::DecompositionFile file = pd::read_decomposition_json(src.decomposition_json);
   const mesh::TriangleMesh m = mesh::load_mesh(file.mesh_path);
   std::vector<std::vector<Index>> loops = file.boundary_loops;
@@ -218,16 +225,12 @@ nlohmann::json surface_from_folder(const SurfaceSource& src, std::vector<pd::Pan
   const std::vector<int> face_pants = face_pants_of(
       m.positions(), m.triangles(), file.cycles, file.pants,
       file.boundary_loops.empty() ? nullptr : &file.boundary_loops, src.decomposition_json);
-  const std::vector<double> costs = file.json.value("cycle_costs", std::vector<double>{});
-  nlohmann::json cycles = nlohmann::json::array();
-  for (std::size_t c = 0; c < file.cycles.size(); ++c)
-    cycles.push_back({{"vertices", loop_b64(file.cycles[c])},
-                      {"cost", c < costs.size() ? number_or_null(costs[c]) : nlohmann::json()}});
+  const nlohmann::json cycles =
+      cycles_json(file.cycles, file.json.value("cycle_costs", std::vector<double>{}));
   const std::vector<int> holes = holes_of(file.json);
   if (graph)
     *graph = graph_json(file.pants, static_cast<int>(file.cycles.size()),
                         static_cast<int>(loops.size()), holes);
-  if (pants_out) *pants_out = file.pants;
   std::string name = src.name;
   if (src.name_from_input && file.json.contains("input") && file.json.at("input").is_string())
     name = fs::path(file.json.at("input").get<std::string>()).stem().string();
@@ -313,22 +316,12 @@ void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
       }
       steps[s]["surfaces"].push_back(e);
       if (last) {
-        const std::vector<pd::Pants> pants = pants_of_records(st.pants);
-        if (k == 0)
-          data["graph"] = graph_json(
-              pants, static_cast<int>(cyc.size()),
-              static_cast<int>(
-                  loops ? loops->size()
-                        : topology::boundary_loops(mesh::TriangleMesh(c.positions, step_faces))
-                              .size()),
-              holes);
-        std::vector<std::vector<Index>> bl =
+        const std::vector<std::vector<Index>> bl =
             loops ? *loops : topology::boundary_loops(mesh::TriangleMesh(c.positions, step_faces));
-        nlohmann::json cyc_json = nlohmann::json::array();
-        for (std::size_t i = 0; i < cyc.size(); ++i)
-          cyc_json.push_back({{"vertices", loop_b64(cyc[i])},
-                              {"cost", i < st.cycle_costs.size() ? number_or_null(st.cycle_costs[i])
-                                                                 : nlohmann::json()}});
+        if (k == 0)
+          data["graph"] = graph_json(pants_of_records(st.pants), static_cast<int>(cyc.size()),
+                                     static_cast<int>(bl.size()), holes);
+        const nlohmann::json cyc_json = cycles_json(cyc, st.cycle_costs);
         surfaces.push_back({{"name", name},
                             {"positions", positions_b64(c.positions)},
                             {"faces", faces_b64(step_faces)},
@@ -567,7 +560,7 @@ nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
     nlohmann::json surfaces = nlohmann::json::array();
     nlohmann::json graph;
     for (std::size_t k = 0; k < sources.size(); ++k)
-      surfaces.push_back(surface_from_folder(sources[k], nullptr, k == 0 ? &graph : nullptr));
+      surfaces.push_back(surface_from_folder(sources[k], k == 0 ? &graph : nullptr));
     data["surfaces"] = surfaces;
     data["graph"] = graph;
   }

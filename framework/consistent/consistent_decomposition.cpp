@@ -329,10 +329,7 @@ ConsistentResult consistent_initial_decomposition(
     result.tears.resize(n);
     tbb::parallel_for(0, n, [&](int k) {
       const int tears = tear_count[k];
-      if (tears == 0) {
-        result.tears[k] = tear_handles(*work[k], criterion, options.initial.cut_system, {});
-        return;
-      }
+      if (tears == 0) return;  // stays empty: the surface is decomposed as it is
       // Each torn pair's points, from the first surface that has it as holes,
       // carried into this surface's frame.
       std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pts;
@@ -358,6 +355,7 @@ ConsistentResult consistent_initial_decomposition(
       }
     });
     for (int k = 0; k < n; ++k) {
+      if (result.tears[k].empty()) continue;
       work[k] = &result.tears[k].torn;
       for (const auto& [left, right] : result.tears[k].sides) {
         result.surgery[k].hole_loops.push_back(left);

@@ -124,8 +124,9 @@ struct ConsistentResult {
   std::vector<pd::Decomposition> decompositions;  // one per surface, consistent
   /// Per surface with surgery: the punched mesh the decomposition is of.
   std::vector<SurgeryResult> surgery;
-  /// Per surface when genera differ: its torn handles; the decomposition is
-  /// then of tears[k].torn, and glue_torn_handles() gives the surface's own.
+  /// Per surface when genera differ: its torn handles (empty for a surface
+  /// of the lowest genus); the decomposition is then of tears[k].torn, and
+  /// glue_torn_handles() gives the surface's own.
   std::vector<TearResult> tears;
   Correspondence correspondence;
   std::vector<pd::InitialDecompositionStats> stats;

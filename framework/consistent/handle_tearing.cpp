@@ -61,12 +61,7 @@ TearResult tear_handles(const mesh::TriangleMesh& mesh, const criteria::Criterio
                         const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& pairs) {
   TearResult r;
   r.input_vertices = mesh.n_vertices();
-  if (pairs.empty()) {
-    r.untorn = r.torn = mesh;
-    r.to_untorn.resize(mesh.n_vertices());
-    for (Index v = 0; v < mesh.n_vertices(); ++v) r.to_untorn[v] = v;
-    return r;
-  }
+  if (pairs.empty()) return r;  // nothing to tear: an empty result
   const topology::SurfaceType type = topology::compute_topology(mesh).type;
   const int n = static_cast<int>(pairs.size());
   if (type.genus < n)

@@ -53,6 +53,7 @@ struct TearResult {
 /// non-separating loops), assigned to the pairs optimally by the distance of
 /// their centroids to the pairs' midpoints; each loop is directed so that
 /// its left side faces the pair's first point.
+/// No pairs: an empty result (nothing torn, no meshes).
 /// \throw InvalidInput when the surface has fewer handles than pairs.
 TearResult tear_handles(const mesh::TriangleMesh& mesh, const criteria::Criterion& criterion,
                         const pd::CutSystemOptions& options,

@@ -116,14 +116,16 @@ FaceMetric face_metric(const std::vector<Eigen::Vector3d>& sp, const std::array<
 
 // Every source triangle's share, in parallel (OpenMP: a data-parallel loop
 // over faces); callers reduce in face order, so results do not depend on the
-// thread count.
+// thread count. `target_area_out` (optional) receives the target's area.
 std::vector<FaceMetric> per_face_metrics(const std::vector<Eigen::Vector3d>& sp,
                                          const std::vector<std::array<Index, 3>>& st,
                                          const std::vector<Eigen::Vector3d>& image,
                                          const std::vector<Index>& image_face,
                                          const std::vector<Eigen::Vector3d>& tp,
-                                         const std::vector<std::array<Index, 3>>& tt) {
+                                         const std::vector<std::array<Index, 3>>& tt,
+                                         double* target_area_out = nullptr) {
   const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
+  if (target_area_out) *target_area_out = target_area;
   const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
   const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
   const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
@@ -144,8 +146,9 @@ MapMetrics map_metrics(const std::vector<Eigen::Vector3d>& sp,
   MapMetrics m;
   for (const auto& x : image)
     if (!x.allFinite()) ++m.unmapped;
-  const double target_area = surface_area(tp, tt);
-  const std::vector<FaceMetric> per_face = per_face_metrics(sp, st, image, image_face, tp, tt);
+  double target_area = 0;
+  const std::vector<FaceMetric> per_face =
+      per_face_metrics(sp, st, image, image_face, tp, tt, &target_area);
   double image_area = 0, weight = 0, sd = 0, conf = 0;
   std::vector<double> conformal;
   conformal.reserve(st.size());

@@ -510,11 +510,12 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   const PdGraphEdge& edge = graph.edges[move.cycle];
   std::vector<int> pants = {edge.left.pants};
   if (!edge.is_self_loop()) pants.push_back(edge.right.pants);
-  auto in_region = [&](int p) { return std::find(pants.begin(), pants.end(), p) != pants.end(); };
   // Two pants that are more than a third of the mesh (low genus) are moved
   // in place: there the copy costs more than it saves (BM_AMoveRegion).
   std::size_t region_faces = 0;
-  for (int p : dec.face_patch) region_faces += in_region(p);
+  std::vector<char> is_region_pants(dec.pants.size(), 0);
+  for (int p : pants) is_region_pants[p] = 1;
+  for (int p : dec.face_patch) region_faces += is_region_pants[p];
   if (3 * region_faces > dec.triangles.size())
     return move_on(dec, move, criterion, kernel, nullptr, nullptr);
   const PantsRegion region = region_of(dec, pants, move.cycle);
