@@ -202,4 +202,42 @@ Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
   return m;
 }
 
+void TriangleMesh::flip_edge(Index h) {
+  const Index o = opposite_[h];
+  assert(o != kInvalid && "flip_edge needs an interior edge");
+  const Index f1 = face(h), f2 = face(o);
+  const Index a = tail(h), b = head(h);
+  const Index c = tail(prev(h)), d = tail(prev(o));
+  assert(c != d);
+  const Index t_bc = opposite_[next(h)], t_ca = opposite_[prev(h)];
+  const Index t_ad = opposite_[next(o)], t_db = opposite_[prev(o)];
+  // f1 = (c, a, d): c->a (0), a->d (1), d->c (2);  f2 = (d, b, c): d->b (0), b->c (1), c->d (2).
+  triangles_[f1] = {c, a, d};
+  triangles_[f2] = {d, b, c};
+  auto he = [](Index f, int i) { return 3 * f + i; };
+  auto link = [&](Index x, Index y) {
+    opposite_[x] = y;
+    if (y != kInvalid) opposite_[y] = x;
+  };
+  link(he(f1, 0), t_ca);
+  link(he(f1, 1), t_ad);
+  link(he(f1, 2), he(f2, 2));
+  link(he(f2, 0), t_db);
+  link(he(f2, 1), t_bc);
+  // Vertex halfedges in the two faces may have moved; a boundary vertex keeps
+  // pointing at its outgoing boundary halfedge.
+  auto reset = [&](Index v, std::initializer_list<Index> outgoing) {
+    const Index cur = vertex_halfedge_[v];
+    if (cur != kInvalid && face(cur) != f1 && face(cur) != f2) return;
+    Index pick = *outgoing.begin();
+    for (Index x : outgoing)
+      if (opposite_[x] == kInvalid) pick = x;
+    vertex_halfedge_[v] = pick;
+  };
+  reset(a, {he(f1, 1)});
+  reset(b, {he(f2, 1)});
+  reset(c, {he(f1, 0), he(f2, 2)});
+  reset(d, {he(f2, 0), he(f1, 2)});
+}
+
 }  // namespace tailor::mesh

@@ -3,7 +3,7 @@
 // Halfedge h = 3*f + i runs from triangles[f][i] to triangles[f][(i+1)%3].
 // Connectivity is implicit in the triangle array plus an `opposite` table, so
 // it is contiguous and cheap to build. Refinement only appends vertices (edge
-// splits), so vertex ids stored elsewhere (cycles) stay valid.
+// splits) or flips edges, so vertex ids stored elsewhere (cycles) stay valid.
 #pragma once
 
 #include <array>
@@ -85,6 +85,11 @@ class TriangleMesh {
   /// \pre h is not a boundary halfedge.
   Index split_edge(Index h);
   Index split_edge(Index h, const Eigen::Vector3d& point);
+  /// Flips the interior edge of halfedge h: faces (a, b, c) and (b, a, d)
+  /// become (c, a, d) and (d, b, c), in the same two face slots, so the
+  /// edge a-b is replaced by c-d. Vertices are unchanged.
+  /// \pre h is not a boundary halfedge, c != d and c-d is not an edge.
+  void flip_edge(Index h);
 
  private:
   void build_connectivity();

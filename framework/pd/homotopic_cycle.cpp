@@ -107,73 +107,84 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
     }
     return out;
   };
-  // Connect the other boundaries by a tree of shortest paths (Prim-like).
-  // Paths are marked as walls instead of being cut one at a time (a cut is a
-  // pass over the whole mesh, and high genus needs many paths); edges joining
-  // a new path to other walls are split locally, which keeps the walls a full
-  // subcomplex, and the finished tree is cut open once.
+  // Connect the other boundaries by a tree of shortest paths: one
+  // multi-source search from all of them gives each free vertex its nearest
+  // boundary (a Voronoi diagram); the cheapest path between two neighbouring
+  // cells runs through the edge where they meet, and a minimum spanning tree
+  // of those paths connects every boundary (Mehlhorn's Steiner-tree
+  // construction). One search instead of one per boundary: at genus 64 the
+  // regions have ~130 boundaries. Paths in one cell follow its shortest-path
+  // tree, so they merge instead of crossing; the tree is cut open at once
+  // and the region refined after.
   {
     auto loops = region_level2_loops();
     if (loops.size() < 2) throw AlgorithmError("homotopic cycle: region lost a boundary");
     if (loops.size() > 2) {
       const int n_l = static_cast<int>(loops.size());
-      const Index n2 = lm.level(2).n_vertices();
-      std::vector<int> loop_id(n2, -1);
+      const TriangleMesh& m2 = lm.level(2);
+      const Index n2 = m2.n_vertices();
+      int a = -1;
+      for (int k = 0; k < n_l && a < 0; ++k)
+        if (loops[k].second.count(i)) a = k;
+      std::vector<int> cell(n2, -1);
+      d.reset(n2);
       for (int k = 0; k < n_l; ++k)
-        for (Index v : loops[k].first) loop_id[v] = k;
-      int a = -1, src = -1, best_member = n_loops;
-      for (int k = 0; k < n_l; ++k) {
-        if (loops[k].second.count(i)) {
-          a = k;
-          continue;
-        }
-        const int m = *loops[k].second.begin();
-        if (m < best_member) {
-          best_member = m;
-          src = k;
-        }
+        if (k != a)
+          for (Index v : loops[k].first) {
+            cell[v] = k;
+            d.relax(v, 0.0, mesh::kInvalid);
+          }
+      struct Bridge {
+        double cost;
+        int c0, c1;
+        Index u, v;
+      };
+      std::map<std::pair<int, int>, Bridge> bridges;  // cheapest per pair of cells
+      for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+        d.settle(v);
+        const double dv = d.dist(v);
+        const bool v_source = d.pred(v) == mesh::kInvalid;
+        m2.for_each_neighbor(v, [&](Index u) {
+          const double w = lm.weight(2, v, u);
+          if (d.settled(u)) {
+            // Two boundaries joined by one edge have no free vertex to cut through.
+            if (cell[u] < 0 || cell[u] == cell[v] || (v_source && d.pred(u) == mesh::kInvalid))
+              return;
+            const auto key = std::minmax(cell[u], cell[v]);
+            const Bridge b{dv + w + d.dist(u), key.first, key.second, u, v};
+            auto [it, inserted] = bridges.try_emplace(key, b);
+            if (!inserted && b.cost < it->second.cost) it->second = b;
+            return;
+          }
+          if (!m2.is_boundary_vertex(u) && d.relax(u, dv + w, v)) cell[u] = cell[v];
+        });
       }
-      std::vector<char> connected(n_l, 0);
-      connected[src] = 1;
-      std::vector<char> marked;  // interior vertices of tree paths (level-2 ids; grows with splits)
-      auto is_marked = [&](Index v) { return v < static_cast<Index>(marked.size()) && marked[v]; };
-      std::vector<Index> sources = loops[src].first;
+      std::vector<Bridge> order;
+      for (const auto& [key, b] : bridges) order.push_back(b);
+      std::stable_sort(order.begin(), order.end(),
+                       [](const Bridge& x, const Bridge& y) { return x.cost < y.cost; });
+      std::vector<int> parent(n_l);
+      for (int k = 0; k < n_l; ++k) parent[k] = k;
+      auto find = [&](int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+      };
       std::vector<std::pair<Index, Index>> tree_edges;
-      for (int remaining = n_l - 2; remaining > 0; --remaining) {
-        const TriangleMesh& m2 = lm.level(2);
-        const std::vector<Index> path = shortest_wall_path(
-            lm, 2, sources, [&](Index v) { return !m2.is_boundary_vertex(v) && !is_marked(v); },
-            [&](Index v) {
-              return v < n2 && loop_id[v] >= 0 && loop_id[v] != a && !connected[loop_id[v]];
-            },
-            d);
-        if (path.empty())
-          throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
-        marked.resize(m2.n_vertices(), 0);
-        for (std::size_t q = 1; q + 1 < path.size(); ++q) {
-          marked[path[q]] = 1;
-          sources.push_back(path[q]);
-        }
-        const int reached = loop_id[path.back()];
-        connected[reached] = 1;
-        sources.insert(sources.end(), loops[reached].first.begin(), loops[reached].first.end());
-        const auto e = edges_of(path, false);
-        tree_edges.insert(tree_edges.end(), e.begin(), e.end());
-        // Split edges from the new path's interior to other walls.
-        std::vector<std::pair<Index, Index>> to_split;
-        for (std::size_t q = 1; q + 1 < path.size(); ++q)
-          m2.for_each_neighbor(path[q], [&](Index u) {
-            if (u == path[q - 1] || u == path[q + 1]) return;
-            if (m2.is_boundary_vertex(u) || is_marked(u))
-              to_split.push_back(std::minmax(path[q], u));
-          });
-        std::sort(to_split.begin(), to_split.end());
-        to_split.erase(std::unique(to_split.begin(), to_split.end()), to_split.end());
-        for (const auto& [x, y] : to_split) {
-          const Index h = lm.top().find_edge(x, y);
-          if (h != mesh::kInvalid) lm.split_edge(h);
-        }
+      int joined = 0;
+      for (const Bridge& b : order) {
+        const int r0 = find(b.c0), r1 = find(b.c1);
+        if (r0 == r1) continue;
+        parent[r0] = r1;
+        ++joined;
+        for (Index x : {b.u, b.v})
+          for (Index y = x, p; (p = d.pred(y)) != mesh::kInvalid; y = p)
+            tree_edges.push_back(std::minmax(y, p));
+        tree_edges.push_back(std::minmax(b.u, b.v));
       }
+      if (joined != n_l - 2)
+        throw AlgorithmError("homotopic cycle: cannot connect the other boundaries");
+      std::sort(tree_edges.begin(), tree_edges.end());
+      tree_edges.erase(std::unique(tree_edges.begin(), tree_edges.end()), tree_edges.end());
       lm.cut_top(tree_edges);
       refine_region();
     }
@@ -279,9 +290,8 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
   std::vector<criteria::VertexField> fields;
   if (!lm.fields().empty())
     for (Index v : vertices) fields.push_back(lm.fields()[lm.to_base(1, v)]);
-  LayeredMesh region(
-      TriangleMesh(std::move(positions), std::move(triangles), std::move(opposite)),
-      &lm.criterion(), std::move(fields));
+  LayeredMesh region(TriangleMesh(std::move(positions), std::move(triangles), std::move(opposite)),
+                     &lm.criterion(), std::move(fields));
   region.push_cut({});  // level 1: the region as it is
   std::vector<std::vector<Index>> loops = region_loops;
   for (auto& l : loops)

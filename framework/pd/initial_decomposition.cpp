@@ -21,6 +21,7 @@
 #include "framework/core/error.h"
 #include "framework/pd/homotopic_cycle.h"
 #include "framework/pd/wall_paths.h"
+#include "framework/pd/wall_refinement.h"
 #include "framework/topology/topology.h"
 
 namespace tailor::pd {
@@ -376,7 +377,7 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     }
     // Only the remaining region needs room for further cycles; the pants is done.
     const int splits_before = lm.splits();
-    if (W.size() > 4) refine_boundary_full(lm, comp_after, region_comp);
+    if (W.size() > 4) refine_walls_sparse(lm, comp_after, region_comp);
     const int cycle_splits = lm.splits() - splits_before;
     dec.pants.push_back({{W[bi], W[bj], pants_side}});
     W.erase(W.begin() + bj);

@@ -64,4 +64,22 @@ Index LayeredMesh::split_edge(Index h, bool count) {
   return created;
 }
 
+bool LayeredMesh::can_flip(Index h) const {
+  for (const Level& l : levels_) {
+    const TriangleMesh& m = l.mesh;
+    const Index o = m.opposite(h);
+    if (o == mesh::kInvalid) return false;
+    const Index c = m.tail(TriangleMesh::prev(h)), d = m.tail(TriangleMesh::prev(o));
+    if (c == d || m.find_edge(c, d) != mesh::kInvalid) return false;
+  }
+  return true;
+}
+
+void LayeredMesh::flip_edge(Index h) {
+  assert(can_flip(h));
+  for (Level& l : levels_) l.mesh.flip_edge(h);
+  ++flips_;
+  core::profile_count("refinement_flips");
+}
+
 }  // namespace tailor::pd

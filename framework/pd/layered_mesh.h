@@ -39,6 +39,15 @@ class LayeredMesh {
   /// `count` false: not counted in the profile (a split replayed from a
   /// region's own mesh, counted there).
   Index split_edge(Index h, bool count = true);
+  /// Flips the interior edge of top-level halfedge h at every level (faces
+  /// keep their slots at every level; see TriangleMesh::flip_edge). Flips are
+  /// not in split_log(): a mesh that flipped must not be replayed elsewhere.
+  /// \pre can_flip(h).
+  void flip_edge(Index h);
+  /// Whether flipping h keeps every level manifold: the two opposite
+  /// vertices differ and are not joined by an edge yet, at every level.
+  bool can_flip(Index h) const;
+  int flips() const { return flips_; }
   /// The halfedge of every split so far, in order (faces and corners are
   /// shared by the levels, so one id names the edge at every level).
   const std::vector<Index>& split_log() const { return split_log_; }
@@ -75,6 +84,7 @@ class LayeredMesh {
   const criteria::Criterion* criterion_;
   std::vector<criteria::VertexField> fields_;
   int splits_ = 0;
+  int flips_ = 0;
   std::vector<Index> split_log_;
 };
 
