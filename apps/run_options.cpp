@@ -67,7 +67,8 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
                   "With --pairing cheapest: nearest boundaries tried per boundary (0 = all pairs)")
       ->capture_default_str();
   sub->add_option("--cut-roots", o.cut_roots,
-                  "Tree-cotree roots per cut-system cycle (0 = all vertices: exact shortest, slow)")
+                  "Tree-cotree roots per cut-system cycle still to find, for up to 24 cycles per "
+                  "round (0 = all vertices: exact shortest, one cycle per round, slow)")
       ->capture_default_str();
   sub->add_option("--surgery", o.surgery_file,
                   "JSON surgery points (vertex ids or xyz) and pairs: punch holes, pair them "

@@ -12,7 +12,10 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3 python3-h5py python3-numpy python3-matplotlib
   chromium
+  libcgal-demo
 )
+# libcgal-demo: CGAL's sample meshes (data.tar.gz), among them cheese.off
+# (genus 133), which the high-genus regression test decomposes.
 # The viewer's bundle and headless renderer need Node.js and npm (their npm
 # packages install from apps/viewer/package-lock.json at build time). A
 # machine that already has them (e.g. from another Debian source) keeps its own.

@@ -279,8 +279,12 @@ int refine_boundary_full(LayeredMesh& lm, const std::vector<int>& face_component
       [&](Index f) { return f >= n_known || face_component[f] == component; });
 }
 
-std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
-                                                const CutSystemOptions& options) {
+namespace {
+
+// The loop of every root (farthest-point samples), shortest first; with
+// roots = 0 (every vertex) only the shortest of all.
+std::vector<LoopCandidate> nonseparating_cycle_candidates(const LayeredMesh& lm,
+                                                          const CutSystemOptions& options) {
   const TriangleMesh& top = lm.top();
   const CappedMesh cm = cap_boundaries(top);
   std::vector<Index> free_vertices;
@@ -291,6 +295,7 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
   LoopWorkspace ws;
   const FreeGraph fg = build_free_graph(lm, cm, nullptr);
   LoopCandidate best;
+  std::vector<LoopCandidate> found;
   const int n_roots = options.roots <= 0 ? static_cast<int>(free_vertices.size())
                                          : std::min<int>(options.roots, free_vertices.size());
   // Farthest-point sampling of roots: each root's distances update the
@@ -302,7 +307,8 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
     const bool sampling = options.roots > 0 && k + 1 < n_roots;
     LoopCandidate c = best_loop_from_root(lm, cm, fg, root, best.length, d, ws,
                                           sampling ? &dist : nullptr, nullptr);
-    if (c.length < best.length) best = std::move(c);
+    if (c.length < best.length) best = c;
+    if (options.roots > 0 && c.cycle.size() >= 3) found.push_back(std::move(c));
     if (options.roots <= 0) {
       if (k + 1 < n_roots) root = free_vertices[k + 1];
       continue;
@@ -320,7 +326,29 @@ std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
     if (far == mesh::kInvalid || far_d <= 0) break;
     root = far;
   }
-  return best.cycle;
+  if (options.roots <= 0)
+    return best.cycle.empty() ? std::vector<LoopCandidate>{} : std::vector<LoopCandidate>{best};
+  if (found.empty()) return found;
+  // Shortest first; among loops equally short up to rounding (a symmetric
+  // surface), the earliest root's, so the order does not hang on the last bit.
+  double shortest = DijkstraBuffers::kInf;
+  for (const auto& c : found) shortest = std::min(shortest, c.length);
+  const auto first = std::find_if(found.begin(), found.end(), [&](const LoopCandidate& c) {
+    return c.length <= shortest * (1 + 1e-9);
+  });
+  std::rotate(found.begin(), first, first + 1);
+  std::stable_sort(
+      found.begin() + 1, found.end(),
+      [](const LoopCandidate& x, const LoopCandidate& y) { return x.length < y.length; });
+  return found;
+}
+
+}  // namespace
+
+std::vector<Index> shortest_nonseparating_cycle(const LayeredMesh& lm,
+                                                const CutSystemOptions& options) {
+  auto candidates = nonseparating_cycle_candidates(lm, options);
+  return candidates.empty() ? std::vector<Index>{} : std::move(candidates.front().cycle);
 }
 
 namespace {
@@ -469,6 +497,14 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
 
 }  // namespace
 
+// A round takes further loops up to this factor of its shortest one.
+constexpr double kRoundSlack = 1.5;
+// A round samples `roots` roots for each cycle still to find, up to this many
+// cycles: the roots then land near most uncut handles, so the round's loops
+// are short ones (genus 64: cut loops 2026 -> 407, near the 64 meridians'
+// 401) and many are taken at once.
+constexpr int kRoundCycles = 24;
+
 std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
                                                    const CutSystemOptions& options) {
   std::vector<std::vector<Index>> cycles;
@@ -481,30 +517,68 @@ std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
     lm.push_cut({});
   }
   refine_boundary_full(lm);
-  for (int i = 0; i < genus; ++i) {
-    std::vector<Index> cycle;
+  while (static_cast<int>(cycles.size()) < genus) {
+    const int i = static_cast<int>(cycles.size());
+    // This round's cycles: the shortest; then, unguided with sampled roots,
+    // every other root's loop that is disjoint from and not adjacent to the
+    // ones taken, as long as all of them together leave the surface
+    // connected. Those loops are still the shortest through their roots
+    // after the first cut (it is elsewhere), so a round does the work of
+    // several: the searches from the roots cover the whole mesh, and at
+    // genus 64 one cycle per round cost 10 s of 24.
+    std::vector<LoopCandidate> round;
     if (!options.guides.empty()) {
-      cycle = guided_cycle(lm, options, options.guides[i]);
-      if (cycle.size() < 3)
+      round.push_back({0.0, guided_cycle(lm, options, options.guides[i])});
+      if (round.back().cycle.size() < 3)
         throw AlgorithmError(fmt::format(
             "cut system: no non-separating cycle follows guide {} of {} (the surfaces may not "
             "correspond there)",
             i + 1, genus));
     } else {
-      cycle = shortest_nonseparating_cycle(lm, options);
+      CutSystemOptions round_options = options;
+      if (options.roots > 0) {
+        round_options.roots = options.roots * std::min(genus - i, kRoundCycles);
+      }
+      round = nonseparating_cycle_candidates(lm, round_options);
     }
-    if (cycle.size() < 3)
+    if (round.empty() || round.front().cycle.size() < 3)
       throw AlgorithmError(fmt::format(
           "cut system: no non-separating cycle found for handle {} of {}", i + 1, genus));
-    const auto edges = edges_of(cycle, true);
+    std::vector<std::pair<Index, Index>> edges = edges_of(round.front().cycle, true);
     if (!is_connected_after_cut(lm.top(), edges))
       throw AlgorithmError(
           "cut system: the traced loop separates the surface (tree-cotree check failed)");
-    std::vector<Index> base_cycle;
-    for (Index v : cycle) base_cycle.push_back(lm.to_base(lm.n_levels() - 1, v));
+    const TriangleMesh& top = lm.top();
+    std::vector<char> near_taken(top.n_vertices(), 0);
+    auto take = [&](const std::vector<Index>& cycle) {
+      for (Index v : cycle) {
+        near_taken[v] = 1;
+        top.for_each_neighbor(v, [&](Index u) { near_taken[u] = 1; });
+      }
+    };
+    take(round.front().cycle);
+    std::vector<std::vector<Index>> taken = {round.front().cycle};
+    for (std::size_t k = 1; k < round.size() && i + static_cast<int>(taken.size()) < genus; ++k) {
+      // Only loops about as short as the round's shortest: a root's loop can
+      // be long where the root sits far from any handle.
+      if (round[k].length > kRoundSlack * round.front().length) break;
+      const auto& c = round[k].cycle;
+      if (std::any_of(c.begin(), c.end(), [&](Index v) { return near_taken[v] != 0; })) continue;
+      std::vector<std::pair<Index, Index>> with = edges;
+      const auto e = edges_of(c, true);
+      with.insert(with.end(), e.begin(), e.end());
+      if (!is_connected_after_cut(top, with)) continue;
+      edges = std::move(with);
+      take(c);
+      taken.push_back(c);
+    }
+    for (const auto& cycle : taken) {
+      std::vector<Index> base_cycle;
+      for (Index v : cycle) base_cycle.push_back(lm.to_base(lm.n_levels() - 1, v));
+      cycles.push_back(std::move(base_cycle));
+    }
     lm.cut_top(edges);
     refine_boundary_full(lm);
-    cycles.push_back(std::move(base_cycle));
   }
   return cycles;
 }

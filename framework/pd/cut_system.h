@@ -1,8 +1,10 @@
 // The initial cut system (paper §2.2): g disjoint non-separating cycles whose
-// removal leaves a genus-0 surface with 2g+b boundaries. Found by repeated
-// shortest non-separating cycle (tree-cotree loops from several roots, with
-// boundaries capped by virtual cone vertices that paths may not use) and
-// cutting along it; or taken from user-given loops.
+// removal leaves a genus-0 surface with 2g+b boundaries. Found in rounds:
+// tree-cotree loops from several farthest-point roots (boundaries capped by
+// virtual cone vertices that paths may not use); a round takes the shortest
+// loop and every other root's loop that is nearly as short, disjoint from
+// and not adjacent to the loops taken, and keeps the surface connected; the
+// surface is cut along them. Or taken from user-given loops.
 #pragma once
 
 #include <string>
@@ -15,8 +17,9 @@
 namespace tailor::pd {
 
 struct CutSystemOptions {
-  /// Tree-cotree roots tried per cycle (farthest-point samples); 0 = every
-  /// free vertex (the exact shortest non-separating cycle; slow).
+  /// Tree-cotree roots tried per cycle still to find, for up to 24 cycles
+  /// per round (farthest-point samples); 0 = every free vertex (the exact
+  /// shortest non-separating cycle, one per round; slow).
   int roots = 4;
   /// Optional guides, one closed polyline per cycle, in this mesh's
   /// coordinates (e.g. another surface's cut loops carried over by an

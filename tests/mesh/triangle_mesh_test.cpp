@@ -412,4 +412,47 @@ TEST(TriangleMesh, RandomSplitsNextToTheBoundary) {
   expect_valid_connectivity(m);
 }
 
+TEST(TriangleMesh, FlipEdgeReplacesTheDiagonal) {
+  TriangleMesh t = octahedron();
+  const Index h = 0;
+  const Index a = t.tail(h), b = t.head(h);
+  const Index c = t.tail(TriangleMesh::prev(h)), d = t.tail(TriangleMesh::prev(t.opposite(h)));
+  ASSERT_EQ(t.find_edge(c, d), kInvalid);  // opposite octahedron corners
+  const Index edges = t.n_edges();
+  t.flip_edge(h);
+  EXPECT_EQ(t.find_edge(a, b), kInvalid);
+  EXPECT_NE(t.find_edge(c, d), kInvalid);
+  EXPECT_EQ(t.n_edges(), edges);
+  EXPECT_EQ(euler(t), 2);
+  expect_valid_connectivity(t);
+  expect_same_as_rebuilt(t);
+}
+
+TEST(TriangleMesh, RandomFlipsAndSplitsNextToTheBoundary) {
+  // Flips of interior edges next to the boundary must keep boundary
+  // vertices pointing at their outgoing boundary halfedge.
+  TriangleMesh m = planar_grid(5);
+  std::mt19937 rng(4242);
+  int flips = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Index h = std::uniform_int_distribution<Index>(0, m.n_halfedges() - 1)(rng);
+    if (m.is_boundary_halfedge(h)) continue;
+    if (k % 5 == 0) {
+      m.split_edge(h);
+      continue;
+    }
+    const Index c = m.tail(TriangleMesh::prev(h)), d = m.tail(TriangleMesh::prev(m.opposite(h)));
+    if (c == d || m.find_edge(c, d) != kInvalid) continue;
+    m.flip_edge(h);
+    ++flips;
+  }
+  EXPECT_GT(flips, 100);
+  expect_valid_connectivity(m);
+  expect_same_as_rebuilt(m);
+  for (Index v = 0; v < m.n_vertices(); ++v)
+    if (m.is_boundary_vertex(v)) {
+      EXPECT_TRUE(m.is_boundary_halfedge(m.vertex_halfedge(v))) << v;
+    }
+}
+
 }  // namespace

@@ -134,13 +134,20 @@ TEST(Kernel, ConcurrentCallsAgreeWithSerialOnes) {
 }
 
 // A-moves (open gamma) and S-moves (closed gamma) give equally long cycles
-// with either kernel.
+// with either kernel. Pairing `order` joins both sides of the first cut loop
+// first, which makes a one-holed torus: S-moves for sure.
 TEST(Kernel, MovesAgreeBetweenKernels) {
   criteria::LengthCriterion length;
   int compared = 0, s_moves = 0;
+  std::vector<Decomposition> decs;
   for (const mesh::TriangleMesh& m :
-       {testing::generated_surface(2, 2500), testing::generated_surface(3, 4000)}) {
-    const Decomposition dec = initial_decomposition(m, length);
+       {testing::generated_surface(2, 2500), testing::generated_surface(3, 4000)})
+    for (const Pairing pairing : {Pairing::Nearest, Pairing::Order}) {
+      InitialDecompositionOptions options;
+      options.pairing = pairing;
+      decs.push_back(initial_decomposition(m, length, options));
+    }
+  for (const Decomposition& dec : decs) {
     for (const MoveSpec& mv : available_moves(dec)) {
       const MoveResult fast = apply_move(dec, mv, length, KernelKind::Fast);
       const MoveResult ref = apply_move(dec, mv, length, KernelKind::Reference);
