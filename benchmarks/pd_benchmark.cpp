@@ -4,6 +4,7 @@
 // large region.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/across_cut.h"
 #include "framework/pd/initial_decomposition.h"
+#include "framework/pd/wall_refinement.h"
 
 namespace tailor {
 namespace {
@@ -73,6 +75,54 @@ BENCHMARK_CAPTURE(BM_InitialPD_Model, cup_10k, "cup.off")->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_InitialPD_Model, turbine_9k_genus11, "turbine.off")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_InitialPD_Model, eiffel_8k, "eiffel_tower.off")->Unit(benchmark::kMillisecond);
+
+// High genus and many boundaries, where nested cycles used to make
+// refinement explode: the walls made full by flips onto few splits (Arg 1,
+// the default) against a split per wall-wall edge (Arg 0, the earlier way),
+// in one run. Generated genus 64 at 100K vertices; elephant_holes.off (106
+// boundaries) when ../shared/models is present; CGAL's cheese.off (genus
+// 133) when TAILOR_CHEESE names it (extract it from Debian's libcgal-demo:
+// tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz data/meshes/cheese.off).
+void BM_InitialPD_HighGenus(benchmark::State& state, const char* key) {
+  static std::map<std::string, std::unique_ptr<mesh::TriangleMesh>> cache;
+  auto& slot = cache[key];
+  if (!slot) {
+    const std::string k = key;
+    std::filesystem::path path;
+    if (k == "gen64") {
+      slot = std::make_unique<mesh::TriangleMesh>(generated(64, 100000));
+    } else {
+      path = k == "cheese" ? std::filesystem::path(
+                                 std::getenv("TAILOR_CHEESE") ? std::getenv("TAILOR_CHEESE") : "")
+                           : models_dir() / key;
+      if (path.empty() || !std::filesystem::exists(path)) {
+        state.SkipWithError("mesh not found (../shared/models, or TAILOR_CHEESE for cheese)");
+        return;
+      }
+      slot = std::make_unique<mesh::TriangleMesh>(mesh::load_mesh(path.string()));
+    }
+  }
+  const bool before = pd::sparse_wall_refinement();
+  pd::set_sparse_wall_refinement(state.range(0) != 0);
+  state.SetLabel(state.range(0) != 0 ? "flips onto few splits" : "a split per wall-wall edge");
+  run_initial_pd(state, *slot);
+  pd::set_sparse_wall_refinement(before);
+}
+BENCHMARK_CAPTURE(BM_InitialPD_HighGenus, genus64_100k, "gen64")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_InitialPD_HighGenus, elephant_holes, "elephant_holes.off")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_InitialPD_HighGenus, cheese, "cheese")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The largest region the initial decomposition of a surface hands to the kernel.
 const pd::SlicedGraph& largest_region(const mesh::TriangleMesh& m) {

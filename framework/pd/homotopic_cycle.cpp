@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -305,6 +306,8 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
   const core::ScopedTimer replay_timer("trace_region_replay");
   // Replay the region's splits on the whole mesh, extending both maps.
   std::vector<Index> face_of = std::move(faces);
+  // Only splits are replayed (see LayeredMesh::flip_edge).
+  if (region.flips() != 0) throw std::logic_error("homotopic cycle: a region copy flipped edges");
   for (Index h : region.split_log()) {
     const Index global_h = 3 * face_of[TriangleMesh::face(h)] + h % 3;
     vertices.push_back(lm.split_edge(global_h, false));

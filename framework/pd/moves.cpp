@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -247,7 +248,11 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
       pants_a.slots[2] = side_b;
       out.pants[edge.left.pants] = pants_a;
     }
-    if (split_log) *split_log = lm.split_log();
+    if (split_log) {
+      // Only splits are replayed on the whole mesh (see LayeredMesh::flip_edge).
+      if (lm.flips() != 0) throw std::logic_error("move: a region that flipped edges is replayed");
+      *split_log = lm.split_log();
+    }
     if (only_pants) {
       // Level 1 is cut along every cycle of the region: label its patches
       // with the region's pants.

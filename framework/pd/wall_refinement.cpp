@@ -1,6 +1,7 @@
 // Wall refinement by flips and splits (see wall_refinement.h).
 #include "framework/pd/wall_refinement.h"
 
+#include <atomic>
 #include <cmath>
 #include <deque>
 
@@ -40,13 +41,21 @@ bool flip_keeps_shape(const Vec& a, const Vec& b, const Vec& c, const Vec& d) {
   return true;
 }
 
+std::atomic<bool> sparse_on{true};
+
 }  // namespace
+
+void set_sparse_wall_refinement(bool on) { sparse_on = on; }
+bool sparse_wall_refinement() { return sparse_on; }
 
 int refine_walls_sparse(LayeredMesh& lm, const std::vector<int>& face_component, int component) {
   const core::ScopedTimer timer("refine_boundary");
   const TriangleMesh& m = lm.top();  // the levels are changed in place; the reference stays valid
   const Index n_known = static_cast<Index>(face_component.size());
   auto in_region = [&](Index f) { return f >= n_known || face_component[f] == component; };
+  if (!sparse_on)
+    return lm.make_walls_full([](Index) { return false; }, [](Index, Index) { return false; },
+                              in_region);
   auto wall = [&](Index v) { return m.is_boundary_vertex(v); };
   std::deque<std::pair<Index, Index>> todo;
   for (Index h = 0; h < m.n_halfedges(); ++h) {

@@ -27,4 +27,9 @@ namespace tailor::pd {
 /// every level. Returns the number of splits.
 int refine_walls_sparse(LayeredMesh& lm, const std::vector<int>& face_component, int component);
 
+/// Off: refine_walls_sparse splits every wall-wall edge, the earlier way (for
+/// the benchmark that compares the two in one run). Process-wide; default on.
+void set_sparse_wall_refinement(bool on);
+bool sparse_wall_refinement();
+
 }  // namespace tailor::pd
