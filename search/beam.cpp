@@ -14,6 +14,7 @@ TAILOR_REGISTER_STRATEGY(
 SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                              const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
+  d.keep_candidate_states(false);  // many candidates alive at once: states on demand
   std::vector<int> beam{d.start(initial)};
   int greedy = 0;
   bool greedy_alive = true;
@@ -48,6 +49,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
     if (greedy_child) {
       const int existing = d.step_of(*greedy_child);
       if (existing >= 0) {
+        d.restore(existing, greedy_child->state);  // the same class, materialized above
         greedy = existing;
         if (std::find(beam.begin(), beam.end(), existing) != beam.end()) next.push_back(existing);
       } else {
@@ -74,6 +76,9 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
       r.status = SearchStatus::Exhausted;
       break;
     }
+    // States that left the beam are not expanded again (the greedy chain's is kept).
+    for (int s : beam)
+      if (s != greedy && std::find(next.begin(), next.end(), s) == next.end()) d.retire(s);
     beam = std::move(next);
   }
   // Past the depth limit, the greedy chain runs on alone until it

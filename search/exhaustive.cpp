@@ -13,6 +13,7 @@ namespace tailor::search {
 SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                                    const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
+  d.keep_candidate_states(false);  // many candidates alive at once: states on demand
   std::deque<int> queue{d.start(initial)};
   SearchResult r;
   r.status = SearchStatus::Exhausted;
@@ -28,6 +29,7 @@ SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::C
     const int s = queue.front();
     queue.pop_front();
     std::vector<Candidate> cands = d.expand(s);
+    d.retire(s);  // expanded once: breadth-first never comes back
     for (Candidate& c : cands) {
       if (!c.ok || d.visited(c)) {
         if (c.ok) c.outcome = Outcome::Visited;

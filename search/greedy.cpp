@@ -36,7 +36,9 @@ int run_chain(SearchDriver& d, int cur, int max_steps, const Chooser& choose,
       status = SearchStatus::Converged;
       break;
     }
+    const int prev = cur;
     cur = d.accept(*pick);
+    d.retire(prev);  // a chain never goes back
   }
   return cur;
 }

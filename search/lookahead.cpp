@@ -37,6 +37,7 @@ double min_reachable(SearchDriver& d, const std::shared_ptr<const SearchState>& 
 SearchResult LookaheadSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                                   const SearchOptions& options, SearchObserver* observer) const {
   SearchDriver d(criterion, options, observer);
+  d.keep_candidate_states(false);  // many candidates alive at once: states on demand
   SearchResult r;
   run_chain(
       d, d.start(initial), options.max_steps,

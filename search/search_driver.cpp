@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -157,6 +158,9 @@ int SearchDriver::start(const SearchState& initial) {
   s.state = std::make_shared<const SearchState>(std::move(copy));
   s.elapsed = elapsed();
   steps_.push_back(s);
+  step_costs_ = {initial.total_cost};
+  retired_ = {0};
+  best_step_ = 0;
   mark_visited(initial);
   step_of_key_[state_key(initial)] = 0;
   if (observer_) observer_->on_step(s);
@@ -165,7 +169,22 @@ int SearchDriver::start(const SearchState& initial) {
   return 0;
 }
 
-std::vector<Candidate> SearchDriver::expand(int step) { return evaluate(steps_[step].state, step); }
+std::vector<Candidate> SearchDriver::expand(int step) { return evaluate(state(step), step); }
+
+const std::shared_ptr<const SearchState>& SearchDriver::state(int step) const {
+  if (!steps_.at(step).state)
+    throw std::logic_error(fmt::format("search: step {} was retired and has no state", step));
+  return steps_[step].state;
+}
+
+void SearchDriver::retire(int step) {
+  retired_.at(step) = 1;
+  if (step != best_step_) steps_[step].state.reset();
+}
+
+void SearchDriver::restore(int step, const std::shared_ptr<const SearchState>& state) {
+  if (!steps_.at(step).state) steps_[step].state = state;
+}
 
 int SearchDriver::step_of(const SearchState& state) const {
   const auto it = step_of_key_.find(state_key(state));
@@ -241,11 +260,21 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
   for (std::size_t i = 0; i < moves.size(); ++i)
     if (!kept[i])
       for (int k = 0; k < n_surfaces; ++k) todo.push_back(i * n_surfaces + k);
+  // A result's few numbers, taken before its decomposition may be dropped.
+  struct Summary {
+    double total = 0, new_cycle_cost = 0, patch = 0;
+    std::size_t moved_key = 0;
+  };
   std::vector<pd::MoveResult> results(moves.size() * n_surfaces);
+  std::vector<Summary> summaries(results.size());
   tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t t) {
     const std::size_t i = todo[t] / n_surfaces, k = todo[t] % n_surfaces;
-    results[todo[t]] =
-        pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel);
+    pd::MoveResult& r = results[todo[t]];
+    r = pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel);
+    if (!r.ok) return;
+    summaries[todo[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
+                          patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
+    if (!keep_candidate_states_) r.result = pd::Decomposition{};
   });
 
   std::vector<std::vector<std::size_t>> from_keys;  // per surface, per cycle
@@ -293,15 +322,17 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
             rec.failure = n_surfaces > 1 ? fmt::format("surface {}: {}", k, r.failure) : r.failure;
           continue;
         }
-        c.surface_costs.push_back(r.result.total_cost);
-        rec.new_cycle_cost.push_back(r.result.cycle_costs[moves[i].cycle]);
-        rec.patch_delta.push_back(patch_part(r.result) - patch_part(from->surface(k)));
-        rec.moved_cycle_key.push_back(cycle_key(r.result, moves[i].cycle));
-        state.surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
+        const Summary& sum = summaries[i * n_surfaces + k];
+        c.surface_costs.push_back(sum.total);
+        rec.new_cycle_cost.push_back(sum.new_cycle_cost);
+        rec.patch_delta.push_back(sum.patch - patch_part(from->surface(k)));
+        rec.moved_cycle_key.push_back(sum.moved_key);
+        if (keep_candidate_states_)
+          state.surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
       }
       c.ok = rec.ok;
       c.failure = rec.failure;
-      if (c.ok) {
+      if (c.ok && keep_candidate_states_) {
         state.total_cost = weighted_total(c.surface_costs, options_.surface_weights);
         c.state = adopt(std::move(state), from->serial, replaced_pants(graph, moves[i].cycle));
       }
@@ -370,6 +401,13 @@ int SearchDriver::accept(const Candidate& c) {
   last_accept_ = now;
   s.elapsed = elapsed();
   steps_.push_back(s);
+  step_costs_.push_back(c.state->total_cost);
+  retired_.push_back(0);
+  if (c.state->total_cost < step_costs_[best_step_]) {
+    const int old = best_step_;
+    best_step_ = s.index;
+    if (retired_[old]) steps_[old].state.reset();
+  }
   mark_visited(*c.state);
   step_of_key_[state_key(*c.state)] = s.index;
   if (observer_) observer_->on_step(s);
@@ -382,11 +420,8 @@ int SearchDriver::accept(const Candidate& c) {
 }
 
 void SearchDriver::finish(SearchResult& r) const {
-  int best = 0;
-  for (int s = 0; s < n_steps(); ++s)
-    if (steps_[s].state->total_cost < steps_[best].state->total_cost) best = s;
-  r.best = *steps_[best].state;  // shares the surfaces' decompositions
-  r.best_step = best;
+  r.best = *state(best_step_);  // shares the surfaces' decompositions
+  r.best_step = best_step_;
   r.accepted_steps = n_steps() - 1;
   r.evaluated = evaluated_;
   r.reused = reused_;

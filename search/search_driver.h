@@ -45,6 +45,14 @@ class SearchDriver {
   /// pants that move left unchanged are reused (Candidate::reused, no state
   /// yet); the others are evaluated in parallel.
   std::vector<Candidate> evaluate(const std::shared_ptr<const SearchState>& state, int from_step);
+  /// Whether evaluated candidates keep their states (default) or only their
+  /// costs and keys, materialize() applying the move again when a strategy
+  /// takes one (bitwise the same state: moves are deterministic). Strategies
+  /// that hold many candidates at once (beam, lookahead, exhaustive) drop
+  /// them: a state is a copy of the mesh arrays, so width x moves states
+  /// were alive at each depth of a beam (2.2 GB at width 8 on 100K vertices);
+  /// taking one costs one more move.
+  void keep_candidate_states(bool keep) { keep_candidate_states_ = keep; }
   /// Gives a reused candidate its state by applying its move to its origin.
   /// Should that fail after all, the candidate becomes Failed (ok = false).
   /// Returns c.ok: whether the candidate can be taken.
@@ -58,7 +66,16 @@ class SearchDriver {
   /// Reports a batch of candidates to the observer (after outcomes are final).
   void report(const std::vector<Candidate>& rows);
 
-  const std::shared_ptr<const SearchState>& state(int step) const { return steps_[step].state; }
+  /// The state of accepted step `step`. \pre the step is not retired, or is the best.
+  const std::shared_ptr<const SearchState>& state(int step) const;
+  /// Tells the driver that the strategy will not expand step `step` again:
+  /// its state is released unless it is the best so far (then when it stops
+  /// being the best). The log has it already; keeping every accepted state
+  /// held a mesh copy per step (160 steps of a beam at 100K vertices: 1.4 GB).
+  void retire(int step);
+  /// Gives a retired step its state back (the same class, e.g. a
+  /// materialized candidate that step_of() found to be this step).
+  void restore(int step, const std::shared_ptr<const SearchState>& state);
   int n_steps() const { return static_cast<int>(steps_.size()); }
   bool out_of_time() const;
   double elapsed() const;
@@ -85,6 +102,10 @@ class SearchDriver {
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_accept_;
   int evaluated_ = 0, reused_ = 0;
+  bool keep_candidate_states_ = true;
+  std::vector<double> step_costs_;
+  std::vector<char> retired_;
+  int best_step_ = 0;  // lowest cost, the earliest of equals
 
   // Incremental search. A state made by a move records its parent and the
   // pants the move replaced; an evaluated state records every move's result

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 #include <Eigen/Geometry>
 
 #include "framework/core/error.h"
@@ -291,43 +292,63 @@ std::vector<LoopCandidate> nonseparating_cycle_candidates(const LayeredMesh& lm,
   for (Index v = 0; v < top.n_vertices(); ++v)
     if (!top.is_boundary_vertex(v)) free_vertices.push_back(v);
   if (free_vertices.empty()) return {};
-  DijkstraBuffers d;
-  LoopWorkspace ws;
   const FreeGraph fg = build_free_graph(lm, cm, nullptr);
-  LoopCandidate best;
-  std::vector<LoopCandidate> found;
-  const int n_roots = options.roots <= 0 ? static_cast<int>(free_vertices.size())
-                                         : std::min<int>(options.roots, free_vertices.size());
-  // Farthest-point sampling of roots: each root's distances update the
-  // nearest-root distance of every vertex; the next root maximises it.
-  std::vector<double> nearest(cm.mesh.n_vertices(), DijkstraBuffers::kInf);
-  Index root = free_vertices.front();
-  for (int k = 0; k < n_roots; ++k) {
-    std::vector<double> dist;
-    const bool sampling = options.roots > 0 && k + 1 < n_roots;
-    LoopCandidate c = best_loop_from_root(lm, cm, fg, root, best.length, d, ws,
-                                          sampling ? &dist : nullptr, nullptr);
-    if (c.length < best.length) best = c;
-    if (options.roots > 0 && c.cycle.size() >= 3) found.push_back(std::move(c));
-    if (options.roots <= 0) {
-      if (k + 1 < n_roots) root = free_vertices[k + 1];
-      continue;
+  if (options.roots <= 0) {
+    // Every free vertex a root, each search pruned at half the best loop so far.
+    DijkstraBuffers d;
+    LoopWorkspace ws;
+    LoopCandidate best;
+    for (Index root : free_vertices) {
+      LoopCandidate c = best_loop_from_root(lm, cm, fg, root, best.length, d, ws, nullptr, nullptr);
+      if (c.length < best.length) best = std::move(c);
     }
-    if (!sampling) break;
-    Index far = mesh::kInvalid;
-    double far_d = -1;
-    for (Index v : free_vertices) {
-      nearest[v] = std::min(nearest[v], dist[v]);
-      if (nearest[v] > far_d && nearest[v] < DijkstraBuffers::kInf) {
-        far_d = nearest[v];
-        far = v;
-      }
-    }
-    if (far == mesh::kInvalid || far_d <= 0) break;
-    root = far;
-  }
-  if (options.roots <= 0)
     return best.cycle.empty() ? std::vector<LoopCandidate>{} : std::vector<LoopCandidate>{best};
+  }
+  // Farthest-point sampling of roots: each root's search updates the
+  // nearest-root distance of every vertex and stops where it does not lower
+  // it (exact: distances are 1-Lipschitz), so the sampling costs about one
+  // search in all; the next root maximises the distance.
+  const int n_roots = std::min<int>(options.roots, free_vertices.size());
+  std::vector<Index> roots = {free_vertices.front()};
+  {
+    std::vector<double> nearest(cm.mesh.n_vertices(), DijkstraBuffers::kInf);
+    DijkstraBuffers d;
+    while (static_cast<int>(roots.size()) < n_roots) {
+      d.reset(cm.mesh.n_vertices());
+      d.relax(roots.back(), 0.0, mesh::kInvalid);
+      nearest[roots.back()] = 0.0;
+      for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+        d.settle(v);
+        const double dv = d.dist(v);
+        for (Index a = fg.offsets[v]; a < fg.offsets[v + 1]; ++a) {
+          const Index u = fg.target[a];
+          const double du = dv + fg.weight[a];
+          if (!d.settled(u) && du < nearest[u] && d.relax(u, du, v)) nearest[u] = du;
+        }
+      }
+      Index far = mesh::kInvalid;
+      double far_d = -1;
+      for (Index v : free_vertices)
+        if (nearest[v] > far_d && nearest[v] < DijkstraBuffers::kInf) {
+          far_d = nearest[v];
+          far = v;
+        }
+      if (far == mesh::kInvalid || far_d <= 0) break;
+      roots.push_back(far);
+    }
+  }
+  // Each root's shortest non-separating loop, in parallel (a whole-mesh
+  // tree-cotree each); the same at any thread count.
+  std::vector<LoopCandidate> per_root(roots.size());
+  tbb::parallel_for(std::size_t(0), roots.size(), [&](std::size_t k) {
+    DijkstraBuffers d;
+    LoopWorkspace ws;
+    per_root[k] =
+        best_loop_from_root(lm, cm, fg, roots[k], DijkstraBuffers::kInf, d, ws, nullptr, nullptr);
+  });
+  std::vector<LoopCandidate> found;
+  for (auto& c : per_root)
+    if (c.cycle.size() >= 3) found.push_back(std::move(c));
   if (found.empty()) return found;
   // Shortest first; among loops equally short up to rounding (a symmetric
   // surface), the earliest root's, so the order does not hang on the last bit.

@@ -12,6 +12,7 @@
 #include "framework/pd/validate.h"
 #include "pd/pd_test_support.h"
 #include "search/search.h"
+#include "search/search_driver.h"
 #include "search/search_test_support.h"
 #include "test_support.h"
 
@@ -125,6 +126,51 @@ TEST(Search, LimitsAreHonoured) {
   EXPECT_EQ(none.best_surface().cycles, initial.cycles);
   EXPECT_THROW(run("greedy", initial, {.max_steps = -1}), tailor::InvalidInput);
   EXPECT_THROW(make_strategy("simulated-annealing"), tailor::InvalidInput);
+}
+
+// A strategy may retire the steps it will not expand again: their states are
+// released (the best one only when it stops being the best), and a retired
+// step's state is an error, not a dangling pointer. Candidates without kept
+// states get bitwise the same state when taken.
+TEST(SearchDriver, RetiredStepsReleaseTheirStatesAndDroppedCandidatesComeBackTheSame) {
+  criteria::LengthCriterion length;
+  const pd::Decomposition initial = initial_of(testing::generated_surface(3, 3000));
+  SearchOptions options;
+  SearchDriver keep(length, options, nullptr), drop(length, options, nullptr);
+  drop.keep_candidate_states(false);
+  const int s0 = keep.start(make_state({initial}));
+  drop.start(make_state({initial}));
+  std::vector<Candidate> a = keep.expand(s0), b = drop.expand(s0);
+  ASSERT_EQ(a.size(), b.size());
+  Candidate* best = nullptr;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].ok, b[k].ok);
+    if (!a[k].ok) continue;
+    EXPECT_TRUE(a[k].state);
+    EXPECT_FALSE(b[k].state) << "no state kept";
+    EXPECT_EQ(a[k].cost, b[k].cost);
+    EXPECT_EQ(a[k].key, b[k].key);
+    ASSERT_TRUE(drop.materialize(b[k]));
+    EXPECT_EQ(b[k].state->total_cost, a[k].state->total_cost);
+    EXPECT_EQ(b[k].state->surface(0).cycles, a[k].state->surface(0).cycles);
+    EXPECT_EQ(b[k].state->surface(0).triangles, a[k].state->surface(0).triangles);
+    if (!best || a[k].cost < best->cost) best = &a[k];
+  }
+  ASSERT_TRUE(best && best->cost < initial.total_cost);
+  // Accept the best move: step 1 becomes the best; retiring step 0 frees it.
+  const int s1 = keep.accept(*best);
+  keep.retire(s0);
+  EXPECT_THROW(keep.state(s0), std::logic_error);
+  EXPECT_TRUE(keep.state(s1));
+  // The best step keeps its state when retired; the result is still there.
+  keep.retire(s1);
+  EXPECT_TRUE(keep.state(s1));
+  SearchResult r;
+  keep.finish(r);
+  EXPECT_EQ(r.best_step, s1);
+  EXPECT_EQ(r.best.total_cost, best->cost);
+  keep.restore(s0, std::make_shared<const SearchState>(make_state({initial})));
+  EXPECT_EQ(keep.state(s0)->total_cost, initial.total_cost);
 }
 
 }  // namespace
