@@ -265,6 +265,20 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
     double total = 0, new_cycle_cost = 0, patch = 0;
     std::size_t moved_key = 0;
   };
+  // Keep the candidates' states only while they fit a memory budget: every
+  // state is a copy of the mesh arrays (about 100 bytes per vertex), and at
+  // 1M vertices the 138 moves of genus 24 took 12 GB. Dropped states are
+  // made again, bitwise the same, when a strategy takes the move.
+  std::size_t state_bytes = 0;
+  for (int k = 0; k < n_surfaces; ++k) {
+    const pd::Decomposition& d = from->surface(k);
+    state_bytes += d.positions.size() * sizeof(Eigen::Vector3d) +
+                   d.fields.size() * sizeof(criteria::VertexField) +
+                   d.triangles.size() *
+                       (sizeof(std::array<pd::Index, 3>) + 3 * sizeof(pd::Index) + sizeof(int));
+  }
+  const bool keep =
+      keep_candidate_states_ && state_bytes * todo.size() / n_surfaces <= kCandidateStateBudget;
   std::vector<pd::MoveResult> results(moves.size() * n_surfaces);
   std::vector<Summary> summaries(results.size());
   tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t t) {
@@ -274,7 +288,7 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
     if (!r.ok) return;
     summaries[todo[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
                           patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
-    if (!keep_candidate_states_) r.result = pd::Decomposition{};
+    if (!keep) r.result = pd::Decomposition{};
   });
 
   std::vector<std::vector<std::size_t>> from_keys;  // per surface, per cycle
@@ -327,12 +341,12 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
         rec.new_cycle_cost.push_back(sum.new_cycle_cost);
         rec.patch_delta.push_back(sum.patch - patch_part(from->surface(k)));
         rec.moved_cycle_key.push_back(sum.moved_key);
-        if (keep_candidate_states_)
+        if (keep)
           state.surfaces.push_back(std::make_shared<const pd::Decomposition>(std::move(r.result)));
       }
       c.ok = rec.ok;
       c.failure = rec.failure;
-      if (c.ok && keep_candidate_states_) {
+      if (c.ok && keep) {
         state.total_cost = weighted_total(c.surface_costs, options_.surface_weights);
         c.state = adopt(std::move(state), from->serial, replaced_pants(graph, moves[i].cycle));
       }

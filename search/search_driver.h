@@ -51,8 +51,10 @@ class SearchDriver {
   /// that hold many candidates at once (beam, lookahead, exhaustive) drop
   /// them: a state is a copy of the mesh arrays, so width x moves states
   /// were alive at each depth of a beam (2.2 GB at width 8 on 100K vertices);
-  /// taking one costs one more move.
+  /// taking one costs one more move. Kept states are also limited to
+  /// kCandidateStateBudget bytes per evaluation (greedy at 1M vertices).
   void keep_candidate_states(bool keep) { keep_candidate_states_ = keep; }
+  static constexpr std::size_t kCandidateStateBudget = std::size_t(1) << 30;
   /// Gives a reused candidate its state by applying its move to its origin.
   /// Should that fail after all, the candidate becomes Failed (ok = false).
   /// Returns c.ok: whether the candidate can be taken.
