@@ -68,14 +68,15 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   const int n = static_cast<int>(c.inputs.size());
   // Everything that can be checked before work starts is checked here.
   if (n < 2) throw InvalidInput("consistent needs at least two surfaces");
-  std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search);
+  const nlohmann::json strategy_opts = strategy_options(o, app);
+  std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search, strategy_opts);
   search::SearchOptions sopts = search_options(o);
   sopts.surface_weights = c.weights;
   if (!c.weights.empty() && static_cast<int>(c.weights.size()) != n)
     throw InvalidInput(fmt::format("--weights: {} weights for {} surfaces", c.weights.size(), n));
   std::string why;
   if (!sopts.is_valid(&why)) throw InvalidInput(why);
-  const criteria::CriterionOptions copts = criterion_options(o, app);
+  const nlohmann::json copts = criterion_options(o, app);
   consistent::ConsistentOptions copt;
   copt.initial = initial_options(o);
   copt.loop_transfer = consistent::parse_loop_transfer(c.loop_transfer);
@@ -167,7 +168,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                   init.decompositions[0].cycles.size(), init.decompositions[0].pants.size(),
                   init.seconds));
 
-  nlohmann::json config = run_config(o, *criterion, sopts);
+  nlohmann::json config = run_config(o, *criterion, copts, strategy_opts, sopts);
   config["surfaces"] = c.inputs;
   config["weights"] = c.weights;
   config["correspondence"] = c.correspondence_file;

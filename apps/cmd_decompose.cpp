@@ -47,9 +47,10 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
     if (!o.quiet) std::cerr << s << "\n";
   };
   // Everything that can be checked before work starts is checked here.
-  std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search);
+  const nlohmann::json strategy_opts = strategy_options(o, app);
+  std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search, strategy_opts);
   search::SearchOptions sopts = search_options(o);
-  const criteria::CriterionOptions copts = criterion_options(o, app);
+  const nlohmann::json copts = criterion_options(o, app);
   pd::InitialDecompositionOptions opts = initial_options(o);
   if (!d.loops_file.empty()) opts.given_loops = pd::read_loops_file(d.loops_file);
   std::optional<consistent::SurgeryPlan> surgery;
@@ -113,7 +114,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
                   initial.criterion, initial.total_cost));
 
   // The full configuration, as logged and written to the JSON.
-  nlohmann::json config = run_config(o, *criterion, sopts);
+  nlohmann::json config = run_config(o, *criterion, copts, strategy_opts, sopts);
   config["loops"] = d.loops_file;
 
   // Search, logged step by step. The output folder is created now (the

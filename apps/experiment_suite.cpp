@@ -11,10 +11,12 @@
 #include <fmt/format.h>
 
 #include "criteria/builtin.h"
+#include "criteria/registry.h"
 #include "framework/core/error.h"
 #include "framework/generate/genus_surface.h"
 #include "framework/io/json_file.h"
 #include "framework/io/write_mesh.h"
+#include "search/registry.h"
 #include "search/search.h"
 #include "search/sha256.h"
 
@@ -30,6 +32,10 @@ struct KeyInfo {
   std::vector<std::string> names;  // allowed values for Name
   bool map_only = false;           // a `tailor map` option
   bool multi_only = false;         // a `consistent` / `map` option
+  // A plugin's own option: "criterion" or "search", and the plugins that
+  // declare it (a job passes it only when its plugin is one of them).
+  std::string plugin_kind;
+  std::vector<std::string> owners;
 };
 
 const std::vector<std::string>& commands() {
@@ -37,32 +43,51 @@ const std::vector<std::string>& commands() {
   return c;
 }
 
+// The plugins' own options (criteria, strategies) as suite keys, derived from
+// their registrations; `owner` records which plugins declare each one.
+template <class Registry>
+void add_plugin_keys(std::map<std::string, KeyInfo>& k, const Registry& registry,
+                     const std::string& kind) {
+  for (const auto& shared : registry.shared_options()) {
+    const core::OptionSpec& s = shared.spec;
+    KeyInfo info{s.flag(), KeyInfo::Number, {}};
+    if (s.kind == core::OptionSpec::Kind::Integer) info.kind = KeyInfo::Integer;
+    if (s.kind == core::OptionSpec::Kind::Name) {
+      info.kind = KeyInfo::Name;
+      info.names = s.choices;
+    }
+    if (s.kind == core::OptionSpec::Kind::Numbers) continue;  // not a suite key (yet)
+    info.plugin_kind = kind;
+    info.owners = shared.owners;
+    k[s.key] = info;
+  }
+}
+
 const std::map<std::string, KeyInfo>& keys() {
-  static const std::map<std::string, KeyInfo> k = {
-      {"criterion", {"--criterion", KeyInfo::Name, criteria::criterion_names()}},
-      {"search", {"--search", KeyInfo::Name, search::strategy_names()}},
-      {"kernel", {"--kernel", KeyInfo::Name, {"fast", "reference"}}},
-      {"pairing", {"--pairing", KeyInfo::Name, {"nearest", "order", "cheapest"}}},
-      {"pairing_candidates", {"--pairing-candidates", KeyInfo::Integer, {}}},
-      {"cut_roots", {"--cut-roots", KeyInfo::Integer, {}}},
-      {"alpha_m", {"--alpha-m", KeyInfo::Number, {}}},
-      {"alpha_s", {"--alpha-s", KeyInfo::Number, {}}},
-      {"max_steps", {"--max-steps", KeyInfo::Integer, {}}},
-      {"time_limit", {"--time-limit", KeyInfo::Number, {}}},
-      {"lookahead_depth", {"--lookahead-depth", KeyInfo::Integer, {}}},
-      {"beam_width", {"--beam-width", KeyInfo::Integer, {}}},
-      {"beam_depth", {"--beam-depth", KeyInfo::Integer, {}}},
-      {"max_states", {"--max-states", KeyInfo::Integer, {}}},
-      {"incremental", {"--incremental", KeyInfo::Name, {"on", "off"}}},
-      {"loop_transfer",
-       {"--loop-transfer", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
-      {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
-      {"hexagon_sides", {"--hexagon-sides", KeyInfo::Name, {"curved", "straight"}, true}},
-      {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
-      {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
-      {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
-      {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
-  };
+  static const std::map<std::string, KeyInfo> k = [] {
+    std::map<std::string, KeyInfo> k = {
+        {"criterion", {"--criterion", KeyInfo::Name, criteria::criterion_names()}},
+        {"search", {"--search", KeyInfo::Name, search::strategy_names()}},
+        {"kernel", {"--kernel", KeyInfo::Name, {"fast", "reference"}}},
+        {"pairing", {"--pairing", KeyInfo::Name, {"nearest", "order", "cheapest"}}},
+        {"pairing_candidates", {"--pairing-candidates", KeyInfo::Integer, {}}},
+        {"cut_roots", {"--cut-roots", KeyInfo::Integer, {}}},
+        {"max_steps", {"--max-steps", KeyInfo::Integer, {}}},
+        {"time_limit", {"--time-limit", KeyInfo::Number, {}}},
+        {"incremental", {"--incremental", KeyInfo::Name, {"on", "off"}}},
+        {"loop_transfer",
+         {"--loop-transfer", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
+        {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
+        {"hexagon_sides", {"--hexagon-sides", KeyInfo::Name, {"curved", "straight"}, true}},
+        {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
+        {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
+        {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
+        {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
+    };
+    add_plugin_keys(k, criteria::CriterionRegistry::instance(), "criterion");
+    add_plugin_keys(k, search::StrategyRegistry::instance(), "search");
+    return k;
+  }();
   return k;
 }
 
@@ -286,7 +311,16 @@ double ExperimentJob::cost_estimate() const {
 std::vector<std::string> ExperimentJob::arguments() const {
   std::vector<std::string> args;
   for (const auto& [key, value] : config.items()) {
-    args.push_back(keys().at(key).flag);
+    const KeyInfo& info = keys().at(key);
+    if (!info.plugin_kind.empty()) {
+      // A grid may cross e.g. beam_width with every strategy: only beam gets it.
+      const std::string plugin =
+          config.contains(info.plugin_kind)
+              ? config.at(info.plugin_kind).get<std::string>()
+              : (info.plugin_kind == "criterion" ? std::string("length") : std::string("greedy"));
+      if (std::find(info.owners.begin(), info.owners.end(), plugin) == info.owners.end()) continue;
+    }
+    args.push_back(info.flag);
     args.push_back(value_string(value));
   }
   return args;

@@ -1,7 +1,9 @@
 // Shared options of `decompose` and `consistent` (see run_options.h).
 #include "apps/run_options.h"
 
+#include <algorithm>
 #include <fstream>
+#include <iostream>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -13,38 +15,97 @@
 
 namespace tailor::apps {
 
+namespace {
+
+// One flag per option key of a registry's plugins (shared by the plugins
+// that declare it), with help from the spec.
+template <class Registry>
+void add_plugin_flags(CLI::App* sub, RunOptions& o, const Registry& registry, const char* kind) {
+  for (const auto& shared : registry.shared_options()) {
+    const core::OptionSpec& s = shared.spec;
+    std::string owners;
+    for (const auto& n : shared.owners) owners += (owners.empty() ? "" : ", ") + n;
+    const std::string def = s.default_value.is_null()
+                                ? "unset"
+                                : (s.default_value.is_string() ? s.default_value.get<std::string>()
+                                                               : s.default_value.dump());
+    const char* type = s.kind == core::OptionSpec::Kind::Integer   ? "INT"
+                       : s.kind == core::OptionSpec::Kind::Number  ? "FLOAT"
+                       : s.kind == core::OptionSpec::Kind::Numbers ? "FLOAT,..."
+                                                                   : "NAME";
+    sub->add_option(s.flag(), o.plugin_flags[s.key],
+                    fmt::format("{} ({} {}; {}, default {})", s.description, kind, owners,
+                                s.kind_text(), def))
+        ->type_name(type);
+  }
+}
+
+// The options `name` declares: from `base` (a file's object; keys of other
+// plugins of the registry are dropped, unknown ones refused), then the flags.
+template <class Registry>
+nlohmann::json plugin_options(const RunOptions& o, const CLI::App& app, const Registry& registry,
+                              const std::string& kind, const std::string& name,
+                              const nlohmann::json& base) {
+  const auto* entry = registry.find(name);
+  if (!entry)
+    throw InvalidInput(
+        fmt::format("unknown {} '{}' (known: {})", kind, name, registry.joined_names()));
+  const auto shared = registry.shared_options();
+  auto declared = [&](const std::string& key) {
+    return std::any_of(entry->options.begin(), entry->options.end(),
+                       [&](const core::OptionSpec& s) { return s.key == key; });
+  };
+  nlohmann::json given = nlohmann::json::object();
+  for (const auto& [key, value] : base.items()) {
+    if (declared(key)) {
+      given[key] = value;
+    } else if (std::none_of(shared.begin(), shared.end(),
+                            [&](const auto& x) { return x.spec.key == key; })) {
+      std::string known;
+      for (const auto& x : shared) known += (known.empty() ? "" : ", ") + x.spec.key;
+      throw InvalidInput(fmt::format("{} options: unknown key '{}' (known: {})", kind, key, known));
+    }
+  }
+  for (const auto& x : shared) {
+    const core::OptionSpec& s = x.spec;
+    if (app.count(s.flag()) == 0) continue;
+    const nlohmann::json value = s.parse(o.plugin_flags.at(s.key));  // a bad value is an error
+    if (!declared(s.key)) {
+      std::string owners;
+      for (const auto& n : x.owners) owners += (owners.empty() ? "" : ", ") + n;
+      if (!o.quiet)
+        std::cerr << "warning: " << s.flag() << " is not an option of " << kind << " '" << name
+                  << "' (it is of " << owners << "); ignored\n";
+      continue;
+    }
+    given[s.key] = value;
+  }
+  // Validated, with the defaults filled in (what the run records).
+  return core::PluginOptions(fmt::format("{} '{}'", kind, name), entry->options, given).to_json();
+}
+
+}  // namespace
+
 void add_run_options(CLI::App* sub, RunOptions& o) {
-  // Choices and help come from the registries (criteria/registry.h, search/registry.h).
+  // Choices, help and the plugins' own flags come from the registries
+  // (criteria/registry.h, search/registry.h).
   sub->add_option("--criterion", o.criterion,
                   "Criterion: " + criteria::CriterionRegistry::instance().help())
       ->capture_default_str();
   sub->add_option("--criterion-config", o.criterion_config,
-                  "JSON file with criterion options (alpha_m, alpha_s, symmetry_plane, "
-                  "field_floor); flags override it");
-  sub->add_option("--alpha-m", o.alpha_m, "Exponent of the minima-rule term of 'combined' (eq. 1)")
-      ->capture_default_str();
-  sub->add_option("--alpha-s", o.alpha_s, "Exponent of the symmetry term of 'combined' (eq. 1)")
-      ->capture_default_str();
-  sub->add_option("--symmetry-plane", o.symmetry_plane,
-                  "Symmetry plane px,py,pz,nx,ny,nz (estimated from the mesh when not given)")
-      ->delimiter(',')
-      ->expected(6);
+                  "JSON file with criterion options (any criterion's keys; the chosen one's are "
+                  "used); flags override it");
+  add_plugin_flags(sub, o, criteria::CriterionRegistry::instance(), "criterion");
   sub->add_option("--search", o.search,
                   "Search strategy: " + search::StrategyRegistry::instance().help())
       ->capture_default_str();
   auto& so = o.search_options;
-  sub->add_option("--max-steps", so.max_steps, "Accepted moves at most (greedy, lookahead)")
+  sub->add_option("--max-steps", so.max_steps,
+                  "Accepted moves of a chain at most (greedy, lookahead, beam's tail)")
       ->capture_default_str();
   sub->add_option("--time-limit", so.time_limit, "Seconds of search at most (0 = no limit)")
       ->capture_default_str();
-  sub->add_option("--lookahead-depth", so.lookahead_depth,
-                  "Moves looked ahead per decision (lookahead)")
-      ->capture_default_str();
-  sub->add_option("--beam-width", so.beam_width, "States kept per depth (beam)")
-      ->capture_default_str();
-  sub->add_option("--beam-depth", so.beam_depth, "Depth limit (beam)")->capture_default_str();
-  sub->add_option("--max-states", so.max_states, "States explored at most (exhaustive)")
-      ->capture_default_str();
+  add_plugin_flags(sub, o, search::StrategyRegistry::instance(), "search");
   sub->add_option("--incremental", o.incremental,
                   "Incremental search: on (moves whose pants the last move left unchanged keep "
                   "their result) | off (every move evaluated from every state; the same search, "
@@ -80,24 +141,21 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
   sub->add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
-criteria::CriterionOptions criterion_options(const RunOptions& o, const CLI::App& app) {
-  criteria::CriterionOptions c;
-  if (!o.criterion_config.empty())
-    c = criteria::CriterionOptions::from_json(
-        io::read_json_file(o.criterion_config, "criterion configuration"));
-  // Flags given on the command line override the file.
-  if (app.count("--alpha-m")) c.alpha_m = o.alpha_m;
-  if (app.count("--alpha-s")) c.alpha_s = o.alpha_s;
-  if (!o.symmetry_plane.empty()) {
-    if (o.symmetry_plane.size() != 6)
-      throw InvalidInput("--symmetry-plane needs six numbers: px,py,pz,nx,ny,nz");
-    std::array<double, 6> p;
-    std::copy(o.symmetry_plane.begin(), o.symmetry_plane.end(), p.begin());
-    c.symmetry_plane = p;
+nlohmann::json criterion_options(const RunOptions& o, const CLI::App& app) {
+  nlohmann::json base = nlohmann::json::object();
+  if (!o.criterion_config.empty()) {
+    base = io::read_json_file(o.criterion_config, "criterion configuration");
+    if (!base.is_object())
+      throw InvalidInput(fmt::format("{}: criterion options must be a JSON object, got {}",
+                                     o.criterion_config, base.dump()));
   }
-  std::string why;
-  if (!c.is_valid(&why)) throw InvalidInput(why);
-  return c;
+  return plugin_options(o, app, criteria::CriterionRegistry::instance(), "criterion", o.criterion,
+                        base);
+}
+
+nlohmann::json strategy_options(const RunOptions& o, const CLI::App& app) {
+  return plugin_options(o, app, search::StrategyRegistry::instance(), "search", o.search,
+                        nlohmann::json::object());
 }
 
 search::SearchOptions search_options(const RunOptions& o) {
@@ -123,16 +181,16 @@ pd::InitialDecompositionOptions initial_options(const RunOptions& o) {
 }
 
 nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criterion,
+                          const nlohmann::json& criterion_options,
+                          const nlohmann::json& strategy_options,
                           const search::SearchOptions& sopts) {
   return {{"criterion", o.criterion},
+          {"criterion_options", criterion_options},
           {"criterion_config", nlohmann::json::parse(criterion.config_json())},
           {"search", o.search},
+          {"search_options", strategy_options},
           {"max_steps", sopts.max_steps},
           {"time_limit", sopts.time_limit},
-          {"lookahead_depth", sopts.lookahead_depth},
-          {"beam_width", sopts.beam_width},
-          {"beam_depth", sopts.beam_depth},
-          {"max_states", sopts.max_states},
           {"incremental", sopts.incremental},
           {"kernel", o.kernel},
           {"pairing", o.pairing},

@@ -4,6 +4,7 @@
 // by the functions below, so both commands accept and check them the same way.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,9 +21,10 @@ namespace tailor::apps {
 
 struct RunOptions {
   std::string criterion = "length";
-  std::string criterion_config;  // JSON file with CriterionOptions
-  double alpha_m = 1.0, alpha_s = 1.0;
-  std::vector<double> symmetry_plane;
+  std::string criterion_config;  // JSON file with criterion options
+  /// Text of every plugin option flag given (key -> value); the flags are
+  /// derived from the criteria's and strategies' registrations.
+  std::map<std::string, std::string> plugin_flags;
   std::string search = "greedy";
   search::SearchOptions search_options;
   std::string log_path;
@@ -43,15 +45,22 @@ struct RunOptions {
 /// Registers every shared option on `sub`, storing into `o`.
 void add_run_options(CLI::App* sub, RunOptions& o);
 
-/// The criterion options from --criterion-config and the flags (flags win).
-/// \throw ReadError / InvalidInput with one line.
-criteria::CriterionOptions criterion_options(const RunOptions& o, const CLI::App& app);
+/// The chosen criterion's options from --criterion-config and the flags
+/// (flags win), complete with defaults. A file may hold options of other
+/// criteria (ignored); a flag of an option the criterion does not have is
+/// ignored with a warning. \throw ReadError / InvalidInput with one line.
+nlohmann::json criterion_options(const RunOptions& o, const CLI::App& app);
+/// The chosen strategy's options from the flags, complete with defaults
+/// (flags of other strategies' options: ignored with a warning).
+nlohmann::json strategy_options(const RunOptions& o, const CLI::App& app);
 /// Search options (kernel included), checked. \throw InvalidInput.
 search::SearchOptions search_options(const RunOptions& o);
 /// Initial-decomposition options (kernel, pairing, cut roots), checked.
 pd::InitialDecompositionOptions initial_options(const RunOptions& o);
 /// The run's configuration as logged and written to the JSON outputs.
 nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criterion,
+                          const nlohmann::json& criterion_options,
+                          const nlohmann::json& strategy_options,
                           const search::SearchOptions& sopts);
 /// Limits TBB to --threads workers for its lifetime (none when 0).
 std::unique_ptr<tbb::global_control> limit_threads(int threads);

@@ -29,10 +29,12 @@ double number(const nlohmann::json& value, const std::string& key) {
 
 TAILOR_REGISTER_CRITERION(
         .name = "length", .description = "Euclidean edge length", .rank = 0,
-        .make = [](const CriterionOptions&) { return std::make_unique<LengthCriterion>(); });
+        .make = [](const core::PluginOptions&) { return std::make_unique<LengthCriterion>(); });
 TAILOR_REGISTER_CRITERION(
         .name = "length2", .description = "squared edge length", .rank = 1,
-        .make = [](const CriterionOptions&) { return std::make_unique<SquaredLengthCriterion>(); });
+        .make = [](const core::PluginOptions&) {
+          return std::make_unique<SquaredLengthCriterion>();
+        });
 
 bool CriterionOptions::is_valid(std::string* why) const {
   if (!std::isfinite(alpha_m) || alpha_m < 0)
@@ -97,17 +99,85 @@ nlohmann::json CriterionOptions::to_json() const {
   return j;
 }
 
+core::OptionSpec alpha_m_spec() {
+  return {.key = "alpha_m",
+          .kind = core::OptionSpec::Kind::Number,
+          .description = "Exponent of the minima-rule term (eq. 1)",
+          .default_value = 1.0,
+          .min = 0};
+}
+core::OptionSpec alpha_s_spec() {
+  return {.key = "alpha_s",
+          .kind = core::OptionSpec::Kind::Number,
+          .description = "Exponent of the symmetry term (eq. 1)",
+          .default_value = 1.0,
+          .min = 0};
+}
+core::OptionSpec symmetry_plane_spec() {
+  return {
+      .key = "symmetry_plane",
+      .kind = core::OptionSpec::Kind::Numbers,
+      .description = "Symmetry plane px,py,pz,nx,ny,nz (estimated from the mesh when not given)",
+      .default_value = nullptr,
+      .count = 6};
+}
+core::OptionSpec field_floor_spec() {
+  return {.key = "field_floor",
+          .kind = core::OptionSpec::Kind::Number,
+          .description =
+              "Lower clamp of the normalized fields (the cheapest edge costs this "
+              "fraction of its length)",
+          .default_value = 0.05,
+          .min = 0,
+          .max = 1,
+          .min_exclusive = true};
+}
+
+CriterionOptions CriterionOptions::from_plugin(const core::PluginOptions& o) {
+  CriterionOptions c;
+  if (o.has("alpha_m")) c.alpha_m = o.number("alpha_m");
+  if (o.has("alpha_s")) c.alpha_s = o.number("alpha_s");
+  if (o.has("field_floor")) c.field_floor = o.number("field_floor");
+  if (o.has("symmetry_plane"))
+    if (const auto p = o.numbers("symmetry_plane")) {
+      std::array<double, 6> plane{};
+      std::copy(p->begin(), p->end(), plane.begin());
+      c.symmetry_plane = plane;
+    }
+  std::string why;
+  if (!c.is_valid(&why)) throw InvalidInput(why);
+  return c;
+}
+
 std::vector<std::string> criterion_names() { return CriterionRegistry::instance().names(); }
+
+const std::vector<core::OptionSpec>& criterion_option_specs(const std::string& name) {
+  const CriterionRegistry& registry = CriterionRegistry::instance();
+  if (const auto* entry = registry.find(name)) return entry->options;
+  throw InvalidInput(
+      fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
+}
+
+std::unique_ptr<Criterion> make_criterion(const std::string& name, const nlohmann::json& options) {
+  const CriterionRegistry& registry = CriterionRegistry::instance();
+  const auto* entry = registry.find(name);
+  if (!entry)
+    throw InvalidInput(
+        fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
+  const core::PluginOptions o(fmt::format("criterion '{}'", name), entry->options, options);
+  return entry->make(o);
+}
 
 std::unique_ptr<Criterion> make_criterion(const std::string& name,
                                           const CriterionOptions& options) {
   std::string why;
   if (!options.is_valid(&why))
     throw InvalidInput(fmt::format("criterion '{}': invalid options: {}", name, why));
-  const CriterionRegistry& registry = CriterionRegistry::instance();
-  if (const auto* entry = registry.find(name)) return entry->make(options);
-  throw InvalidInput(
-      fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
+  const nlohmann::json all = options.to_json();
+  nlohmann::json own = nlohmann::json::object();
+  for (const core::OptionSpec& s : criterion_option_specs(name))
+    if (all.contains(s.key)) own[s.key] = all.at(s.key);
+  return make_criterion(name, own);
 }
 
 }  // namespace tailor::criteria

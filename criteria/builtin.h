@@ -9,9 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "framework/core/criterion.h"
+#include "framework/core/plugin_options.h"
 
 namespace tailor::criteria {
 
@@ -35,8 +36,9 @@ class SquaredLengthCriterion final : public Criterion {
   }
 };
 
-/// Options of the built-in criteria. `length` and `length2` ignore them (but
-/// they are still validated); see docs/criteria.md for the formulas.
+/// Options of the field criteria (minima, symmetry, combined; each declares
+/// the ones it reads in its registration, criteria/combined.cpp); see
+/// docs/criteria.md for the formulas.
 struct CriterionOptions {
   /// Exponent of the minima-rule term in `combined` (paper eq. (1)); >= 0,
   /// 0 disables the term. Dimensionless. Default 1. `minima` itself always
@@ -68,7 +70,16 @@ struct CriterionOptions {
   static CriterionOptions from_json(const nlohmann::json& j);
   /// {"alpha_m", "alpha_s", "symmetry_plane" (array of 6 or null), "field_floor"}.
   nlohmann::json to_json() const;
+  /// The options a plugin declared (the others keep their defaults).
+  /// \throw InvalidInput when the result is not is_valid().
+  static CriterionOptions from_plugin(const core::PluginOptions& o);
 };
+
+/// The specs of the field criteria's options (their defaults, bounds and help).
+core::OptionSpec alpha_m_spec();
+core::OptionSpec alpha_s_spec();
+core::OptionSpec symmetry_plane_spec();
+core::OptionSpec field_floor_spec();
 
 /// x clamped to [floor, 1] (NaN gives floor): the normalized fields' range.
 inline double clamp_field(double x, double floor) {
@@ -76,11 +87,15 @@ inline double clamp_field(double x, double floor) {
   return x > 1.0 ? 1.0 : x;
 }
 
-/// Builds a built-in criterion by name: "length", "length2", "minima",
-/// "symmetry" or "combined".
+/// Builds a registered criterion by name with its options (a JSON object of
+/// the keys it declares; missing keys take their defaults).
 /// \throw InvalidInput for unknown names or invalid options (one-line message).
 std::unique_ptr<Criterion> make_criterion(const std::string& name,
-                                          const CriterionOptions& options = {});
+                                          const nlohmann::json& options = nlohmann::json::object());
+/// The same from the field criteria's struct: the keys `name` declares.
+std::unique_ptr<Criterion> make_criterion(const std::string& name, const CriterionOptions& options);
+/// The options criterion `name` declares. \throw InvalidInput for unknown names.
+const std::vector<core::OptionSpec>& criterion_option_specs(const std::string& name);
 /// Names of the built-in criteria.
 std::vector<std::string> criterion_names();
 

@@ -13,14 +13,22 @@ namespace tailor::criteria {
 
 TAILOR_REGISTER_CRITERION(
         .name = "minima", .description = "cycles along concave creases (minima rule)", .rank = 2,
-        .make = [](const CriterionOptions& o) { return std::make_unique<MinimaCriterion>(o); });
+        .options = {field_floor_spec()}, .make = [](const core::PluginOptions& o) {
+          return std::make_unique<MinimaCriterion>(CriterionOptions::from_plugin(o));
+        });
 TAILOR_REGISTER_CRITERION(
         .name = "symmetry", .description = "cycles near the symmetry plane", .rank = 3,
-        .make = [](const CriterionOptions& o) { return std::make_unique<SymmetryCriterion>(o); });
+        .options = {symmetry_plane_spec(), field_floor_spec()},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<SymmetryCriterion>(CriterionOptions::from_plugin(o));
+        });
 TAILOR_REGISTER_CRITERION(
         .name = "combined", .description = "length x minima^alpha_m x symmetry^alpha_s (eq. 1)",
         .rank = 4,
-        .make = [](const CriterionOptions& o) { return std::make_unique<CombinedCriterion>(o); });
+        .options = {alpha_m_spec(), alpha_s_spec(), symmetry_plane_spec(), field_floor_spec()},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<CombinedCriterion>(CriterionOptions::from_plugin(o));
+        });
 namespace {
 
 // ((fa + fb) / 2)^alpha of one slot, fields clamped so weights stay positive.

@@ -9,7 +9,20 @@ namespace tailor::search {
 
 TAILOR_REGISTER_STRATEGY(
         .name = "beam", .description = "the --beam-width cheapest states per depth, then greedy",
-        .rank = 3, .make = [] { return std::make_unique<BeamSearch>(); });
+        .rank = 3,
+        .options = {{.key = "beam_width",
+                     .kind = core::OptionSpec::Kind::Integer,
+                     .description = "States kept per depth",
+                     .default_value = 4,
+                     .min = 1},
+                    {.key = "beam_depth",
+                     .kind = core::OptionSpec::Kind::Integer,
+                     .description = "Depth limit, then the greedy chain alone",
+                     .default_value = 20,
+                     .min = 1}},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<BeamSearch>(o.integer("beam_width"), o.integer("beam_depth"));
+        });
 
 SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criterion& criterion,
                              const SearchOptions& options, SearchObserver* observer) const {
@@ -20,7 +33,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
   bool greedy_alive = true;
   SearchResult r;
   r.status = SearchStatus::DepthLimit;
-  for (int depth = 1; depth <= options.beam_depth; ++depth) {
+  for (int depth = 1; depth <= depth_; ++depth) {
     if (d.out_of_time()) {
       r.status = SearchStatus::TimeLimit;
       break;
@@ -59,7 +72,7 @@ SearchResult BeamSearch::run(const SearchState& initial, const criteria::Criteri
       }
     }
     for (Candidate* c : pool) {
-      if (static_cast<int>(next.size()) >= options.beam_width) break;
+      if (static_cast<int>(next.size()) >= width_) break;
       if (c == greedy_child) continue;
       if (d.visited(*c)) {  // reached twice within this depth
         c->outcome = Outcome::Visited;

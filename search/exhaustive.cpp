@@ -18,7 +18,7 @@ SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::C
   SearchResult r;
   r.status = SearchStatus::Exhausted;
   while (!queue.empty()) {
-    if (d.n_steps() >= options.max_states) {
+    if (d.n_steps() >= max_states_) {
       r.status = SearchStatus::MaxStates;
       break;
     }
@@ -35,7 +35,7 @@ SearchResult ExhaustiveSearch::run(const SearchState& initial, const criteria::C
         if (c.ok) c.outcome = Outcome::Visited;
         continue;
       }
-      if (d.n_steps() >= options.max_states) break;
+      if (d.n_steps() >= max_states_) break;
       if (!d.materialize(c)) continue;
       c.outcome = Outcome::Accepted;
       queue.push_back(d.accept(c));
@@ -59,18 +59,37 @@ SearchResult NoSearch::run(const SearchState& initial, const criteria::Criterion
 
 TAILOR_REGISTER_STRATEGY(
         .name = "none", .description = "the initial decomposition", .rank = 0,
-        .make = [] { return std::make_unique<NoSearch>(); });
+        .make = [](const core::PluginOptions&) { return std::make_unique<NoSearch>(); });
 TAILOR_REGISTER_STRATEGY(
         .name = "exhaustive", .description = "breadth-first until --max-states, the best of them",
-        .rank = 4, .make = [] { return std::make_unique<ExhaustiveSearch>(); });
+        .rank = 4,
+        .options = {{.key = "max_states",
+                     .kind = core::OptionSpec::Kind::Integer,
+                     .description = "States kept at most",
+                     .default_value = 200,
+                     .min = 1}},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<ExhaustiveSearch>(o.integer("max_states"));
+        });
 
 std::vector<std::string> strategy_names() { return StrategyRegistry::instance().names(); }
 
-std::unique_ptr<SearchStrategy> make_strategy(const std::string& name) {
+const std::vector<core::OptionSpec>& strategy_option_specs(const std::string& name) {
   const StrategyRegistry& registry = StrategyRegistry::instance();
-  if (const auto* entry = registry.find(name)) return entry->make();
+  if (const auto* entry = registry.find(name)) return entry->options;
   throw InvalidInput(
       fmt::format("unknown search strategy '{}' (known: {})", name, registry.joined_names()));
+}
+
+std::unique_ptr<SearchStrategy> make_strategy(const std::string& name,
+                                              const nlohmann::json& options) {
+  const StrategyRegistry& registry = StrategyRegistry::instance();
+  const auto* entry = registry.find(name);
+  if (!entry)
+    throw InvalidInput(
+        fmt::format("unknown search strategy '{}' (known: {})", name, registry.joined_names()));
+  return entry->make(
+      core::PluginOptions(fmt::format("search '{}'", name), entry->options, options));
 }
 
 }  // namespace tailor::search

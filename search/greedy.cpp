@@ -7,7 +7,8 @@ namespace tailor::search {
 
 TAILOR_REGISTER_STRATEGY(
         .name = "greedy", .description = "the cheapest improving move until none improves",
-        .rank = 1, .make = [] { return std::make_unique<GreedySearch>(); });
+        .rank = 1,
+        .make = [](const core::PluginOptions&) { return std::make_unique<GreedySearch>(); });
 
 const Candidate* best_candidate(const std::vector<Candidate>& cands, bool include_visited) {
   const Candidate* best = nullptr;

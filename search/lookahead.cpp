@@ -9,7 +9,14 @@ namespace tailor::search {
 TAILOR_REGISTER_STRATEGY(
         .name = "lookahead",
         .description = "the first move of the cheapest --lookahead-depth sequence", .rank = 2,
-        .make = [] { return std::make_unique<LookaheadSearch>(); });
+        .options = {{.key = "lookahead_depth",
+                     .kind = core::OptionSpec::Kind::Integer,
+                     .description = "Moves looked ahead per decision",
+                     .default_value = 2,
+                     .min = 1}},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<LookaheadSearch>(o.integer("lookahead_depth"));
+        });
 namespace {
 
 // The lowest cost reachable from `state` within `depth` more moves
@@ -46,10 +53,8 @@ SearchResult LookaheadSearch::run(const SearchState& initial, const criteria::Cr
         Candidate* first = nullptr;
         for (Candidate& c : cands) {
           if (!c.ok || c.outcome == Outcome::Visited) continue;
-          if (options.lookahead_depth > 1 && !d.materialize(c)) continue;
-          const double v = options.lookahead_depth > 1
-                               ? min_reachable(d, c.state, options.lookahead_depth - 1, cur)
-                               : c.cost;
+          if (depth_ > 1 && !d.materialize(c)) continue;
+          const double v = depth_ > 1 ? min_reachable(d, c.state, depth_ - 1, cur) : c.cost;
           if (v < best_seq) {  // ties: the earlier first move
             best_seq = v;
             first = &c;

@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "framework/core/criterion.h"
+#include "framework/core/plugin_options.h"
 #include "framework/pd/decomposition.h"
 #include "framework/pd/moves.h"
 #include "search/vocabulary.h"
@@ -22,12 +25,10 @@
 namespace tailor::search {
 
 struct SearchOptions {
-  int max_steps = 100;      // accepted moves (greedy/lookahead) or depth levels (beam); >= 0
-  double time_limit = 0;    // seconds of wall time; 0 = none
-  int lookahead_depth = 2;  // lookahead: moves looked ahead per decision, >= 1
-  int beam_width = 4;       // beam: states kept per depth, >= 1
-  int beam_depth = 20;      // beam: depth limit, >= 1
-  int max_states = 200;     // exhaustive: states evaluated at most, >= 1
+  // Limits every strategy honours; a strategy's own options (beam width,
+  // lookahead depth, ...) are its plugin options (make_strategy).
+  int max_steps = 100;    // accepted moves of a chain (greedy, lookahead, beam's tail); >= 0
+  double time_limit = 0;  // seconds of wall time; 0 = none
   pd::KernelKind kernel = pd::KernelKind::Fast;
   /// Weight of each surface's cost in a joint state's total (§4.2); empty =
   /// 1 for every surface. Otherwise one positive weight per surface.
@@ -137,8 +138,13 @@ class SearchStrategy {
   }
 };
 
-/// \throw InvalidInput for unknown names.
-std::unique_ptr<SearchStrategy> make_strategy(const std::string& name);
+/// A registered strategy with its options (a JSON object of the keys it
+/// declares; missing keys take their defaults).
+/// \throw InvalidInput for unknown names or invalid options (one line).
+std::unique_ptr<SearchStrategy> make_strategy(
+    const std::string& name, const nlohmann::json& options = nlohmann::json::object());
 std::vector<std::string> strategy_names();
+/// The options strategy `name` declares. \throw InvalidInput for unknown names.
+const std::vector<core::OptionSpec>& strategy_option_specs(const std::string& name);
 
 }  // namespace tailor::search

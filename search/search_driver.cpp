@@ -22,10 +22,6 @@ bool SearchOptions::is_valid(std::string* why) const {
   };
   if (max_steps < 0) return fail("--max-steps must be >= 0");
   if (time_limit < 0) return fail("--time-limit must be >= 0 (0 = none)");
-  if (lookahead_depth < 1) return fail("--lookahead-depth must be >= 1");
-  if (beam_width < 1) return fail("--beam-width must be >= 1");
-  if (beam_depth < 1) return fail("--beam-depth must be >= 1");
-  if (max_states < 1) return fail("--max-states must be >= 1");
   for (double w : surface_weights)
     if (!(w > 0) || !std::isfinite(w)) return fail("surface weights must be positive numbers");
   return true;

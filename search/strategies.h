@@ -45,10 +45,14 @@ class GreedySearch final : public SearchStrategy {
 /// of the cheapest sequence, if that sequence ends below the current cost.
 class LookaheadSearch final : public SearchStrategy {
  public:
+  explicit LookaheadSearch(int lookahead_depth = 2) : depth_(lookahead_depth) {}
   std::string name() const override { return "lookahead"; }
   using SearchStrategy::run;
   SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
+
+ private:
+  int depth_;
 };
 
 /// Keeps the `beam_width` cheapest new states per depth (always including
@@ -56,10 +60,14 @@ class LookaheadSearch final : public SearchStrategy {
 /// chain finish alone; returns the best state seen.
 class BeamSearch final : public SearchStrategy {
  public:
+  BeamSearch(int beam_width = 4, int beam_depth = 20) : width_(beam_width), depth_(beam_depth) {}
   std::string name() const override { return "beam"; }
   using SearchStrategy::run;
   SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
+
+ private:
+  int width_, depth_;
 };
 
 /// Breadth-first over the reachable states until `max_states` are kept;
@@ -67,10 +75,14 @@ class BeamSearch final : public SearchStrategy {
 /// measured against).
 class ExhaustiveSearch final : public SearchStrategy {
  public:
+  explicit ExhaustiveSearch(int max_states = 200) : max_states_(max_states) {}
   std::string name() const override { return "exhaustive"; }
   using SearchStrategy::run;
   SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
                    const SearchOptions& options, SearchObserver* observer) const override;
+
+ private:
+  int max_states_;
 };
 
 }  // namespace tailor::search

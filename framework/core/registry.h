@@ -1,6 +1,8 @@
 // A registry of named plugins (criteria, search strategies): each one
 // registers itself from its own source file with a name, a one-line
-// description, a rank that orders the listing, and a factory. The CLI's
+// description, a rank that orders the listing, its options (typed specs with
+// defaults, framework/core/plugin_options.h) and a factory that receives
+// them validated. The CLI's
 // choices, help text and error messages, the experiment suites' checks and
 // the cross-evaluation read the registry, so adding a plugin is one new file
 // (see docs/extending.md). Registration runs during static initialization
@@ -14,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "framework/core/plugin_options.h"
+
 namespace tailor::core {
 
 template <class Factory>
@@ -23,7 +27,14 @@ class Registry {
     std::string name;         // as the CLI and logs spell it
     std::string description;  // one line, for --help
     int rank = 100;           // listing order (then by name); built-ins use 0..99
+    std::vector<OptionSpec> options;  // what the factory reads; may be empty
     Factory make;
+  };
+
+  /// An option key with every plugin that declares it (for shared CLI flags).
+  struct SharedOption {
+    OptionSpec spec;                  // the first declaration's
+    std::vector<std::string> owners;  // plugins declaring this key, in listing order
   };
 
   static Registry& instance() {
@@ -36,6 +47,13 @@ class Registry {
     if (entry.name.empty()) throw std::logic_error("a plugin needs a name");
     if (find(entry.name))
       throw std::logic_error("two plugins are registered as '" + entry.name + "'");
+    // Plugins may share an option key (one CLI flag) only with the same kind.
+    for (const OptionSpec& s : entry.options)
+      for (const Entry& e : entries_)
+        for (const OptionSpec& t : e.options)
+          if (s.key == t.key && (s.kind != t.kind || s.count != t.count))
+            throw std::logic_error("option '" + s.key + "' of '" + entry.name +
+                                   "' has another kind in '" + e.name + "'");
     entries_.push_back(std::move(entry));
     std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
       return a.rank != b.rank ? a.rank < b.rank : a.name < b.name;
@@ -51,6 +69,22 @@ class Registry {
   }
 
   const std::vector<Entry>& entries() const { return entries_; }
+
+  /// Every option key of every plugin, in listing order of first appearance.
+  std::vector<SharedOption> shared_options() const {
+    std::vector<SharedOption> out;
+    for (const Entry& e : entries_)
+      for (const OptionSpec& s : e.options) {
+        auto it = std::find_if(out.begin(), out.end(),
+                               [&](const SharedOption& o) { return o.spec.key == s.key; });
+        if (it == out.end()) {
+          out.push_back({s, {e.name}});
+        } else {
+          it->owners.push_back(e.name);
+        }
+      }
+    return out;
+  }
 
   std::vector<std::string> names() const {
     std::vector<std::string> out;

@@ -70,5 +70,53 @@ TEST(SearchCli, BadOptionsFailBeforeWork) {
   }
 }
 
+// The criterion and strategy flags come from the plugins' registrations:
+// listed in --help with their plugins, checked, recorded, and ignored with a
+// warning when the chosen plugin does not take them.
+TEST(SearchCli, PluginOptionFlagsAreDerivedCheckedAndRecorded) {
+  const auto help = run_cli("decompose --help");
+  for (const char* f : {"--field-floor", "--alpha-m", "--symmetry-plane", "--beam-width",
+                        "--beam-depth", "--lookahead-depth", "--max-states"})
+    EXPECT_NE(help.output.find(f), std::string::npos) << f;
+  EXPECT_NE(help.output.find("criterion minima, symmetry, combined"), std::string::npos)
+      << help.output;
+  const fs::path dir = scratch_dir("plugin_flags");
+  const fs::path mesh = dir / "g2.off";
+  ASSERT_EQ(run_cli("generate --genus 2 --vertices 2000 --out " + mesh.string()).exit_code, 0);
+  // Options of other plugins: a warning, and the run goes on.
+  const auto w = run_cli("decompose " + mesh.string() + " --no-log --alpha-m 2 --beam-width 3 " +
+                         "--out " + (dir / "w").string());
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_NE(w.output.find("warning: --alpha-m is not an option of criterion 'length'"),
+            std::string::npos)
+      << w.output;
+  EXPECT_NE(w.output.find("warning: --beam-width is not an option of search 'greedy'"),
+            std::string::npos)
+      << w.output;
+  // The chosen plugins' options, defaults filled in, in decomposition.json.
+  write_text(dir / "criterion.json", R"({"field_floor": 0.1, "alpha_m": 3})");
+  const auto r =
+      run_cli("decompose " + mesh.string() + " --no-log --criterion minima --criterion-config " +
+              (dir / "criterion.json").string() +
+              " --search beam --beam-width 2 --beam-depth 2 --out " + (dir / "r").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json d = read_json(dir / "r" / "decomposition.json");
+  EXPECT_EQ(d["options"]["criterion_options"], (nlohmann::json{{"field_floor", 0.1}}));
+  EXPECT_EQ(d["options"]["search_options"], (nlohmann::json{{"beam_width", 2}, {"beam_depth", 2}}));
+  // Bad values and unknown keys: one line, exit 2, no output.
+  write_text(dir / "bogus.json", R"({"bogus": 1})");
+  for (const std::string& opts :
+       {std::string("--field-floor 0"), std::string("--alpha-m x --criterion combined"),
+        std::string("--max-states 0 --search exhaustive"),
+        "--criterion-config " + (dir / "bogus.json").string()}) {
+    SCOPED_TRACE(opts);
+    const auto b =
+        run_cli("decompose " + mesh.string() + " " + opts + " --out " + (dir / "bad").string());
+    EXPECT_EQ(b.exit_code, 2) << b.output;
+    EXPECT_NE(b.output.find("error: "), std::string::npos) << b.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
 }  // namespace
 }  // namespace tailor::testing

@@ -211,8 +211,9 @@ TEST(Consistent, ThreeSurfacesSearchedTogetherStayConsistent) {
       EXPECT_LT(st.total_cost, greedy_rec.steps[i - 1].state->total_cost);
     }
   }
-  const search::SearchResult beam = search::make_strategy("beam")->run(
-      start, length, {.max_steps = 6, .beam_width = 2, .beam_depth = 3}, nullptr);
+  const search::SearchResult beam =
+      search::make_strategy("beam", {{"beam_width", 2}, {"beam_depth", 3}})
+          ->run(start, length, {.max_steps = 6}, nullptr);
   EXPECT_LE(beam.best.total_cost, greedy.best.total_cost * (1 + 1e-12));
 }
 
@@ -228,14 +229,17 @@ TEST(Consistent, JointIncrementalSearchIsTheSameSearch) {
   const search::SearchState start = search::make_state(init.decompositions, {1.0, 2.5});
   for (const char* strategy : {"greedy", "beam"}) {
     SCOPED_TRACE(strategy);
-    search::SearchOptions o{.beam_width = 2, .beam_depth = 4, .surface_weights = {1.0, 2.5}};
+    search::SearchOptions o{.surface_weights = {1.0, 2.5}};
+    const nlohmann::json own = std::string(strategy) == "beam"
+                                   ? nlohmann::json{{"beam_width", 2}, {"beam_depth", 4}}
+                                   : nlohmann::json::object();
     Recorder full_rec, inc_rec;
     o.incremental = false;
     const search::SearchResult full =
-        search::make_strategy(strategy)->run(start, length, o, &full_rec);
+        search::make_strategy(strategy, own)->run(start, length, o, &full_rec);
     o.incremental = true;
     const search::SearchResult inc =
-        search::make_strategy(strategy)->run(start, length, o, &inc_rec);
+        search::make_strategy(strategy, own)->run(start, length, o, &inc_rec);
     EXPECT_EQ(full.reused, 0);
     if (full.accepted_steps > 1) {
       EXPECT_GT(inc.reused, 0);

@@ -70,15 +70,18 @@ TEST(Criteria, RegistryErrorsAreInvalidInput) {
     EXPECT_EQ(what.find('\n'), std::string::npos);
   }
   EXPECT_THROW(
-      make_criterion("symmetry", {.symmetry_plane = std::array<double, 6>{1, 2, 3, 0, 0, 0}}),
+      make_criterion("symmetry",
+                     CriterionOptions{.symmetry_plane = std::array<double, 6>{1, 2, 3, 0, 0, 0}}),
       InvalidInput);
-  EXPECT_THROW(make_criterion("combined", {.alpha_m = -1}), InvalidInput);
-  EXPECT_THROW(make_criterion("combined", {.alpha_s = -0.5}), InvalidInput);
-  EXPECT_THROW(make_criterion("minima", {.field_floor = 0}), InvalidInput);
-  EXPECT_THROW(make_criterion("minima", {.field_floor = 1.5}), InvalidInput);
-  EXPECT_THROW(make_criterion("combined", {.alpha_m = std::nan("")}), InvalidInput);
-  EXPECT_THROW(make_criterion("combined", {.alpha_m = 200, .field_floor = 1e-6}), InvalidInput);
-  EXPECT_THROW(make_criterion("length", {.alpha_m = -1}), InvalidInput);  // options always checked
+  EXPECT_THROW(make_criterion("combined", CriterionOptions{.alpha_m = -1}), InvalidInput);
+  EXPECT_THROW(make_criterion("combined", CriterionOptions{.alpha_s = -0.5}), InvalidInput);
+  EXPECT_THROW(make_criterion("minima", CriterionOptions{.field_floor = 0}), InvalidInput);
+  EXPECT_THROW(make_criterion("minima", CriterionOptions{.field_floor = 1.5}), InvalidInput);
+  EXPECT_THROW(make_criterion("combined", CriterionOptions{.alpha_m = std::nan("")}), InvalidInput);
+  EXPECT_THROW(make_criterion("combined", CriterionOptions{.alpha_m = 200, .field_floor = 1e-6}),
+               InvalidInput);
+  EXPECT_THROW(make_criterion("length", CriterionOptions{.alpha_m = -1}),
+               InvalidInput);  // options always checked
   EXPECT_THROW(SymmetryCriterion({.symmetry_plane = std::array<double, 6>{}}), InvalidInput);
   std::string why;
   EXPECT_FALSE(
@@ -121,7 +124,7 @@ TEST(Criteria, WeightsPositiveAndFiniteOnEveryEdge) {
       testing::with_holes(testing::generated_surface(2, 2000), 2)};
   for (const TriangleMesh& m : meshes) {
     for (const std::string& name : criterion_names()) {
-      const auto c = make_criterion(name, {.alpha_m = 2, .alpha_s = 1.5});
+      const auto c = make_criterion(name, CriterionOptions{.alpha_m = 2, .alpha_s = 1.5});
       const std::vector<VertexField> fields = c->vertex_fields(m);
       ASSERT_TRUE(fields.empty() || fields.size() == std::size_t(m.n_vertices())) << name;
       for (const VertexField& f : fields)

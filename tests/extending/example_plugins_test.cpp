@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "criteria/registry.h"
+#include "framework/core/error.h"
 #include "framework/pd/initial_decomposition.h"
 #include "framework/pd/validate.h"
 #include "pd/pd_test_support.h"
@@ -17,23 +18,38 @@
 namespace tailor::criteria {
 namespace {
 
-/// Edge weight = the L1 length |dx| + |dy| + |dz|: cycles prefer to run
-/// along the coordinate axes.
+/// Edge weight = the L1 length |dx| + |dy| + z_weight |dz|: cycles prefer
+/// to run along the coordinate axes (and, with z_weight > 1, across z).
 class ManhattanCriterion final : public Criterion {
  public:
+  explicit ManhattanCriterion(double z_weight) : z_weight_(z_weight) {}
   std::string name() const override { return "example-manhattan"; }
   double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const VertexField&,
                      const VertexField&) const override {
-    return (a - b).lpNorm<1>();
+    const Eigen::Vector3d d = (a - b).cwiseAbs();
+    return d.x() + d.y() + z_weight_ * d.z();
   }
+
+ private:
+  double z_weight_;
 };
 
 }  // namespace
 
+// The option's spec gives the CLI flag --z-weight, its help, its check
+// (a number > 0) and its default; the factory gets it validated.
 TAILOR_REGISTER_CRITERION(
         .name = "example-manhattan", .description = "L1 edge length (docs/extending.md example)",
         .rank = 100,
-        .make = [](const CriterionOptions&) { return std::make_unique<ManhattanCriterion>(); });
+        .options = {{.key = "z_weight",
+                     .kind = core::OptionSpec::Kind::Number,
+                     .description = "Weight of |dz| in the L1 length",
+                     .default_value = 1.0,
+                     .min = 0,
+                     .min_exclusive = true}},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<ManhattanCriterion>(o.number("z_weight"));
+        });
 
 }  // namespace tailor::criteria
 
@@ -41,9 +57,11 @@ TAILOR_REGISTER_CRITERION(
 namespace tailor::search {
 namespace {
 
-/// Takes the first improving move in move order instead of the best one.
+/// Takes the first move in move order that improves the cost by at least
+/// `min_gain` (a fraction of the current cost) instead of the best one.
 class FirstImprovementSearch final : public SearchStrategy {
  public:
+  explicit FirstImprovementSearch(double min_gain) : min_gain_(min_gain) {}
   std::string name() const override { return "example-first-improvement"; }
   using SearchStrategy::run;
   SearchResult run(const SearchState& initial, const criteria::Criterion& criterion,
@@ -52,9 +70,11 @@ class FirstImprovementSearch final : public SearchStrategy {
     SearchResult r;
     run_chain(
         d, d.start(initial), options.max_steps,
-        [&d](std::vector<Candidate>& cands, int cur) -> Candidate* {
+        [&](std::vector<Candidate>& cands, int cur) -> Candidate* {
+          const double now = d.state(cur)->total_cost;
           for (Candidate& c : cands)
-            if (c.ok && c.outcome != Outcome::Visited && improves(c.cost, d.state(cur)->total_cost))
+            if (c.ok && c.outcome != Outcome::Visited && improves(c.cost, now) &&
+                now - c.cost >= min_gain_ * now)
               return &c;
           return nullptr;  // no improving move: converged
         },
@@ -62,6 +82,9 @@ class FirstImprovementSearch final : public SearchStrategy {
     d.finish(r);
     return r;
   }
+
+ private:
+  double min_gain_;
 };
 
 }  // namespace
@@ -69,7 +92,15 @@ class FirstImprovementSearch final : public SearchStrategy {
 TAILOR_REGISTER_STRATEGY(
         .name = "example-first-improvement",
         .description = "the first improving move (docs/extending.md example)", .rank = 100,
-        .make = [] { return std::make_unique<FirstImprovementSearch>(); });
+        .options = {{.key = "min_gain",
+                     .kind = core::OptionSpec::Kind::Number,
+                     .description = "Least relative gain of a taken move",
+                     .default_value = 0.0,
+                     .min = 0,
+                     .max = 1}},
+        .make = [](const core::PluginOptions& o) {
+          return std::make_unique<FirstImprovementSearch>(o.number("min_gain"));
+        });
 
 }  // namespace tailor::search
 
@@ -101,6 +132,45 @@ TEST(ExamplePlugins, WorkEndToEnd) {
   EXPECT_TRUE(v.valid) << v.reason;
   EXPECT_LE(r.best.total_cost, initial.total_cost);
   EXPECT_EQ(r.status, search::SearchStatus::Converged);
+}
+
+TEST(ExamplePlugins, OptionsAreDeclaredCheckedAndRoundTrip) {
+  // The registries list the options with their flags (the CLI's --z-weight, --min-gain).
+  bool z = false, gain = false;
+  for (const auto& o : criteria::CriterionRegistry::instance().shared_options())
+    z = z || (o.spec.flag() == "--z-weight" &&
+              o.owners == std::vector<std::string>{"example-manhattan"});
+  for (const auto& o : search::StrategyRegistry::instance().shared_options())
+    gain = gain || o.spec.flag() == "--min-gain";
+  EXPECT_TRUE(z);
+  EXPECT_TRUE(gain);
+  // Defaults, given values, one-line errors.
+  const auto& specs = criteria::criterion_option_specs("example-manhattan");
+  const core::PluginOptions defaults("criterion 'example-manhattan'", specs);
+  EXPECT_EQ(defaults.number("z_weight"), 1.0);
+  const core::PluginOptions given("criterion 'example-manhattan'", specs, {{"z_weight", 3.0}});
+  EXPECT_EQ(given.number("z_weight"), 3.0);
+  // JSON round trip: what a run records builds the same options again.
+  const core::PluginOptions again("criterion 'example-manhattan'", specs, given.to_json());
+  EXPECT_EQ(again.to_json(), given.to_json());
+  for (const nlohmann::json& bad :
+       {nlohmann::json{{"z_weight", 0.0}}, nlohmann::json{{"z_weight", "heavy"}},
+        nlohmann::json{{"alpha_m", 1.0}}}) {
+    try {
+      criteria::make_criterion("example-manhattan", bad);
+      ADD_FAILURE() << bad.dump() << " accepted";
+    } catch (const InvalidInput& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("example-manhattan"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  EXPECT_THROW(search::make_strategy("example-first-improvement", {{"min_gain", 2.0}}),
+               InvalidInput);
+  // The option changes the criterion: z costs three times as much.
+  const auto heavy = criteria::make_criterion("example-manhattan", {{"z_weight", 3.0}});
+  const Eigen::Vector3d o(0, 0, 0), up(0, 0, 1);
+  EXPECT_EQ(heavy->edge_weight(o, up, {}, {}), 3.0);
 }
 
 }  // namespace

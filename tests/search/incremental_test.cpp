@@ -26,13 +26,20 @@ struct SearchRun {
   Recorder log;
 };
 
-SearchRun run(const std::string& strategy, const pd::Decomposition& initial,
-              const criteria::Criterion& criterion, SearchOptions options, bool incremental,
-              int threads) {
+// A strategy with its own options (JSON) and the shared limits.
+struct StrategyRun {
+  std::string name;
+  nlohmann::json options;
+  SearchOptions limits;
+};
+
+SearchRun run(const StrategyRun& s, const pd::Decomposition& initial,
+              const criteria::Criterion& criterion, bool incremental, int threads) {
+  SearchOptions options = s.limits;
   options.incremental = incremental;
   tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
   SearchRun r;
-  r.result = make_strategy(strategy)->run(initial, criterion, options, &r.log);
+  r.result = make_strategy(s.name, s.options)->run(initial, criterion, options, &r.log);
   return r;
 }
 
@@ -66,16 +73,17 @@ void expect_same_search(const SearchRun& a, const SearchRun& b) {
 void check_model(const mesh::TriangleMesh& m, const criteria::Criterion& criterion) {
   const pd::Decomposition initial =
       pd::initial_decomposition(m, criterion, {.pairing = pd::Pairing::Order});
-  const std::vector<std::pair<std::string, SearchOptions>> strategies = {
-      {"greedy", {}},
-      {"beam", {.beam_width = 3, .beam_depth = 4}},
-      {"lookahead", {.max_steps = 2, .lookahead_depth = 2}},
-      {"exhaustive", {.max_states = 20}}};
-  for (const auto& [name, options] : strategies) {
+  const std::vector<StrategyRun> strategies = {
+      {"greedy", {}, {}},
+      {"beam", {{"beam_width", 3}, {"beam_depth", 4}}, {}},
+      {"lookahead", {{"lookahead_depth", 2}}, {.max_steps = 2}},
+      {"exhaustive", {{"max_states", 20}}, {}}};
+  for (const StrategyRun& s : strategies) {
+    const std::string& name = s.name;
     SCOPED_TRACE(name);
-    const SearchRun full = run(name, initial, criterion, options, false, 2);
-    const SearchRun inc1 = run(name, initial, criterion, options, true, 1);
-    const SearchRun inc2 = run(name, initial, criterion, options, true, 2);
+    const SearchRun full = run(s, initial, criterion, false, 2);
+    const SearchRun inc1 = run(s, initial, criterion, true, 1);
+    const SearchRun inc2 = run(s, initial, criterion, true, 2);
     EXPECT_EQ(full.result.reused, 0);
     // With 4 or more pants some move's pants survive an accepted move.
     if (full.result.accepted_steps > 0 && name != "exhaustive" && initial.pants.size() >= 4) {
@@ -131,9 +139,9 @@ TEST(IncrementalSearch, NothingIsReusedForNonLocalCosts) {
   const AreaSpread spread;
   const pd::Decomposition initial = pd::initial_decomposition(
       testing::generated_surface(4, 3000), spread, {.pairing = pd::Pairing::Order});
-  const SearchRun r = run("greedy", initial, spread, {}, true, 2);
+  const SearchRun r = run({"greedy", {}, {}}, initial, spread, true, 2);
   EXPECT_EQ(r.result.reused, 0);
-  expect_same_search(r, run("greedy", initial, spread, {}, false, 2));
+  expect_same_search(r, run({"greedy", {}, {}}, initial, spread, false, 2));
 }
 
 }  // namespace

@@ -28,9 +28,16 @@ void expect_valid(const SearchState& s) {
 }
 
 SearchResult run(const std::string& strategy, const pd::Decomposition& initial,
-                 const SearchOptions& options, Recorder* rec = nullptr) {
+                 const SearchOptions& options, Recorder* rec = nullptr,
+                 const nlohmann::json& own = nlohmann::json::object()) {
   criteria::LengthCriterion length;
-  return make_strategy(strategy)->run(initial, length, options, rec);
+  return make_strategy(strategy, own)->run(initial, length, options, rec);
+}
+
+// Small beams for the thread test; other strategies take their defaults.
+nlohmann::json own_options(const std::string& strategy) {
+  if (strategy == "beam") return {{"beam_width", 2}, {"beam_depth", 6}};
+  return nlohmann::json::object();
 }
 
 pd::Decomposition initial_of(const mesh::TriangleMesh& m) {
@@ -57,12 +64,13 @@ void check_strategies(const pd::Decomposition& initial) {
   EXPECT_EQ(accepted, greedy.accepted_steps);
 
   Recorder beam_rec;
-  const SearchResult beam = run("beam", initial, {.beam_width = 2, .beam_depth = 30}, &beam_rec);
+  const SearchResult beam =
+      run("beam", initial, {}, &beam_rec, {{"beam_width", 2}, {"beam_depth", 30}});
   EXPECT_LE(beam.best.total_cost, greedy.best.total_cost * (1 + 1e-12));
   for (const auto& s : beam_rec.steps) expect_valid(*s.state);
 
   Recorder ex_rec;
-  const SearchResult ex = run("exhaustive", initial, {.max_states = 25}, &ex_rec);
+  const SearchResult ex = run("exhaustive", initial, {}, &ex_rec, {{"max_states", 25}});
   double min_cost = ex_rec.steps[0].state->total_cost;
   for (const auto& s : ex_rec.steps) {
     expect_valid(*s.state);
@@ -71,7 +79,8 @@ void check_strategies(const pd::Decomposition& initial) {
   EXPECT_EQ(ex.best.total_cost, min_cost);
   EXPECT_LE(static_cast<int>(ex_rec.steps.size()), 25);
 
-  const SearchResult look = run("lookahead", initial, {.max_steps = 5, .lookahead_depth = 2});
+  const SearchResult look =
+      run("lookahead", initial, {.max_steps = 5}, nullptr, {{"lookahead_depth", 2}});
   expect_valid(look.best);
   EXPECT_EQ(look.best.surface(0).total_cost, look.best.total_cost);
   EXPECT_LE(look.best.total_cost, initial.total_cost);
@@ -97,11 +106,11 @@ void expect_thread_independent(const pd::Decomposition& initial) {
     SearchResult one, two;
     {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-      one = run(strategy, initial, {.beam_width = 2, .beam_depth = 6});
+      one = run(strategy, initial, {}, nullptr, own_options(strategy));
     }
     {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-      two = run(strategy, initial, {.beam_width = 2, .beam_depth = 6});
+      two = run(strategy, initial, {}, nullptr, own_options(strategy));
     }
     EXPECT_EQ(one.best_surface().cycles, two.best_surface().cycles);
     EXPECT_EQ(one.best.total_cost, two.best.total_cost);
