@@ -20,8 +20,8 @@ namespace tailor::criteria {
 class LengthCriterion final : public Criterion {
  public:
   std::string name() const override { return "length"; }
-  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField&,
-                     const VertexField&) const override {
+  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, VertexField,
+                     VertexField) const override {
     return (pa - pb).norm();
   }
 };
@@ -30,8 +30,8 @@ class LengthCriterion final : public Criterion {
 class SquaredLengthCriterion final : public Criterion {
  public:
   std::string name() const override { return "length2"; }
-  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField&,
-                     const VertexField&) const override {
+  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, VertexField,
+                     VertexField) const override {
     return (pa - pb).squaredNorm();
   }
 };

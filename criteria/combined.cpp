@@ -31,9 +31,11 @@ TAILOR_REGISTER_CRITERION(
         });
 namespace {
 
-// ((fa + fb) / 2)^alpha of one slot, fields clamped so weights stay positive.
-double term(const VertexField& fa, const VertexField& fb, int slot, double alpha, double floor) {
-  const double m = 0.5 * (clamp_field(fa[slot], floor) + clamp_field(fb[slot], floor));
+// ((fa + fb) / 2)^alpha of one slot, fields clamped so weights stay positive
+// (a caller without fields gets the floor).
+double term(VertexField fa, VertexField fb, std::size_t slot, double alpha, double floor) {
+  const double a = slot < fa.size() ? fa[slot] : 0.0, b = slot < fb.size() ? fb[slot] : 0.0;
+  const double m = 0.5 * (clamp_field(a, floor) + clamp_field(b, floor));
   return alpha == 1 ? m : std::pow(m, alpha);
 }
 
@@ -47,11 +49,12 @@ FieldCriterion::FieldCriterion(std::string name, double alpha_m, double alpha_s,
         return options.symmetry_plane;
       }()) {}
 
-std::vector<VertexField> FieldCriterion::vertex_fields(const mesh::TriangleMesh& input) const {
-  std::vector<VertexField> fields(input.n_vertices(), VertexField{1.0, 1.0});
+VertexFields FieldCriterion::vertex_fields(const mesh::TriangleMesh& input) const {
+  VertexFields fields(field_count(), input.n_vertices(), 1.0);
+  const int symmetry_slot = alpha_m_ != 0 ? 1 : 0;
   if (alpha_m_ != 0) {
     MinimaField r = minima_field(principal_curvatures(input).k_min, options_.field_floor);
-    for (std::size_t v = 0; v < fields.size(); ++v) fields[v][kMinimaSlot] = r.r[v];
+    for (std::size_t v = 0; v < fields.size(); ++v) fields.at(v, 0) = r.r[v];
     r.r.clear();
     std::lock_guard lock(mutex_);
     curvature_stats_ = std::move(r);
@@ -59,16 +62,16 @@ std::vector<VertexField> FieldCriterion::vertex_fields(const mesh::TriangleMesh&
   if (alpha_s_ != 0) {
     const std::vector<double> d =
         symmetry_field(input, plane_.resolve(input), options_.field_floor);
-    for (std::size_t v = 0; v < fields.size(); ++v) fields[v][kSymmetrySlot] = d[v];
+    for (std::size_t v = 0; v < fields.size(); ++v) fields.at(v, symmetry_slot) = d[v];
   }
   return fields;
 }
 
 double FieldCriterion::edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
-                                   const VertexField& fa, const VertexField& fb) const {
+                                   VertexField fa, VertexField fb) const {
   double w = (pa - pb).norm();
-  if (alpha_m_ != 0) w *= term(fa, fb, kMinimaSlot, alpha_m_, options_.field_floor);
-  if (alpha_s_ != 0) w *= term(fa, fb, kSymmetrySlot, alpha_s_, options_.field_floor);
+  if (alpha_m_ != 0) w *= term(fa, fb, 0, alpha_m_, options_.field_floor);
+  if (alpha_s_ != 0) w *= term(fa, fb, alpha_m_ != 0 ? 1 : 0, alpha_s_, options_.field_floor);
   return w;
 }
 

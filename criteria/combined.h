@@ -17,20 +17,22 @@ namespace tailor::criteria {
 
 /// Weight of edge (a, b):
 ///   sigma = |p_a - p_b| * ((r_a + r_b) / 2)^alpha_m * ((d_a + d_b) / 2)^alpha_s
-/// with r the minima field (slot kMinimaSlot) and d the symmetry field (slot
-/// kSymmetrySlot), each clamped to [field_floor, 1]. A term with alpha = 0 is
-/// skipped entirely (its field is not computed, its slot holds 1), so
-/// exponents (0, 0) give exactly `length`. Paper eq. (1) with sigma_l the
+/// with r the minima field and d the symmetry field, each clamped to
+/// [field_floor, 1]. The layout is this criterion's: one value per enabled
+/// term, r first (minima: {r}; symmetry: {d}; combined: {r, d}). A term with
+/// alpha = 0 is skipped entirely (no field, no slot), so exponents (0, 0)
+/// give exactly `length`. Paper eq. (1) with sigma_l the
 /// Euclidean (not squared) length, so that all criteria are length-like.
 class FieldCriterion : public Criterion {
  public:
   /// \throw InvalidInput when !options.is_valid().
   FieldCriterion(std::string name, double alpha_m, double alpha_s, const CriterionOptions& options);
   std::string name() const override { return name_; }
-  /// {r, d} per vertex (1 in the slot of a disabled term).
-  std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& input) const override;
-  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, const VertexField& fa,
-                     const VertexField& fb) const override;
+  int field_count() const override { return (alpha_m_ != 0) + (alpha_s_ != 0); }
+  /// The enabled terms' fields per vertex: r (minima), then d (symmetry).
+  VertexFields vertex_fields(const mesh::TriangleMesh& input) const override;
+  double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, VertexField fa,
+                     VertexField fb) const override;
   /// {"name", "options", "curvature": {"mean", "stddev"} of k_min (null when
   /// the minima term is off or before vertex_fields()), "plane": the symmetry
   /// plane used (null when the symmetry term is off or not yet estimated)}.

@@ -11,10 +11,6 @@
 
 namespace tailor::criteria {
 
-/// Slot of VertexField holding the minima-rule field r (all geometric
-/// criteria share this layout; an unused slot holds 1).
-inline constexpr int kMinimaSlot = 0;
-
 struct MinimaField {
   /// Per vertex, in [floor, 1): r = clamp(1 / (1 + exp(-z)), floor, 1) with
   /// z = (k_min - mean) / stddev.

@@ -18,9 +18,6 @@
 
 namespace tailor::criteria {
 
-/// Slot of VertexField holding the symmetry field d (see kMinimaSlot).
-inline constexpr int kSymmetrySlot = 1;
-
 struct SymmetryPlane {
   /// A point on the plane, mesh units.
   Eigen::Vector3d point = Eigen::Vector3d::Zero();

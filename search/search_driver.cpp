@@ -268,8 +268,7 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
   std::size_t state_bytes = 0;
   for (int k = 0; k < n_surfaces; ++k) {
     const pd::Decomposition& d = from->surface(k);
-    state_bytes += d.positions.size() * sizeof(Eigen::Vector3d) +
-                   d.fields.size() * sizeof(criteria::VertexField) +
+    state_bytes += d.positions.size() * sizeof(Eigen::Vector3d) + d.fields.bytes() +
                    d.triangles.size() *
                        (sizeof(std::array<pd::Index, 3>) + 3 * sizeof(pd::Index) + sizeof(int));
   }

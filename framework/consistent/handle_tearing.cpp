@@ -149,8 +149,10 @@ pd::Decomposition glue_torn_handles(const pd::Decomposition& t, const TearResult
   g.positions.assign(tear.untorn.positions().begin(), tear.untorn.positions().end());
   g.positions.insert(g.positions.end(), t.positions.begin() + n_torn, t.positions.end());
   if (!t.fields.empty()) {  // the first copy of a torn vertex keeps its id
-    g.fields.assign(t.fields.begin(), t.fields.begin() + n_untorn);
-    g.fields.insert(g.fields.end(), t.fields.begin() + n_torn, t.fields.end());
+    g.fields = t.fields.empty_like();
+    for (std::size_t v = 0; v < static_cast<std::size_t>(n_untorn); ++v)
+      g.fields.push_from(t.fields, v);
+    for (std::size_t v = n_torn; v < t.fields.size(); ++v) g.fields.push_from(t.fields, v);
   }
   g.triangles = t.triangles;
   for (auto& tri : g.triangles)

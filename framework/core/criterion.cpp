@@ -3,8 +3,7 @@
 
 namespace tailor::criteria {
 
-double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p,
-                             const std::vector<VertexField>& fields,
+double Criterion::cycle_cost(const std::vector<Eigen::Vector3d>& p, const VertexFields& fields,
                              const std::vector<Index>& cycle) const {
   double cost = 0;
   for (std::size_t i = 0; i < cycle.size(); ++i)

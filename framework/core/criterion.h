@@ -6,11 +6,14 @@
 // computed once on the input mesh by vertex_fields(); the mesh state owns
 // them and appends the average of the two endpoints whenever refinement
 // splits an edge. Criteria therefore stay immutable and can be shared by
-// parallel move evaluations.
+// parallel move evaluations. The layout is the criterion's own: it says how
+// many values a vertex has (field_count()) and what each one means.
 #pragma once
 
 #include <array>
+#include <cassert>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,8 +24,52 @@
 namespace tailor::criteria {
 
 using mesh::Index;
-/// Values a criterion keeps per vertex (meaning defined by the criterion).
-using VertexField = std::array<double, 2>;
+/// One vertex's field values (count and meaning defined by the criterion;
+/// empty when it has none).
+using VertexField = std::span<const double>;
+
+/// A criterion's per-vertex values: count() numbers per vertex, stored flat
+/// (vertex v's are values()[v * count() .. v * count() + count())).
+class VertexFields {
+ public:
+  VertexFields() = default;
+  /// n vertices of `count` values each, all `value`.
+  VertexFields(int count, std::size_t n, double value = 0.0)
+      : count_(count), values_(static_cast<std::size_t>(count) * n, value) {}
+  int count() const { return count_; }
+  /// Vertices held (0 when the criterion has no fields).
+  std::size_t size() const { return count_ > 0 ? values_.size() / count_ : 0; }
+  bool empty() const { return size() == 0; }
+  VertexField operator[](std::size_t v) const {
+    assert(v < size());
+    return {values_.data() + v * count_, static_cast<std::size_t>(count_)};
+  }
+  double& at(std::size_t v, int k) { return values_[v * count_ + k]; }
+  /// Appends the average of vertices a and b (an edge split's new vertex).
+  void push_average(std::size_t a, std::size_t b) {
+    for (int k = 0; k < count_; ++k)
+      values_.push_back(0.5 * (values_[a * count_ + k] + values_[b * count_ + k]));
+  }
+  /// Appends vertex v of `other` (same count).
+  void push_from(const VertexFields& other, std::size_t v) {
+    assert(other.count_ == count_);
+    values_.insert(values_.end(), other.values_.begin() + v * count_,
+                   other.values_.begin() + (v + 1) * count_);
+  }
+  /// The same count, no vertices (to fill with push_from).
+  VertexFields empty_like() const {
+    VertexFields f;
+    f.count_ = count_;
+    return f;
+  }
+  const std::vector<double>& values() const { return values_; }
+  std::size_t bytes() const { return values_.size() * sizeof(double); }
+  bool operator==(const VertexFields&) const = default;
+
+ private:
+  int count_ = 0;
+  std::vector<double> values_;
+};
 
 class Criterion {
  public:
@@ -33,14 +80,16 @@ class Criterion {
 
   /// Stable name used by the CLI and in logs.
   virtual std::string name() const = 0;
-  /// Per-vertex fields of the input mesh; empty when the criterion needs none.
-  virtual std::vector<VertexField> vertex_fields(const mesh::TriangleMesh& /*input*/) const {
-    return {};
-  }
+  /// Values per vertex of the fields below (0: none).
+  virtual int field_count() const { return 0; }
+  /// Per-vertex fields of the input mesh, field_count() values per vertex;
+  /// empty when the criterion needs none.
+  virtual VertexFields vertex_fields(const mesh::TriangleMesh& /*input*/) const { return {}; }
   /// Weight of the edge between two vertices, > 0. fa, fb are the vertices'
-  /// fields (zero when the criterion has none).
-  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
-                             const VertexField& fa, const VertexField& fb) const = 0;
+  /// fields (empty when the criterion has none or a caller passes none: the
+  /// weight must still be positive).
+  virtual double edge_weight(const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, VertexField fa,
+                             VertexField fb) const = 0;
   /// Optional cost of the patches themselves (shape, area balance,
   /// flattening distortion, ...), added to the sum of cycle costs to give a
   /// decomposition's total cost. `face_patch` is each face's pants index.
@@ -62,14 +111,13 @@ class Criterion {
 
   /// Cost of a closed cycle: the sum of its edge weights. `fields` may be
   /// empty (no fields) or hold one entry per position.
-  double cycle_cost(const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<VertexField>& fields, const std::vector<Index>& cycle) const;
+  double cycle_cost(const std::vector<Eigen::Vector3d>& positions, const VertexFields& fields,
+                    const std::vector<Index>& cycle) const;
   /// Weight of edge (a, b) of a mesh with the given fields (possibly empty).
-  double weight(const std::vector<Eigen::Vector3d>& positions,
-                const std::vector<VertexField>& fields, Index a, Index b) const {
-    static const VertexField zero{};
-    return edge_weight(positions[a], positions[b], fields.empty() ? zero : fields[a],
-                       fields.empty() ? zero : fields[b]);
+  double weight(const std::vector<Eigen::Vector3d>& positions, const VertexFields& fields, Index a,
+                Index b) const {
+    return edge_weight(positions[a], positions[b], fields.empty() ? VertexField{} : fields[a],
+                       fields.empty() ? VertexField{} : fields[b]);
   }
 };
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
 
 namespace tailor::pd {
@@ -35,8 +36,8 @@ struct Decomposition {
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<Index, 3>> triangles;
   /// The criterion's per-vertex fields for every position (empty if none).
-  std::vector<std::array<double, 2>> fields;  // = criteria::VertexField
-  Index input_vertices = 0;  // vertices of the input; the rest were added by refinement
+  criteria::VertexFields fields;  // the criterion's per-vertex fields (may be empty)
+  Index input_vertices = 0;       // vertices of the input; the rest were added by refinement
   int genus = 0;
   int boundaries = 0;
   std::vector<std::vector<Index>> boundary_loops;  // original boundaries, base ids

@@ -288,9 +288,9 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
       const Index o = m1.opposite(3 * faces[k] + c);
       if (o != mesh::kInvalid) opposite[3 * k + c] = 3 * local_face[TriangleMesh::face(o)] + o % 3;
     }
-  std::vector<criteria::VertexField> fields;
+  criteria::VertexFields fields = lm.fields().empty_like();
   if (!lm.fields().empty())
-    for (Index v : vertices) fields.push_back(lm.fields()[lm.to_base(1, v)]);
+    for (Index v : vertices) fields.push_from(lm.fields(), lm.to_base(1, v));
   LayeredMesh region(TriangleMesh(std::move(positions), std::move(triangles), std::move(opposite)),
                      &lm.criterion(), std::move(fields));
   region.push_cut({});  // level 1: the region as it is

@@ -8,7 +8,7 @@
 namespace tailor::pd {
 
 LayeredMesh::LayeredMesh(TriangleMesh base, const criteria::Criterion* criterion,
-                         std::vector<criteria::VertexField> fields)
+                         criteria::VertexFields fields)
     : criterion_(criterion), fields_(std::move(fields)) {
   levels_.push_back({std::move(base), {}});
 }
@@ -48,11 +48,7 @@ Index LayeredMesh::split_edge(Index h, bool count) {
     const Index a = m.tail(h), b = m.head(h);
     const Index v = m.split_edge(h);
     if (k == 0) {
-      if (!fields_.empty()) {
-        criteria::VertexField f;
-        for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.5 * (fields_[a][i] + fields_[b][i]);
-        fields_.push_back(f);
-      }
+      if (!fields_.empty()) fields_.push_average(a, b);
     } else {
       levels_[k].to_parent.push_back(below);
     }

@@ -17,7 +17,7 @@ class LayeredMesh {
   /// `fields` holds the criterion's per-vertex fields of `base` (may be
   /// empty); splits append the average of the endpoints' fields.
   LayeredMesh(TriangleMesh base, const criteria::Criterion* criterion,
-              std::vector<criteria::VertexField> fields = {});
+              criteria::VertexFields fields = {});
 
   int n_levels() const { return static_cast<int>(levels_.size()); }
   const TriangleMesh& level(int k) const { return levels_[k].mesh; }
@@ -65,14 +65,14 @@ class LayeredMesh {
   /// Edge weight of top-level edge (a, b) under the criterion.
   double weight(int k, Index a, Index b) const {
     const TriangleMesh& m = levels_[k].mesh;
-    static const criteria::VertexField zero{};
-    return criterion_->edge_weight(m.position(a), m.position(b),
-                                   fields_.empty() ? zero : fields_[to_base(k, a)],
-                                   fields_.empty() ? zero : fields_[to_base(k, b)]);
+    return criterion_->edge_weight(
+        m.position(a), m.position(b),
+        fields_.empty() ? criteria::VertexField{} : fields_[to_base(k, a)],
+        fields_.empty() ? criteria::VertexField{} : fields_[to_base(k, b)]);
   }
   const criteria::Criterion& criterion() const { return *criterion_; }
   /// Per-vertex fields of the base level (empty when the criterion has none).
-  const std::vector<criteria::VertexField>& fields() const { return fields_; }
+  const criteria::VertexFields& fields() const { return fields_; }
   int splits() const { return splits_; }
 
  private:
@@ -82,7 +82,7 @@ class LayeredMesh {
   };
   std::vector<Level> levels_;
   const criteria::Criterion* criterion_;
-  std::vector<criteria::VertexField> fields_;
+  criteria::VertexFields fields_;
   int splits_ = 0;
   int flips_ = 0;
   std::vector<Index> split_log_;

@@ -125,10 +125,13 @@ TEST(Criteria, WeightsPositiveAndFiniteOnEveryEdge) {
   for (const TriangleMesh& m : meshes) {
     for (const std::string& name : criterion_names()) {
       const auto c = make_criterion(name, CriterionOptions{.alpha_m = 2, .alpha_s = 1.5});
-      const std::vector<VertexField> fields = c->vertex_fields(m);
+      const VertexFields fields = c->vertex_fields(m);
       ASSERT_TRUE(fields.empty() || fields.size() == std::size_t(m.n_vertices())) << name;
-      for (const VertexField& f : fields)
-        for (double x : f) ASSERT_TRUE(x >= 0.05 && x <= 1) << name << " field " << x;
+      // The criterion's own layout: field_count() values per vertex.
+      if (!fields.empty()) {
+        EXPECT_EQ(fields.count(), c->field_count()) << name;
+      }
+      for (double x : fields.values()) ASSERT_TRUE(x >= 0.05 && x <= 1) << name << " field " << x;
       Index edges = 0;
       for_each_edge(m, [&](Index a, Index b) {
         const double w = c->weight(m.positions(), fields, a, b);
@@ -152,7 +155,8 @@ TEST(Criteria, MinimaFieldLowerOnInnerEquator) {
   // inner equator k_min = -1/2 (saddle), outer k_min = +1/4.
   const TriangleMesh m = testing::generated_surface(1, 4000);
   const MinimaCriterion c;
-  const std::vector<VertexField> f = c.vertex_fields(m);
+  const VertexFields f = c.vertex_fields(m);
+  ASSERT_EQ(f.count(), 1);  // minima: {r}
   double inner_max = 0, outer_min = 1;
   int n_inner = 0, n_outer = 0;
   for (Index v = 0; v < m.n_vertices(); ++v) {
@@ -160,10 +164,10 @@ TEST(Criteria, MinimaFieldLowerOnInnerEquator) {
     if (std::abs(p.z()) > 0.15) continue;
     const double rho = std::hypot(p.x(), p.y());
     if (rho < 2.05) {
-      inner_max = std::max(inner_max, f[v][kMinimaSlot]);
+      inner_max = std::max(inner_max, f[v][0]);
       ++n_inner;
     } else if (rho > 3.95) {
-      outer_min = std::min(outer_min, f[v][kMinimaSlot]);
+      outer_min = std::min(outer_min, f[v][0]);
       ++n_outer;
     }
   }
@@ -189,12 +193,13 @@ TEST(Criteria, SymmetryFieldZeroOnPlaneOneFarAway) {
   const Eigen::Vector3d c = bbox_center(m);
   const SymmetryCriterion crit(
       {.symmetry_plane = std::array<double, 6>{c.x(), c.y(), c.z(), -2, 0, 0}});
-  const std::vector<VertexField> f = crit.vertex_fields(m);
+  const VertexFields f = crit.vertex_fields(m);
+  ASSERT_EQ(f.count(), 1);  // symmetry: {d}
   double x_max = 0;
   for (const auto& p : m.positions()) x_max = std::max(x_max, std::abs(p.x() - c.x()));
   for (Index v = 0; v < m.n_vertices(); ++v) {
     const double dx = std::abs(m.position(v).x() - c.x());
-    const double d = f[v][kSymmetrySlot];
+    const double d = f[v][0];
     EXPECT_NEAR(d, std::max(0.05, dx / x_max), 1e-12);
     if (dx < 0.02 * x_max) {
       EXPECT_LE(d, 0.05 + 1e-12);
@@ -204,8 +209,10 @@ TEST(Criteria, SymmetryFieldZeroOnPlaneOneFarAway) {
     }
   }
   // An edge crossing the plane is cheaper than an equally long one far away.
-  const double near = crit.edge_weight({0, 0, 0}, {1, 0, 0}, {1, 0.05}, {1, 0.05});
-  const double far = crit.edge_weight({0, 0, 0}, {1, 0, 0}, {1, 1}, {1, 1});
+  // (symmetry's layout: {d})
+  const std::array<double, 1> on_plane{0.05}, away{1.0};
+  const double near = crit.edge_weight({0, 0, 0}, {1, 0, 0}, on_plane, on_plane);
+  const double far = crit.edge_weight({0, 0, 0}, {1, 0, 0}, away, away);
   EXPECT_NEAR(near, 0.05, 1e-12);
   EXPECT_NEAR(far, 1.0, 1e-12);
   const auto config = nlohmann::json::parse(crit.config_json());
@@ -263,8 +270,7 @@ TEST(Criteria, GivenAndEstimatedPlanesAgree) {
       nlohmann::json::parse(estimated.config_json())["plane"].is_null());  // not yet estimated
   const auto fg = given.vertex_fields(m), fe = estimated.vertex_fields(m);
   ASSERT_EQ(fg.size(), fe.size());
-  for (std::size_t v = 0; v < fg.size(); ++v)
-    EXPECT_NEAR(fg[v][kSymmetrySlot], fe[v][kSymmetrySlot], 0.02);
+  for (std::size_t v = 0; v < fg.size(); ++v) EXPECT_NEAR(fg[v][0], fe[v][0], 0.02);
   const auto config = nlohmann::json::parse(estimated.config_json());
   EXPECT_EQ(config["name"], "symmetry");
   EXPECT_EQ(config["plane"]["source"], "estimated");
@@ -287,6 +293,9 @@ TEST(Criteria, CombinedReducesToItsTerms) {
   const CombinedCriterion both({.alpha_m = 2, .alpha_s = 0.5, .symmetry_plane = plane});
   const MinimaCriterion minima;
   const SymmetryCriterion symmetry({.symmetry_plane = plane});
+  EXPECT_EQ(none.field_count(), 0);
+  EXPECT_EQ(both.field_count(), 2);  // combined: {r, d}
+  EXPECT_EQ(both.vertex_fields(m).count(), 2);
   const auto f0 = none.vertex_fields(m), fm = minima_only.vertex_fields(m),
              fs = symmetry_only.vertex_fields(m), fb = both.vertex_fields(m),
              gm = minima.vertex_fields(m), gs = symmetry.vertex_fields(m);
@@ -297,8 +306,8 @@ TEST(Criteria, CombinedReducesToItsTerms) {
                      minima.weight(m.positions(), gm, a, b));
     EXPECT_DOUBLE_EQ(symmetry_only.weight(m.positions(), fs, a, b),
                      symmetry.weight(m.positions(), gs, a, b));
-    const double rm = 0.5 * (gm[a][kMinimaSlot] + gm[b][kMinimaSlot]);
-    const double ds = 0.5 * (gs[a][kSymmetrySlot] + gs[b][kSymmetrySlot]);
+    const double rm = 0.5 * (gm[a][0] + gm[b][0]);
+    const double ds = 0.5 * (gs[a][0] + gs[b][0]);
     EXPECT_NEAR(both.weight(m.positions(), fb, a, b), l * rm * rm * std::sqrt(ds), 1e-12 * l);
   });
   EXPECT_TRUE(nlohmann::json::parse(none.config_json())["plane"].is_null());

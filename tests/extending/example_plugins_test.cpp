@@ -24,8 +24,8 @@ class ManhattanCriterion final : public Criterion {
  public:
   explicit ManhattanCriterion(double z_weight) : z_weight_(z_weight) {}
   std::string name() const override { return "example-manhattan"; }
-  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const VertexField&,
-                     const VertexField&) const override {
+  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, VertexField,
+                     VertexField) const override {
     const Eigen::Vector3d d = (a - b).cwiseAbs();
     return d.x() + d.y() + z_weight_ * d.z();
   }

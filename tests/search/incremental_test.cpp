@@ -118,8 +118,8 @@ TEST(IncrementalSearch, SameSearchAsFullEvaluationOnRealModels) {
 class AreaSpread final : public criteria::Criterion {
  public:
   std::string name() const override { return "test-area-spread"; }
-  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                     const criteria::VertexField&, const criteria::VertexField&) const override {
+  double edge_weight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, criteria::VertexField,
+                     criteria::VertexField) const override {
     return (a - b).norm();
   }
   double patch_cost(const std::vector<Eigen::Vector3d>& p,
