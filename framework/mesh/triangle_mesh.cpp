@@ -202,6 +202,15 @@ Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
   return m;
 }
 
+void TriangleMesh::release_arrays(std::vector<Eigen::Vector3d>& positions,
+                                  std::vector<std::array<Index, 3>>& triangles,
+                                  std::vector<Index>& opposite) {
+  positions = std::move(positions_);
+  triangles = std::move(triangles_);
+  opposite = std::move(opposite_);
+  *this = TriangleMesh();
+}
+
 void TriangleMesh::flip_edge(Index h) {
   const Index o = opposite_[h];
   assert(o != kInvalid && "flip_edge needs an interior edge");

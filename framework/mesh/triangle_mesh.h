@@ -85,6 +85,10 @@ class TriangleMesh {
   /// \pre h is not a boundary halfedge.
   Index split_edge(Index h);
   Index split_edge(Index h, const Eigen::Vector3d& point);
+  /// Moves the positions, triangles and twin table out (for an output that
+  /// keeps them), leaving this mesh empty.
+  void release_arrays(std::vector<Eigen::Vector3d>& positions,
+                      std::vector<std::array<Index, 3>>& triangles, std::vector<Index>& opposite);
   /// Flips the interior edge of halfedge h: faces (a, b, c) and (b, a, d)
   /// become (c, a, d) and (d, b, c), in the same two face slots, so the
   /// edge a-b is replaced by c-d. Vertices are unchanged.

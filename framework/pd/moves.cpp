@@ -397,8 +397,9 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   s.boundary_loops.clear();  // mapped below
   s.positions.reserve(keys.size());
   for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
+  s.fields = dec.fields.empty_like();
   if (!dec.fields.empty())
-    for (Index v : r.vertex_of) s.fields.push_back(dec.fields[v]);
+    for (Index v : r.vertex_of) s.fields.push_from(dec.fields, v);
   for (std::size_t k = 0; k < r.face_of.size(); ++k) {
     s.triangles.push_back({local_of(numbering.key[3 * k]), local_of(numbering.key[3 * k + 1]),
                            local_of(numbering.key[3 * k + 2])});
@@ -459,17 +460,13 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
   TriangleMesh mesh = dec.opposite.size() == 3 * dec.triangles.size()
                           ? TriangleMesh(dec.positions, dec.triangles, dec.opposite)
                           : TriangleMesh(dec.positions, dec.triangles);
-  std::vector<criteria::VertexField> fields = dec.fields;
+  criteria::VertexFields fields = dec.fields;
   std::vector<Index> vertex_of = region.vertex_of, face_of = region.face_of;
   for (Index h : split_log) {
     const Index g = 3 * face_of[h / 3] + h % 3;
     const Index a = mesh.tail(g), b = mesh.head(g);
     vertex_of.push_back(mesh.split_edge(g));
-    if (!fields.empty()) {
-      criteria::VertexField f;
-      for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.5 * (fields[a][i] + fields[b][i]);
-      fields.push_back(f);
-    }
+    if (!fields.empty()) fields.push_average(a, b);
     face_of.push_back(mesh.n_faces() - 2);
     face_of.push_back(mesh.n_faces() - 1);
   }
@@ -482,9 +479,7 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
   out.face_patch = dec.face_patch;
   out.face_patch.resize(mesh.n_faces(), -1);
   for (std::size_t k = 0; k < face_of.size(); ++k) out.face_patch[face_of[k]] = sub.face_patch[k];
-  out.positions = mesh.positions();
-  out.triangles = mesh.triangles();
-  out.opposite = mesh.opposite_table();
+  mesh.release_arrays(out.positions, out.triangles, out.opposite);  // no second copy
   out.fields = std::move(fields);
   out.cycle_costs[cycle] = criterion.cycle_cost(out.positions, out.fields, out.cycles[cycle]);
   out.total_cost = 0;
