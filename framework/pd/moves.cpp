@@ -7,7 +7,6 @@
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -379,23 +378,27 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   for (std::size_t k = 0; k < r.face_of.size(); ++k)
     local_face[r.face_of[k]] = static_cast<Index>(k);
   const CutNumbering numbering = cut_numbering(dec, skip, r.face_of, local_face);
-  std::vector<std::pair<Index, Index>> keys;  // (level-1 order key, base vertex)
-  keys.reserve(3 * r.face_of.size());
+  // Local ids in key order, by a table over the key range (about the
+  // vertex count) instead of sorting the corners: O(V), not O(V log V).
+  Index max_key = -1;
+  for (Index key : numbering.key) max_key = std::max(max_key, key);
+  std::vector<Index> local_of_key(max_key + 1, mesh::kInvalid), base_of_key(max_key + 1);
   for (std::size_t k = 0; k < r.face_of.size(); ++k)
-    for (int i = 0; i < 3; ++i)
-      keys.push_back({numbering.key[3 * k + i], dec.triangles[r.face_of[k]][i]});
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  auto local_of = [&](Index key) {
-    return static_cast<Index>(
-        std::lower_bound(keys.begin(), keys.end(), std::pair<Index, Index>{key, -1}) -
-        keys.begin());
-  };
-  for (const auto& k : keys) r.vertex_of.push_back(k.second);
+    for (int i = 0; i < 3; ++i) {
+      const Index key = numbering.key[3 * k + i];
+      local_of_key[key] = 0;
+      base_of_key[key] = dec.triangles[r.face_of[k]][i];
+    }
+  for (Index key = 0; key <= max_key; ++key)
+    if (local_of_key[key] != mesh::kInvalid) {
+      local_of_key[key] = static_cast<Index>(r.vertex_of.size());
+      r.vertex_of.push_back(base_of_key[key]);
+    }
+  auto local_of = [&](Index key) { return local_of_key[key]; };
   r.sub = small_parts_of(dec);
   Decomposition& s = r.sub;
   s.boundary_loops.clear();  // mapped below
-  s.positions.reserve(keys.size());
+  s.positions.reserve(r.vertex_of.size());
   for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
   s.fields = dec.fields.empty_like();
   if (!dec.fields.empty())
@@ -419,23 +422,28 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   // Cycles in local ids: a cycle inside the region by its left side's
   // vertices (its right side's are aliases), a bounding one by the region's
   // side, cycle `skip` (not cut) as it is; the others are not the region's.
-  std::unordered_map<Index, std::vector<Index>> locals;  // base vertex -> its local vertices
-  for (std::size_t k = 0; k < keys.size(); ++k)
-    locals[keys[k].second].push_back(static_cast<Index>(k));
+  // Base vertex -> its local vertices (a list through next_local, in local order).
+  std::vector<Index> first_local(dec.positions.size(), mesh::kInvalid),
+      next_local(r.vertex_of.size(), mesh::kInvalid);
+  for (Index k = static_cast<Index>(r.vertex_of.size()) - 1; k >= 0; --k) {
+    next_local[k] = first_local[r.vertex_of[k]];
+    first_local[r.vertex_of[k]] = k;
+  }
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
     const auto& cyc = dec.cycles[c];
     std::vector<Index> out;
-    if (!cyc.empty() && locals.count(cyc[0])) {
+    if (!cyc.empty() && first_local[cyc[0]] != mesh::kInvalid) {
       for (Index v : cyc) {
-        const std::vector<Index>& here = locals.at(v);
+        if (first_local[v] == mesh::kInvalid)
+          throw AlgorithmError("move: a cycle leaves its region");
         const Index h_left = c == skip ? mesh::kInvalid : numbering.left[v];
         if (h_left != mesh::kInvalid && local_face[h_left / 3] != mesh::kInvalid) {
           const Index l = local_of(numbering.key[3 * local_face[h_left / 3] + h_left % 3]);
           out.push_back(l);
-          for (Index x : here)
+          for (Index x = first_local[v]; x != mesh::kInvalid; x = next_local[x])
             if (x != l) r.aliases.push_back({x, l});
         } else {
-          out.push_back(here.at(0));
+          out.push_back(first_local[v]);
         }
       }
     }
@@ -443,8 +451,7 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   }
   for (const auto& b : dec.boundary_loops) {
     std::vector<Index> out;
-    if (!b.empty() && local_face.size() &&
-        std::binary_search(keys.begin(), keys.end(), std::pair<Index, Index>{b[0], b[0]}))
+    if (!b.empty() && b[0] <= max_key && local_of_key[b[0]] != mesh::kInvalid)
       for (Index v : b) out.push_back(local_of(v));
     s.boundary_loops.push_back(std::move(out));
   }
