@@ -113,35 +113,35 @@ Index TriangleMesh::split_edge(Index h) {
   return split_edge(h, mid);
 }
 
-Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
-  const Index o = opposite_[h];
+TriangleMesh::SplitParts TriangleMesh::split_edge_arrays(
+    std::vector<Eigen::Vector3d>& positions, std::vector<std::array<Index, 3>>& triangles,
+    std::vector<Index>& opposite, Index h, const Eigen::Vector3d& point) {
+  const Index o = opposite[h];
   assert(o != kInvalid && "split_edge needs an interior edge");
+  auto corner = [&](Index x) { return triangles[x / 3][x % 3]; };
   // Face f1 = (a, b, c) with h: a->b;  face f2 = (b, a, d) with o: b->a.
+  SplitParts s;
   const Index f1 = face(h), f2 = face(o);
-  const Index a = tail(h), b = head(h);
-  const Index c = tail(prev(h)), d = tail(prev(o));
-  // Outer halfedges and their twins before the change.
-  const Index h_bc = next(h), h_ca = prev(h);
-  const Index o_ad = next(o), o_db = prev(o);
-  const Index t_bc = opposite_[h_bc], t_ca = opposite_[h_ca];
-  const Index t_ad = opposite_[o_ad], t_db = opposite_[o_db];
+  const Index a = corner(h), b = corner(next(h));
+  const Index c = corner(prev(h)), d = corner(prev(o));
+  // Outer halfedges' twins before the change.
+  const Index t_bc = opposite[next(h)], t_ca = opposite[prev(h)];
+  const Index t_ad = opposite[next(o)], t_db = opposite[prev(o)];
 
-  const Index m = n_vertices();
-  positions_.push_back(point);
-  vertex_halfedge_.push_back(kInvalid);
-  is_boundary_vertex_.push_back(0);
+  const Index m = static_cast<Index>(positions.size());
+  positions.push_back(point);
 
   // New faces: f1 = (a, m, c), f3 = (m, b, c), f2 = (b, m, d), f4 = (m, a, d).
-  const Index f3 = n_faces(), f4 = n_faces() + 1;
-  triangles_[f1] = {a, m, c};
-  triangles_[f2] = {b, m, d};
-  triangles_.push_back({m, b, c});
-  triangles_.push_back({m, a, d});
-  opposite_.resize(3 * (f4 + 1), kInvalid);
+  const Index f3 = static_cast<Index>(triangles.size()), f4 = f3 + 1;
+  triangles[f1] = {a, m, c};
+  triangles[f2] = {b, m, d};
+  triangles.push_back({m, b, c});
+  triangles.push_back({m, a, d});
+  opposite.resize(3 * (f4 + 1), kInvalid);
   auto he = [](Index f, int i) { return 3 * f + i; };
   auto link = [&](Index x, Index y) {
-    opposite_[x] = y;
-    if (y != kInvalid) opposite_[y] = x;
+    opposite[x] = y;
+    if (y != kInvalid) opposite[y] = x;
   };
   // f1: a->m (0), m->c (1), c->a (2);  f3: m->b (0), b->c (1), c->m (2)
   // f2: b->m (0), m->d (1), d->b (2);  f4: m->a (0), a->d (1), d->m (2)
@@ -153,6 +153,16 @@ Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
   link(he(f2, 1), he(f4, 2));
   link(he(f2, 2), t_db);
   link(he(f4, 1), t_ad);
+  s = {a, b, c, d, m, f1, f2, f3, f4};
+  return s;
+}
+
+Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
+  const auto [a, b, c, d, m, f1, f2, f3, f4] =
+      split_edge_arrays(positions_, triangles_, opposite_, h, point);
+  auto he = [](Index f, int i) { return 3 * f + i; };
+  vertex_halfedge_.push_back(kInvalid);
+  is_boundary_vertex_.push_back(0);
   n_edges_ += 3;
 
   // Vertex halfedges: keep boundary ones pointing at outgoing boundary

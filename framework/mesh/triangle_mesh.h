@@ -85,6 +85,17 @@ class TriangleMesh {
   /// \pre h is not a boundary halfedge.
   Index split_edge(Index h);
   Index split_edge(Index h, const Eigen::Vector3d& point);
+  /// The vertices and faces of one split: faces (a, b, c) and (b, a, d)
+  /// became f1 = (a, m, c), f2 = (b, m, d), f3 = (m, b, c), f4 = (m, a, d).
+  struct SplitParts {
+    Index a, b, c, d, m, f1, f2, f3, f4;
+  };
+  /// split_edge on bare arrays (positions, triangles, twins; no vertex
+  /// tables), for a caller that only needs the refined arrays.
+  static SplitParts split_edge_arrays(std::vector<Eigen::Vector3d>& positions,
+                                      std::vector<std::array<Index, 3>>& triangles,
+                                      std::vector<Index>& opposite, Index h,
+                                      const Eigen::Vector3d& point);
   /// Moves the positions, triangles and twin table out (for an output that
   /// keeps them), leaving this mesh empty.
   void release_arrays(std::vector<Eigen::Vector3d>& positions,

@@ -464,30 +464,33 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
 MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResult local,
                   const std::vector<Index>& split_log, int cycle,
                   const criteria::Criterion& criterion) {
-  TriangleMesh mesh = dec.opposite.size() == 3 * dec.triangles.size()
-                          ? TriangleMesh(dec.positions, dec.triangles, dec.opposite)
-                          : TriangleMesh(dec.positions, dec.triangles);
-  criteria::VertexFields fields = dec.fields;
+  // The splits go straight into copies of dec's arrays (no mesh with vertex
+  // tables: the output needs only the arrays). The region path is taken
+  // only with a twin table.
+  Decomposition out = small_parts_of(dec);
+  out.positions = dec.positions;
+  out.triangles = dec.triangles;
+  out.opposite = dec.opposite;
+  out.fields = dec.fields;
   std::vector<Index> vertex_of = region.vertex_of, face_of = region.face_of;
   for (Index h : split_log) {
     const Index g = 3 * face_of[h / 3] + h % 3;
-    const Index a = mesh.tail(g), b = mesh.head(g);
-    vertex_of.push_back(mesh.split_edge(g));
-    if (!fields.empty()) fields.push_average(a, b);
-    face_of.push_back(mesh.n_faces() - 2);
-    face_of.push_back(mesh.n_faces() - 1);
+    const Index a = out.triangles[g / 3][g % 3], b = out.triangles[g / 3][(g % 3 + 1) % 3];
+    const Eigen::Vector3d mid = 0.5 * (out.positions[a] + out.positions[b]);
+    vertex_of.push_back(
+        TriangleMesh::split_edge_arrays(out.positions, out.triangles, out.opposite, g, mid).m);
+    if (!out.fields.empty()) out.fields.push_average(a, b);
+    face_of.push_back(static_cast<Index>(out.triangles.size()) - 2);
+    face_of.push_back(static_cast<Index>(out.triangles.size()) - 1);
   }
   const Decomposition& sub = local.result;
-  Decomposition out = small_parts_of(dec);
   out.pants = sub.pants;
   out.cycles = dec.cycles;
   out.cycles[cycle].clear();
   for (Index v : sub.cycles[cycle]) out.cycles[cycle].push_back(vertex_of[v]);
   out.face_patch = dec.face_patch;
-  out.face_patch.resize(mesh.n_faces(), -1);
+  out.face_patch.resize(out.triangles.size(), -1);
   for (std::size_t k = 0; k < face_of.size(); ++k) out.face_patch[face_of[k]] = sub.face_patch[k];
-  mesh.release_arrays(out.positions, out.triangles, out.opposite);  // no second copy
-  out.fields = std::move(fields);
   out.cycle_costs[cycle] = criterion.cycle_cost(out.positions, out.fields, out.cycles[cycle]);
   out.total_cost = 0;
   for (double x : out.cycle_costs) out.total_cost += x;
