@@ -182,5 +182,15 @@ TEST(SearchDriver, RetiredStepsReleaseTheirStatesAndDroppedCandidatesComeBackThe
   EXPECT_EQ(keep.state(s0)->total_cost, initial.total_cost);
 }
 
+// The result's state total is the best surface's total (one surface, weight 1).
+TEST(Search, ResultTotalIsTheBestSurfacesTotal) {
+  const pd::Decomposition initial = initial_of(testing::generated_surface(3, 3000));
+  for (const std::string& strategy : strategy_names()) {
+    SCOPED_TRACE(strategy);
+    const SearchResult r = run(strategy, initial, {.max_steps = 3}, nullptr, own_options(strategy));
+    EXPECT_EQ(r.best.total_cost, r.best_surface().total_cost);
+  }
+}
+
 }  // namespace
 }  // namespace tailor::search
