@@ -56,7 +56,9 @@ nlohmann::json plugin_options(const RunOptions& o, const CLI::App& app, const Re
                        [&](const core::OptionSpec& s) { return s.key == key; });
   };
   nlohmann::json given = nlohmann::json::object();
-  for (const auto& [key, value] : base.items()) {
+  for (const auto& item : base.items()) {
+    const std::string key = item.key();  // a named copy: the lambdas below capture it
+    const nlohmann::json& value = item.value();
     if (declared(key)) {
       given[key] = value;
     } else if (std::none_of(shared.begin(), shared.end(),

@@ -124,7 +124,9 @@ PluginOptions::PluginOptions(std::string what, std::vector<OptionSpec> specs,
   if (!given.is_object())
     throw InvalidInput(
         fmt::format("{}: options must be a JSON object, got {}", what_, given.dump()));
-  for (const auto& [key, value] : given.items()) {
+  for (const auto& item : given.items()) {
+    const std::string key = item.key();
+    const nlohmann::json& value = item.value();
     const auto it = std::find_if(specs_.begin(), specs_.end(),
                                  [&](const OptionSpec& s) { return s.key == key; });
     if (it == specs_.end()) {

@@ -158,8 +158,11 @@ TriangleMesh::SplitParts TriangleMesh::split_edge_arrays(
 }
 
 Index TriangleMesh::split_edge(Index h, const Eigen::Vector3d& point) {
-  const auto [a, b, c, d, m, f1, f2, f3, f4] =
-      split_edge_arrays(positions_, triangles_, opposite_, h, point);
+  // Named copies, not structured bindings: the lambdas below capture them
+  // (clang 14, which builds the fuzzers, does not capture bindings).
+  const SplitParts parts = split_edge_arrays(positions_, triangles_, opposite_, h, point);
+  const Index a = parts.a, b = parts.b, c = parts.c, d = parts.d, m = parts.m;
+  const Index f1 = parts.f1, f2 = parts.f2, f3 = parts.f3, f4 = parts.f4;
   auto he = [](Index f, int i) { return 3 * f + i; };
   vertex_halfedge_.push_back(kInvalid);
   is_boundary_vertex_.push_back(0);
