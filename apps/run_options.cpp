@@ -46,10 +46,7 @@ template <class Registry>
 nlohmann::json plugin_options(const RunOptions& o, const CLI::App& app, const Registry& registry,
                               const std::string& kind, const std::string& name,
                               const nlohmann::json& base) {
-  const auto* entry = registry.find(name);
-  if (!entry)
-    throw InvalidInput(
-        fmt::format("unknown {} '{}' (known: {})", kind, name, registry.joined_names()));
+  const auto* entry = &registry.get(name, kind);
   const auto shared = registry.shared_options();
   auto declared = [&](const std::string& key) {
     return std::any_of(entry->options.begin(), entry->options.end(),

@@ -152,20 +152,13 @@ CriterionOptions CriterionOptions::from_plugin(const core::PluginOptions& o) {
 std::vector<std::string> criterion_names() { return CriterionRegistry::instance().names(); }
 
 const std::vector<core::OptionSpec>& criterion_option_specs(const std::string& name) {
-  const CriterionRegistry& registry = CriterionRegistry::instance();
-  if (const auto* entry = registry.find(name)) return entry->options;
-  throw InvalidInput(
-      fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
+  return CriterionRegistry::instance().get(name, "criterion").options;
 }
 
 std::unique_ptr<Criterion> make_criterion(const std::string& name, const nlohmann::json& options) {
-  const CriterionRegistry& registry = CriterionRegistry::instance();
-  const auto* entry = registry.find(name);
-  if (!entry)
-    throw InvalidInput(
-        fmt::format("unknown criterion '{}' (known: {})", name, registry.joined_names()));
-  const core::PluginOptions o(fmt::format("criterion '{}'", name), entry->options, options);
-  return entry->make(o);
+  const auto& entry = CriterionRegistry::instance().get(name, "criterion");
+  return entry.make(
+      core::PluginOptions(fmt::format("criterion '{}'", name), entry.options, options));
 }
 
 std::unique_ptr<Criterion> make_criterion(const std::string& name,

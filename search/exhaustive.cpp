@@ -75,21 +75,13 @@ TAILOR_REGISTER_STRATEGY(
 std::vector<std::string> strategy_names() { return StrategyRegistry::instance().names(); }
 
 const std::vector<core::OptionSpec>& strategy_option_specs(const std::string& name) {
-  const StrategyRegistry& registry = StrategyRegistry::instance();
-  if (const auto* entry = registry.find(name)) return entry->options;
-  throw InvalidInput(
-      fmt::format("unknown search strategy '{}' (known: {})", name, registry.joined_names()));
+  return StrategyRegistry::instance().get(name, "search strategy").options;
 }
 
 std::unique_ptr<SearchStrategy> make_strategy(const std::string& name,
                                               const nlohmann::json& options) {
-  const StrategyRegistry& registry = StrategyRegistry::instance();
-  const auto* entry = registry.find(name);
-  if (!entry)
-    throw InvalidInput(
-        fmt::format("unknown search strategy '{}' (known: {})", name, registry.joined_names()));
-  return entry->make(
-      core::PluginOptions(fmt::format("search '{}'", name), entry->options, options));
+  const auto& entry = StrategyRegistry::instance().get(name, "search strategy");
+  return entry.make(core::PluginOptions(fmt::format("search '{}'", name), entry.options, options));
 }
 
 }  // namespace tailor::search

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "framework/core/error.h"
 #include "framework/core/plugin_options.h"
 
 namespace tailor::core {
@@ -24,9 +25,9 @@ template <class Factory>
 class Registry {
  public:
   struct Entry {
-    std::string name;         // as the CLI and logs spell it
-    std::string description;  // one line, for --help
-    int rank = 100;           // listing order (then by name); built-ins use 0..99
+    std::string name;                 // as the CLI and logs spell it
+    std::string description;          // one line, for --help
+    int rank = 100;                   // listing order (then by name); built-ins use 0..99
     std::vector<OptionSpec> options;  // what the factory reads; may be empty
     Factory make;
   };
@@ -59,6 +60,14 @@ class Registry {
       return a.rank != b.rank ? a.rank < b.rank : a.name < b.name;
     });
     return true;
+  }
+
+  /// The plugin called `name`. \throw InvalidInput naming `kind` and the
+  /// known names (one line) when there is none.
+  const Entry& get(std::string_view name, std::string_view kind) const {
+    if (const Entry* e = find(name)) return *e;
+    throw InvalidInput("unknown " + std::string(kind) + " '" + std::string(name) +
+                       "' (known: " + joined_names() + ")");
   }
 
   /// The plugin called `name`, or null.
