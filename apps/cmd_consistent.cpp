@@ -80,6 +80,11 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   consistent::ConsistentOptions copt;
   copt.initial = initial_options(o);
   copt.loop_transfer = consistent::parse_loop_transfer(c.loop_transfer);
+  copt.arc_guide = consistent::parse_arc_guide(c.arc_guide);
+  if (c.match_resolution != "on" && c.match_resolution != "off")
+    throw InvalidInput(
+        fmt::format("unknown --match-resolution '{}' (on or off)", c.match_resolution));
+  copt.match_resolution = c.match_resolution == "on";
   if (!c.loops_files.empty()) {
     if (static_cast<int>(c.loops_files.size()) != n)
       throw InvalidInput(
@@ -152,12 +157,21 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     if (!init.tears[k].empty())
       log(fmt::format("surface {}: {} handle{} torn to stand for surgery pairs", k,
                       init.tears[k].loops.size(), init.tears[k].loops.size() == 1 ? "" : "s"));
+  for (int k = 0; k < n; ++k)
+    if (init.resolution_splits[k] > 0)
+      log(
+          fmt::format("surface {}: coarser than the finest surface: refined first by {} edge "
+                      "splits (--match-resolution)",
+                      k, init.resolution_splits[k]));
   for (int k = 1; k < n; ++k)
     if (init.correspondence.mode == "automatic")
       log(fmt::format(
           "surface {}: aligned to surface 0 (Chamfer {:.4f} of its radius); cut loops "
-          "{}",
-          k, init.correspondence.surfaces[k].chamfer, init.correspondence.surfaces[k].loops));
+          "{}{}",
+          k, init.correspondence.surfaces[k].chamfer, init.correspondence.surfaces[k].loops,
+          init.correspondence.surfaces[k].arc_guided
+              ? "; Algorithm 1 follows surface 0's connecting paths"
+              : ""));
   std::vector<double> initial_costs;
   for (int k = 0; k < n; ++k) {
     init.decompositions[k].timings.insert(init.decompositions[k].timings.begin(),
@@ -175,6 +189,8 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   config["loops"] = c.loops_files;
   config["correspondence_mode"] = init.correspondence.mode;
   config["loop_transfer"] = c.loop_transfer;
+  config["arc_guide"] = c.arc_guide;
+  config["match_resolution"] = c.match_resolution;
 
   // The output folder exists from here on, so an interrupted run keeps its log.
   pd::prepare_output_folder(c.out);
@@ -387,6 +403,17 @@ void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
   sub->add_option("--loop-transfer", o.loop_transfer,
                   "Automatic correspondence: trace the other surfaces' cut loops along surface "
                   "0's: auto (where their own loops match badly) | always | never")
+      ->capture_default_str();
+  sub->add_option("--arc-guide", o.arc_guide,
+                  "Algorithm 1 on the other surfaces follows surface 0's connecting paths "
+                  "(carried over by the alignment), so corresponding cycles lie in corresponding "
+                  "places: auto (when the alignment's Chamfer distance is <= 0.05 of the radius, "
+                  "or with landmarks) | always | never (each surface's own shortest paths)")
+      ->capture_default_str();
+  sub->add_option("--match-resolution", o.match_resolution,
+                  "Refine surfaces whose edges are over twice as long as the finest surface's "
+                  "(longest-edge bisection to 1.5x its mean edge; the input's vertices keep their "
+                  "ids), so cycles can run alike on all: on | off (not with --surgery)")
       ->capture_default_str();
   sub->add_option("--weights", o.weights,
                   "Weight of each surface's cost in the summed cost (default 1 each)")

@@ -22,6 +22,8 @@ struct ConsistentCliOptions {
   std::vector<std::string> loops_files;
   std::vector<double> weights;
   std::string loop_transfer = "auto";
+  std::string arc_guide = "auto";
+  std::string match_resolution = "on";
   RunOptions run;
   /// Refuse (one line, before any output) surfaces that would need torn
   /// handles (different genus): the map stage cannot use them yet.

@@ -77,6 +77,8 @@ const std::map<std::string, KeyInfo>& keys() {
         {"incremental", {"--incremental", KeyInfo::Name, {"on", "off"}}},
         {"loop_transfer",
          {"--loop-transfer", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
+        {"arc_guide", {"--arc-guide", KeyInfo::Name, {"auto", "always", "never"}, false, true}},
+        {"match_resolution", {"--match-resolution", KeyInfo::Name, {"on", "off"}, false, true}},
         {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
         {"hexagon_sides", {"--hexagon-sides", KeyInfo::Name, {"curved", "straight"}, true}},
         {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},

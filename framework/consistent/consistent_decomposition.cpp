@@ -16,11 +16,17 @@
 #include "framework/consistent/loop_matching.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/mesh/edge_refinement.h"
 #include "framework/mesh/polyline.h"
 #include "framework/topology/topology.h"
 
 namespace tailor::consistent {
 namespace {
+
+// Faces this close to coplanar (radians between normals) count as one flat
+// piece for the flips after resolution matching: a flip there moves the
+// surface by at most ~1e-3 of the quad's size.
+constexpr double kFlatAngle = 1e-3;
 
 std::vector<Eigen::Vector3d> points_of(const std::vector<Index>& loop,
                                        const std::vector<Eigen::Vector3d>& positions,
@@ -46,6 +52,25 @@ nlohmann::json loops_json(const std::vector<std::vector<Index>>& loops) {
 }
 
 }  // namespace
+
+ArcGuideMode parse_arc_guide(const std::string& name) {
+  if (name == "auto") return ArcGuideMode::Auto;
+  if (name == "always") return ArcGuideMode::Always;
+  if (name == "never") return ArcGuideMode::Never;
+  throw InvalidInput(fmt::format("unknown arc guide mode '{}' (auto, always or never)", name));
+}
+
+std::string to_string(ArcGuideMode m) {
+  switch (m) {
+    case ArcGuideMode::Auto:
+      return "auto";
+    case ArcGuideMode::Always:
+      return "always";
+    case ArcGuideMode::Never:
+      return "never";
+  }
+  return "auto";
+}
 
 LoopTransfer parse_loop_transfer(const std::string& name) {
   if (name == "auto") return LoopTransfer::Auto;
@@ -141,6 +166,8 @@ nlohmann::json Correspondence::to_json(const std::vector<std::string>& surface_n
     e["loop_direction_agreement"] = s.loop_agreement;
     e["boundary_centroid_distance"] = s.boundary_distance;
     e["loops"] = s.loops;
+    e["arc_guided"] = s.arc_guided;
+    e["resolution_splits"] = s.resolution_splits;
     if (!s.surgery_vertices.empty() || !s.pair_cycles.empty()) {
       e["surgery_vertices"] = s.surgery_vertices;
       e["hole_boundaries"] = s.hole_boundaries;
@@ -280,6 +307,41 @@ ConsistentResult consistent_initial_decomposition(
       }
     });
     for (int k = 0; k < n; ++k) work[k] = &result.surgery[k].mesh;
+  }
+  // Coarse surfaces are refined to the finest one's resolution first (see
+  // ConsistentOptions::match_resolution); the input's vertices keep their ids.
+  std::vector<mesh::TriangleMesh> refined(n);
+  result.resolution_splits.assign(n, 0);
+  if (options.match_resolution && options.surgery.empty()) {
+    std::vector<double> diagonal(n), relative(n);
+    tbb::parallel_for(0, n, [&](int k) {
+      Eigen::Vector3d lo = work[k]->position(0), hi = lo;
+      for (Index v = 0; v < work[k]->n_vertices(); ++v) {
+        lo = lo.cwiseMin(work[k]->position(v));
+        hi = hi.cwiseMax(work[k]->position(v));
+      }
+      diagonal[k] = (hi - lo).norm();
+      relative[k] = mesh::mean_edge_length(*work[k]) / diagonal[k];
+    });
+    const double finest = *std::min_element(relative.begin(), relative.end());
+    const double target = std::clamp(1.5 * finest, 1.0 / 150, 1.0 / 30);
+    Index largest = 0;
+    for (int k = 0; k < n; ++k) largest = std::max(largest, work[k]->n_vertices());
+    tbb::parallel_for(0, n, [&](int k) {
+      const mesh::TriangleMesh& m = *work[k];
+      // Coarse: edges twice as long as the finest surface's on average (a
+      // few long edges of a fine mesh are left: refining them measurably
+      // changed nothing for the better on fertility / fertility_10k).
+      if (!(relative[k] > 2 * finest)) return;
+      refined[k] = m;
+      const mesh::EdgeRefinementStats st = mesh::split_long_edges(
+          refined[k], target * diagonal[k], std::max<Index>(4 * largest, 50000));
+      result.resolution_splits[k] = st.splits;
+      // Bisection keeps slivers thin: flip them where the surface is flat.
+      mesh::flip_flat_edges_to_delaunay(refined[k], kFlatAngle);
+    });
+    for (int k = 0; k < n; ++k)
+      if (result.resolution_splits[k] > 0) work[k] = &refined[k];
   }
   std::vector<topology::SurfaceType> types;
   for (int k = 0; k < n; ++k) types.push_back(topology::compute_topology(*work[k]).type);
@@ -433,6 +495,7 @@ ConsistentResult consistent_initial_decomposition(
   Correspondence& corr = result.correspondence;
   corr.mode = given || loops_given ? "given" : "automatic";
   corr.surfaces.resize(n);
+  for (int k = 0; k < n; ++k) corr.surfaces[k].resolution_splits = result.resolution_splits[k];
   if (landmarks) corr.landmarks = *landmarks;
   std::vector<AlignmentResult> align(n);
   // Automatic: align, match the surfaces' own loops, and where a pair is
@@ -629,9 +692,45 @@ ConsistentResult consistent_initial_decomposition(
   } catch (const InvalidInput& e) {
     throw InvalidInput(fmt::format("surface 0: {}", e.what()));
   }
+  // Surface 0's connecting paths, carried into the frame of every surface
+  // that is aligned well enough, guide that surface's (arc_guide.h). A given
+  // correspondence is aligned again the same way, so that a run repeated
+  // with the correspondence it wrote gives the same decompositions.
+  std::vector<std::vector<pd::ArcGuide>> guides(n);
+  if (options.arc_guide != ArcGuideMode::Never)
+    tbb::parallel_for(1, n, [&](int k) {
+      AlignmentResult a = align[k];
+      if (given)
+        a = landmarks
+                ? landmark_alignment(*meshes[0], *meshes[k], (*landmarks)[0], (*landmarks)[k], k)
+                : align_surfaces(*work[0], *work[k], options.alignment);
+      if (options.arc_guide == ArcGuideMode::Auto && !landmarks &&
+          !(a.chamfer <= options.arc_guide_max_chamfer))
+        return;
+      const Similarity to_k = a.b_to_a.inverse();
+      // Width: a few of surface k's edges, plus the alignment's error.
+      const mesh::TriangleMesh& mk = *work[k];
+      double edges = 0;
+      Index n_edges = 0;
+      for (Index h = 0; h < mk.n_halfedges(); ++h)
+        if (const Index o = mk.opposite(h); o == mesh::kInvalid || h < o) {
+          edges += (mk.position(mk.head(h)) - mk.position(mk.tail(h))).norm();
+          ++n_edges;
+        }
+      const double radius_k = surface_frame(mk).rms_radius;
+      const double width = 2 * edges / std::max<Index>(1, n_edges) +
+                           (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
+      for (const auto& arc : dec[0]->arcs()) {
+        pd::ArcGuide guide;
+        guide.width = width;
+        for (const Eigen::Vector3d& p : arc) guide.points.push_back(to_k.apply(p));
+        guides[k].push_back(std::move(guide));
+      }
+      corr.surfaces[k].arc_guided = true;
+    });
   tbb::parallel_for(1, n, [&](int k) {
     try {
-      dec[k]->cut_pants(corr.pairing);
+      dec[k]->cut_pants(corr.pairing, true, guides[k].empty() ? nullptr : &guides[k]);
     } catch (const InvalidInput& e) {
       throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
     } catch (const AlgorithmError& e) {
@@ -658,7 +757,12 @@ ConsistentResult consistent_initial_decomposition(
     }
   }
   result.stats.resize(n);
-  for (int k = 0; k < n; ++k) result.decompositions.push_back(dec[k]->finish(&result.stats[k]));
+  for (int k = 0; k < n; ++k) {
+    result.decompositions.push_back(dec[k]->finish(&result.stats[k]));
+    // Vertices added to match the resolution count as refinement.
+    if (result.resolution_splits[k] > 0)
+      result.decompositions.back().input_vertices = meshes[k]->n_vertices();
+  }
   for (int k = 1; k < n; ++k)
     for (std::size_t p = 0; p < result.decompositions[0].pants.size(); ++p)
       if (result.decompositions[k].pants[p].slots != result.decompositions[0].pants[p].slots)

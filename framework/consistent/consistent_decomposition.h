@@ -52,6 +52,11 @@ struct SurfaceCorrespondence {
   /// "reference" (surface 0), "given", "matched" (own loops, assigned) or
   /// "transferred" (traced along surface 0's loops).
   std::string loops = "reference";
+  /// Whether Algorithm 1's connecting paths followed surface 0's (arc guides).
+  bool arc_guided = false;
+  /// Vertices added first to match the finest surface's resolution
+  /// (ConsistentOptions::match_resolution; 0 = not refined).
+  int resolution_splits = 0;
   /// With surgery: the input vertex of every point, the boundary index of its
   /// hole (holes come last, in point order) and the cycle w3 of every pair.
   std::vector<Index> surgery_vertices;
@@ -97,12 +102,34 @@ enum class LoopTransfer {
 LoopTransfer parse_loop_transfer(const std::string& name);  // "auto" | "always" | "never"
 std::string to_string(LoopTransfer t);
 
+/// When Algorithm 1 on surface k >= 1 follows surface 0's connecting paths
+/// (carried over by the alignment) instead of taking its own shortest ones.
+enum class ArcGuideMode {
+  Auto,    // when the alignment is good (Chamfer <= arc_guide_max_chamfer, or landmarks)
+  Always,  // whatever the alignment
+  Never,   // every surface's own shortest paths (the paper's rule)
+};
+ArcGuideMode parse_arc_guide(const std::string& name);  // "auto" | "always" | "never"
+std::string to_string(ArcGuideMode m);
+
 struct ConsistentOptions {
   /// Options of every surface's decomposition (kernel, cut roots). The
   /// pairing rule chooses surface 0's pairs; the others replay them.
   pd::InitialDecompositionOptions initial;
   AlignmentOptions alignment;
   LoopTransfer loop_transfer = LoopTransfer::Auto;
+  ArcGuideMode arc_guide = ArcGuideMode::Auto;
+  /// Refine coarse surfaces first (longest-edge bisection, edge_refinement.h)
+  /// so that no surface is much coarser than the finest. Lengths are
+  /// relative to each surface's bounding-box diagonal; the target is 1.5
+  /// times the finest surface's mean edge, clamped to [1/150, 1/30]. A surface
+  /// whose mean edge is over twice the finest's has every longer edge split
+  /// down to the target. Not applied with surgery plans (their point ids are checked
+  /// against the input as it is).
+  bool match_resolution = true;
+  /// Auto guides a surface whose alignment's Chamfer distance (in surface
+  /// 0's RMS radius) is at most this: beyond, the guide may lie elsewhere.
+  double arc_guide_max_chamfer = 0.05;
   /// A matched pair of cut loops is doubtful when their direction agreement
   /// is below this (|cos| of the vector areas) ...
   double min_agreement = 0.7;
@@ -130,6 +157,8 @@ struct ConsistentResult {
   std::vector<TearResult> tears;
   Correspondence correspondence;
   std::vector<pd::InitialDecompositionStats> stats;
+  /// Per surface: the splits of match_resolution (0 = not refined).
+  std::vector<int> resolution_splits;
   double seconds = 0;
 };
 

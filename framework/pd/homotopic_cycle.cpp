@@ -65,7 +65,8 @@ namespace {
 // point below gives it the region alone.
 TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops,
                           int i, int j, KernelKind kernel,
-                          const std::function<void(const SlicedGraph&)>& on_graph) {
+                          const std::function<void(const SlicedGraph&)>& on_graph,
+                          const ArcGuide* guide) {
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.
@@ -77,6 +78,7 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
     return face_comp[TriangleMesh::face(h)];
   }();
   const int splits_at_start = lm.splits();
+  std::vector<Eigen::Vector3d> arc;
   auto refine_region = [&] { refine_boundary_full(lm, face_comp, region_comp); };
   // Level-1 vertex -> index of its region loop.
   std::vector<int> loop_of(lm.level(1).n_vertices(), -1);
@@ -89,9 +91,20 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
     const TriangleMesh& m1 = lm.level(1);
     auto free1 = [&](Index v) { return !m1.is_boundary_vertex(v); };
     auto target = [&](Index v) { return loop_of_level1(v) == j; };
-    const std::vector<Index> p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
+    std::vector<Index> p1;
+    if (guide && !guide->empty()) {
+      const GuideDistance near(*guide);
+      std::vector<double> factor(m1.n_vertices());
+      for (Index v = 0; v < m1.n_vertices(); ++v) factor[v] = near.factor(m1.position(v));
+      p1 = shortest_wall_path_by(
+          m1, region_loops[i], free1, target,
+          [&](Index a, Index b) { return 0.5 * (factor[a] + factor[b]) * lm.weight(1, a, b); }, d);
+    } else {
+      p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
+    }
     if (p1.empty())
       throw AlgorithmError("homotopic cycle: boundaries are not connected inside the region");
+    for (Index v : p1) arc.push_back(m1.position(v));
     lm.push_cut(edges_of(p1, false));
   }
   refine_region();
@@ -211,6 +224,7 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
   r.searches = kr.searches;
   r.settled = kr.settled;
   r.splits = lm.splits() - splits_at_start;
+  r.arc = std::move(arc);
   lm.pop();
   return r;
 }
@@ -231,7 +245,8 @@ bool region_tracing() { return trace_regions_separately; }
 TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
-                                  const std::function<void(const SlicedGraph&)>& on_graph) {
+                                  const std::function<void(const SlicedGraph&)>& on_graph,
+                                  const ArcGuide* guide) {
   const core::ScopedTimer timer("trace_cycle");
   if (lm.n_levels() != 2) throw AlgorithmError("homotopic cycle: expects a mesh with two levels");
   const TriangleMesh& m1 = lm.level(1);
@@ -259,7 +274,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
   // cycle and the same splits.
   if (!region_tracing() || 3 * faces.size() > static_cast<std::size_t>(m1.n_faces())) {
     copy_timer.reset();
-    return trace_in_mesh(lm, region_loops, i, j, kernel, on_graph);
+    return trace_in_mesh(lm, region_loops, i, j, kernel, on_graph, guide);
   }
   std::sort(faces.begin(), faces.end());
   std::vector<Index> vertices;  // local id -> level-1 id
@@ -302,7 +317,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
       v = local[v];
     }
   copy_timer.reset();
-  TraceResult r = trace_in_mesh(region, loops, i, j, kernel, on_graph);
+  TraceResult r = trace_in_mesh(region, loops, i, j, kernel, on_graph, guide);
   const core::ScopedTimer replay_timer("trace_region_replay");
   // Replay the region's splits on the whole mesh, extending both maps.
   std::vector<Index> face_of = std::move(faces);

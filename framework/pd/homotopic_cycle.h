@@ -10,6 +10,7 @@
 
 #include "framework/core/error.h"
 #include "framework/pd/across_cut.h"
+#include "framework/pd/arc_guide.h"
 #include "framework/pd/decomposition.h"
 #include "framework/pd/layered_mesh.h"
 
@@ -105,6 +106,9 @@ struct TraceResult {
   double length = 0;
   std::int64_t searches = 0, settled = 0;
   int splits = 0;  // refinement splits made for the connecting paths
+  /// The path that connected w_i to w_j (positions, from w_i's side): what
+  /// another surface's trace of the corresponding cycle follows as its guide.
+  std::vector<Eigen::Vector3d> arc;
 };
 
 /// Shortest cycle homotopic to w_i o w_j inside the region of level 1
@@ -117,11 +121,13 @@ struct TraceResult {
 /// called with the sliced region before the kernel runs.
 /// The region's faces are traced in a mesh of their own and the splits
 /// replayed on `lm`, so the cost follows the region's size; the cycle and the
-/// splits are the same as when tracing on the whole mesh.
+/// splits are the same as when tracing on the whole mesh. With a `guide`
+/// (non-empty), the connecting path of w_i and w_j follows it (arc_guide.h).
 TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
-                                  const std::function<void(const SlicedGraph&)>& on_graph = {});
+                                  const std::function<void(const SlicedGraph&)>& on_graph = {},
+                                  const ArcGuide* guide = nullptr);
 
 /// Whether trace_homotopic_cycle and apply_move work on copies of their
 /// regions (the default) or on the whole mesh (the earlier way; for the

@@ -159,6 +159,7 @@ struct InitialDecomposer::Impl {
   LayeredMesh lm;
   LoopIdentifier ident;
   std::vector<BoundaryRef> W;
+  std::vector<std::vector<Eigen::Vector3d>> arcs;  // per Algorithm 1 step
   std::int64_t searches = 0, settled = 0;
   enum class Phase { Created, CutSystem, Pants, Finished } phase = Phase::Created;
 
@@ -265,8 +266,13 @@ void InitialDecomposer::reorder_initial_boundaries(const std::vector<int>& loop_
   m.ident = std::move(ident);
 }
 
+const std::vector<std::vector<Eigen::Vector3d>>& InitialDecomposer::arcs() const {
+  return impl_->arcs;
+}
+
 std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
-    const std::vector<std::pair<int, int>>& replay, bool complete) {
+    const std::vector<std::pair<int, int>>& replay, bool complete,
+    const std::vector<ArcGuide>* guides) {
   Impl& m = *impl_;
   if (m.phase == Impl::Phase::Created) compute_cut_system();
   if (m.phase != Impl::Phase::CutSystem)
@@ -305,18 +311,23 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     }
     int bi = 0, bj = 1;
     TraceResult tr;
+    const ArcGuide* guide =
+        guides && step < static_cast<int>(guides->size()) ? &(*guides)[step] : nullptr;
     if (step < static_cast<int>(replay.size())) {
       std::tie(bi, bj) = replay[step];
       if (bi < 0 || bj <= bi || bj >= static_cast<int>(W.size()))
         throw InvalidInput(
             fmt::format("pairing step {}: ({}, {}) is not a pair of the {} boundaries", step, bi,
                         bj, W.size()));
-      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph);
+      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph,
+                                 guide);
     } else if (options.pairing == Pairing::Order) {
-      tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel, options.on_sliced_graph);
+      tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel, options.on_sliced_graph,
+                                 guide);
     } else if (options.pairing == Pairing::Nearest) {
       std::tie(bi, bj) = nearest_pair(lm, region_loops);
-      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph);
+      tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph,
+                                 guide);
     } else {
       const auto pairs = candidate_pairs(lm, region_loops, options.pairing_candidates);
       std::mutex mutex;
@@ -342,6 +353,7 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
       tr = std::move(best_tr);
     }
     used.push_back({bi, bj});
+    m.arcs.push_back(tr.arc);
     m.searches += tr.searches;
     m.settled += tr.settled;
     // Cut along the new cycle and make its two sides full subcomplexes.

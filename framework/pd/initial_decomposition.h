@@ -12,6 +12,7 @@
 #include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
 #include "framework/pd/across_cut.h"
+#include "framework/pd/arc_guide.h"
 #include "framework/pd/cut_system.h"
 #include "framework/pd/decomposition.h"
 
@@ -85,9 +86,15 @@ class InitialDecomposer {
   /// chooses (i, j); otherwise step k uses replay[k]. With `complete` false,
   /// `replay` is only a prefix (e.g. surgery pairs joined first) and the
   /// pairing option chooses the remaining steps. Returns the pairs used.
+  /// `guides` (optional): per step, a guide for its connecting path (e.g.
+  /// another surface's arcs() carried into this surface's frame; an empty
+  /// guide or a step beyond the list is traced unguided).
   /// \throw InvalidInput for a replay of the wrong length or with bad pairs.
   std::vector<std::pair<int, int>> cut_pants(const std::vector<std::pair<int, int>>& replay = {},
-                                             bool complete = true);
+                                             bool complete = true,
+                                             const std::vector<ArcGuide>* guides = nullptr);
+  /// Per step of cut_pants: the path that connected the pair (positions).
+  const std::vector<std::vector<Eigen::Vector3d>>& arcs() const;
   /// Phase 3: the decomposition (mesh, cycles, costs, pants, face labels).
   Decomposition finish(InitialDecompositionStats* stats = nullptr);
 

@@ -22,11 +22,11 @@ std::vector<Index> shortest_wall_path(const LayeredMesh& mesh, int level,
                                       IsTarget&& is_target, DijkstraBuffers& buffers,
                                       double* length = nullptr);
 
-template <class IsFree, class IsTarget>
-std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level,
-                                      const std::vector<Index>& sources, IsFree&& is_free,
-                                      IsTarget&& is_target, DijkstraBuffers& d, double* length) {
-  const TriangleMesh& m = lm.level(level);
+/// The same with edge weights weight(a, b) (level ids) instead of the criterion's.
+template <class IsFree, class IsTarget, class Weight>
+std::vector<Index> shortest_wall_path_by(const TriangleMesh& m, const std::vector<Index>& sources,
+                                         IsFree&& is_free, IsTarget&& is_target, Weight&& weight,
+                                         DijkstraBuffers& d, double* length = nullptr) {
   d.reset(m.n_vertices());
   for (Index s : sources) d.relax(s, 0.0, mesh::kInvalid);  // sources: pred == kInvalid
   Index reached = mesh::kInvalid;
@@ -42,7 +42,7 @@ std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level,
       if (d.settled(u)) return;
       const bool free = is_free(u);
       if (!free && (source || !is_target(u))) return;
-      d.relax(u, dv + lm.weight(level, v, u), v);
+      d.relax(u, dv + weight(v, u), v);
     });
   }
   std::vector<Index> path;
@@ -51,6 +51,15 @@ std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level,
   for (Index v = reached; v != mesh::kInvalid; v = d.pred(v)) path.push_back(v);
   std::reverse(path.begin(), path.end());
   return path;
+}
+
+template <class IsFree, class IsTarget>
+std::vector<Index> shortest_wall_path(const LayeredMesh& lm, int level,
+                                      const std::vector<Index>& sources, IsFree&& is_free,
+                                      IsTarget&& is_target, DijkstraBuffers& d, double* length) {
+  return shortest_wall_path_by(
+      lm.level(level), sources, is_free, is_target,
+      [&](Index a, Index b) { return lm.weight(level, a, b); }, d, length);
 }
 
 }  // namespace tailor::pd

@@ -158,6 +158,43 @@ TEST(ConsistentCli, EveryStrategyWithTheDefaultLog) {
   }
 }
 
+TEST(ConsistentCli, ArcGuideAndResolutionChoices) {
+  const fs::path dir = scratch_dir("consistent_guides");
+  // The first surface is over twice as coarse (mean edge) as the second.
+  const fs::path a = generated_surface_file(dir, 2, 1000), b = generated_surface_file(dir, 2, 5000);
+  struct Choice {
+    std::string args;
+    bool refined, guided;
+  };
+  const std::vector<Choice> choices = {{"", true, true},
+                                       {"--arc-guide auto --match-resolution on", true, true},
+                                       {"--arc-guide always", true, true},
+                                       {"--arc-guide never", true, false},
+                                       {"--match-resolution off", false, true}};
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    SCOPED_TRACE(choices[i].args);
+    const fs::path out = dir / ("out" + std::to_string(i));
+    const auto r = run_cli("consistent " + a.string() + " " + b.string() + " --out " +
+                           out.string() + " --max-steps 2 " + choices[i].args);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, 2);
+    const nlohmann::json c = read_json(out / "correspondence.json");
+    EXPECT_EQ(c["surfaces"][0]["resolution_splits"].get<int>() > 0, choices[i].refined);
+    EXPECT_EQ(c["surfaces"][1]["resolution_splits"].get<int>(), 0);
+    EXPECT_EQ(c["surfaces"][1]["arc_guided"].get<bool>(), choices[i].guided);
+    EXPECT_EQ(r.output.find("refined first") != std::string::npos, choices[i].refined) << r.output;
+    // The refinement counts as the decomposition's own: its input is the file's mesh.
+    const nlohmann::json summary = read_json(out / "consistent.json");
+    const nlohmann::json d =
+        read_json(out / summary["surfaces"][0]["decomposition"].get<std::string>());
+    std::ifstream off(a);
+    std::string magic;
+    long long vertices = 0;
+    off >> magic >> vertices;
+    EXPECT_EQ(d["input_vertices"].get<long long>(), vertices);
+  }
+}
+
 TEST(ConsistentCli, EveryCriterionPairingAndKernel) {
   const fs::path dir = scratch_dir("consistent_choices");
   const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2200);
@@ -212,6 +249,8 @@ TEST(ConsistentCli, BadInputsGetOneLineAndNoOutput) {
            (dir / "two.loops").string(),
        "must list corresponding loops", 2},
       {g2.string() + " " + g2.string() + " --loop-transfer sometimes", "loop transfer", 2},
+      {g2.string() + " " + g2.string() + " --arc-guide sometimes", "arc guide", 2},
+      {g2.string() + " " + g2.string() + " --match-resolution maybe", "--match-resolution", 2},
       {g2.string() + " " + g2.string() + " --correspondence " + (dir / "none.json").string(),
        "cannot open", 1},
       {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},

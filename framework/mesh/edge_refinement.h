@@ -1,0 +1,41 @@
+// Longest-edge bisection of a triangle mesh: the longest interior edge is
+// split at its midpoint until none is longer than a bound. The surface stays
+// the same point set (every new vertex lies on an old edge, every new face in
+// an old face), the old vertices keep their ids and the new ones are
+// appended, so a decomposition of the refined mesh is one of the input with
+// refinement vertices, like those Algorithm 1 adds itself.
+//
+// Why: cycles and paths run along edges. On a coarse mesh (CAD parts with
+// long slivers, a 19-vertex polygonal model) an edge path can be twice as
+// long as the geodesic, so the cycles of two consistent decompositions of a
+// coarse and a fine mesh of one shape lie in different places and a map
+// between them is strongly distorted. The consistent decomposition refines
+// every surface to the finest one's resolution first (see
+// ConsistentOptions::match_resolution).
+#pragma once
+
+#include "framework/mesh/triangle_mesh.h"
+
+namespace tailor::mesh {
+
+struct EdgeRefinementStats {
+  int splits = 0;
+  double max_edge_before = 0, max_edge_after = 0;  // interior edges
+  bool hit_vertex_limit = false;
+};
+
+/// Splits the longest interior edge while it is longer than `max_length` and
+/// the mesh has fewer than `max_vertices` vertices (boundary edges are kept).
+EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Index max_vertices);
+
+/// Lawson flips towards a Delaunay triangulation, only between two faces
+/// whose normals are within `max_angle` radians (flat parts, where a flip
+/// keeps the surface): an edge is flipped when the angles opposite it sum to
+/// more than pi. Bisected slivers (CAD parts) become well-shaped triangles,
+/// whose cotangent weights are positive. Returns the number of flips.
+int flip_flat_edges_to_delaunay(TriangleMesh& mesh, double max_angle);
+
+/// Mean length of the mesh's edges.
+double mean_edge_length(const TriangleMesh& mesh);
+
+}  // namespace tailor::mesh

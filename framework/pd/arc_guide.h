@@ -1,0 +1,49 @@
+// A guide for the connecting path of a homotopic-cycle trace (paper §2.3):
+// the path another surface's decomposition took there, carried into this
+// surface's frame. The class of the cycle Algorithm 1 traces for w_i o w_j
+// is fixed by the path that connects w_i to w_j (the cycle bounds a
+// neighbourhood of w_i, the path and w_j); the shortest path on each surface
+// alone can take different routes around the other boundaries when two are
+// about as long, and the surfaces' corresponding cycles then lie in
+// different places (a map between them is then strongly distorted). Edges
+// on the guide cost their weight, edges further away up to 5 times it, so
+// the path follows the guide's route where one exists and still finds a
+// path where the guide is off the surface. Only the connecting path is
+// guided: the cycle is still the shortest of its class.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tailor::pd {
+
+struct ArcGuide {
+  std::vector<Eigen::Vector3d> points;  // the polyline, from w_i's side to w_j's
+  /// Distance within which an edge costs its plain weight scaled by at most
+  /// 1 + (d / width)^2: about the alignment's error plus a few edges.
+  double width = 0;
+  bool empty() const { return points.empty() || !(width > 0); }
+};
+
+/// Distance from points to a guide polyline, capped at 2 * width (a grid of
+/// the polyline's samples, cell 2 * width: a query looks at 27 cells).
+class GuideDistance {
+ public:
+  explicit GuideDistance(const ArcGuide& guide);
+  /// min(distance to the polyline, 2 * width), within width / 4.
+  double operator()(const Eigen::Vector3d& p) const;
+  /// The edge-weight factor of a point: 1 + (d / width)^2, at most 5.
+  double factor(const Eigen::Vector3d& p) const;
+
+ private:
+  std::int64_t key(const Eigen::Vector3i& c) const;
+  Eigen::Vector3i cell(const Eigen::Vector3d& p) const;
+  double width_ = 1, cell_ = 2;
+  std::vector<Eigen::Vector3d> samples_;
+  std::unordered_map<std::int64_t, std::vector<int>> grid_;
+};
+
+}  // namespace tailor::pd
