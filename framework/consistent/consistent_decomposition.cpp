@@ -23,11 +23,6 @@
 namespace tailor::consistent {
 namespace {
 
-// Faces this close to coplanar (radians between normals) count as one flat
-// piece for the flips after resolution matching: a flip there moves the
-// surface by at most ~1e-3 of the quad's size.
-constexpr double kFlatAngle = 1e-3;
-
 std::vector<Eigen::Vector3d> points_of(const std::vector<Index>& loop,
                                        const std::vector<Eigen::Vector3d>& positions,
                                        const Similarity& map) {
@@ -337,8 +332,6 @@ ConsistentResult consistent_initial_decomposition(
       const mesh::EdgeRefinementStats st = mesh::split_long_edges(
           refined[k], target * diagonal[k], std::max<Index>(4 * largest, 50000));
       result.resolution_splits[k] = st.splits;
-      // Bisection keeps slivers thin: flip them where the surface is flat.
-      mesh::flip_flat_edges_to_delaunay(refined[k], kFlatAngle);
     });
     for (int k = 0; k < n; ++k)
       if (result.resolution_splits[k] > 0) work[k] = &refined[k];

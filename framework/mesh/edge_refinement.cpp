@@ -1,11 +1,7 @@
 // Longest-edge bisection (see edge_refinement.h).
 #include "framework/mesh/edge_refinement.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
-#include <cmath>
-#include <numbers>
 #include <queue>
 #include <utility>
 
@@ -74,53 +70,6 @@ EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Inde
       stats.max_edge_after = std::max(stats.max_edge_after, length(h));
   mesh = TriangleMesh(std::move(positions), std::move(triangles), std::move(opposite));
   return stats;
-}
-
-int flip_flat_edges_to_delaunay(TriangleMesh& m, double max_angle) {
-  const double cos_max = std::cos(max_angle);
-  auto angle_at = [&](Index apex, Index x, Index y) {
-    const Eigen::Vector3d u = m.position(x) - m.position(apex), w = m.position(y) - m.position(apex);
-    return std::atan2(u.cross(w).norm(), u.dot(w));
-  };
-  auto normal = [&](Index f) {
-    const auto& t = m.triangle(f);
-    return (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0]));
-  };
-  std::vector<Index> stack;
-  for (Index h = 0; h < m.n_halfedges(); ++h)
-    if (const Index o = m.opposite(h); o != kInvalid && h < o) stack.push_back(h);
-  std::reverse(stack.begin(), stack.end());
-  // Lawson's flips end on a flat triangulation; the cap guards the
-  // nearly-flat tolerance.
-  const long cap = 10L * static_cast<long>(stack.size()) + 100;
-  int flips = 0;
-  while (!stack.empty() && flips < cap) {
-    const Index h = stack.back();
-    stack.pop_back();
-    const Index o = m.opposite(h);
-    if (o == kInvalid) continue;
-    const Index a = m.tail(h), b = m.head(h);
-    const Index c = m.tail(TriangleMesh::prev(h)), d = m.tail(TriangleMesh::prev(o));
-    if (c == d) continue;
-    const Eigen::Vector3d n1 = normal(TriangleMesh::face(h)), n2 = normal(TriangleMesh::face(o));
-    const double n1n = n1.norm(), n2n = n2.norm();
-    if (!(n1n > 0 && n2n > 0) || n1.dot(n2) < cos_max * n1n * n2n) continue;
-    if (angle_at(c, a, b) + angle_at(d, b, a) <= std::numbers::pi * (1 + 1e-12)) continue;
-    if (m.find_edge(c, d) != kInvalid) continue;
-    m.flip_edge(h);
-    ++flips;
-    // The quad's four outer edges may have become non-Delaunay.
-    const Index f1 = TriangleMesh::face(h), f2 = TriangleMesh::face(o);
-    for (Index f : {f1, f2})
-      for (int k = 0; k < 3; ++k) {
-        const Index x = 3 * f + k;
-        if (m.opposite(x) != kInvalid && (m.tail(x) == c) + (m.head(x) == c) +
-                                                 (m.tail(x) == d) + (m.head(x) == d) <
-                                             2)
-          stack.push_back(std::min(x, m.opposite(x)));
-      }
-  }
-  return flips;
 }
 
 }  // namespace tailor::mesh

@@ -28,13 +28,6 @@ struct EdgeRefinementStats {
 /// the mesh has fewer than `max_vertices` vertices (boundary edges are kept).
 EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Index max_vertices);
 
-/// Lawson flips towards a Delaunay triangulation, only between two faces
-/// whose normals are within `max_angle` radians (flat parts, where a flip
-/// keeps the surface): an edge is flipped when the angles opposite it sum to
-/// more than pi. Bisected slivers (CAD parts) become well-shaped triangles,
-/// whose cotangent weights are positive. Returns the number of flips.
-int flip_flat_edges_to_delaunay(TriangleMesh& mesh, double max_angle);
-
 /// Mean length of the mesh's edges.
 double mean_edge_length(const TriangleMesh& mesh);
 
