@@ -427,7 +427,7 @@ SurfaceFrame surface_frame(const mesh::TriangleMesh& m) {
 }
 
 AlignmentResult align_surfaces(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
-                               const AlignmentOptions& options) {
+                               const AlignmentOptions& options, const PointHints& hints) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("invalid alignment options: " + why);
   const SurfaceFrame fa = surface_frame(a), fb = surface_frame(b);
@@ -464,6 +464,22 @@ AlignmentResult align_surfaces(const mesh::TriangleMesh& a, const mesh::Triangle
       best = k;
     }
   }
+  // Corresponding points: Chamfer plus their RMS distance decides.
+  auto hint_rms = [&](const Similarity& t) {
+    double sum = 0;
+    for (const auto& [pa, pb] : hints) sum += (t.apply(pb) - pa).squaredNorm();
+    return std::sqrt(sum / static_cast<double>(hints.size())) / fa.rms_radius;
+  };
+  if (!hints.empty()) {
+    const int by_chamfer = best;
+    double best_score = chamfer[best] + hint_rms(maps[best]);
+    for (int k = 0; k < result.candidates; ++k)
+      if (const double score = chamfer[k] + hint_rms(maps[k]); score < best_score - kTieTolerance) {
+        best_score = score;
+        best = k;
+      }
+    result.hints_decided = best != by_chamfer;
+  }
   result.runner_up_chamfer = std::numeric_limits<double>::infinity();
   for (int k = 0; k < result.candidates; ++k)
     if (k != best) result.runner_up_chamfer = std::min(result.runner_up_chamfer, chamfer[k]);
@@ -483,6 +499,7 @@ AlignmentResult align_surfaces(const mesh::TriangleMesh& a, const mesh::Triangle
   }
   result.b_to_a = current;
   result.chamfer = cur_eval.chamfer;
+  if (!hints.empty()) result.hint_rms = hint_rms(current);
   return result;
 }
 

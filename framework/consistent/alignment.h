@@ -70,6 +70,11 @@ struct AlignmentResult {
   /// (l[k+1] - l[k]) / l[2]: near 0 means A's principal axes are ill-defined
   /// (e.g. a surface of revolution), so the candidates may all miss.
   double axis_gap = 0;
+  /// With corresponding points (`hints`): their RMS distance after the
+  /// alignment, in units of A's RMS radius, and whether they chose another
+  /// candidate than the Chamfer distance alone would have.
+  double hint_rms = 0;
+  bool hints_decided = false;
 
   /// One line: scale, rotation angle and axis, translation, Chamfer distances.
   std::string brief_report() const;
@@ -102,10 +107,16 @@ SurfaceFrame surface_frame(const mesh::TriangleMesh& m);
 /// lowest candidate index. Only proper rotations: reflections would flip the
 /// surface orientation. Deterministic for any thread count. 0.2-0.7 s for two
 /// ~5K-vertex meshes on two (busy) cores.
+/// With `hints` (points of A and the points of B that correspond to them,
+/// e.g. surgery points, which correspond by their order), a candidate's
+/// score is its Chamfer distance plus the hints' RMS distance (both over A's
+/// RMS radius): on a symmetric surface the points choose the copy.
 /// \throw InvalidInput for invalid options or an unusable surface (see
 /// surface_frame).
+/// Corresponding points: (point on A, point on B).
+using PointHints = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
 AlignmentResult align_surfaces(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
-                               const AlignmentOptions& options = {});
+                               const AlignmentOptions& options = {}, const PointHints& hints = {});
 
 /// The 24 proper signed permutation matrices (rotations mapping the
 /// coordinate axes onto themselves); the identity first.

@@ -495,13 +495,25 @@ ConsistentResult consistent_initial_decomposition(
   // doubtful (or always, by option) trace surface k's loops along surface 0's.
   std::vector<char> transferred(n, 0);
   std::vector<std::string> transfer_failure(n);
+  // Surgery points correspond by their order: on a symmetric surface they
+  // decide which copy aligns (plans of different sizes say nothing).
+  auto point_hints = [&](int k) {
+    PointHints hints;
+    if (options.surgery.empty()) return hints;
+    const auto& p0 = result.surgery[0].vertex_of_point;
+    const auto& pk = result.surgery[k].vertex_of_point;
+    if (p0.size() != pk.size()) return hints;
+    for (std::size_t i = 0; i < p0.size(); ++i)
+      hints.emplace_back(meshes[0]->position(p0[i]), meshes[k]->position(pk[i]));
+    return hints;
+  };
   if (!given)
     tbb::parallel_for(1, n, [&](int k) {
       if (landmarks) {
         align[k] = landmark_alignment(*meshes[0], *meshes[k], (*landmarks)[0], (*landmarks)[k], k);
         align[k].radius_a = surface_frame(*work[0]).rms_radius;
       } else {
-        align[k] = align_surfaces(*work[0], *work[k], options.alignment);
+        align[k] = align_surfaces(*work[0], *work[k], options.alignment, point_hints(k));
       }
       if (loops_given || g == 0 || options.loop_transfer == LoopTransfer::Never) return;
       const Similarity to_k = align[k].b_to_a.inverse();
@@ -594,7 +606,8 @@ ConsistentResult consistent_initial_decomposition(
       if (landmarks) s.alignment = "landmarks";
       s.chamfer = align[k].chamfer;
       s.runner_up_chamfer = align[k].runner_up_chamfer;
-      if (!landmarks && align[k].runner_up_chamfer < 1.25 * align[k].chamfer)
+      if (!landmarks && point_hints(k).empty() &&
+          align[k].runner_up_chamfer < 1.25 * align[k].chamfer)
         corr.warnings.push_back(fmt::format(
             "surface {}: alignment is ambiguous (Chamfer {:.4f}, next rotation {:.4f}): the "
             "surface may be symmetric; check the correspondence or give one",
@@ -696,7 +709,7 @@ ConsistentResult consistent_initial_decomposition(
       if (given)
         a = landmarks
                 ? landmark_alignment(*meshes[0], *meshes[k], (*landmarks)[0], (*landmarks)[k], k)
-                : align_surfaces(*work[0], *work[k], options.alignment);
+                : align_surfaces(*work[0], *work[k], options.alignment, point_hints(k));
       if (options.arc_guide == ArcGuideMode::Auto && !landmarks &&
           !(a.chamfer <= options.arc_guide_max_chamfer))
         return;

@@ -4,6 +4,7 @@
 // work; bad inputs get one error line, a non-zero exit and no map files; a
 // surgery pair maps every vertex; the shared fertility pair maps fold-free.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/consistent/alignment.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "test_support.h"
@@ -263,15 +265,80 @@ TEST(MapCli, SurgeryPairMapsEveryVertex) {
   const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
                          " --surgery " + (dir / "plan.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
+  // The plan's points correspond by order, which decides the alignment of
+  // the symmetric tori: the map is fold-free (validated).
+  const nlohmann::json m = expect_map_outputs(out, a, b);
   ASSERT_FALSE(m.is_null());
-  for (const char* d : {"a_to_b", "b_to_a"})
+  for (const char* d : {"a_to_b", "b_to_a"}) {
     EXPECT_EQ(m[d]["centres_onto_boundary"], 0) << d << ": hole centres onto hole centres";
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+  }
   const mesh::TriangleMesh mb = mesh::load_mesh(b.string());
   const MapFiles f = map_files(out, a, b);
   const io::H5Reader h5(f.h5.string());
   expect_direction(h5, "a_to_b", ma, mb, mesh::load_mesh(f.a_on_b.string()));
   expect_direction(h5, "b_to_a", mb, ma, mesh::load_mesh(f.b_on_a.string()));
+}
+
+// Corresponding surgery points on two models: the extremes of the first
+// along its principal axes, carried to the second by the alignment; one
+// pair (the first two points). Written as a plan per surface.
+void write_corresponding_surgery_plans(const fs::path& a, const fs::path& b, int n_points,
+                                       const fs::path& plan) {
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string()), mb = mesh::load_mesh(b.string());
+  const consistent::SurfaceFrame f = consistent::surface_frame(ma);
+  const consistent::Similarity to_b = consistent::align_surfaces(ma, mb).b_to_a.inverse();
+  nlohmann::json pa = nlohmann::json::array(), pb = nlohmann::json::array();
+  for (int k = 0; k < n_points; ++k) {
+    const Eigen::Vector3d axis = f.axes.col(2 - k / 2) * (k % 2 ? -1.0 : 1.0);
+    mesh::Index best = 0;
+    for (mesh::Index v = 0; v < ma.n_vertices(); ++v)
+      if ((ma.position(v) - f.centroid).dot(axis) > (ma.position(best) - f.centroid).dot(axis))
+        best = v;
+    const Eigen::Vector3d q = to_b.apply(ma.position(best));
+    pa.push_back({{"vertex", best}});
+    pb.push_back({{"xyz", {q.x(), q.y(), q.z()}}});
+  }
+  const nlohmann::json pairs = {{0, 1}};
+  write_text(
+      plan,
+      nlohmann::json{
+          {"surfaces", {{{"points", pa}, {"pairs", pairs}}, {{"points", pb}, {"pairs", pairs}}}}}
+          .dump());
+}
+
+TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
+  const auto models = shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models not found";
+  const fs::path dir = scratch_dir("map_shared_surgery");
+  struct Pair {
+    const char *a, *b;
+    int points;
+  };
+  for (const Pair& p :
+       {Pair{"hand_868", "hand_4k", 2}, Pair{"cow", "horse", 4}, Pair{"camel", "horse", 4}}) {
+    SCOPED_TRACE(std::string(p.a) + " / " + p.b);
+    const fs::path a = *models / (std::string(p.a) + ".off");
+    const fs::path b = *models / (std::string(p.b) + ".off");
+    const fs::path plan = dir / (std::string(p.a) + ".json");
+    write_corresponding_surgery_plans(a, b, p.points, plan);
+    const fs::path out = dir / p.a;
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                           " --surgery " + plan.string() + " --max-steps 10");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
+    ASSERT_FALSE(m.is_null());
+    // Every vertex is mapped and every hole centre onto its hole's centre.
+    // Not yet fold-free: 4-77 image triangles stay flipped (docs/mapping.md).
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      SCOPED_TRACE(d);
+      EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
+      EXPECT_EQ(m[d]["centres_onto_boundary"], 0);
+      std::printf("[ info     ] %s / %s %s: %d flipped, round trip %.4f\n", p.a, p.b, d,
+                  m[d]["metrics"]["flipped_triangles"].get<int>(),
+                  m[d]["round_trip_mean"].get<double>());
+    }
+  }
 }
 
 TEST(MapCli, SharedFertilityPairMapsFoldFree) {

@@ -189,6 +189,35 @@ TEST(Alignment, RecoversTransformOfARemeshedCopy) {
       worst_a / r.radius_a, worst_b0 / r.radius_a, r.radius_a);
 }
 
+TEST(Alignment, CorrespondingPointsChooseTheCopyOfASymmetricSurface) {
+  // The chain of tori is symmetric under a half turn about its axes, so the
+  // Chamfer distance cannot tell the true alignment of a remeshed, moved copy
+  // from the turned one; corresponding points (e.g. surgery points, which
+  // correspond by their order) can.
+  const mesh::TriangleMesh a = generated(2, 6000);
+  const mesh::TriangleMesh b0 = generated(2, 3000);
+  const Similarity t = known_map(5);
+  const mesh::TriangleMesh b = transformed(b0, t);
+  // Two points of A at the ends of the chain (x extremes), and where they are on B.
+  mesh::Index lo = 0, hi = 0;
+  for (mesh::Index v = 0; v < a.n_vertices(); ++v) {
+    if (a.position(v).x() < a.position(lo).x()) lo = v;
+    if (a.position(v).x() > a.position(hi).x()) hi = v;
+  }
+  for (const bool swap : {false, true}) {
+    SCOPED_TRACE(swap ? "points swapped" : "points in order");
+    PointHints hints = {{a.position(lo), t.apply(a.position(swap ? hi : lo))},
+                        {a.position(hi), t.apply(a.position(swap ? lo : hi))}};
+    const AlignmentResult r = align_surfaces(a, b, {}, hints);
+    EXPECT_LT(r.chamfer, 0.01);
+    // The points land on their counterparts (within a few edges), whichever
+    // copy the Chamfer distance alone would have taken.
+    EXPECT_LT((r.b_to_a.apply(hints[0].second) - hints[0].first).norm(), 0.05 * r.radius_a);
+    EXPECT_LT((r.b_to_a.apply(hints[1].second) - hints[1].first).norm(), 0.05 * r.radius_a);
+    EXPECT_LT(r.hint_rms, 0.05);
+  }
+}
+
 TEST(Alignment, RigidMotionOnlyAndSameShapeAnotherGenus) {
   // A different shape (genus 2 vs 3) aligns worse than a re-meshed copy.
   const mesh::TriangleMesh a = generated(3, 3000);
