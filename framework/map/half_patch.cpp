@@ -43,12 +43,6 @@ struct HexagonFlattening {
     if (!slot) slot = harmonic_basis(*hex, w);
     return *slot;
   }
-  // Cotangent if fold-free for this shape, else mean value.
-  const HexagonBasis& fold_free_basis(const HexagonShape& shape) {
-    const HexagonBasis& c = basis(HarmonicWeights::Cotangent);
-    if (count_flips(hex->mesh, flatten(c, shape)) == 0) return c;
-    return basis(HarmonicWeights::MeanValue);
-  }
 };
 
 Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) {
@@ -69,12 +63,23 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
   auto eps_of = [](HexagonFlattening& f, const HexagonShape& s, const HexagonBasis& basis) {
     return angle_distortion(f.hex->mesh, flatten(basis, s));
   };
-  const HexagonBasis* reg_a = &fa.fold_free_basis(regular);
-  const HexagonBasis* reg_b = &fb.fold_free_basis(regular);
+  // One kind of weights for both surfaces: cotangent where both flattenings
+  // are fold-free, else mean value on both, so that the composed map does
+  // not mix two rules (measured on anchor / anchor_dense, where anchor's
+  // cotangent flattenings fold: flipped 34 / 3 -> 29 / 3, round trip 0.56 %
+  // -> 0.52 %; the other test pairs and Table 1 unchanged).
+  auto pair_bases =
+      [&](const HexagonShape& s) -> std::pair<const HexagonBasis*, const HexagonBasis*> {
+    const HexagonBasis& ca = fa.basis(HarmonicWeights::Cotangent);
+    const HexagonBasis& cb = fb.basis(HarmonicWeights::Cotangent);
+    if (count_flips(ha.mesh, flatten(ca, s)) == 0 && count_flips(hb.mesh, flatten(cb, s)) == 0)
+      return {&ca, &cb};
+    return {&fa.basis(HarmonicWeights::MeanValue), &fb.basis(HarmonicWeights::MeanValue)};
+  };
+  const auto [reg_a, reg_b] = pair_bases(regular);
   report.eps_a[0] = eps_of(fa, regular, *reg_a);
   report.eps_b[0] = eps_of(fb, regular, *reg_b);
-  const HexagonBasis* arc_a = &fa.fold_free_basis(arc);
-  const HexagonBasis* arc_b = &fb.fold_free_basis(arc);
+  const auto [arc_a, arc_b] = pair_bases(arc);
   report.eps_a[1] = eps_of(fa, arc, *arc_a);
   report.eps_b[1] = eps_of(fb, arc, *arc_b);
 
