@@ -413,7 +413,7 @@ void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
   sub->add_option("--match-resolution", o.match_resolution,
                   "Refine surfaces whose edges are over twice as long as the finest surface's "
                   "(longest-edge bisection to 1.5x its mean edge; the input's vertices keep their "
-                  "ids), so cycles can run alike on all: on | off (not with --surgery)")
+                  "ids), so cycles can run alike on all: on | off")
       ->capture_default_str();
   sub->add_option("--weights", o.weights,
                   "Weight of each surface's cost in the summed cost (default 1 each)")

@@ -307,7 +307,15 @@ ConsistentResult consistent_initial_decomposition(
   // ConsistentOptions::match_resolution); the input's vertices keep their ids.
   std::vector<mesh::TriangleMesh> refined(n);
   result.resolution_splits.assign(n, 0);
-  if (options.match_resolution && options.surgery.empty()) {
+  std::vector<Index> unrefined_vertices(n);
+  for (int k = 0; k < n; ++k) unrefined_vertices[k] = work[k]->n_vertices();
+  // (Surfaces of different genus tear handles first, on their own meshes.)
+  bool same_genus = true;
+  if (options.match_resolution)
+    for (int k = 1; k < n && same_genus; ++k)
+      same_genus = topology::compute_topology(*work[k]).type.genus ==
+                   topology::compute_topology(*work[0]).type.genus;
+  if (options.match_resolution && same_genus) {
     std::vector<double> diagonal(n), relative(n);
     tbb::parallel_for(0, n, [&](int k) {
       Eigen::Vector3d lo = work[k]->position(0), hi = lo;
@@ -716,16 +724,9 @@ ConsistentResult consistent_initial_decomposition(
       const Similarity to_k = a.b_to_a.inverse();
       // Width: a few of surface k's edges, plus the alignment's error.
       const mesh::TriangleMesh& mk = *work[k];
-      double edges = 0;
-      Index n_edges = 0;
-      for (Index h = 0; h < mk.n_halfedges(); ++h)
-        if (const Index o = mk.opposite(h); o == mesh::kInvalid || h < o) {
-          edges += (mk.position(mk.head(h)) - mk.position(mk.tail(h))).norm();
-          ++n_edges;
-        }
       const double radius_k = surface_frame(mk).rms_radius;
-      const double width = 2 * edges / std::max<Index>(1, n_edges) +
-                           (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
+      const double width =
+          2 * mesh::mean_edge_length(mk) + (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
       for (const auto& arc : dec[0]->arcs()) {
         pd::ArcGuide guide;
         guide.width = width;
@@ -765,9 +766,10 @@ ConsistentResult consistent_initial_decomposition(
   result.stats.resize(n);
   for (int k = 0; k < n; ++k) {
     result.decompositions.push_back(dec[k]->finish(&result.stats[k]));
-    // Vertices added to match the resolution count as refinement.
+    // Vertices added to match the resolution count as refinement (after
+    // surgery the decomposition's input is the punched mesh).
     if (result.resolution_splits[k] > 0)
-      result.decompositions.back().input_vertices = meshes[k]->n_vertices();
+      result.decompositions.back().input_vertices = unrefined_vertices[k];
   }
   for (int k = 1; k < n; ++k)
     for (std::size_t p = 0; p < result.decompositions[0].pants.size(); ++p)

@@ -124,8 +124,8 @@ struct ConsistentOptions {
   /// relative to each surface's bounding-box diagonal; the target is 1.5
   /// times the finest surface's mean edge, clamped to [1/150, 1/30]. A surface
   /// whose mean edge is over twice the finest's has every longer edge split
-  /// down to the target. Not applied with surgery plans (their point ids are checked
-  /// against the input as it is).
+  /// down to the target (after surgery: the punched mesh; not for surfaces of
+  /// different genus, which tear handles on their own meshes).
   bool match_resolution = true;
   /// Auto guides a surface whose alignment's Chamfer distance (in surface
   /// 0's RMS radius) is at most this: beyond, the guide may lie elsewhere.

@@ -1,6 +1,8 @@
 // Longest-edge bisection (see edge_refinement.h).
 #include "framework/mesh/edge_refinement.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <queue>
 #include <utility>
@@ -38,12 +40,34 @@ EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Inde
     }
   };
   std::priority_queue<Entry> queue;
+  // Boundary edges are kept, so an interior edge of a face with a longer
+  // boundary edge cannot get shorter than about that edge (every split there
+  // leaves the face an edge of half its length or more): its bound is that
+  // boundary edge, or bisection would never end beside a long boundary edge.
+  auto boundary_edge_of_face = [&](Index f) {
+    double l = 0;
+    for (int c = 0; c < 3; ++c)
+      if (opposite[3 * f + c] == kInvalid) l = std::max(l, length(3 * f + c));
+    return l;
+  };
+  // A face of (nearly) collinear corners is left alone: the split of its
+  // long edge would put the new vertex onto its third corner's line again
+  // and again (fan-triangulated flat caps of some models have such faces).
+  auto degenerate = [&](Index f) {
+    const auto& t = triangles[f];
+    const Eigen::Vector3d u = positions[t[1]] - positions[t[0]],
+                          w = positions[t[2]] - positions[t[0]];
+    return u.cross(w).norm() <= 1e-10 * std::max(u.squaredNorm(), w.squaredNorm());
+  };
   auto push = [&](Index h) {
     const Index o = opposite[h];
     if (o == kInvalid) return;
     const Index key = std::min(h, o);
     const double l = length(key);
-    if (l > max_length) queue.push({l, key, corner(key), head(key)});
+    const Index f = TriangleMesh::face(h), g = TriangleMesh::face(o);
+    if (l > max_length && l > boundary_edge_of_face(f) && l > boundary_edge_of_face(g) &&
+        !degenerate(f) && !degenerate(g))
+      queue.push({l, key, corner(key), head(key)});
   };
   for (Index h = 0; h < static_cast<Index>(opposite.size()); ++h) {
     if (opposite[h] == kInvalid || h > opposite[h]) continue;

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "framework/consistent/surgery.h"
 #include "framework/mesh/edge_refinement.h"
+#include "framework/mesh/mesh_check.h"
 #include "framework/topology/topology.h"
 #include "pd/pd_test_support.h"
+#include "test_support.h"
 
 namespace tailor::mesh {
 namespace {
@@ -65,6 +68,25 @@ TEST(EdgeRefinement, KeepsBoundaryEdgesAndStopsAtTheVertexLimit) {
   TriangleMesh fine = input;
   EXPECT_EQ(split_long_edges(fine, 10 * longest_interior_edge(input), 1 << 24).splits, 0);
   EXPECT_EQ(fine.triangles(), input.triangles());
+}
+
+TEST(EdgeRefinement, EndsBesideFacesWithCollinearCorners) {
+  // hand_868's flat wrist cap is fan-triangulated with collinear corners;
+  // with a surgery hole there, the bisection used to split one such face's
+  // edges for ever, putting new vertices onto two points of its line in turn
+  // (60K vertices, the limit). Those faces' edges are left now.
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found";
+  const TriangleMesh input = load_mesh((*dir / "hand_868.off").string());
+  consistent::SurgeryPlan plan;
+  plan.points = {{.vertex = 860}, {.vertex = 417}};
+  plan.pairs = {{0, 1}};
+  TriangleMesh m = consistent::apply_surgery(input, plan).mesh;
+  const double before = area(m), bound = 0.5 * mean_edge_length(m);
+  const EdgeRefinementStats st = split_long_edges(m, bound, 60000);
+  EXPECT_FALSE(st.hit_vertex_limit);
+  EXPECT_LT(m.n_vertices(), 10000);
+  EXPECT_NEAR(area(m), before, 1e-9 * before);
 }
 
 }  // namespace
