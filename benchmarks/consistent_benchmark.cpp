@@ -5,6 +5,7 @@
 // surfaces) against the same moves of the two single-surface states run in
 // parallel and one after the other.
 #include <benchmark/benchmark.h>
+#include <utility>
 
 #include <memory>
 
@@ -56,7 +57,9 @@ void BM_ConsistentInitialAndGreedy(benchmark::State& state) {
     initial_seconds = init.seconds;
     r = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length, {},
                                              nullptr);
-    benchmark::DoNotOptimize(r.best.total_cost);
+    benchmark::DoNotOptimize(
+        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
+                                            // benchmark 1.7, asm "+r,m") garbled doubles
   }
   state.counters["vertices"] =
       static_cast<double>(surfaces()[0].n_vertices() + surfaces()[1].n_vertices());

@@ -7,6 +7,7 @@
 // half-patch pair (counters: mean and max seconds of the pairs); the
 // per-triangle map metrics at 1 thread and at every core.
 #include <benchmark/benchmark.h>
+#include <utility>
 
 #include <algorithm>
 
@@ -138,7 +139,9 @@ void BM_MapMetrics(benchmark::State& state) {
   for (auto _ : state) {
     metrics =
         map::map_metrics(m.positions(), m.triangles(), image, image_face, image, m.triangles());
-    benchmark::DoNotOptimize(metrics.symmetric_dirichlet);
+    benchmark::DoNotOptimize(
+        std::as_const(metrics.symmetric_dirichlet));  // const overload: the other one (Debian's
+                                                      // benchmark 1.7, asm "+r,m") garbled doubles
   }
   omp_set_num_threads(before);
   state.counters["threads"] = threads;

@@ -3,6 +3,7 @@
 // generated surfaces. Reports per-move time; the paper reports 4.0 s per
 // A-move and 0.2 s per S-move at 28K vertices.
 #include <benchmark/benchmark.h>
+#include <utility>
 
 #include <filesystem>
 #include <map>
@@ -60,7 +61,9 @@ void run_moves(benchmark::State& state, const std::string& key, pd::MoveType typ
   for (auto _ : state) {
     const pd::MoveResult r = pd::apply_move(*dec, moves[k++ % moves.size()], length);
     failed += !r.ok;
-    benchmark::DoNotOptimize(r.result.total_cost);
+    benchmark::DoNotOptimize(
+        std::as_const(r.result.total_cost));  // const overload: the other one (Debian's
+                                              // benchmark 1.7, asm "+r,m") garbled doubles
   }
   state.counters["vertices"] = static_cast<double>(dec->positions.size());
   state.counters["moves"] = static_cast<double>(moves.size());
@@ -107,7 +110,9 @@ void BM_GreedyRegion(benchmark::State& state, const char* key) {
   search::SearchResult r;
   for (auto _ : state) {
     r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
-    benchmark::DoNotOptimize(r.best.total_cost);
+    benchmark::DoNotOptimize(
+        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
+                                            // benchmark 1.7, asm "+r,m") garbled doubles
   }
   pd::set_region_tracing(before);
   state.counters["steps"] = r.accepted_steps;
@@ -139,7 +144,9 @@ void BM_EndToEndGreedy(benchmark::State& state) {
   for (auto _ : state) {
     const pd::Decomposition dec = pd::initial_decomposition(m, length);
     r = search::make_strategy("greedy")->run(dec, length, options, nullptr);
-    benchmark::DoNotOptimize(r.best.total_cost);
+    benchmark::DoNotOptimize(
+        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
+                                            // benchmark 1.7, asm "+r,m") garbled doubles
   }
   pd::set_region_tracing(before);
   state.counters["steps"] = r.accepted_steps;
@@ -157,7 +164,9 @@ void BM_GreedySearch(benchmark::State& state, const char* key) {
   search::SearchResult r;
   for (auto _ : state) {
     r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
-    benchmark::DoNotOptimize(r.best.total_cost);
+    benchmark::DoNotOptimize(
+        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
+                                            // benchmark 1.7, asm "+r,m") garbled doubles
   }
   state.counters["steps"] = r.accepted_steps;
   state.counters["evaluated"] = r.evaluated;
