@@ -57,9 +57,8 @@ void BM_ConsistentInitialAndGreedy(benchmark::State& state) {
     initial_seconds = init.seconds;
     r = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length, {},
                                              nullptr);
-    benchmark::DoNotOptimize(
-        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
-                                            // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.best.total_cost));
   }
   state.counters["vertices"] =
       static_cast<double>(surfaces()[0].n_vertices() + surfaces()[1].n_vertices());

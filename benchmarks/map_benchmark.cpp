@@ -139,9 +139,8 @@ void BM_MapMetrics(benchmark::State& state) {
   for (auto _ : state) {
     metrics =
         map::map_metrics(m.positions(), m.triangles(), image, image_face, image, m.triangles());
-    benchmark::DoNotOptimize(
-        std::as_const(metrics.symmetric_dirichlet));  // const overload: the other one (Debian's
-                                                      // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(metrics.symmetric_dirichlet));
   }
   omp_set_num_threads(before);
   state.counters["threads"] = threads;

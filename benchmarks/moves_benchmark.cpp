@@ -61,9 +61,8 @@ void run_moves(benchmark::State& state, const std::string& key, pd::MoveType typ
   for (auto _ : state) {
     const pd::MoveResult r = pd::apply_move(*dec, moves[k++ % moves.size()], length);
     failed += !r.ok;
-    benchmark::DoNotOptimize(
-        std::as_const(r.result.total_cost));  // const overload: the other one (Debian's
-                                              // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.result.total_cost));
   }
   state.counters["vertices"] = static_cast<double>(dec->positions.size());
   state.counters["moves"] = static_cast<double>(moves.size());
@@ -110,9 +109,8 @@ void BM_GreedyRegion(benchmark::State& state, const char* key) {
   search::SearchResult r;
   for (auto _ : state) {
     r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
-    benchmark::DoNotOptimize(
-        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
-                                            // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.best.total_cost));
   }
   pd::set_region_tracing(before);
   state.counters["steps"] = r.accepted_steps;
@@ -144,9 +142,8 @@ void BM_EndToEndGreedy(benchmark::State& state) {
   for (auto _ : state) {
     const pd::Decomposition dec = pd::initial_decomposition(m, length);
     r = search::make_strategy("greedy")->run(dec, length, options, nullptr);
-    benchmark::DoNotOptimize(
-        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
-                                            // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.best.total_cost));
   }
   pd::set_region_tracing(before);
   state.counters["steps"] = r.accepted_steps;
@@ -164,9 +161,8 @@ void BM_GreedySearch(benchmark::State& state, const char* key) {
   search::SearchResult r;
   for (auto _ : state) {
     r = search::make_strategy("greedy")->run(*dec, length, {}, nullptr);
-    benchmark::DoNotOptimize(
-        std::as_const(r.best.total_cost));  // const overload: the other one (Debian's
-                                            // benchmark 1.7, asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.best.total_cost));
   }
   state.counters["steps"] = r.accepted_steps;
   state.counters["evaluated"] = r.evaluated;
