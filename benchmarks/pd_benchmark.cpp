@@ -39,9 +39,8 @@ void run_initial_pd(benchmark::State& state, const mesh::TriangleMesh& m) {
   pd::Decomposition dec;
   for (auto _ : state) {
     dec = pd::initial_decomposition(m, length);
-    benchmark::DoNotOptimize(
-        std::as_const(dec.total_cost));  // const overload: the other one (Debian's benchmark 1.7,
-                                         // asm "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(dec.total_cost));
   }
   state.counters["vertices"] = m.n_vertices();
   state.counters["genus"] = dec.genus;
@@ -146,9 +145,8 @@ void run_kernel(benchmark::State& state, const pd::SlicedGraph& g, pd::KernelKin
   pd::AcrossCutResult r;
   for (auto _ : state) {
     r = pd::shortest_across_cut(g, kind);
-    benchmark::DoNotOptimize(
-        std::as_const(r.length));  // const overload: the other one (Debian's benchmark 1.7, asm
-                                   // "+r,m") garbled doubles
+    // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
+    benchmark::DoNotOptimize(std::as_const(r.length));
   }
   state.counters["region_nodes"] = g.n_nodes();
   state.counters["cut_points"] = static_cast<double>(g.terminals.size());
