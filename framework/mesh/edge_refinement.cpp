@@ -40,19 +40,16 @@ EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Inde
     }
   };
   std::priority_queue<Entry> queue;
-  // Boundary edges are kept, so an interior edge of a face with a longer
-  // boundary edge cannot get shorter than about that edge (every split there
-  // leaves the face an edge of half its length or more): its bound is that
-  // boundary edge, or bisection would never end beside a long boundary edge.
-  auto boundary_edge_of_face = [&](Index f) {
-    double l = 0;
-    for (int c = 0; c < 3; ++c)
-      if (opposite[3 * f + c] == kInvalid) l = std::max(l, length(3 * f + c));
-    return l;
+  // An edge is split only where it is the longest edge of both its faces
+  // (Rivara's longest-edge bisection): a face whose longest edge cannot be
+  // split (a boundary edge, kept so that boundary loops keep their vertices)
+  // is left whole. Splitting a shorter edge of such a face would leave the
+  // long edge with an apex half as high each time, down to slivers.
+  auto longest_of_face = [&](Index f) {
+    return std::max({length(3 * f), length(3 * f + 1), length(3 * f + 2)});
   };
-  // A face of (nearly) collinear corners is left alone: the split of its
-  // long edge would put the new vertex onto its third corner's line again
-  // and again (fan-triangulated flat caps of some models have such faces).
+  // A face of (nearly) collinear corners is left alone too: the split of its
+  // long edge would put the new vertex onto its third corner's line again.
   auto degenerate = [&](Index f) {
     const auto& t = triangles[f];
     const Eigen::Vector3d u = positions[t[1]] - positions[t[0]],
@@ -65,8 +62,8 @@ EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Inde
     const Index key = std::min(h, o);
     const double l = length(key);
     const Index f = TriangleMesh::face(h), g = TriangleMesh::face(o);
-    if (l > max_length && l > boundary_edge_of_face(f) && l > boundary_edge_of_face(g) &&
-        !degenerate(f) && !degenerate(g))
+    if (l > max_length && l >= longest_of_face(f) && l >= longest_of_face(g) && !degenerate(f) &&
+        !degenerate(g))
       queue.push({l, key, corner(key), head(key)});
   };
   for (Index h = 0; h < static_cast<Index>(opposite.size()); ++h) {

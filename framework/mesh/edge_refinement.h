@@ -25,10 +25,11 @@ struct EdgeRefinementStats {
 };
 
 /// Splits the longest interior edge while it is longer than `max_length` and
-/// the mesh has fewer than `max_vertices` vertices. Boundary edges are kept
-/// (boundary loops keep their vertices), and an interior edge of a face with
-/// a boundary edge at least as long is left too (it could not get shorter),
-/// as is an edge of a face with collinear corners (its split would repeat).
+/// the mesh has fewer than `max_vertices` vertices, an edge only where it is
+/// the longest edge of both its faces (so angles stay at least half the
+/// input's). Boundary edges are kept (boundary loops keep their vertices),
+/// so a face whose longest edge is on the boundary is left whole, as is a
+/// face with collinear corners (its split would repeat for ever).
 EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Index max_vertices);
 
 /// Mean length of the mesh's edges.
