@@ -93,8 +93,21 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const map::MapSurface a = surface_of(run, 0), b = surface_of(run, 1);
-  const map::CrossMap result =
-      map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  // The consistent stage's outputs are complete files (written atomically);
+  // when the map fails, say that they stay and how to retry on them.
+  auto failed = [&](const std::string& why) {
+    return m.from.empty() ? fmt::format(
+                                "map: {} (the consistent decompositions in {} are "
+                                "complete; `tailor map --from {}` retries the map)",
+                                why, c.out, c.out)
+                          : fmt::format("map: {}", why);
+  };
+  map::CrossMap result;
+  try {
+    result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  } catch (const AlgorithmError& e) {
+    throw AlgorithmError(failed(e.what()));
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& w : result.warnings) log("warning: " + w);
