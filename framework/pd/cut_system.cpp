@@ -513,7 +513,71 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
     }
     if (best_agreement >= 0.7) break;
   }
-  return best;
+  if (best_agreement >= 0.7) return best;
+  // No cycle in any tube winds like the guide. A thin guide (there and back
+  // along a narrow part) has a vector area of no definite direction, and
+  // when it runs through a thin handle every tube around it holds that
+  // handle's short meridian, the shortest non-separating cycle there
+  // (hand_868_holes2 against its own subdivision: 4.9 long against a guide
+  // of 94). Then the guide's own trace, closed into an edge path (shortest
+  // paths inside the narrowest tube between consecutive trace vertices, with
+  // detours erased), is the loop, if it is non-separating and still runs
+  // along the whole guide: it is in the guide's class by construction. It is
+  // not tightened (the search's moves shorten it if that pays).
+  std::vector<Index> walk;
+  {
+    DijkstraBuffers d;
+    std::vector<char> seen(n, 0);
+    bool ok = true;
+    for (std::size_t k = 0; k < trace.size() && ok; ++k) {
+      const Index s = trace[k], t = trace[(k + 1) % trace.size()];
+      if (s == mesh::kInvalid || t == mesh::kInvalid) {
+        ok = false;
+        break;
+      }
+      if (s == t) continue;
+      d.reset(n);
+      d.relax(s, 0.0, mesh::kInvalid);
+      for (Index v; (v = d.pop()) != mesh::kInvalid;) {
+        d.settle(v);
+        if (v == t) break;
+        top.for_each_neighbor(v, [&](Index u) {
+          if (!d.settled(u) && !top.is_boundary_vertex(u) && geo[u] <= start)
+            d.relax(u, d.dist(v) + (pos[u] - pos[v]).norm(), v);
+        });
+      }
+      if (!d.settled(t)) {
+        ok = false;
+        break;
+      }
+      std::vector<Index> piece;
+      for (Index v = t; v != s; v = d.pred(v)) piece.push_back(v);
+      std::reverse(piece.begin(), piece.end());  // s's successor .. t
+      // Loop erasure: paths between consecutive trace vertices may step
+      // back over the last ones; the detour is cut out.
+      for (Index v : piece) {
+        if (seen[v]) {
+          while (!walk.empty() && walk.back() != v) seen[walk.back()] = 0, walk.pop_back();
+          continue;
+        }
+        seen[v] = 1;
+        walk.push_back(v);
+      }
+    }
+    if (!ok || walk.size() < 3) return best;
+  }
+  if (!is_connected_after_cut(top, edges_of(walk, true))) return best;
+  // It must still run along the whole guide (the erasure may have cut a
+  // strand of a thin guide short).
+  double cover = 0;
+  for (const Eigen::Vector3d& g : guide) {
+    double best2 = std::numeric_limits<double>::infinity();
+    for (Index v : walk) best2 = std::min(best2, (pos[v] - g).squaredNorm());
+    cover += std::sqrt(best2);
+  }
+  cover /= static_cast<double>(guide.size());
+  if (!(cover <= start)) return best;
+  return walk;
 }
 
 }  // namespace

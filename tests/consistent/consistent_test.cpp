@@ -5,6 +5,7 @@
 // them consistent and valid, never raises the summed cost (greedy), beam is
 // no worse than greedy, results do not depend on the thread count, and a
 // written correspondence reproduces the run.
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/mesh/mesh_check.h"
+#include "framework/mesh/polyline.h"
 #include "framework/pd/validate.h"
 #include "pd/pd_test_support.h"
 #include "search/search.h"
@@ -168,6 +170,58 @@ TEST(Consistent, RealRemeshedPairMatchesItsLoops) {
   for (std::size_t i = 0; i < s.loop_distance.size(); ++i) {
     EXPECT_LT(s.loop_distance[i], 0.2) << "loop " << i;
     EXPECT_GT(s.loop_agreement[i], 0.8) << "loop " << i;
+  }
+}
+
+// Midpoint subdivision (every face into four): the same surface, finer.
+mesh::TriangleMesh subdivided(const mesh::TriangleMesh& m) {
+  std::vector<Eigen::Vector3d> p = m.positions();
+  std::map<std::pair<mesh::Index, mesh::Index>, mesh::Index> mid;
+  auto at = [&](mesh::Index a, mesh::Index b) {
+    const auto key = std::minmax(a, b);
+    const auto [it, fresh] = mid.try_emplace(key, static_cast<mesh::Index>(p.size()));
+    if (fresh) p.push_back(0.5 * (p[a] + p[b]));
+    return it->second;
+  };
+  std::vector<std::array<mesh::Index, 3>> t;
+  for (const auto& f : m.triangles()) {
+    const mesh::Index ab = at(f[0], f[1]), bc = at(f[1], f[2]), ca = at(f[2], f[0]);
+    t.push_back({f[0], ab, ca});
+    t.push_back({ab, f[1], bc});
+    t.push_back({ca, bc, f[2]});
+    t.push_back({ab, bc, ca});
+  }
+  return mesh::TriangleMesh(std::move(p), std::move(t));
+}
+
+TEST(Consistent, ThinLoopIsTracedOnASubdividedCopyWithBoundaries) {
+  // hand_868_holes2 (genus 1, 4 boundaries) against its own 1-to-16
+  // subdivision. Surface 0's cut loop runs there and back through a thin
+  // handle, so its vector area has no direction, and every tube around it
+  // holds the handle's short meridian: the transferred loop used to be that
+  // meridian (4.9 long against 94), a loop of another class. The guide's own
+  // trace is taken instead: the loop lies on surface 0's.
+  const auto dir = testing::shared_models_dir();
+  if (!dir) GTEST_SKIP() << "../shared/models not found";
+  const mesh::TriangleMesh a = mesh::load_mesh((*dir / "hand_868_holes2.off").string());
+  const mesh::TriangleMesh b = subdivided(subdivided(a));
+  criteria::LengthCriterion length;
+  const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, {});
+  ASSERT_EQ(r.decompositions.size(), 2u);
+  for (const auto& d : r.decompositions) expect_valid(d);
+  for (int i = 0; i < r.decompositions[0].genus; ++i) {
+    SCOPED_TRACE("cut loop " + std::to_string(i));
+    const auto la = loop_points(r.decompositions[0], i), lb = loop_points(r.decompositions[1], i);
+    const double len_a = mesh::closed_polyline_length(la), len_b = mesh::closed_polyline_length(lb);
+    EXPECT_NEAR(len_b / len_a, 1.0, 0.2);
+    // Every vertex of B's loop near A's loop (the same frame: B is A subdivided).
+    double worst = 0;
+    for (const Eigen::Vector3d& q : lb) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& p : la) best = std::min(best, (p - q).norm());
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, 0.05 * len_a);
   }
 }
 
