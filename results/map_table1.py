@@ -8,8 +8,10 @@ and the map quality on the consistent test pairs.
    half-patch (pants i, hexagon j) the angle distortion eps of both surfaces'
    flattenings with the regular, arc-length and optimized (Ceres) hexagons.
 2. Pairs: `tailor map` on the shared model pairs of the consistent tests
-   (when ../shared/models exists): flipped triangles, unmapped vertices,
-   symmetric Dirichlet, coverage, round trip, time.
+   (when ../shared/models exists), hand_868_holes2 against its own 1-to-16
+   subdivision (a same-shape pair with boundaries), and two generated tori
+   with a surgery pair: flipped triangles, unmapped vertices, symmetric
+   Dirichlet, coverage, round trip, time.
 
 Usage: /usr/bin/python3 results/map_table1.py [--models DIR] [--out PREFIX]
 Writes PREFIX.tsv, PREFIX.md and PREFIX_pairs.{tsv,md} (default results/map_table1).
@@ -119,12 +121,63 @@ def table1(tailor, tmp, prefix):
         f.write("\n".join(lines) + "\n")
 
 
+def read_off(path):
+    """Vertices and faces of an OFF file (triangles only, as tailor writes them)."""
+    with open(path) as f:
+        words = [w for line in f for w in line.split("#")[0].split()]
+    n, m = int(words[1]), int(words[2])
+    v = [tuple(float(x) for x in words[4 + 3 * i:7 + 3 * i]) for i in range(n)]
+    base = 4 + 3 * n
+    faces = [tuple(int(x) for x in words[base + 4 * i + 1:base + 4 * i + 4]) for i in range(m)]
+    return v, faces
+
+
+def write_subdivided(src, dst, levels):
+    """Midpoint subdivision (every face into four), `levels` times: the same surface, finer."""
+    v, faces = read_off(src)
+    v = list(v)
+    for _ in range(levels):
+        mid, out = {}, []
+
+        def at(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in mid:
+                mid[key] = len(v)
+                v.append(tuple((x + y) / 2 for x, y in zip(v[a], v[b])))
+            return mid[key]
+        for a, b, c in faces:
+            ab, bc, ca = at(a, b), at(b, c), at(c, a)
+            out += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
+        faces = out
+    with open(dst, "w") as f:
+        f.write(f"OFF\n{len(v)} {len(faces)} 0\n")
+        f.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in v)
+        f.writelines(f"3 {a} {b} {c}\n" for a, b, c in faces)
+
+
 def pairs(tailor, models, tmp, prefix):
+    cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
+             for a, b in PAIRS]
+    # A same-shape pair with boundaries: hand_868_holes2 and its own 1-to-16 subdivision.
+    hand = os.path.join(models, "hand_868_holes2.off")
+    if os.path.exists(hand):
+        fine = os.path.join(tmp, "hand_868_holes2_x16.off")
+        write_subdivided(hand, fine, 2)
+        cases.append(("hand_868_holes2", "its subdivision x16", hand, fine, []))
+    # Generated tori (2K and 3.5K vertices) with a surgery pair at the x extremes.
+    a, b = os.path.join(tmp, "torus_2k.off"), os.path.join(tmp, "torus_3500.off")
+    for path, n in ((a, "2000"), (b, "3500")):
+        run([tailor, "generate", "--genus", "1", "--vertices", n, "--out", path])
+    v, _ = read_off(a)
+    hi, lo = max(v, key=lambda p: p[0]), min(v, key=lambda p: p[0])
+    plan = os.path.join(tmp, "torus_plan.json")
+    with open(plan, "w") as f:
+        json.dump({"points": [{"xyz": list(hi)}, {"xyz": list(lo)}], "pairs": [[0, 1]]}, f)
+    cases.append(("torus 2K, surgery pair", "torus 3.5K, surgery pair", a, b, ["--surgery", plan]))
     rows = []
-    for a, b in PAIRS:
-        out = os.path.join(tmp, f"{a}_{b}")
-        wall, err = run([tailor, "map", os.path.join(models, a + ".off"), os.path.join(models, b + ".off"),
-                         "--out", out, "-q", "--time-limit", "20"])
+    for a, b, pa, pb, extra in cases:
+        out = os.path.join(tmp, f"{a}_{b}".replace(" ", "_").replace(",", ""))
+        wall, err = run([tailor, "map", pa, pb, "--out", out, "-q", "--time-limit", "20"] + extra)
         row = {"a": a, "b": b, "seconds": round(wall, 2), "error": err}
         if not err:
             with open(os.path.join(out, "metrics.json")) as f:
