@@ -81,10 +81,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   copt.initial = initial_options(o);
   copt.loop_transfer = consistent::parse_loop_transfer(c.loop_transfer);
   copt.arc_guide = consistent::parse_arc_guide(c.arc_guide);
-  if (c.match_resolution != "on" && c.match_resolution != "off")
-    throw InvalidInput(
-        fmt::format("unknown --match-resolution '{}' (on or off)", c.match_resolution));
-  copt.match_resolution = c.match_resolution == "on";
+  copt.match_resolution = parse_on_off(c.match_resolution, "--match-resolution");
   if (!c.loops_files.empty()) {
     if (static_cast<int>(c.loops_files.size()) != n)
       throw InvalidInput(

@@ -157,12 +157,16 @@ nlohmann::json strategy_options(const RunOptions& o, const CLI::App& app) {
                         nlohmann::json::object());
 }
 
+bool parse_on_off(const std::string& value, const std::string& flag) {
+  if (value != "on" && value != "off")
+    throw InvalidInput(fmt::format("{} must be on or off, not '{}'", flag, value));
+  return value == "on";
+}
+
 search::SearchOptions search_options(const RunOptions& o) {
   search::SearchOptions s = o.search_options;
   s.kernel = pd::parse_kernel(o.kernel);
-  if (o.incremental != "on" && o.incremental != "off")
-    throw InvalidInput(fmt::format("--incremental must be on or off, not '{}'", o.incremental));
-  s.incremental = o.incremental == "on";
+  s.incremental = parse_on_off(o.incremental, "--incremental");
   std::string why;
   if (!s.is_valid(&why)) throw InvalidInput(why);
   return s;

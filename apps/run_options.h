@@ -55,6 +55,9 @@ nlohmann::json criterion_options(const RunOptions& o, const CLI::App& app);
 nlohmann::json strategy_options(const RunOptions& o, const CLI::App& app);
 /// Search options (kernel included), checked. \throw InvalidInput.
 search::SearchOptions search_options(const RunOptions& o);
+
+/// The value of an on|off flag. \throw InvalidInput (one line, naming the flag) otherwise.
+bool parse_on_off(const std::string& value, const std::string& flag);
 /// Initial-decomposition options (kernel, pairing, cut roots), checked.
 pd::InitialDecompositionOptions initial_options(const RunOptions& o);
 /// The run's configuration as logged and written to the JSON outputs.

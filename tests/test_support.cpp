@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "criteria/builtin.h"
+#include "framework/consistent/alignment.h"
 #include "framework/mesh/mesh_check.h"
 #include "search/search.h"
 
@@ -118,6 +119,25 @@ std::filesystem::path generated_surface_file(const std::filesystem::path& dir, i
       fmt::format("generate --genus {} --vertices {} --out {}", genus, vertices, p.string()));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return p;
+}
+
+std::vector<consistent::SurgeryPlan> corresponding_surgery_plans(
+    const mesh::TriangleMesh& a, const mesh::TriangleMesh& b, int n_points,
+    std::vector<std::pair<int, int>> pairs) {
+  const consistent::SurfaceFrame f = consistent::surface_frame(a);
+  const consistent::Similarity to_b = consistent::align_surfaces(a, b).b_to_a.inverse();
+  consistent::SurgeryPlan pa, pb;
+  for (int k = 0; k < n_points; ++k) {
+    const Eigen::Vector3d axis = f.axes.col(2 - k / 2) * (k % 2 ? -1.0 : 1.0);
+    mesh::Index best = 0;
+    for (mesh::Index v = 0; v < a.n_vertices(); ++v)
+      if ((a.position(v) - f.centroid).dot(axis) > (a.position(best) - f.centroid).dot(axis))
+        best = v;
+    pa.points.push_back({.vertex = best});
+    pb.points.push_back({.xyz = to_b.apply(a.position(best))});
+  }
+  pa.pairs = pb.pairs = std::move(pairs);
+  return {pa, pb};
 }
 
 void write_equator_surgery_plan(const std::filesystem::path& mesh_path,

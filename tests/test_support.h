@@ -10,6 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/consistent/surgery.h"
+#include "framework/mesh/triangle_mesh.h"
+
 namespace tailor::testing {
 
 /// The folder of real test meshes (../shared/models next to the repository,
@@ -49,6 +52,13 @@ nlohmann::json read_json(const std::filesystem::path& path);
 
 /// Writes text to a file (creating parent folders).
 void write_text(const std::filesystem::path& path, const std::string& text);
+
+/// Corresponding surgery plans of two surfaces: the extremes of the first
+/// along its principal axes (vertex ids), carried to the second by the
+/// alignment (positions), with the given pairs.
+std::vector<consistent::SurgeryPlan> corresponding_surgery_plans(
+    const mesh::TriangleMesh& a, const mesh::TriangleMesh& b, int n_points,
+    std::vector<std::pair<int, int>> pairs);
 
 /// Writes a surgery plan joining the two points of the mesh with the largest
 /// and the smallest x (for a generated torus: the outer equator at +x and -x,

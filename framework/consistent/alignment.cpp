@@ -471,14 +471,12 @@ AlignmentResult align_surfaces(const mesh::TriangleMesh& a, const mesh::Triangle
     return std::sqrt(sum / static_cast<double>(hints.size())) / fa.rms_radius;
   };
   if (!hints.empty()) {
-    const int by_chamfer = best;
     double best_score = chamfer[best] + hint_rms(maps[best]);
     for (int k = 0; k < result.candidates; ++k)
       if (const double score = chamfer[k] + hint_rms(maps[k]); score < best_score - kTieTolerance) {
         best_score = score;
         best = k;
       }
-    result.hints_decided = best != by_chamfer;
   }
   result.runner_up_chamfer = std::numeric_limits<double>::infinity();
   for (int k = 0; k < result.candidates; ++k)

@@ -71,10 +71,8 @@ struct AlignmentResult {
   /// (e.g. a surface of revolution), so the candidates may all miss.
   double axis_gap = 0;
   /// With corresponding points (`hints`): their RMS distance after the
-  /// alignment, in units of A's RMS radius, and whether they chose another
-  /// candidate than the Chamfer distance alone would have.
+  /// alignment, in units of A's RMS radius.
   double hint_rms = 0;
-  bool hints_decided = false;
 
   /// One line: scale, rotation angle and axis, translation, Chamfer distances.
   std::string brief_report() const;

@@ -40,6 +40,37 @@ std::vector<std::vector<Eigen::Vector3d>> points_of(const std::vector<std::vecto
   return out;
 }
 
+// Resolution matching (ConsistentOptions::match_resolution): every surface
+// whose mean edge, relative to its diagonal, is over twice the finest one's
+// is bisected down to 1.5 times that (clamped to 1/150..1/30 of its
+// diagonal); work[k] then points at refined[k]. Returns the splits per surface.
+std::vector<int> refine_coarse_surfaces(std::vector<const mesh::TriangleMesh*>& work,
+                                        std::vector<mesh::TriangleMesh>& refined) {
+  const int n = static_cast<int>(work.size());
+  std::vector<double> diagonal(n), relative(n);
+  tbb::parallel_for(0, n, [&](int k) {
+    diagonal[k] = mesh::bounding_box_diagonal(*work[k]);
+    relative[k] = mesh::mean_edge_length(*work[k]) / diagonal[k];
+  });
+  const double finest = *std::min_element(relative.begin(), relative.end());
+  const double target = std::clamp(1.5 * finest, 1.0 / 150, 1.0 / 30);
+  Index largest = 0;
+  for (int k = 0; k < n; ++k) largest = std::max(largest, work[k]->n_vertices());
+  std::vector<int> splits(n, 0);
+  tbb::parallel_for(0, n, [&](int k) {
+    // A few long edges of a fine mesh are left: refining them measurably
+    // changed nothing for the better on fertility / fertility_10k.
+    if (!(relative[k] > 2 * finest)) return;
+    refined[k] = *work[k];
+    splits[k] = mesh::split_long_edges(refined[k], target * diagonal[k],
+                                       std::max<Index>(4 * largest, 50000))
+                    .splits;
+  });
+  for (int k = 0; k < n; ++k)
+    if (splits[k] > 0) work[k] = &refined[k];
+  return splits;
+}
+
 nlohmann::json loops_json(const std::vector<std::vector<Index>>& loops) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& l : loops) a.push_back(l);
@@ -303,47 +334,6 @@ ConsistentResult consistent_initial_decomposition(
     });
     for (int k = 0; k < n; ++k) work[k] = &result.surgery[k].mesh;
   }
-  // Coarse surfaces are refined to the finest one's resolution first (see
-  // ConsistentOptions::match_resolution); the input's vertices keep their ids.
-  std::vector<mesh::TriangleMesh> refined(n);
-  result.resolution_splits.assign(n, 0);
-  std::vector<Index> unrefined_vertices(n);
-  for (int k = 0; k < n; ++k) unrefined_vertices[k] = work[k]->n_vertices();
-  // (Surfaces of different genus tear handles first, on their own meshes.)
-  bool same_genus = true;
-  if (options.match_resolution)
-    for (int k = 1; k < n && same_genus; ++k)
-      same_genus = topology::compute_topology(*work[k]).type.genus ==
-                   topology::compute_topology(*work[0]).type.genus;
-  if (options.match_resolution && same_genus) {
-    std::vector<double> diagonal(n), relative(n);
-    tbb::parallel_for(0, n, [&](int k) {
-      Eigen::Vector3d lo = work[k]->position(0), hi = lo;
-      for (Index v = 0; v < work[k]->n_vertices(); ++v) {
-        lo = lo.cwiseMin(work[k]->position(v));
-        hi = hi.cwiseMax(work[k]->position(v));
-      }
-      diagonal[k] = (hi - lo).norm();
-      relative[k] = mesh::mean_edge_length(*work[k]) / diagonal[k];
-    });
-    const double finest = *std::min_element(relative.begin(), relative.end());
-    const double target = std::clamp(1.5 * finest, 1.0 / 150, 1.0 / 30);
-    Index largest = 0;
-    for (int k = 0; k < n; ++k) largest = std::max(largest, work[k]->n_vertices());
-    tbb::parallel_for(0, n, [&](int k) {
-      const mesh::TriangleMesh& m = *work[k];
-      // Coarse: edges twice as long as the finest surface's on average (a
-      // few long edges of a fine mesh are left: refining them measurably
-      // changed nothing for the better on fertility / fertility_10k).
-      if (!(relative[k] > 2 * finest)) return;
-      refined[k] = m;
-      const mesh::EdgeRefinementStats st = mesh::split_long_edges(
-          refined[k], target * diagonal[k], std::max<Index>(4 * largest, 50000));
-      result.resolution_splits[k] = st.splits;
-    });
-    for (int k = 0; k < n; ++k)
-      if (result.resolution_splits[k] > 0) work[k] = &refined[k];
-  }
   std::vector<topology::SurfaceType> types;
   for (int k = 0; k < n; ++k) types.push_back(topology::compute_topology(*work[k]).type);
 
@@ -464,6 +454,16 @@ ConsistentResult consistent_initial_decomposition(
           types[k].boundaries < types[0].boundaries ? k : 0,
           std::abs(types[k].boundaries - types[0].boundaries)));
   const int g = types[0].genus, b = types[0].boundaries;
+
+  // Coarse surfaces are refined to the finest one's resolution first (see
+  // ConsistentOptions::match_resolution); the input's vertices keep their
+  // ids, and the topology is unchanged. Torn surfaces (different genus) are not.
+  std::vector<mesh::TriangleMesh> refined(n);
+  std::vector<Index> unrefined_vertices(n);
+  for (int k = 0; k < n; ++k) unrefined_vertices[k] = work[k]->n_vertices();
+  result.resolution_splits = options.match_resolution && result.tears.empty()
+                                 ? refine_coarse_surfaces(work, refined)
+                                 : std::vector<int>(n, 0);
 
   // Phase 1: cut systems (given or computed), in parallel over surfaces.
   std::vector<std::unique_ptr<pd::InitialDecomposer>> dec(n);

@@ -222,23 +222,9 @@ std::vector<Index> faces_of_points(const std::vector<SurfacePoint>& points) {
   return f;
 }
 
-double diagonal(const mesh::TriangleMesh& m) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const auto& p : m.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
-double mean_edge(const mesh::TriangleMesh& m) {
-  double s = 0;
-  for (const auto& t : m.triangles())
-    for (int i = 0; i < 3; ++i) s += m.edge_length(t[i], t[(i + 1) % 3]);
-  return m.n_faces() ? s / (3.0 * m.n_faces()) : 0;
-}
-
 void round_trip(DirectionalMap& there, const DirectionalMap& back, const mesh::TriangleMesh& source,
                 const mesh::TriangleMesh& target, const TriangleLocator& source_locator) {
-  const double diag = diagonal(source);
+  const double diag = mesh::bounding_box_diagonal(source);
   double sum = 0, worst = 0;
   int count = 0;
   for (Index v = 0; v < source.n_vertices(); ++v) {
@@ -493,8 +479,10 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     progress("map: smoothing across the cycles");
     const double ab = std::sqrt(surface_area(a.input->positions(), a.input->triangles()) /
                                 surface_area(b.input->positions(), b.input->triangles()));
-    out.a_to_b.smoothing = smooth(a, sa, map_a, on_b, normals_b, mean_edge(*b.input), ab);
-    out.b_to_a.smoothing = smooth(b, sb, map_b, on_a, normals_a, mean_edge(*a.input), 1 / ab);
+    out.a_to_b.smoothing =
+        smooth(a, sa, map_a, on_b, normals_b, mesh::mean_edge_length(*b.input), ab);
+    out.b_to_a.smoothing =
+        smooth(b, sb, map_b, on_a, normals_a, mesh::mean_edge_length(*a.input), 1 / ab);
   }
   out.timings.push_back({"smoothing", since(t0)});
 

@@ -9,17 +9,6 @@
 
 namespace tailor::mesh {
 
-double mean_edge_length(const TriangleMesh& m) {
-  double sum = 0;
-  Index n = 0;
-  for (Index h = 0; h < m.n_halfedges(); ++h)
-    if (const Index o = m.opposite(h); o == kInvalid || h < o) {
-      sum += (m.position(m.head(h)) - m.position(m.tail(h))).norm();
-      ++n;
-    }
-  return n > 0 ? sum / n : 0.0;
-}
-
 EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Index max_vertices) {
   EdgeRefinementStats stats;
   std::vector<Eigen::Vector3d> positions;

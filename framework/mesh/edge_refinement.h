@@ -32,7 +32,4 @@ struct EdgeRefinementStats {
 /// face with collinear corners (its split would repeat for ever).
 EdgeRefinementStats split_long_edges(TriangleMesh& mesh, double max_length, Index max_vertices);
 
-/// Mean length of the mesh's edges.
-double mean_edge_length(const TriangleMesh& mesh);
-
 }  // namespace tailor::mesh

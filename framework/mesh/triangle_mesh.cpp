@@ -262,4 +262,22 @@ void TriangleMesh::flip_edge(Index h) {
   reset(d, {he(f2, 0), he(f1, 2)});
 }
 
+double mean_edge_length(const TriangleMesh& m) {
+  double sum = 0;
+  Index n = 0;
+  for (Index h = 0; h < m.n_halfedges(); ++h)
+    if (const Index o = m.opposite(h); o == kInvalid || h < o) {
+      sum += (m.position(m.head(h)) - m.position(m.tail(h))).norm();
+      ++n;
+    }
+  return n > 0 ? sum / n : 0.0;
+}
+
+double bounding_box_diagonal(const TriangleMesh& m) {
+  if (m.n_vertices() == 0) return 0;
+  Eigen::Vector3d lo = m.position(0), hi = lo;
+  for (const Eigen::Vector3d& p : m.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
 }  // namespace tailor::mesh

@@ -118,6 +118,11 @@ class TriangleMesh {
   Index n_edges_ = 0;
 };
 
+/// Mean length of the mesh's edges (each edge once).
+double mean_edge_length(const TriangleMesh& mesh);
+/// Length of the diagonal of the vertices' axis-aligned bounding box.
+double bounding_box_diagonal(const TriangleMesh& mesh);
+
 template <class F>
 void TriangleMesh::for_each_neighbor(Index v, F&& f) const {
   const Index start = vertex_halfedge_[v];

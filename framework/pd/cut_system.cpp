@@ -24,6 +24,7 @@
 #include "framework/core/profile.h"
 #include "framework/mesh/polyline.h"
 #include "framework/pd/dijkstra.h"
+#include "framework/pd/wall_paths.h"
 #include "framework/topology/topology.h"
 
 namespace tailor::pd {
@@ -417,6 +418,39 @@ namespace {
 // The cycle of the top level that follows `guide`: the shortest
 // non-separating cycle among the free vertices within a tube around it,
 // widening the tube until one exists. Empty when none does even at 8x.
+// The closed edge path through the trace vertices in order: shortest paths
+// between consecutive ones through free vertices within `radius` of the
+// trace (geodesic distance `geo`), with the detours where a path steps back
+// over the last ones erased, so no vertex repeats. Empty when two
+// consecutive trace vertices are not connected there.
+std::vector<Index> closed_trace_walk(const TriangleMesh& top, const std::vector<Index>& trace,
+                                     const std::vector<double>& geo, double radius) {
+  const std::vector<Eigen::Vector3d>& pos = top.positions();
+  DijkstraBuffers d;
+  std::vector<char> seen(top.n_vertices(), 0);
+  std::vector<Index> walk;
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    const Index s = trace[k], t = trace[(k + 1) % trace.size()];
+    if (s == mesh::kInvalid || t == mesh::kInvalid) return {};
+    if (s == t) continue;
+    const std::vector<Index> path = shortest_wall_path_by(
+        top, {s}, [&](Index v) { return !top.is_boundary_vertex(v) && geo[v] <= radius; },
+        [&](Index v) { return v == t; }, [&](Index a, Index b) { return (pos[a] - pos[b]).norm(); },
+        d);
+    if (path.empty()) return {};
+    for (std::size_t i = 1; i < path.size(); ++i) {  // s itself ends the previous piece
+      const Index v = path[i];
+      if (seen[v]) {
+        while (!walk.empty() && walk.back() != v) seen[walk.back()] = 0, walk.pop_back();
+        continue;
+      }
+      seen[v] = 1;
+      walk.push_back(v);
+    }
+  }
+  return walk;
+}
+
 std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& options,
                                 const std::vector<Eigen::Vector3d>& guide) {
   const TriangleMesh& top = lm.top();
@@ -524,48 +558,8 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
   // detours erased), is the loop, if it is non-separating and still runs
   // along the whole guide: it is in the guide's class by construction. It is
   // not tightened (the search's moves shorten it if that pays).
-  std::vector<Index> walk;
-  {
-    DijkstraBuffers d;
-    std::vector<char> seen(n, 0);
-    bool ok = true;
-    for (std::size_t k = 0; k < trace.size() && ok; ++k) {
-      const Index s = trace[k], t = trace[(k + 1) % trace.size()];
-      if (s == mesh::kInvalid || t == mesh::kInvalid) {
-        ok = false;
-        break;
-      }
-      if (s == t) continue;
-      d.reset(n);
-      d.relax(s, 0.0, mesh::kInvalid);
-      for (Index v; (v = d.pop()) != mesh::kInvalid;) {
-        d.settle(v);
-        if (v == t) break;
-        top.for_each_neighbor(v, [&](Index u) {
-          if (!d.settled(u) && !top.is_boundary_vertex(u) && geo[u] <= start)
-            d.relax(u, d.dist(v) + (pos[u] - pos[v]).norm(), v);
-        });
-      }
-      if (!d.settled(t)) {
-        ok = false;
-        break;
-      }
-      std::vector<Index> piece;
-      for (Index v = t; v != s; v = d.pred(v)) piece.push_back(v);
-      std::reverse(piece.begin(), piece.end());  // s's successor .. t
-      // Loop erasure: paths between consecutive trace vertices may step
-      // back over the last ones; the detour is cut out.
-      for (Index v : piece) {
-        if (seen[v]) {
-          while (!walk.empty() && walk.back() != v) seen[walk.back()] = 0, walk.pop_back();
-          continue;
-        }
-        seen[v] = 1;
-        walk.push_back(v);
-      }
-    }
-    if (!ok || walk.size() < 3) return best;
-  }
+  const std::vector<Index> walk = closed_trace_walk(top, trace, geo, start);
+  if (walk.size() < 3) return best;
   if (!is_connected_after_cut(top, edges_of(walk, true))) return best;
   // It must still run along the whole guide (the erasure may have cut a
   // strand of a thin guide short).

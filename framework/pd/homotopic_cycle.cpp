@@ -93,12 +93,19 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
     auto target = [&](Index v) { return loop_of_level1(v) == j; };
     std::vector<Index> p1;
     if (guide && !guide->empty()) {
+      // Factors only of the vertices the search reaches (it stops at w_j).
       const GuideDistance near(*guide);
-      std::vector<double> factor(m1.n_vertices());
-      for (Index v = 0; v < m1.n_vertices(); ++v) factor[v] = near.factor(m1.position(v));
+      std::vector<double> factor(m1.n_vertices(), 0.0);  // 0 = not computed yet (factors >= 1)
+      auto factor_of = [&](Index v) {
+        if (factor[v] == 0.0) factor[v] = near.factor(m1.position(v));
+        return factor[v];
+      };
       p1 = shortest_wall_path_by(
           m1, region_loops[i], free1, target,
-          [&](Index a, Index b) { return 0.5 * (factor[a] + factor[b]) * lm.weight(1, a, b); }, d);
+          [&](Index a, Index b) {
+            return 0.5 * (factor_of(a) + factor_of(b)) * lm.weight(1, a, b);
+          },
+          d);
     } else {
       p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
     }

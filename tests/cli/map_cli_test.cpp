@@ -13,7 +13,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "framework/consistent/alignment.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "test_support.h"
@@ -280,33 +279,6 @@ TEST(MapCli, SurgeryPairMapsEveryVertex) {
   expect_direction(h5, "b_to_a", mb, ma, mesh::load_mesh(f.b_on_a.string()));
 }
 
-// Corresponding surgery points on two models: the extremes of the first
-// along its principal axes, carried to the second by the alignment; one
-// pair (the first two points). Written as a plan per surface.
-void write_corresponding_surgery_plans(const fs::path& a, const fs::path& b, int n_points,
-                                       const fs::path& plan) {
-  const mesh::TriangleMesh ma = mesh::load_mesh(a.string()), mb = mesh::load_mesh(b.string());
-  const consistent::SurfaceFrame f = consistent::surface_frame(ma);
-  const consistent::Similarity to_b = consistent::align_surfaces(ma, mb).b_to_a.inverse();
-  nlohmann::json pa = nlohmann::json::array(), pb = nlohmann::json::array();
-  for (int k = 0; k < n_points; ++k) {
-    const Eigen::Vector3d axis = f.axes.col(2 - k / 2) * (k % 2 ? -1.0 : 1.0);
-    mesh::Index best = 0;
-    for (mesh::Index v = 0; v < ma.n_vertices(); ++v)
-      if ((ma.position(v) - f.centroid).dot(axis) > (ma.position(best) - f.centroid).dot(axis))
-        best = v;
-    const Eigen::Vector3d q = to_b.apply(ma.position(best));
-    pa.push_back({{"vertex", best}});
-    pb.push_back({{"xyz", {q.x(), q.y(), q.z()}}});
-  }
-  const nlohmann::json pairs = {{0, 1}};
-  write_text(
-      plan,
-      nlohmann::json{
-          {"surfaces", {{{"points", pa}, {"pairs", pairs}}, {{"points", pb}, {"pairs", pairs}}}}}
-          .dump());
-}
-
 TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
   const auto models = shared_models_dir();
   if (!models) GTEST_SKIP() << "../shared/models not found";
@@ -321,7 +293,9 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
     const fs::path a = *models / (std::string(p.a) + ".off");
     const fs::path b = *models / (std::string(p.b) + ".off");
     const fs::path plan = dir / (std::string(p.a) + ".json");
-    write_corresponding_surgery_plans(a, b, p.points, plan);
+    const auto plans = corresponding_surgery_plans(mesh::load_mesh(a.string()),
+                                                   mesh::load_mesh(b.string()), p.points, {{0, 1}});
+    write_text(plan, nlohmann::json{{"surfaces", {plans[0].to_json(), plans[1].to_json()}}}.dump());
     const fs::path out = dir / p.a;
     const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
                            " --surgery " + plan.string() + " --max-steps 10");
@@ -329,7 +303,7 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
     const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
     ASSERT_FALSE(m.is_null());
     // Every vertex is mapped and every hole centre onto its hole's centre.
-    // Not yet fold-free: 1-78 image triangles stay flipped (docs/mapping.md).
+    // Not yet fold-free: 3-78 image triangles stay flipped (docs/mapping.md).
     for (const char* d : {"a_to_b", "b_to_a"}) {
       SCOPED_TRACE(d);
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);

@@ -123,27 +123,6 @@ TEST(Surgery, GenusZeroBecomesDecomposableAndPairsStayPants) {
   }
 }
 
-// Corresponding points on two surfaces: extremes of the first along its
-// principal axes, carried to the second by the alignment.
-std::vector<SurgeryPlan> corresponding_plans(const mesh::TriangleMesh& a,
-                                             const mesh::TriangleMesh& b, int n_points,
-                                             std::vector<std::pair<int, int>> pairs) {
-  const SurfaceFrame f = surface_frame(a);
-  const Similarity to_b = align_surfaces(a, b).b_to_a.inverse();
-  SurgeryPlan pa, pb;
-  for (int k = 0; k < n_points; ++k) {
-    const Eigen::Vector3d axis = f.axes.col(2 - k / 2) * (k % 2 ? -1.0 : 1.0);
-    Index best = 0;
-    for (Index v = 0; v < a.n_vertices(); ++v)
-      if ((a.position(v) - f.centroid).dot(axis) > (a.position(best) - f.centroid).dot(axis))
-        best = v;
-    pa.points.push_back({.vertex = best});
-    pb.points.push_back({.xyz = to_b.apply(a.position(best))});
-  }
-  pa.pairs = pb.pairs = std::move(pairs);
-  return {pa, pb};
-}
-
 TEST(Surgery, GenusZeroAndOneModelsMatchWithSurgery) {
   const auto dir = testing::shared_models_dir();
   if (!dir) GTEST_SKIP() << "../shared/models not found";
@@ -159,7 +138,7 @@ TEST(Surgery, GenusZeroAndOneModelsMatchWithSurgery) {
     const mesh::TriangleMesh a = mesh::load_mesh((*dir / p.a).string());
     const mesh::TriangleMesh b = mesh::load_mesh((*dir / p.b).string());
     ConsistentOptions o;
-    o.surgery = corresponding_plans(a, b, p.points, {{0, 1}});
+    o.surgery = testing::corresponding_surgery_plans(a, b, p.points, {{0, 1}});
     const ConsistentResult r = consistent_initial_decomposition({&a, &b}, length, o);
     ASSERT_EQ(r.decompositions.size(), 2u);
     EXPECT_EQ(r.decompositions[0].pants, r.decompositions[1].pants);
