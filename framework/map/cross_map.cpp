@@ -442,10 +442,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   t0 = Clock::now();
   const TriangleLocator on_a(a.input->positions(), a.input->triangles());
   const TriangleLocator on_b(b.input->positions(), b.input->triangles());
-  const std::vector<Eigen::Vector3d> normals_a =
-      face_normals(a.input->positions(), a.input->triangles());
-  const std::vector<Eigen::Vector3d> normals_b =
-      face_normals(b.input->positions(), b.input->triangles());
+  const SurfaceNormals normals_a(a.input->positions(), a.input->triangles());
+  const SurfaceNormals normals_b(b.input->positions(), b.input->triangles());
   InputMap map_a = to_input(a, b, image_a, on_b);
   InputMap map_b = to_input(b, a, image_b, on_a);
   auto metrics_of = [](const MapSurface& from, const MapSurface& to, const InputMap& m) {
@@ -455,7 +453,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   out.a_to_b.before_smoothing = metrics_of(a, b, map_a);
   out.b_to_a.before_smoothing = metrics_of(b, a, map_b);
   auto smooth = [&](const MapSurface& from, const SurfaceData& s, InputMap& m,
-                    const TriangleLocator& target, const std::vector<Eigen::Vector3d>& normals,
+                    const TriangleLocator& target, const SurfaceNormals& normals,
                     double target_edge, double target_scale) {
     const mesh::TriangleMesh& input = *from.input;
     std::vector<Index> seeds;

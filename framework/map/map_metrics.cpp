@@ -11,21 +11,9 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-namespace tailor::map {
+#include "framework/map/surface_normals.h"
 
-std::vector<Eigen::Vector3d> face_normals(const std::vector<Eigen::Vector3d>& p,
-                                          const std::vector<std::array<Index, 3>>& tris) {
-  std::vector<Eigen::Vector3d> n(tris.size());
-  const std::int64_t n_faces = static_cast<std::int64_t>(tris.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t f = 0; f < n_faces; ++f) {
-    const auto& t = tris[f];
-    n[f] = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
-    const double l = n[f].norm();
-    n[f] = l > 0 ? Eigen::Vector3d(n[f] / l) : Eigen::Vector3d::Zero();
-  }
-  return n;
-}
+namespace tailor::map {
 
 nlohmann::json MapMetrics::to_json() const {
   return {{"flipped_triangles", flipped},     {"degenerate_triangles", degenerate},
@@ -77,16 +65,15 @@ struct FaceMetric {
 
 FaceMetric face_metric(const std::vector<Eigen::Vector3d>& sp, const std::array<Index, 3>& t,
                        const std::vector<Eigen::Vector3d>& image,
-                       const std::vector<Index>& image_face,
-                       const std::vector<Eigen::Vector3d>& target_normals, double scale) {
+                       const std::vector<Index>& image_face, const SurfaceNormals& target_normals,
+                       double scale) {
   FaceMetric r;
   const Eigen::Vector3d &a = image[t[0]], &b = image[t[1]], &c = image[t[2]];
   if (!a.allFinite() || !b.allFinite() || !c.allFinite()) return r;
   const Eigen::Vector3d cross = (b - a).cross(c - a);
   r.image_area = 0.5 * cross.norm();
   Eigen::Vector3d target_n = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 3; ++i)
-    if (image_face[t[i]] >= 0) target_n += target_normals[image_face[t[i]]];
+  for (int i = 0; i < 3; ++i) target_n += target_normals.at(image_face[t[i]], image[t[i]]);
   const double area_s = triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
   if (!(area_s > 0)) return r;
   if (!(cross.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) {
@@ -126,7 +113,7 @@ std::vector<FaceMetric> per_face_metrics(const std::vector<Eigen::Vector3d>& sp,
                                          double* target_area_out = nullptr) {
   const double source_area = surface_area(sp, st), target_area = surface_area(tp, tt);
   if (target_area_out) *target_area_out = target_area;
-  const std::vector<Eigen::Vector3d> target_normals = face_normals(tp, tt);
+  const SurfaceNormals target_normals(tp, tt);
   const double scale = target_area > 0 ? std::sqrt(source_area / target_area) : 1;
   const std::int64_t n_faces = static_cast<std::int64_t>(st.size());
   std::vector<FaceMetric> per_face(st.size());

@@ -15,7 +15,9 @@
 namespace tailor::map {
 
 struct MapMetrics {
-  int flipped = 0;     // image triangles facing against the target's surface
+  /// Image triangles facing against the target's surface (its normals at
+  /// their corners, see surface_normals.h), degenerate ones included.
+  int flipped = 0;
   int degenerate = 0;  // image triangles of zero area (counted in flipped too)
   int unmapped = 0;    // source vertices without an image
   /// Area-weighted mean symmetric Dirichlet energy |J|^2 + |J^-1|^2 over the
@@ -53,9 +55,5 @@ std::vector<double> face_distortion(const std::vector<Eigen::Vector3d>& source_p
 /// Summed area of the triangles.
 double surface_area(const std::vector<Eigen::Vector3d>& positions,
                     const std::vector<std::array<Index, 3>>& triangles);
-
-/// Unit normals of the triangles.
-std::vector<Eigen::Vector3d> face_normals(const std::vector<Eigen::Vector3d>& positions,
-                                          const std::vector<std::array<Index, 3>>& triangles);
 
 }  // namespace tailor::map

@@ -64,25 +64,18 @@ double edge_weight(const mesh::TriangleMesh& m, Index v, Index u) {
 
 namespace {
 
-// The chord criterion of map_metrics(): a triangle of images is flipped when
-// it faces against the target's normals at its corners' faces.
-bool chord_flipped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                   const Eigen::Vector3d& normal_sum) {
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  if (!(n.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) return true;
-  return n.dot(normal_sum) <= 0;
-}
-
 struct Smoother {
   const mesh::TriangleMesh& m;
   std::vector<Eigen::Vector3d>& image;
   std::vector<Index>& image_face;
   const TriangleLocator& target;
-  const std::vector<Eigen::Vector3d>& normals;
+  const SurfaceNormals& normals;
   double scale;  // target lengths times this are comparable with the source's
   std::vector<std::vector<Index>> faces_at;
 
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
+  // The target's normal at v's image.
+  Eigen::Vector3d normal_of(Index v) const { return normals.at(image_face[v], image[v]); }
 
   // Calls f(p, q) for every triangle (v, p, q) of v's one-ring (counter-
   // clockwise) whose other corners are mapped; false if one is not.
@@ -113,7 +106,7 @@ struct Smoother {
       const Eigen::Vector3d i1 = scale * (image[p] - x), i2 = scale * (image[q] - x);
       const Eigen::Vector3d ns = e1.cross(e2), ni = i1.cross(i2);
       const double area_s = 0.5 * ns.norm(), area_i = 0.5 * ni.norm();
-      const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
+      const Eigen::Vector3d n = normals.at(face, x) + normal_of(p) + normal_of(q);
       if (!(area_s > 0)) return;
       if (!(area_i > 0) || ni.dot(n) <= 0) {
         sum = std::numeric_limits<double>::infinity();
@@ -135,8 +128,8 @@ struct Smoother {
   int fan_flips(Index v, const Eigen::Vector3d& x, Index face) const {
     int flips = 0;
     for_each_fan_triangle(v, [&](Index p, Index q) {
-      const Eigen::Vector3d n = normals[face] + normals[image_face[p]] + normals[image_face[q]];
-      if (chord_flipped(x, image[p], image[q], n)) ++flips;
+      const Eigen::Vector3d n = normals.at(face, x) + normal_of(p) + normal_of(q);
+      if (image_flipped(x, image[p], image[q], n)) ++flips;
     });
     return flips;
   }
@@ -145,7 +138,7 @@ struct Smoother {
   // with cotangent weights (uniform = false) or uniform ones, on the target.
   std::optional<LocatedPoint> average(Index v, bool uniform) const {
     const Eigen::Vector3d x = image[v];
-    const Eigen::Vector3d n = normals[image_face[v]];
+    const Eigen::Vector3d n = normal_of(v).normalized();
     if (n.squaredNorm() == 0) return std::nullopt;
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     Eigen::Vector2d sum_uv = Eigen::Vector2d::Zero();
@@ -172,7 +165,7 @@ struct Smoother {
   // box around the neighbours). Empty when no position of v alone unfolds it.
   std::optional<LocatedPoint> kernel_centre(Index v) const {
     const Eigen::Vector3d x = image[v];
-    const Eigen::Vector3d n = normals[image_face[v]];
+    const Eigen::Vector3d n = normal_of(v).normalized();
     if (n.squaredNorm() == 0) return std::nullopt;
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     auto chart = [&](Index u) {
@@ -244,8 +237,7 @@ struct Smoother {
 
 SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
-                          const TriangleLocator& target,
-                          const std::vector<Eigen::Vector3d>& target_normals,
+                          const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_mean_edge, double target_scale,
                           const SmoothingOptions& options) {
   SmoothingStats stats;
@@ -284,9 +276,8 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     for (Index f = 0; f < m.n_faces(); ++f) {
       const auto& t = m.triangle(f);
       if (!s.mapped(t[0]) || !s.mapped(t[1]) || !s.mapped(t[2])) continue;
-      const Eigen::Vector3d n = target_normals[image_face[t[0]]] +
-                                target_normals[image_face[t[1]]] + target_normals[image_face[t[2]]];
-      if (!chord_flipped(image[t[0]], image[t[1]], image[t[2]], n)) continue;
+      const Eigen::Vector3d n = s.normal_of(t[0]) + s.normal_of(t[1]) + s.normal_of(t[2]);
+      if (!image_flipped(image[t[0]], image[t[1]], image[t[2]], n)) continue;
       ++flipped;
       for (Index v : t) {
         auto add = [&](Index u) {

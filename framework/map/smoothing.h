@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
+#include "framework/map/surface_normals.h"
 #include "framework/map/triangle_locator.h"
 
 namespace tailor::map {
@@ -42,13 +43,13 @@ struct SmoothingStats {
 /// \param movable which vertices may move (see movable_band())
 /// \param image per source vertex: its position on the target (updated)
 /// \param image_face per source vertex: its face in `target` (updated)
-/// \param target locator over the target's triangles, `target_normals` theirs
+/// \param target locator over the target's triangles, `target_normals` its
+///        normals (the flip test of map_metrics())
 /// \param target_scale sqrt(source area / target area): distortion is measured
 ///        with the target scaled to the source's size
 SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
-                          const TriangleLocator& target,
-                          const std::vector<Eigen::Vector3d>& target_normals,
+                          const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_mean_edge, double target_scale,
                           const SmoothingOptions& options);
 

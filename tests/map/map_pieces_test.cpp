@@ -34,6 +34,7 @@
 #include "framework/map/map_metrics.h"
 #include "framework/map/pants_patch.h"
 #include "framework/map/seams.h"
+#include "framework/map/surface_normals.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/topology/topology.h"
 #include "pd/pd_test_support.h"
@@ -888,6 +889,35 @@ TEST(MapMetrics, KnownDistortionAndTheSameForAnyThreadCount) {
   const MapMetrics flipped =
       map_metrics(m.positions(), m.triangles(), m.positions(), image_face, m.positions(), reversed);
   EXPECT_EQ(flipped.flipped, m.n_faces());
+}
+
+TEST(MapMetrics, ImagesOnACreaseFaceTheWayTheSurfaceTurns) {
+  // A thin box (2 x 2 x 0.1) mapped onto itself, each corner's image given
+  // with a top or bottom face (it lies on both those and the rim's faces). A
+  // rim triangle faces +-x or +-y, its corners' faces +-z: by those faces'
+  // normals alone the rims' 8 triangles would all count as flipped (they sum
+  // to +-z, orthogonal to the rim). The normal at a corner turns toward the
+  // rim too (surface_normals.h), so an identity map has no flip.
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 8; ++i)
+    p.emplace_back(i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? 0.05 : -0.05);
+  const std::vector<std::array<Index, 3>> t = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6},
+                                               {0, 1, 5}, {0, 5, 4}, {2, 6, 7}, {2, 7, 3},
+                                               {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  const std::vector<Index> image_face = {0, 1, 0, 0, 2, 2, 3, 2};
+  const MapMetrics m = map_metrics(p, t, p, image_face, p, t);
+  EXPECT_EQ(m.flipped, 0);
+  EXPECT_NEAR(m.symmetric_dirichlet, 4.0, 1e-9);
+  // A real fold is still one: corner 7's image pulled across to (-0.5, -0.5)
+  // on the top face turns the triangles around it over.
+  std::vector<Eigen::Vector3d> folded = p;
+  folded[7] = Eigen::Vector3d(-0.5, -0.5, 0.05);
+  EXPECT_GT(map_metrics(p, t, folded, image_face, p, t).flipped, 0);
+  const SurfaceNormals normals(p, t);
+  EXPECT_GT(normals.at(2, Eigen::Vector3d(0, -0.5, 0.05)).z(), 0.95)
+      << "inside a face: close to the face's own normal";
+  EXPECT_GT(normals.at(2, p[5]).dot(Eigen::Vector3d(0, -1, 0)), 0.3)
+      << "at a box corner: turned toward the rim";
 }
 
 }  // namespace
