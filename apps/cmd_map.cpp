@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
+  std::string interior = "harmonic";
   std::string anchor = "alignment";
   std::string sides = "curved";
   std::string from;  // an earlier consistent (or map) output folder
@@ -64,6 +65,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   }
   map::CrossMapOptions options;
   options.layout = map::parse_hexagon_layout(m.hexagon);
+  options.interior = map::parse_flattening_interior(m.interior);
   options.anchor = map::parse_curve_anchor(m.anchor);
   if (m.sides != "curved" && m.sides != "straight")
     throw InvalidInput(
@@ -137,6 +139,11 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--hexagon", o->hexagon,
                   "Hexagon corner layout: regular | arc-length | optimized (Ceres, joint for both "
                   "surfaces)")
+      ->capture_default_str();
+  sub->add_option("--interior", o->interior,
+                  "Half-patch interiors: harmonic (the paper's) | symmetric-dirichlet (the "
+                  "harmonic map refined by Ceres to a lower symmetric Dirichlet energy, for "
+                  "protrusions that a harmonic map squeezes)")
       ->capture_default_str();
   sub->add_option("--from", o->from,
                   "Map the decompositions of an earlier `tailor consistent` (or `map`) output "

@@ -111,6 +111,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                            {"vertices", b.n_vertices()},
                            {"faces", b.n_faces()}}}};
   metrics["options"] = {{"hexagon", map::to_string(options.layout)},
+                        {"interior", map::to_string(options.interior)},
                         {"curve_anchor", map::to_string(options.anchor)},
                         {"hexagon_sides", options.optimizer.curved_sides ? "curved" : "straight"},
                         {"smooth_iterations", options.smoothing.iterations},

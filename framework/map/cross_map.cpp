@@ -426,7 +426,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       HalfPatchReport& report = out.half_patches[2 * p + j];
       report.pants = p;
       report.half = j;
-      flatten_half_patch(ha[j], hb[jb], options.layout, options.optimizer, report);
+      flatten_half_patch(ha[j], hb[jb], options.layout, options.optimizer, options.interior,
+                         report);
       compose_on_hexagon(ha[j], report.uv_a, hb[jb], report.uv_b, sa.mesh.n_vertices(), sa.curve_of,
                          image_a);
       compose_on_hexagon(hb[jb], report.uv_b, ha[j], report.uv_a,
@@ -532,6 +533,12 @@ nlohmann::json CrossMap::to_json() const {
                     {"final_cost", r.optimization.final_cost},
                     {"seconds", r.optimization.seconds},
                     {"termination", r.optimization.termination}};
+    p["interior"] = to_string(r.interior);
+    if (r.interior == FlatteningInterior::SymmetricDirichlet)
+      p["interior_refinement"] = {{"a", r.interior_a.to_json()},
+                                  {"b", r.interior_b.to_json()},
+                                  {"eps_a", finite_or_null(r.interior_eps_a)},
+                                  {"eps_b", finite_or_null(r.interior_eps_b)}};
     nlohmann::json corners = nlohmann::json::array();
     for (const auto& c : r.corners) corners.push_back({c.x(), c.y()});
     p["corners"] = corners;

@@ -55,6 +55,7 @@ std::string to_string(CurveAnchor anchor);
 
 struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
+  FlatteningInterior interior = FlatteningInterior::Harmonic;
   CurveAnchor anchor = CurveAnchor::Alignment;
   CornerOptimizerOptions optimizer;
   SmoothingOptions smoothing;

@@ -53,7 +53,8 @@ Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) 
 }  // namespace
 
 void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonLayout layout,
-                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report) {
+                        const CornerOptimizerOptions& optimizer, FlatteningInterior interior,
+                        HalfPatchReport& report) {
   HexagonFlattening fa{&ha}, fb{&hb};
   const HexagonShape regular = straight_shape(regular_corners());
   const HexagonShape arc = straight_shape(arc_length_corners(ha.side_lengths(), hb.side_lengths()));
@@ -135,6 +136,13 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
   report.weights_b = use_b->weights;
   report.uv_a = flatten(*use_a, shape);
   report.uv_b = flatten(*use_b, shape);
+  report.interior = interior;
+  if (interior == FlatteningInterior::SymmetricDirichlet) {
+    report.interior_a = refine_interior(ha.mesh, report.uv_a);
+    report.interior_b = refine_interior(hb.mesh, report.uv_b);
+    report.interior_eps_a = angle_distortion(ha.mesh, report.uv_a);
+    report.interior_eps_b = angle_distortion(hb.mesh, report.uv_b);
+  }
   report.triangles_a = ha.mesh.triangles();
   report.triangles_b = hb.mesh.triangles();
   report.faces_a = ha.mesh.n_faces();

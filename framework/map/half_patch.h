@@ -14,6 +14,7 @@
 #include "framework/map/harmonic.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
+#include "framework/map/interior_refinement.h"
 
 namespace tailor::map {
 
@@ -36,13 +37,20 @@ struct HalfPatchReport {
   std::vector<Eigen::Vector2d> uv_a, uv_b;
   std::vector<std::array<Index, 3>> triangles_a, triangles_b;
   std::vector<double> triangle_eps_a, triangle_eps_b;  // per triangle angle distortion
+  /// The interior used; with symmetric-dirichlet, both refinements and the
+  /// flattenings' eps after them (the eps_* entries are the harmonic ones).
+  FlatteningInterior interior = FlatteningInterior::Harmonic;
+  InteriorRefinement interior_a, interior_b;
+  double interior_eps_a = 0, interior_eps_b = 0;
 };
 
 /// Flattens both hexagons (corresponding corner for corner) onto one planar
-/// hexagon by `layout`, filling `report` (pants and half are the caller's).
+/// hexagon by `layout`, the interiors by `interior`, filling `report` (pants
+/// and half are the caller's).
 /// \throw AlgorithmError when no fold-free flattening exists.
 void flatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HexagonLayout layout,
-                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report);
+                        const CornerOptimizerOptions& optimizer, FlatteningInterior interior,
+                        HalfPatchReport& report);
 
 /// Composes on the common hexagon: every vertex of `from` with a decomposition
 /// vertex d < limit that `skip` does not exclude is located in `to`'s

@@ -1,6 +1,6 @@
 // End-to-end `tailor map`: the default run on two generated surfaces writes
 // the map file (both directions per vertex), the two image meshes, the
-// metrics and the consistent outputs; every hexagon layout and no smoothing
+// metrics and the consistent outputs; every hexagon layout, both interiors and no smoothing
 // work; bad inputs get one error line, a non-zero exit and no map files; a
 // surgery pair maps every vertex; the shared fertility pair maps fold-free.
 #include <cmath>
@@ -198,6 +198,22 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
     EXPECT_EQ(m[d]["smoothing"]["sweeps"], 0) << d;
     EXPECT_EQ(m[d]["metrics"], m[d]["before_smoothing"]) << d << ": nothing moved";
   }
+  // Interiors refined to a lower symmetric Dirichlet energy.
+  const fs::path sd = dir / "out_sd";
+  const auto rd = run_cli("map -q " + a.string() + " " + b.string() + " --out " + sd.string() +
+                          " --search none --interior symmetric-dirichlet");
+  ASSERT_EQ(rd.exit_code, 0) << rd.output;
+  const nlohmann::json md = expect_map_outputs(sd, a, b);
+  ASSERT_FALSE(md.is_null());
+  EXPECT_EQ(md["options"]["interior"], "symmetric-dirichlet");
+  for (const auto& p : md["half_patches"]) {
+    EXPECT_EQ(p["interior"], "symmetric-dirichlet");
+    for (const char* s : {"a", "b"}) {
+      const auto& r = p["interior_refinement"][s];
+      EXPECT_LE(r["final_energy"].get<double>(), r["initial_energy"].get<double>()) << s;
+      EXPECT_GE(r["final_energy"].get<double>(), 4.0) << s;
+    }
+  }
   // Curve maps through the seams instead of the alignment.
   const fs::path seams = dir / "out_seams";
   const auto rs = run_cli("map -q " + a.string() + " " + b.string() + " --out " + seams.string() +
@@ -223,6 +239,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {g2.string(), "two meshes", 2},
       {pair + " --hexagon bogus", "unknown hexagon layout 'bogus'", 2},
       {pair + " --curve-anchor bogus", "unknown curve anchor 'bogus'", 2},
+      {pair + " --interior bogus", "unknown flattening interior 'bogus'", 2},
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},
       {pair + " --hexagon-iterations -5", "iterations", 2},

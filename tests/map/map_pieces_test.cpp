@@ -31,6 +31,7 @@
 #include "framework/map/harmonic.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
+#include "framework/map/interior_refinement.h"
 #include "framework/map/map_metrics.h"
 #include "framework/map/pants_patch.h"
 #include "framework/map/seams.h"
@@ -889,6 +890,49 @@ TEST(MapMetrics, KnownDistortionAndTheSameForAnyThreadCount) {
   const MapMetrics flipped =
       map_metrics(m.positions(), m.triangles(), m.positions(), image_face, m.positions(), reversed);
   EXPECT_EQ(flipped.flipped, m.n_faces());
+}
+
+TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoFold) {
+  // A 21 x 21 grid over the unit square with a tall bump (a protrusion):
+  // flattened by its (x, y), the bump's triangles are squeezed.
+  const int n = 21;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<std::array<Index, 3>> t;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = i / double(n - 1), y = j / double(n - 1);
+      const double r2 = (x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5);
+      p.emplace_back(x, y, 0.6 * std::exp(-r2 / 0.01));
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const Index v = j * n + i;
+      t.push_back({v, v + 1, v + n + 1});
+      t.push_back({v, v + n + 1, v + n});
+    }
+  const mesh::TriangleMesh m(p, t);
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto& q : p) uv.emplace_back(q.x(), q.y());
+  const std::vector<Eigen::Vector2d> start = uv;
+  const double before = flattening_symmetric_dirichlet(m, uv);
+  const InteriorRefinement r = refine_interior(m, uv);
+  EXPECT_DOUBLE_EQ(r.initial_energy, before);
+  EXPECT_LT(r.final_energy, 0.8 * before) << r.termination;
+  EXPECT_GE(r.final_energy, 4.0);
+  EXPECT_DOUBLE_EQ(flattening_symmetric_dirichlet(m, uv), r.final_energy);
+  EXPECT_EQ(count_flips(m, uv), 0);
+  for (Index v = 0; v < m.n_vertices(); ++v) {
+    if (m.is_boundary_vertex(v)) {
+      EXPECT_EQ(uv[v], start[v]) << "boundary vertex " << v;
+    }
+  }
+  // A folded start is left alone.
+  std::vector<Eigen::Vector2d> folded = start;
+  std::swap(folded[5 * n + 5], folded[5 * n + 6]);
+  const std::vector<Eigen::Vector2d> folded_start = folded;
+  const InteriorRefinement none = refine_interior(m, folded);
+  EXPECT_EQ(folded, folded_start);
+  EXPECT_FALSE(std::isfinite(none.initial_energy));
 }
 
 TEST(MapMetrics, ImagesOnACreaseFaceTheWayTheSurfaceTurns) {
