@@ -93,6 +93,21 @@ struct SymmetricDirichletResidual {
   }
 };
 
+// A triangle of no area on the surface (no energy): only kept from folding.
+struct FoldGuard {
+  template <class T>
+  bool operator()(const T* p0, const T* p1, const T* p2, T* r) const {
+    const T det = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+    r[0] = T(0);
+    return det > T(0);
+  }
+};
+
+bool folds(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, w = c - a;
+  return !(u.x() * w.y() - u.y() * w.x() > 0);
+}
+
 double scale_to(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
   double surface = 0;
   for (const auto& t : m.triangles())
@@ -107,8 +122,11 @@ double mean_energy(const std::vector<RestTriangle>& rest, const mesh::TriangleMe
                    const std::vector<Eigen::Vector2d>& uv) {
   double sum = 0, area = 0;
   for (mesh::Index f = 0; f < m.n_faces(); ++f) {
-    if (!(rest[f].area > 0)) continue;
     const auto& t = m.triangle(f);
+    if (!(rest[f].area > 0)) {
+      if (folds(uv[t[0]], uv[t[1]], uv[t[2]])) return std::numeric_limits<double>::infinity();
+      continue;
+    }
     double r[8];
     const SymmetricDirichletResidual cost{rest[f]};
     if (!cost(uv[t[0]].data(), uv[t[1]].data(), uv[t[2]].data(), r))
@@ -143,8 +161,13 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& m, std::vector<Eige
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
   for (mesh::Index f = 0; f < m.n_faces(); ++f) {
-    if (!(rest[f].area > 0)) continue;
     const auto& t = m.triangle(f);
+    if (!(rest[f].area > 0)) {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<FoldGuard, 1, 2, 2, 2>(new FoldGuard), nullptr,
+          x[t[0]].data(), x[t[1]].data(), x[t[2]].data());
+      continue;
+    }
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<SymmetricDirichletResidual, 8, 2, 2, 2>(
             new SymmetricDirichletResidual{rest[f]}),
