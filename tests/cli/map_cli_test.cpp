@@ -320,7 +320,7 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
     const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
     ASSERT_FALSE(m.is_null());
     // Every vertex is mapped and every hole centre onto its hole's centre.
-    // Not yet fold-free: 3-78 image triangles stay flipped (docs/mapping.md).
+    // Not yet fold-free: 1-76 image triangles stay flipped (docs/mapping.md).
     for (const char* d : {"a_to_b", "b_to_a"}) {
       SCOPED_TRACE(d);
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
