@@ -235,9 +235,9 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     dec.timings = initial_timings[k];
     dec.timings.push_back({"search", search_seconds});
     const auto tv = std::chrono::steady_clock::now();
-    const pd::ValidationReport report =
-        pd::validate_decomposition(mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles,
-                                   &dec.pants, &dec.boundary_loops);
+    const pd::ValidationReport report = pd::validate_decomposition(
+        mesh::TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector()), dec.cycles,
+        &dec.pants, &dec.boundary_loops);
     if (!report.valid)
       throw AlgorithmError(
           fmt::format("internal check failed on surface {}: {}", k, report.reason));
@@ -256,7 +256,8 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     written[k] = consistent::glue_torn_handles(decs[k], init.tears[k], *criterion);
     const pd::Decomposition& g = written[k];
     const pd::ValidationReport report = pd::validate_decomposition(
-        mesh::TriangleMesh(g.positions, g.triangles), g.cycles, &g.pants, &g.boundary_loops);
+        mesh::TriangleMesh(g.positions.to_vector(), g.triangles.to_vector()), g.cycles, &g.pants,
+        &g.boundary_loops);
     if (!report.valid)
       throw AlgorithmError(
           fmt::format("internal check failed on surface {} with its torn handles glued back: {}", k,

@@ -156,7 +156,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
 
   // Self-check before the outputs are written.
   const auto tv = std::chrono::steady_clock::now();
-  const mesh::TriangleMesh refined(dec.positions, dec.triangles);
+  const mesh::TriangleMesh refined(dec.positions.to_vector(), dec.triangles.to_vector());
   const pd::ValidationReport report =
       pd::validate_decomposition(refined, dec.cycles, &dec.pants, &dec.boundary_loops);
   if (!report.valid) throw AlgorithmError("internal check failed: " + report.reason);
@@ -194,11 +194,11 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   pd::write_decomposition_folder(d.out, dec, extra);
   if (o.profile) write_profile_table(d.out, profile, profile_values_now);
   if (d.cross_evaluate)
-    io::write_text_atomically(
-        (std::filesystem::path(d.out) / "evaluation.json").string(),
-        cross_evaluation(refined, dec.cycles, dec.face_patch, static_cast<int>(dec.pants.size()))
-                .dump(1) +
-            "\n");
+    io::write_text_atomically((std::filesystem::path(d.out) / "evaluation.json").string(),
+                              cross_evaluation(refined, dec.cycles, dec.face_patch.to_vector(),
+                                               static_cast<int>(dec.pants.size()))
+                                      .dump(1) +
+                                  "\n");
   double total = 0;
   for (const auto& [k, s] : dec.timings) total += s;
   log(fmt::format(

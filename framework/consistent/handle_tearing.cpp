@@ -147,16 +147,18 @@ pd::Decomposition glue_torn_handles(const pd::Decomposition& t, const TearResult
   g.criterion = t.criterion;
   g.timings = t.timings;
   g.positions.assign(tear.untorn.positions().begin(), tear.untorn.positions().end());
-  g.positions.insert(g.positions.end(), t.positions.begin() + n_torn, t.positions.end());
+  for (auto it = t.positions.begin() + n_torn; it != t.positions.end(); ++it)
+    g.positions.push_back(*it);
   if (!t.fields.empty()) {  // the first copy of a torn vertex keeps its id
     g.fields = t.fields.empty_like();
     for (std::size_t v = 0; v < static_cast<std::size_t>(n_untorn); ++v)
       g.fields.push_from(t.fields, v);
     for (std::size_t v = n_torn; v < t.fields.size(); ++v) g.fields.push_from(t.fields, v);
   }
-  g.triangles = t.triangles;
-  for (auto& tri : g.triangles)
+  for (std::array<Index, 3> tri : t.triangles) {
     for (Index& v : tri) v = glued_id(v);
+    g.triangles.push_back(tri);
+  }
   g.face_patch = t.face_patch;
   for (int b = 0; b < kept; ++b) {
     g.boundary_loops.push_back(t.boundary_loops[b]);

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "framework/core/cow_array.h"
 #include "framework/mesh/triangle_mesh.h"
 
 namespace tailor::criteria {
@@ -94,9 +95,10 @@ class Criterion {
   /// flattening distortion, ...), added to the sum of cycle costs to give a
   /// decomposition's total cost. `face_patch` is each face's pants index.
   /// Default: 0 (cycle costs only).
-  virtual double patch_cost(const std::vector<Eigen::Vector3d>& /*positions*/,
-                            const std::vector<std::array<Index, 3>>& /*triangles*/,
-                            const std::vector<int>& /*face_patch*/, int /*n_patches*/) const {
+  /// (The arrays are a decomposition's copy-on-write ones, core/cow_array.h.)
+  virtual double patch_cost(const core::CowArray<Eigen::Vector3d>& /*positions*/,
+                            const core::CowArray<std::array<Index, 3>>& /*triangles*/,
+                            const core::CowArray<int>& /*face_patch*/, int /*n_patches*/) const {
     return 0;
   }
   /// Whether a move's change of the total cost depends only on the region it
@@ -111,11 +113,18 @@ class Criterion {
 
   /// Cost of a closed cycle: the sum of its edge weights. `fields` may be
   /// empty (no fields) or hold one entry per position.
-  double cycle_cost(const std::vector<Eigen::Vector3d>& positions, const VertexFields& fields,
-                    const std::vector<Index>& cycle) const;
+  /// `Positions`: any array of Eigen::Vector3d indexed by vertex.
+  template <class Positions>
+  double cycle_cost(const Positions& positions, const VertexFields& fields,
+                    const std::vector<Index>& cycle) const {
+    double cost = 0;
+    for (std::size_t i = 0; i < cycle.size(); ++i)
+      cost += weight(positions, fields, cycle[i], cycle[(i + 1) % cycle.size()]);
+    return cost;
+  }
   /// Weight of edge (a, b) of a mesh with the given fields (possibly empty).
-  double weight(const std::vector<Eigen::Vector3d>& positions, const VertexFields& fields, Index a,
-                Index b) const {
+  template <class Positions>
+  double weight(const Positions& positions, const VertexFields& fields, Index a, Index b) const {
     return edge_weight(positions[a], positions[b], fields.empty() ? VertexField{} : fields[a],
                        fields.empty() ? VertexField{} : fields[b]);
   }

@@ -71,8 +71,9 @@ struct SurfaceData {
 
   static mesh::TriangleMesh mesh_of(const pd::Decomposition& dec) {
     if (dec.opposite.size() == 3 * dec.triangles.size())
-      return mesh::TriangleMesh(dec.positions, dec.triangles, dec.opposite);
-    return mesh::TriangleMesh(dec.positions, dec.triangles);
+      return mesh::TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector(),
+                                dec.opposite.to_vector());
+    return mesh::TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector());
   }
 
   explicit SurfaceData(const pd::Decomposition& dec) : mesh(mesh_of(dec)) {
@@ -377,9 +378,11 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         requests.push_back({curve[i], curve[(i + 1) % curve.size()], lambda});
       }
   pd::Decomposition dec_b2;
-  dec_b2.positions = dec_b.positions;
-  dec_b2.triangles = dec_b.triangles;
-  const EdgeInsertion inserted = insert_edge_points(dec_b2.positions, dec_b2.triangles, requests);
+  std::vector<Eigen::Vector3d> positions_b2 = dec_b.positions.to_vector();
+  std::vector<std::array<Index, 3>> triangles_b2 = dec_b.triangles.to_vector();
+  const EdgeInsertion inserted = insert_edge_points(positions_b2, triangles_b2, requests);
+  dec_b2.positions = positions_b2;
+  dec_b2.triangles = triangles_b2;
   dec_b2.pants = dec_b.pants;
   dec_b2.genus = dec_b.genus;
   dec_b2.boundaries = dec_b.boundaries;

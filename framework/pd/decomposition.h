@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "framework/core/cow_array.h"
 #include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
 
@@ -33,8 +34,10 @@ struct Pants {
 
 struct Decomposition {
   // The mesh the cycles index into: the input, possibly refined (appended vertices).
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<std::array<Index, 3>> triangles;
+  // The mesh arrays are copy-on-write chunks (core/cow_array.h): a search
+  // state shares with its parent the chunks its move left unchanged.
+  core::CowArray<Eigen::Vector3d> positions;
+  core::CowArray<std::array<Index, 3>> triangles;
   /// The criterion's per-vertex fields for every position (empty if none).
   criteria::VertexFields fields;  // the criterion's per-vertex fields (may be empty)
   Index input_vertices = 0;       // vertices of the input; the rest were added by refinement
@@ -46,10 +49,10 @@ struct Decomposition {
   double total_cost = 0;
   std::string criterion;
   std::vector<Pants> pants;
-  std::vector<int> face_patch;  // pants index of every face
+  core::CowArray<int> face_patch;  // pants index of every face
   /// Cached twin table of (positions, triangles) so moves can rebuild the
   /// mesh without re-pairing halfedges; empty = not cached.
-  std::vector<Index> opposite;
+  core::CowArray<Index> opposite;
   std::vector<std::pair<std::string, double>> timings;  // seconds per phase
 
   Index refined_vertices() const { return static_cast<Index>(positions.size()) - input_vertices; }

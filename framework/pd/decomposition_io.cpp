@@ -88,13 +88,15 @@ void write_decomposition_folder(const std::string& dir, const Decomposition& dec
                                 const nlohmann::json& extra) {
   prepare_output_folder(dir);
   const fs::path target = fs::absolute(dir).lexically_normal();
-  io::write_off((target / "mesh.off").string(), dec.positions, dec.triangles);
+  const std::vector<Eigen::Vector3d> positions = dec.positions.to_vector();
+  const std::vector<std::array<Index, 3>> triangles = dec.triangles.to_vector();
+  const std::vector<int> face_patch = dec.face_patch.to_vector();
+  io::write_off((target / "mesh.off").string(), positions, triangles);
   std::vector<std::array<std::uint8_t, 3>> colors;
-  colors.reserve(dec.face_patch.size());
-  for (int p : dec.face_patch) colors.push_back(io::distinct_color(p));
-  io::write_ply((target / "patches.ply").string(), dec.positions, dec.triangles, &dec.face_patch,
-                &colors);
-  io::write_polylines_obj((target / "cycles.obj").string(), dec.positions, dec.cycles);
+  colors.reserve(face_patch.size());
+  for (int p : face_patch) colors.push_back(io::distinct_color(p));
+  io::write_ply((target / "patches.ply").string(), positions, triangles, &face_patch, &colors);
+  io::write_polylines_obj((target / "cycles.obj").string(), positions, dec.cycles);
   io::write_text_atomically((target / "decomposition.json").string(),
                             decomposition_to_json(dec, "mesh.off", extra).dump(1) + "\n");
 }

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -23,8 +24,9 @@ namespace {
 // vertices are then free inside the region it separated.
 LayeredMesh cut_all_but(const Decomposition& dec, const criteria::Criterion& criterion, int skip) {
   TriangleMesh base = dec.opposite.size() == 3 * dec.triangles.size()
-                          ? TriangleMesh(dec.positions, dec.triangles, dec.opposite)
-                          : TriangleMesh(dec.positions, dec.triangles);
+                          ? TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector(),
+                                         dec.opposite.to_vector())
+                          : TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector());
   LayeredMesh lm(std::move(base), &criterion, dec.fields);
   std::vector<std::pair<Index, Index>> edges;
   for (int c = 0; c < static_cast<int>(dec.cycles.size()); ++c) {
@@ -84,7 +86,7 @@ std::vector<MoveSpec> available_moves(const Decomposition& dec) {
 
 std::vector<int> label_patches(const Decomposition& dec) {
   const core::ScopedTimer timer("label_patches");
-  const TriangleMesh base(dec.positions, dec.triangles);
+  const TriangleMesh base(dec.positions.to_vector(), dec.triangles.to_vector());
   LayeredMesh lm(base, nullptr);
   std::vector<std::pair<Index, Index>> edges;
   for (const auto& c : dec.cycles) {
@@ -257,8 +259,9 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
       // with the region's pants.
       std::vector<Pants> region_pants;
       for (int p : *only_pants) region_pants.push_back(out.pants[p]);
-      out.face_patch = label_patches_from_cut(region_pants, lm, id_final);
-      for (int& label : out.face_patch) label = (*only_pants)[label];
+      std::vector<int> labels = label_patches_from_cut(region_pants, lm, id_final);
+      for (int& label : labels) label = (*only_pants)[label];
+      out.face_patch = labels;
       result.result = std::move(out);
       result.ok = true;
       result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -368,8 +371,11 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   r.pants = pants;
   std::vector<char> in_pants(dec.pants.size(), 0);
   for (int p : pants) in_pants[p] = 1;
-  for (Index f = 0; f < static_cast<Index>(dec.triangles.size()); ++f)
-    if (in_pants[dec.face_patch[f]]) r.face_of.push_back(f);
+  Index face = 0;
+  for (int p : dec.face_patch) {  // a chunk-wise scan (core/cow_array.h)
+    if (in_pants[p]) r.face_of.push_back(face);
+    ++face;
+  }
   // Every corner's vertex as the whole mesh's cut numbers it; local ids in
   // that order (so searches on the region visit vertices as on the whole
   // mesh). A cycle inside the region gets two local vertices per vertex,
@@ -398,27 +404,37 @@ PantsRegion region_of(const Decomposition& dec, const std::vector<int>& pants, i
   r.sub = small_parts_of(dec);
   Decomposition& s = r.sub;
   s.boundary_loops.clear();  // mapped below
-  s.positions.reserve(r.vertex_of.size());
-  for (Index v : r.vertex_of) s.positions.push_back(dec.positions[v]);
+  // The region's arrays are built as vectors, then stored once.
+  std::vector<Eigen::Vector3d> positions;
+  positions.reserve(r.vertex_of.size());
+  for (Index v : r.vertex_of) positions.push_back(dec.positions[v]);
+  s.positions = positions;
   s.fields = dec.fields.empty_like();
   if (!dec.fields.empty())
     for (Index v : r.vertex_of) s.fields.push_from(dec.fields, v);
+  std::vector<std::array<Index, 3>> triangles;
+  std::vector<int> face_patch;
+  triangles.reserve(r.face_of.size());
+  face_patch.reserve(r.face_of.size());
   for (std::size_t k = 0; k < r.face_of.size(); ++k) {
-    s.triangles.push_back({local_of(numbering.key[3 * k]), local_of(numbering.key[3 * k + 1]),
-                           local_of(numbering.key[3 * k + 2])});
-    s.face_patch.push_back(dec.face_patch[r.face_of[k]]);
+    triangles.push_back({local_of(numbering.key[3 * k]), local_of(numbering.key[3 * k + 1]),
+                         local_of(numbering.key[3 * k + 2])});
+    face_patch.push_back(dec.face_patch[r.face_of[k]]);
   }
   // Twins renumbered; none across a cycle (they are the cut's boundary).
-  s.opposite.assign(3 * r.face_of.size(), mesh::kInvalid);
+  std::vector<Index> opposite(3 * r.face_of.size(), mesh::kInvalid);
   for (std::size_t k = 0; k < r.face_of.size(); ++k)
     for (int c = 0; c < 3; ++c) {
       const Index o = dec.opposite[3 * r.face_of[k] + c];
       if (o == mesh::kInvalid || local_face[o / 3] == mesh::kInvalid) continue;
       const Index lo = 3 * local_face[o / 3] + o % 3;
-      const auto& t = s.triangles[k];
-      const auto& u = s.triangles[lo / 3];
-      if (t[c] == u[(o % 3 + 1) % 3] && t[(c + 1) % 3] == u[o % 3]) s.opposite[3 * k + c] = lo;
+      const auto& t = triangles[k];
+      const auto& u = triangles[lo / 3];
+      if (t[c] == u[(o % 3 + 1) % 3] && t[(c + 1) % 3] == u[o % 3]) opposite[3 * k + c] = lo;
     }
+  s.triangles = triangles;
+  s.face_patch = face_patch;
+  s.opposite = opposite;
   // Cycles in local ids: a cycle inside the region by its left side's
   // vertices (its right side's are aliases), a bounding one by the region's
   // side, cycle `skip` (not cut) as it is; the others are not the region's.
@@ -475,8 +491,11 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
   std::vector<Index> vertex_of = region.vertex_of, face_of = region.face_of;
   for (Index h : split_log) {
     const Index g = 3 * face_of[h / 3] + h % 3;
-    const Index a = out.triangles[g / 3][g % 3], b = out.triangles[g / 3][(g % 3 + 1) % 3];
-    const Eigen::Vector3d mid = 0.5 * (out.positions[a] + out.positions[b]);
+    // Reads through const references: a write would clone a shared chunk.
+    const auto& tri = std::as_const(out.triangles)[g / 3];
+    const Index a = tri[g % 3], b = tri[(g % 3 + 1) % 3];
+    const Eigen::Vector3d mid =
+        0.5 * (std::as_const(out.positions)[a] + std::as_const(out.positions)[b]);
     vertex_of.push_back(
         TriangleMesh::split_edge_arrays(out.positions, out.triangles, out.opposite, g, mid).m);
     if (!out.fields.empty()) out.fields.push_average(a, b);
@@ -490,7 +509,10 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
   for (Index v : sub.cycles[cycle]) out.cycles[cycle].push_back(vertex_of[v]);
   out.face_patch = dec.face_patch;
   out.face_patch.resize(out.triangles.size(), -1);
-  for (std::size_t k = 0; k < face_of.size(); ++k) out.face_patch[face_of[k]] = sub.face_patch[k];
+  // Only labels that change are written (an unchanged chunk stays shared).
+  for (std::size_t k = 0; k < face_of.size(); ++k)
+    if (std::as_const(out.face_patch)[face_of[k]] != sub.face_patch[k])
+      out.face_patch[face_of[k]] = sub.face_patch[k];
   out.cycle_costs[cycle] = criterion.cycle_cost(out.positions, out.fields, out.cycles[cycle]);
   out.total_cost = 0;
   for (double x : out.cycle_costs) out.total_cost += x;

@@ -67,7 +67,8 @@ std::vector<Eigen::Vector3d> loop_points(const pd::Decomposition& d, int cycle,
 
 void expect_valid(const pd::Decomposition& d) {
   const pd::ValidationReport r = pd::validate_decomposition(
-      mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants, &d.boundary_loops);
+      mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector()), d.cycles, &d.pants,
+      &d.boundary_loops);
   EXPECT_TRUE(r.valid) << r.reason;
 }
 

@@ -128,7 +128,8 @@ TEST(ExamplePlugins, WorkEndToEnd) {
   const search::SearchResult r = strategy->run(initial, *manhattan, {}, nullptr);
   const pd::Decomposition& best = r.best_surface();
   const pd::ValidationReport v = pd::validate_decomposition(
-      mesh::TriangleMesh(best.positions, best.triangles), best.cycles, &best.pants);
+      mesh::TriangleMesh(best.positions.to_vector(), best.triangles.to_vector()), best.cycles,
+      &best.pants);
   EXPECT_TRUE(v.valid) << v.reason;
   EXPECT_LE(r.best.total_cost, initial.total_cost);
   EXPECT_EQ(r.status, search::SearchStatus::Converged);

@@ -562,7 +562,7 @@ mesh::TriangleMesh* GenusTwoPair::b_ = nullptr;
 consistent::ConsistentResult* GenusTwoPair::result_ = nullptr;
 
 mesh::TriangleMesh mesh_of(const pd::Decomposition& d) {
-  return mesh::TriangleMesh(d.positions, d.triangles);
+  return mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector());
 }
 
 double loop_arc(const mesh::TriangleMesh& m, const std::vector<Index>& loop, std::size_t from,

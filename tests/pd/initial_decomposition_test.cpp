@@ -22,7 +22,7 @@ void expect_valid(const mesh::TriangleMesh& m, const InitialDecompositionOptions
   const int g = dec.genus, b = dec.boundaries;
   ASSERT_EQ(static_cast<int>(dec.cycles.size()), 3 * g + b - 3);
   ASSERT_EQ(static_cast<int>(dec.pants.size()), 2 * g + b - 2);
-  const mesh::TriangleMesh refined(dec.positions, dec.triangles);
+  const mesh::TriangleMesh refined(dec.positions.to_vector(), dec.triangles.to_vector());
   // Input vertex ids never change: the input positions are a prefix.
   ASSERT_GE(refined.n_vertices(), m.n_vertices());
   for (Index v = 0; v < m.n_vertices(); v += 97) EXPECT_EQ(refined.position(v), m.position(v));
@@ -120,13 +120,14 @@ TEST(InitialDecomposition, GivenLoopsAreUsedAndChecked) {
   const Decomposition first = initial_decomposition(m, length);
   // The first g cycles are the cut system; feed them back.
   std::vector<std::vector<Index>> loops(first.cycles.begin(), first.cycles.begin() + 2);
-  const mesh::TriangleMesh refined(first.positions, first.triangles);
+  const mesh::TriangleMesh refined(first.positions.to_vector(), first.triangles.to_vector());
   const Decomposition again = initial_decomposition(refined, length, {.given_loops = loops});
   EXPECT_EQ(again.cycles[0], loops[0]);
   EXPECT_EQ(again.cycles[1], loops[1]);
-  EXPECT_TRUE(
-      validate_decomposition(mesh::TriangleMesh(again.positions, again.triangles), again.cycles)
-          .valid);
+  EXPECT_TRUE(validate_decomposition(
+                  mesh::TriangleMesh(again.positions.to_vector(), again.triangles.to_vector()),
+                  again.cycles)
+                  .valid);
 
   auto error_for = [&](std::vector<std::vector<Index>> given) {
     try {

@@ -51,7 +51,8 @@ TEST(ModelsDecompose, EveryModelThatAdmitsADecomposition) {
     criteria::LengthCriterion length;
     const Decomposition dec = initial_decomposition(m, length);
     const ValidationReport r = validate_decomposition(
-        mesh::TriangleMesh(dec.positions, dec.triangles), dec.cycles, &dec.pants);
+        mesh::TriangleMesh(dec.positions.to_vector(), dec.triangles.to_vector()), dec.cycles,
+        &dec.pants);
     EXPECT_TRUE(r.valid) << r.reason;
     EXPECT_EQ(r.n_patches, t.type.n_pants());
     ++decomposed;

@@ -46,7 +46,8 @@ int check_all_moves(const mesh::TriangleMesh& m) {
     if (!r.ok) continue;
     const Decomposition& out = r.result;
     const ValidationReport v = validate_decomposition(
-        mesh::TriangleMesh(out.positions, out.triangles), out.cycles, &out.pants);
+        mesh::TriangleMesh(out.positions.to_vector(), out.triangles.to_vector()), out.cycles,
+        &out.pants);
     EXPECT_TRUE(v.valid) << v.reason;
     // Vertex ids of the input state stay valid: its positions are a prefix.
     EXPECT_GE(out.positions.size(), dec.positions.size());

@@ -24,14 +24,14 @@ class AreaBalanceCriterion final : public criteria::Criterion {
                      criteria::VertexField) const override {
     return (a - b).norm();
   }
-  double patch_cost(const std::vector<Eigen::Vector3d>& p,
-                    const std::vector<std::array<Index, 3>>& t, const std::vector<int>& face_patch,
-                    int n) const override {
+  double patch_cost(const core::CowArray<Eigen::Vector3d>& p,
+                    const core::CowArray<std::array<Index, 3>>& t,
+                    const core::CowArray<int>& face_patch, int n) const override {
     return spread(p, t, face_patch, n);
   }
-  static double spread(const std::vector<Eigen::Vector3d>& p,
-                       const std::vector<std::array<Index, 3>>& t,
-                       const std::vector<int>& face_patch, int n) {
+  static double spread(const core::CowArray<Eigen::Vector3d>& p,
+                       const core::CowArray<std::array<Index, 3>>& t,
+                       const core::CowArray<int>& face_patch, int n) {
     std::vector<double> area(n, 0.0);
     for (std::size_t f = 0; f < t.size(); ++f)
       area[face_patch[f]] += 0.5 * (p[t[f][1]] - p[t[f][0]]).cross(p[t[f][2]] - p[t[f][0]]).norm();

@@ -86,7 +86,7 @@ TEST(WallRefinement, OnlyTheGivenComponentChanges) {
 void expect_decomposes_compactly(const mesh::TriangleMesh& m, Index max_vertices) {
   criteria::LengthCriterion length;
   const Decomposition dec = initial_decomposition(m, length);
-  const mesh::TriangleMesh refined(dec.positions, dec.triangles);
+  const mesh::TriangleMesh refined(dec.positions.to_vector(), dec.triangles.to_vector());
   const ValidationReport r = validate_decomposition(refined, dec.cycles, &dec.pants);
   EXPECT_TRUE(r.valid) << r.reason;
   EXPECT_EQ(r.n_patches, topology::compute_topology(m).type.n_pants());

@@ -22,8 +22,8 @@ namespace {
 void expect_valid(const SearchState& s) {
   ASSERT_EQ(s.n_surfaces(), 1);
   const pd::Decomposition& d = s.surface(0);
-  const pd::ValidationReport r =
-      pd::validate_decomposition(mesh::TriangleMesh(d.positions, d.triangles), d.cycles, &d.pants);
+  const pd::ValidationReport r = pd::validate_decomposition(
+      mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector()), d.cycles, &d.pants);
   EXPECT_TRUE(r.valid) << r.reason;
 }
 
