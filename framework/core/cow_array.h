@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <compare>
 #include <cstddef>
@@ -204,7 +205,11 @@ class CowArray {
   using Chunk = std::vector<T>;
   Chunk& unique(size_type c) {
     std::shared_ptr<Chunk>& p = chunks_[c];
-    if (p.use_count() > 1) {
+    if (p.use_count() == 1) {
+      // Ours alone: pairs with the release of the last other copy, so that
+      // copy's reads happen before this write.
+      std::atomic_thread_fence(std::memory_order_acquire);
+    } else {
       auto copy = std::make_shared<Chunk>();
       copy->reserve(kChunkSize);
       copy->assign(p->begin(), p->end());
