@@ -7,8 +7,9 @@
 #include <functional>
 
 #include <ceres/ceres.h>
-#include <fmt/format.h>
 #include <Eigen/Geometry>
+
+#include "framework/map/ceres_run.h"
 
 namespace tailor::map {
 
@@ -157,15 +158,8 @@ CornerOptimization optimize_corners(const HexagonPatch& a, const HexagonBasis& b
   ceres::Problem problem(problem_options);
   problem.AddResidualBlock(new MipsCost(std::move(terms), m), nullptr, points.data());
   problem.SetManifold(points.data(), new ceres::SubsetManifold(2 * m, {0, 1, 2, 3}));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.num_threads = 1;  // half-patches run in parallel already
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  const CeresRun run = solve_quietly(problem, ceres::DENSE_NORMAL_CHOLESKY, options.max_iterations,
+                                     options.function_tolerance);
 
   CornerOptimization out;
   Corners corners;
@@ -174,11 +168,10 @@ CornerOptimization optimize_corners(const HexagonPatch& a, const HexagonBasis& b
   if (curved)
     for (int k = 0; k < 6; ++k)
       out.shape.controls[k] = {points[12 + 2 * k], points[12 + 2 * k + 1]};
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.termination = fmt::format("{}: {}", ceres::TerminationTypeToString(summary.termination_type),
-                                summary.message);
+  out.iterations = run.iterations;
+  out.initial_cost = run.initial_cost;
+  out.final_cost = run.final_cost;
+  out.termination = run.termination;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/map/ceres_run.h"
 
 namespace tailor::map {
 
@@ -185,18 +186,10 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& m, std::vector<Eige
     out.termination = "not run: no interior vertex";
     return out;
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.num_threads = 1;  // half-patches run in parallel already
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  out.termination = fmt::format("{}: {}", ceres::TerminationTypeToString(summary.termination_type),
-                                summary.message);
+  const CeresRun run = solve_quietly(problem, ceres::SPARSE_NORMAL_CHOLESKY, options.max_iterations,
+                                     options.function_tolerance);
+  out.iterations = run.iterations;
+  out.termination = run.termination;
   const double energy = mean_energy(rest, m, x);
   if (energy < out.initial_energy) {  // finite, hence fold-free
     uv = std::move(x);
