@@ -81,6 +81,7 @@ const std::map<std::string, KeyInfo>& keys() {
         {"match_resolution", {"--match-resolution", KeyInfo::Name, {"on", "off"}, false, true}},
         {"hexagon", {"--hexagon", KeyInfo::Name, {"regular", "arc-length", "optimized"}, true}},
         {"hexagon_sides", {"--hexagon-sides", KeyInfo::Name, {"curved", "straight"}, true}},
+        {"interior", {"--interior", KeyInfo::Name, {"harmonic", "symmetric-dirichlet"}, true}},
         {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
         {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
         {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},

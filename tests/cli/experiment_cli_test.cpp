@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -144,6 +145,33 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
                     (dir / "x").string() + " --jobs 0")
                 .exit_code,
             2);
+}
+
+TEST(ExperimentCli, MapSuitesTakeEveryFlatteningInterior) {
+  const fs::path dir = scratch_dir("experiment_cli_interior");
+  write_text(dir / "map.json", R"({"name": "interiors", "command": "map",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 1800}}]],
+      "grid": {"interior": ["harmonic", "symmetric-dirichlet"], "search": "none"}})");
+  const fs::path out = dir / "interiors";
+  const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + out.string() +
+                         " --jobs 2 --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_tsv(out / "summary.tsv");
+  ASSERT_EQ(rows.size(), 2u);
+  std::set<std::string> interiors;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+    EXPECT_EQ(row.at("map_flipped_ab"), "0");
+    EXPECT_EQ(row.at("map_unmapped_ab"), "0");
+    interiors.insert(row.at("interior"));
+  }
+  EXPECT_EQ(interiors, (std::set<std::string>{"harmonic", "symmetric-dirichlet"}));
+  write_text(dir / "bad.json", R"({"name": "bad", "command": "map",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 1800}}]],
+      "grid": {"interior": "sd"}})");
+  EXPECT_EQ(run_cli("experiment -q --dry-run " + (dir / "bad.json").string()).exit_code, 2);
 }
 
 TEST(ExperimentCli, ConsistentAndMapSuitesRunTuplesOfModels) {
