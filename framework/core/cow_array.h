@@ -16,7 +16,6 @@
 #include <cassert>
 #include <compare>
 #include <cstddef>
-#include <initializer_list>
 #include <iterator>
 #include <memory>
 #include <utility>
@@ -34,11 +33,8 @@ class CowArray {
   using size_type = std::size_t;
 
   CowArray() = default;
-  CowArray(std::initializer_list<T> values) { assign(values.begin(), values.end()); }
   CowArray(const std::vector<T>& values) { assign(values.begin(), values.end()); }  // NOLINT
-  CowArray(size_type n, const T& value) { resize(n, value); }
   CowArray& operator=(const std::vector<T>& values) {
-    clear();
     assign(values.begin(), values.end());
     return *this;
   }
@@ -54,8 +50,6 @@ class CowArray {
     assert(i < size_);
     return unique(i >> kChunkShift)[i & kMask];
   }
-  const T& front() const { return (*this)[0]; }
-  const T& back() const { return (*this)[size_ - 1]; }
 
   void push_back(const T& value) {
     if ((size_ & kMask) == 0) {
@@ -65,11 +59,6 @@ class CowArray {
     unique(chunks_.size() - 1).push_back(value);
     ++size_;
   }
-  template <class... Args>
-  void emplace_back(Args&&... args) {
-    push_back(T(std::forward<Args>(args)...));
-  }
-  void pop_back() { resize(size_ - 1); }
   void resize(size_type n, const T& value = T()) {
     if (n < size_) {
       chunks_.resize((n + kMask) >> kChunkShift);
@@ -78,10 +67,6 @@ class CowArray {
       return;
     }
     while (size_ < n) push_back(value);
-  }
-  void assign(size_type n, const T& value) {
-    clear();
-    resize(n, value);
   }
   template <class It>
   void assign(It first, It last) {
@@ -104,7 +89,6 @@ class CowArray {
     chunks_.clear();
     size_ = 0;
   }
-  void reserve(size_type) {}  // chunks need no reservation
 
   /// A contiguous copy (for APIs that take a std::vector).
   std::vector<T> to_vector() const {
@@ -198,8 +182,6 @@ class CowArray {
   };
   const_iterator begin() const { return {this, 0}; }
   const_iterator end() const { return {this, size_}; }
-  const_iterator cbegin() const { return begin(); }
-  const_iterator cend() const { return end(); }
 
  private:
   using Chunk = std::vector<T>;

@@ -220,10 +220,8 @@ Layout choose_layout(int genus, std::int64_t target) {
 double min_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d p[3] = {a, b, c};
   double smallest = kPi;
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d e1 = p[(i + 1) % 3] - p[i], e2 = p[(i + 2) % 3] - p[i];
-    smallest = std::min(smallest, std::atan2(e1.cross(e2).norm(), e1.dot(e2)));
-  }
+  for (int i = 0; i < 3; ++i)
+    smallest = std::min(smallest, mesh::corner_angle(p[i], p[(i + 1) % 3], p[(i + 2) % 3]));
   return smallest;
 }
 

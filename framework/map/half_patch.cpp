@@ -13,25 +13,6 @@
 
 namespace tailor::map {
 
-std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& m,
-                                              const std::vector<Eigen::Vector2d>& uv) {
-  std::vector<double> out(m.n_faces(), 0);
-  for (Index f = 0; f < m.n_faces(); ++f) {
-    const auto& t = m.triangle(f);
-    double sum = 0;
-    for (int c = 0; c < 3; ++c) {
-      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
-      const Eigen::Vector3d u = m.position(j) - m.position(i), v = m.position(k) - m.position(i);
-      const double a = std::atan2(u.cross(v).norm(), u.dot(v));
-      const Eigen::Vector2d p = uv[j] - uv[i], q = uv[k] - uv[i];
-      const double b = std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
-      if (a > 0) sum += std::pow((a - b) / a, 2);
-    }
-    out[f] = sum / 3;
-  }
-  return out;
-}
-
 namespace {
 
 // The flattenings of one hexagon of one surface, bases computed on demand.

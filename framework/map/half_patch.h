@@ -60,8 +60,4 @@ void compose_on_hexagon(const HexagonPatch& from, const std::vector<Eigen::Vecto
                         Index limit, const std::vector<int>& skip,
                         std::vector<Eigen::Vector3d>& image);
 
-/// Per-triangle angle distortion of a flattening (the terms of eps).
-std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& mesh,
-                                              const std::vector<Eigen::Vector2d>& uv);
-
 }  // namespace tailor::map

@@ -16,15 +16,6 @@ std::string to_string(HarmonicWeights w) {
   return w == HarmonicWeights::Cotangent ? "cotangent" : "mean-value";
 }
 
-namespace {
-
-double angle_at(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
-  const Eigen::Vector3d u = q - p, v = r - p;
-  return std::atan2(u.cross(v).norm(), u.dot(v));
-}
-
-}  // namespace
-
 HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
   const mesh::TriangleMesh& m = hex.mesh;
   const Index n = m.n_vertices();
@@ -66,7 +57,7 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
     for (int c = 0; c < 3; ++c) {
       const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
       const Eigen::Vector3d &pi = m.position(i), &pj = m.position(j), &pk = m.position(k);
-      const double angle = angle_at(pi, pj, pk);
+      const double angle = mesh::corner_angle(pi, pj, pk);
       if (weights == HarmonicWeights::Cotangent) {
         // The angle at i weighs the opposite edge {j, k}.
         const double w = 0.5 / std::tan(std::max(angle, 1e-12));
@@ -141,21 +132,32 @@ int count_flips(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>&
   return flips;
 }
 
-double angle_distortion(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
-  if (m.n_faces() == 0) return 0;
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& m,
+                                              const std::vector<Eigen::Vector2d>& uv) {
   auto angle2 = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
     const Eigen::Vector2d u = q - p, v = r - p;
     return std::atan2(std::abs(u.x() * v.y() - u.y() * v.x()), u.dot(v));
   };
-  double sum = 0;
-  for (const auto& t : m.triangles())
+  std::vector<double> out(m.n_faces(), 0);
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    double sum = 0;
     for (int c = 0; c < 3; ++c) {
       const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
-      const double a = angle_at(m.position(i), m.position(j), m.position(k));
+      const double a = mesh::corner_angle(m.position(i), m.position(j), m.position(k));
       const double b = angle2(uv[i], uv[j], uv[k]);
       if (a > 0) sum += std::pow((a - b) / a, 2);
     }
-  return sum / (3.0 * m.n_faces());
+    out[f] = sum / 3;
+  }
+  return out;
+}
+
+double angle_distortion(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
+  if (m.n_faces() == 0) return 0;
+  double sum = 0;
+  for (double e : triangle_angle_distortion(m, uv)) sum += e;
+  return sum / m.n_faces();
 }
 
 }  // namespace tailor::map

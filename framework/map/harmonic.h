@@ -44,5 +44,8 @@ int count_flips(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2
 /// The paper's angle distortion eps = 1/(3 N_f) sum_f sum_i ((a_i - a'_i) / a_i)^2
 /// of the flattening (a: the surface's angles, a': the flattened ones).
 double angle_distortion(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv);
+/// Per triangle its term of eps: the mean over its corners of ((a - a') / a)^2.
+std::vector<double> triangle_angle_distortion(const mesh::TriangleMesh& mesh,
+                                              const std::vector<Eigen::Vector2d>& uv);
 
 }  // namespace tailor::map

@@ -12,6 +12,7 @@
 
 #include "framework/core/error.h"
 #include "framework/map/ceres_run.h"
+#include "framework/map/map_metrics.h"
 
 namespace tailor::map {
 
@@ -110,11 +111,7 @@ bool folds(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vect
 }
 
 double scale_to(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
-  double surface = 0;
-  for (const auto& t : m.triangles())
-    surface +=
-        0.5 *
-        (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0])).norm();
+  const double surface = surface_area(m.positions(), m.triangles());
   const double flat = uv_area(m, uv);
   return surface > 0 && flat > 0 ? std::sqrt(flat / surface) : 1.0;
 }

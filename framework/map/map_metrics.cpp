@@ -76,11 +76,11 @@ FaceMetric face_metric(const std::vector<Eigen::Vector3d>& sp, const std::array<
   for (int i = 0; i < 3; ++i) target_n += target_normals.at(image_face[t[i]], image[t[i]]);
   const double area_s = triangle_area(sp[t[0]], sp[t[1]], sp[t[2]]);
   if (!(area_s > 0)) return r;
-  if (!(cross.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) {
+  if (image_degenerate(a, b, c)) {
     r.kind = FaceMetric::Degenerate;
     return r;
   }
-  if (cross.dot(target_n) <= 0) {
+  if (image_flipped(a, b, c, target_n)) {
     r.kind = FaceMetric::Flipped;
     return r;
   }

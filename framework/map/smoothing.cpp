@@ -72,10 +72,10 @@ struct Smoother {
   const SurfaceNormals& normals;
   double scale;  // target lengths times this are comparable with the source's
   std::vector<std::vector<Index>> faces_at;
+  std::vector<Eigen::Vector3d> image_normal;  // the target's normal at each image (unit)
 
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
-  // The target's normal at v's image.
-  Eigen::Vector3d normal_of(Index v) const { return normals.at(image_face[v], image[v]); }
+  const Eigen::Vector3d& normal_of(Index v) const { return image_normal[v]; }
 
   // Calls f(p, q) for every triangle (v, p, q) of v's one-ring (counter-
   // clockwise) whose other corners are mapped; false if one is not.
@@ -138,7 +138,7 @@ struct Smoother {
   // with cotangent weights (uniform = false) or uniform ones, on the target.
   std::optional<LocatedPoint> average(Index v, bool uniform) const {
     const Eigen::Vector3d x = image[v];
-    const Eigen::Vector3d n = normal_of(v).normalized();
+    const Eigen::Vector3d& n = normal_of(v);
     if (n.squaredNorm() == 0) return std::nullopt;
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     Eigen::Vector2d sum_uv = Eigen::Vector2d::Zero();
@@ -165,7 +165,7 @@ struct Smoother {
   // box around the neighbours). Empty when no position of v alone unfolds it.
   std::optional<LocatedPoint> kernel_centre(Index v) const {
     const Eigen::Vector3d x = image[v];
-    const Eigen::Vector3d n = normal_of(v).normalized();
+    const Eigen::Vector3d& n = normal_of(v);
     if (n.squaredNorm() == 0) return std::nullopt;
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     auto chart = [&](Index u) {
@@ -225,6 +225,7 @@ struct Smoother {
         const double moved = (p->point - image[v]).norm();
         image[v] = p->point;
         image_face[v] = p->at.face;
+        image_normal[v] = normals.at(image_face[v], image[v]);
         return moved;
       }
       *rejected = true;
@@ -241,7 +242,10 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
                           double target_mean_edge, double target_scale,
                           const SmoothingOptions& options) {
   SmoothingStats stats;
-  Smoother s{m, image, image_face, target, target_normals, target_scale, {}};
+  Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
+  s.image_normal.resize(m.n_vertices(), Eigen::Vector3d::Zero());
+  for (Index v = 0; v < m.n_vertices(); ++v)
+    if (s.mapped(v)) s.image_normal[v] = target_normals.at(image_face[v], image[v]);
   s.faces_at.resize(m.n_vertices());
   for (Index f = 0; f < m.n_faces(); ++f)
     for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);

@@ -29,8 +29,8 @@ SurfaceNormals::SurfaceNormals(const std::vector<Eigen::Vector3d>& p,
     const auto& t = tris[f];
     face_normal_[f] = unit_or_zero((p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]));
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d u = p[t[(k + 1) % 3]] - p[t[k]], w = p[t[(k + 2) % 3]] - p[t[k]];
-      vertex_normal_[t[k]] += std::atan2(u.cross(w).norm(), u.dot(w)) * face_normal_[f];
+      vertex_normal_[t[k]] +=
+          mesh::corner_angle(p[t[k]], p[t[(k + 1) % 3]], p[t[(k + 2) % 3]]) * face_normal_[f];
     }
   }
   for (auto& n : vertex_normal_) n = unit_or_zero(n);
@@ -46,11 +46,14 @@ Eigen::Vector3d SurfaceNormals::at(mesh::Index face, const Eigen::Vector3d& poin
   return unit_or_zero(face_normal_[face] + unit_or_zero(smooth));
 }
 
+bool image_degenerate(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) {
+  return !((b - a).cross(c - a).norm() > 1e-14 * (b - a).squaredNorm() + 1e-300);
+}
+
 bool image_flipped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                    const Eigen::Vector3d& normal_sum) {
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  if (!(n.norm() > 1e-14 * (b - a).squaredNorm() + 1e-300)) return true;
-  return n.dot(normal_sum) <= 0;
+  return image_degenerate(a, b, c) || (b - a).cross(c - a).dot(normal_sum) <= 0;
 }
 
 }  // namespace tailor::map

@@ -43,6 +43,9 @@ class SurfaceNormals {
   std::vector<Eigen::Vector3d> vertex_normal_;  // unit, angle-weighted
 };
 
+/// A triangle of images with (almost) no area: its normal has no direction.
+bool image_degenerate(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
 /// A triangle of images (a, b, c) is flipped when it is degenerate or faces
 /// against `normal_sum`, the target's normals at its corners summed.
 bool image_flipped(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,

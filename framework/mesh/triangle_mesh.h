@@ -8,11 +8,13 @@
 
 #include <array>
 #include <cassert>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace tailor::mesh {
 
@@ -123,6 +125,12 @@ class TriangleMesh {
 
 /// Mean length of the mesh's edges (each edge once).
 double mean_edge_length(const TriangleMesh& mesh);
+/// The angle at corner `at` of triangle (at, b, c), in [0, pi].
+inline double corner_angle(const Eigen::Vector3d& at, const Eigen::Vector3d& b,
+                           const Eigen::Vector3d& c) {
+  const Eigen::Vector3d u = b - at, v = c - at;
+  return std::atan2(u.cross(v).norm(), u.dot(v));
+}
 /// Length of the diagonal of the vertices' axis-aligned bounding box.
 double bounding_box_diagonal(const TriangleMesh& mesh);
 

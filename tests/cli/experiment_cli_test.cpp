@@ -159,14 +159,16 @@ TEST(ExperimentCli, MapSuitesTakeEveryFlatteningInterior) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = read_tsv(out / "summary.tsv");
   ASSERT_EQ(rows.size(), 2u);
-  std::set<std::string> interiors;
+  std::map<std::string, double> energy;  // per interior: the map's symmetric Dirichlet
   for (const auto& row : rows) {
     EXPECT_EQ(row.at("status"), "ok") << row.at("error");
     EXPECT_EQ(row.at("map_flipped_ab"), "0");
     EXPECT_EQ(row.at("map_unmapped_ab"), "0");
-    interiors.insert(row.at("interior"));
+    energy[row.at("interior")] = std::stod(row.at("map_sd_ab"));
   }
-  EXPECT_EQ(interiors, (std::set<std::string>{"harmonic", "symmetric-dirichlet"}));
+  ASSERT_EQ(energy.size(), 2u);
+  // The key reached the map: the refined interiors give another (lower) energy.
+  EXPECT_LT(energy.at("symmetric-dirichlet"), energy.at("harmonic"));
   write_text(dir / "bad.json", R"({"name": "bad", "command": "map",
       "models": [[{"generate": {"genus": 2, "vertices": 1500}},
                   {"generate": {"genus": 2, "vertices": 1800}}]],

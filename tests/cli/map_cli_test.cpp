@@ -165,14 +165,19 @@ TEST(MapCli, DefaultsWriteTheMapBothWaysAndTheConsistentOutputs) {
 TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   const fs::path dir = scratch_dir("map_layouts");
   const fs::path a = generated_surface_file(dir, 2, 3000), b = generated_surface_file(dir, 2, 4000);
+  // `tailor map -q A B` with the given options into DIR/out_<name>: its
+  // metrics, once the outputs are checked (null on a failure).
+  auto map_with = [&](const std::string& name, const std::string& options) {
+    const fs::path out = dir / ("out_" + name);
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                           " --search none " + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(r.output.empty()) << "quiet: " << r.output;
+    return r.exit_code == 0 ? expect_map_outputs(out, a, b) : nlohmann::json();
+  };
   for (const std::string layout : {"regular", "arc-length", "optimized"}) {
     SCOPED_TRACE(layout);
-    const fs::path out = dir / ("out_" + layout);
-    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
-                           " --search none --hexagon " + layout);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_TRUE(r.output.empty()) << "quiet: " << r.output;
-    const nlohmann::json m = expect_map_outputs(out, a, b);
+    const nlohmann::json m = map_with(layout, "--hexagon " + layout);
     ASSERT_FALSE(m.is_null());
     EXPECT_EQ(m["options"]["hexagon"], layout);
     ASSERT_EQ(m["half_patches"].size(), 4u);
@@ -187,11 +192,7 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
       EXPECT_EQ(p["eps_a"]["optimized"].is_null(), layout != "optimized");
     }
   }
-  const fs::path out = dir / "out_rough";
-  const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
-                         " --search none --smooth-iterations 0");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json m = expect_map_outputs(out, a, b);
+  const nlohmann::json m = map_with("rough", "--smooth-iterations 0");
   ASSERT_FALSE(m.is_null());
   EXPECT_EQ(m["options"]["smooth_iterations"], 0);
   for (const char* d : {"a_to_b", "b_to_a"}) {
@@ -199,27 +200,22 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
     EXPECT_EQ(m[d]["metrics"], m[d]["before_smoothing"]) << d << ": nothing moved";
   }
   // Interiors refined to a lower symmetric Dirichlet energy.
-  const fs::path sd = dir / "out_sd";
-  const auto rd = run_cli("map -q " + a.string() + " " + b.string() + " --out " + sd.string() +
-                          " --search none --interior symmetric-dirichlet");
-  ASSERT_EQ(rd.exit_code, 0) << rd.output;
-  const nlohmann::json md = expect_map_outputs(sd, a, b);
+  const nlohmann::json md = map_with("sd", "--interior symmetric-dirichlet");
   ASSERT_FALSE(md.is_null());
   EXPECT_EQ(md["options"]["interior"], "symmetric-dirichlet");
+  int lowered = 0;
   for (const auto& p : md["half_patches"]) {
     EXPECT_EQ(p["interior"], "symmetric-dirichlet");
     for (const char* s : {"a", "b"}) {
       const auto& r = p["interior_refinement"][s];
       EXPECT_LE(r["final_energy"].get<double>(), r["initial_energy"].get<double>()) << s;
       EXPECT_GE(r["final_energy"].get<double>(), 4.0) << s;
+      lowered += r["final_energy"].get<double>() < r["initial_energy"].get<double>();
     }
   }
+  EXPECT_GT(lowered, 0) << "the refinement moved some interior";
   // Curve maps through the seams instead of the alignment.
-  const fs::path seams = dir / "out_seams";
-  const auto rs = run_cli("map -q " + a.string() + " " + b.string() + " --out " + seams.string() +
-                          " --search none --curve-anchor seams");
-  ASSERT_EQ(rs.exit_code, 0) << rs.output;
-  const nlohmann::json ms = expect_map_outputs(seams, a, b);
+  const nlohmann::json ms = map_with("seams", "--curve-anchor seams");
   ASSERT_FALSE(ms.is_null());
   EXPECT_EQ(ms["options"]["curve_anchor"], "seams");
   ASSERT_EQ(ms["curves"].size(), 3u);

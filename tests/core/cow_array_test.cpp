@@ -32,7 +32,7 @@ TEST(CowArray, BehavesLikeAVector) {
   EXPECT_TRUE(std::equal(a.begin(), a.end(), ref.begin(), ref.end()));
   EXPECT_EQ(std::accumulate(a.begin(), a.end(), 0LL), std::accumulate(ref.begin(), ref.end(), 0LL));
   EXPECT_EQ(a.end() - a.begin(), static_cast<std::ptrdiff_t>(ref.size()));
-  EXPECT_EQ(a.back(), ref.back());
+  EXPECT_EQ(a[a.size() - 1], ref.back());
   a.resize(kChunk + 3);
   ref.resize(kChunk + 3);
   EXPECT_TRUE(a == ref);
@@ -42,7 +42,8 @@ TEST(CowArray, BehavesLikeAVector) {
   EXPECT_TRUE(a == ref);
   const CowArray<int> from_vector(ref);
   EXPECT_TRUE(from_vector == a);
-  CowArray<int> filled(5, 9);
+  CowArray<int> filled;
+  filled.resize(5, 9);
   EXPECT_TRUE(filled == std::vector<int>(5, 9));
   filled.clear();
   EXPECT_TRUE(filled.empty());
