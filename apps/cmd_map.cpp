@@ -34,6 +34,7 @@ struct MapCliOptions {
   std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
   int smooth_band = 2;
+  int untangle_rounds = map::SmoothingOptions{}.untangle_rounds;
   int optimizer_iterations = 50;
 };
 
@@ -73,6 +74,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.optimizer.curved_sides = m.sides == "curved";
   options.smoothing.iterations = m.smooth_iterations;
   options.smoothing.band = m.smooth_band;
+  options.smoothing.untangle_rounds = m.untangle_rounds;
   options.optimizer.max_iterations = m.optimizer_iterations;
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(why);
@@ -158,6 +160,10 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--smooth-band", o->smooth_band,
                   "Rings of vertices around the cycles that the smoothing moves (0 = only "
                   "the cycles' own vertices, as in the paper)")
+      ->capture_default_str();
+  sub->add_option("--untangle-rounds", o->untangle_rounds,
+                  "Rounds (per phase) of the foldover-free energy that untangles the flipped "
+                  "triangles the smoothing leaves (0 = off: the paper's smoothing alone)")
       ->capture_default_str();
   sub->add_option("--hexagon-sides", o->sides,
                   "Optimized layout: curved (the sides are quadratic Bezier curves whose control "

@@ -86,6 +86,7 @@ const std::map<std::string, KeyInfo>& keys() {
         {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
         {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
         {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
+        {"untangle_rounds", {"--untangle-rounds", KeyInfo::Integer, {}, true}},
     };
     add_plugin_keys(k, criteria::CriterionRegistry::instance(), "criterion");
     add_plugin_keys(k, search::StrategyRegistry::instance(), "search");

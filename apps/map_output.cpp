@@ -116,6 +116,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                         {"hexagon_sides", options.optimizer.curved_sides ? "curved" : "straight"},
                         {"smooth_iterations", options.smoothing.iterations},
                         {"smooth_band", options.smoothing.band},
+                        {"untangle_rounds", options.smoothing.untangle_rounds},
                         {"hexagon_iterations", options.optimizer.max_iterations}};
   metrics["seconds"] = seconds;
   metrics["files"] = {{"map", names.map_file},

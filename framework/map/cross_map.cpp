@@ -40,6 +40,11 @@ bool CrossMapOptions::is_valid(std::string* why) const {
   if (smoothing.band < 0 || smoothing.band > 1000)
     return fail(fmt::format("--smooth-band must be in 0..1000, not {}", smoothing.band));
   if (!(smoothing.tolerance >= 0)) return fail("smoothing tolerance must be >= 0");
+  if (smoothing.untangle_rounds < 0 || smoothing.untangle_rounds > 10000)
+    return fail(
+        fmt::format("--untangle-rounds must be in 0..10000, not {}", smoothing.untangle_rounds));
+  if (smoothing.untangle_iterations < 0 || smoothing.untangle_iterations > 100000)
+    return fail("untangling iterations must be in 0..100000");
   return true;
 }
 
@@ -457,8 +462,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   out.a_to_b.before_smoothing = metrics_of(a, b, map_a);
   out.b_to_a.before_smoothing = metrics_of(b, a, map_b);
   auto smooth = [&](const MapSurface& from, const SurfaceData& s, InputMap& m,
-                    const TriangleLocator& target, const SurfaceNormals& normals,
-                    double target_edge, double target_scale) {
+                    const mesh::TriangleMesh& target_mesh, const TriangleLocator& target,
+                    const SurfaceNormals& normals, double target_edge, double target_scale) {
     const mesh::TriangleMesh& input = *from.input;
     std::vector<Index> seeds;
     for (Index v = 0; v < input.n_vertices(); ++v) {
@@ -473,8 +478,16 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     std::vector<Index> faces = faces_of_points(m.on_target);
     SmoothingStats stats = smooth_map(input, movable, m.position, faces, target, normals,
                                       target_edge, target_scale, options.smoothing);
-    for (std::size_t v = 0; v < faces.size(); ++v)
-      if (m.position[v].allFinite()) m.on_target[v] = target.closest(m.position[v]).at;
+    // The smoother's own faces: a point on an edge re-located could land in
+    // the face across it, whose normal (on a crease or a thin rim) can flip
+    // a triangle that the smoother left unflipped.
+    const mesh::TriangleMesh& to = target_mesh;
+    for (std::size_t v = 0; v < faces.size(); ++v) {
+      if (!m.position[v].allFinite() || faces[v] < 0) continue;
+      const auto& t = to.triangle(faces[v]);
+      m.on_target[v] = {faces[v], clamped_barycentric(m.position[v], to.position(t[0]),
+                                                      to.position(t[1]), to.position(t[2]))};
+    }
     return stats;
   };
   if (options.smoothing.iterations > 0) {
@@ -482,9 +495,9 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     const double ab = std::sqrt(surface_area(a.input->positions(), a.input->triangles()) /
                                 surface_area(b.input->positions(), b.input->triangles()));
     out.a_to_b.smoothing =
-        smooth(a, sa, map_a, on_b, normals_b, mesh::mean_edge_length(*b.input), ab);
+        smooth(a, sa, map_a, *b.input, on_b, normals_b, mesh::mean_edge_length(*b.input), ab);
     out.b_to_a.smoothing =
-        smooth(b, sb, map_b, on_a, normals_a, mesh::mean_edge_length(*a.input), 1 / ab);
+        smooth(b, sb, map_b, *a.input, on_a, normals_a, mesh::mean_edge_length(*a.input), 1 / ab);
   }
   out.timings.push_back({"smoothing", since(t0)});
 

@@ -1,6 +1,8 @@
 // Gauss-Seidel sweeps of tangent-plane harmonic averages with a flip check.
 #include "framework/map/smoothing.h"
 
+#include "framework/map/foldover_free.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,7 +21,11 @@ nlohmann::json SmoothingStats::to_json() const {
           {"candidates", candidates},
           {"flipped_before_untangling", flipped_before_untangling},
           {"untangle_sweeps", untangle_sweeps},
-          {"untangle_moves", untangle_moves}};
+          {"untangle_moves", untangle_moves},
+          {"flipped_before_energy", flipped_before_energy},
+          {"energy_rounds", energy_rounds},
+          {"energy_moves", energy_moves},
+          {"flipped_after", flipped_after}};
 }
 
 std::vector<char> movable_band(const mesh::TriangleMesh& m, const std::vector<Index>& seeds,
@@ -73,6 +79,7 @@ struct Smoother {
   double scale;  // target lengths times this are comparable with the source's
   std::vector<std::vector<Index>> faces_at;
   std::vector<Eigen::Vector3d> image_normal;  // the target's normal at each image (unit)
+  bool guard = true;
 
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
   const Eigen::Vector3d& normal_of(Index v) const { return image_normal[v]; }
@@ -206,6 +213,99 @@ struct Smoother {
     return target.closest(Eigen::Vector3d(x + centre.x() * t1 + centre.y() * t2));
   }
 
+  // The foldover-free energy (foldover_free.h) of v's one-ring with v's
+  // image at x and the target's normal there `nv`.
+  double untangling_energy(Index v, const Eigen::Vector3d& x, const Eigen::Vector3d& nv,
+                           double eps) const {
+    double sum = 0;
+    for_each_fan_triangle(v, [&](Index p, Index q) {
+      const Eigen::Vector3d e1 = m.position(p) - m.position(v), e2 = m.position(q) - m.position(v);
+      const Eigen::Vector3d n = nv + normal_of(p) + normal_of(q);
+      if (!(e1.cross(e2).squaredNorm() > 0) || n.squaredNorm() == 0) return;
+      sum += foldover_energy<double>(x, image[p], image[q], e1, e2, n.normalized(), scale, eps);
+    });
+    return sum;
+  }
+
+  // The smallest signed area ratio (det) of v's one-ring triangles.
+  double min_det(Index v) const {
+    double lowest = std::numeric_limits<double>::infinity();
+    for_each_fan_triangle(v, [&](Index p, Index q) {
+      const Eigen::Vector3d e1 = m.position(p) - m.position(v), e2 = m.position(q) - m.position(v);
+      const Eigen::Vector3d i1 = scale * (image[p] - image[v]), i2 = scale * (image[q] - image[v]);
+      const double area_s = 0.5 * e1.cross(e2).norm();
+      const Eigen::Vector3d n = normal_of(v) + normal_of(p) + normal_of(q);
+      if (!(area_s > 0) || n.squaredNorm() == 0) return;
+      lowest = std::min(lowest, 0.5 * i1.cross(i2).dot(n.normalized()) / area_s);
+    });
+    return lowest;
+  }
+
+  // A few damped Newton steps (finite differences) on untangling_energy() in
+  // the tangent plane at v's image, then back onto the target; kept when the
+  // energy there is lower. Returns whether v moved.
+  bool untangle_vertex(Index v, double eps) {
+    const Eigen::Vector3d x0 = image[v];
+    const Eigen::Vector3d nv = normal_of(v);
+    if (nv.squaredNorm() == 0) return false;
+    const Eigen::Vector3d t1 = nv.unitOrthogonal(), t2 = nv.cross(t1);
+    double reach = 0;
+    int n_neighbours = 0;
+    bool complete = true;
+    m.for_each_neighbor(v, [&](Index u) {
+      if (!mapped(u))
+        complete = false;
+      else
+        reach += (image[u] - x0).norm(), ++n_neighbours;
+    });
+    if (!complete || n_neighbours == 0 || !(reach > 0)) return false;
+    reach /= n_neighbours;
+    auto energy = [&](const Eigen::Vector2d& d) {
+      return untangling_energy(v, x0 + d.x() * t1 + d.y() * t2, nv, eps);
+    };
+    Eigen::Vector2d d = Eigen::Vector2d::Zero();
+    double e = energy(d);
+    const double e_start = untangling_energy(v, x0, nv, eps);
+    const double h = 1e-4 * reach;
+    const Eigen::Vector2d hx(h, 0), hy(0, h);
+    for (int iteration = 0; iteration < 6; ++iteration) {
+      const double exp = energy(d + hx), exm = energy(d - hx);
+      const double eyp = energy(d + hy), eym = energy(d - hy);
+      const Eigen::Vector2d g((exp - exm) / (2 * h), (eyp - eym) / (2 * h));
+      Eigen::Matrix2d hessian;
+      hessian(0, 0) = (exp - 2 * e + exm) / (h * h);
+      hessian(1, 1) = (eyp - 2 * e + eym) / (h * h);
+      hessian(0, 1) = hessian(1, 0) =
+          (energy(d + hx + hy) - energy(d + hx - hy) - energy(d - hx + hy) + energy(d - hx - hy)) /
+          (4 * h * h);
+      if (!g.allFinite() || g.norm() == 0) break;
+      Eigen::Vector2d step;
+      if (hessian.allFinite() && hessian(0, 0) > 0 && hessian.determinant() > 0)
+        step = -hessian.inverse() * g;
+      else
+        step = -0.1 * reach * g.normalized();
+      if (step.norm() > 0.5 * reach) step *= 0.5 * reach / step.norm();
+      bool improved = false;
+      for (double alpha = 1; alpha > 1e-3; alpha *= 0.5) {
+        const double trial = energy(d + alpha * step);
+        if (trial < e) {
+          d += alpha * step, e = trial, improved = true;
+          break;
+        }
+      }
+      if (!improved || (d.norm() > 0 && step.norm() < 1e-6 * reach)) break;
+    }
+    if (!(e < e_start) || d.norm() == 0) return false;
+    const LocatedPoint p = target.closest(Eigen::Vector3d(x0 + d.x() * t1 + d.y() * t2));
+    const Eigen::Vector3d np = normals.at(p.at.face, p.point);
+    if (!(untangling_energy(v, p.point, np, eps) < e_start)) return false;
+    if (guard && fan_flips(v, p.point, p.at.face) > fan_flips(v, x0, image_face[v])) return false;
+    image[v] = p.point;
+    image_face[v] = p.at.face;
+    image_normal[v] = np;
+    return true;
+  }
+
   // Moves v if that leaves its one-ring with fewer flips, or none. Returns
   // the distance moved (0 if not moved); *rejected is set when a candidate
   // was refused.
@@ -270,34 +370,44 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     if (stats.last_max_move < options.tolerance) break;
   }
   if (options.iterations == 0) return stats;
-  // Untangling: wherever an image triangle is flipped (the chord criterion
-  // of the metrics), move its corners and their neighbours while that
-  // removes flips.
-  for (int sweep = 0; sweep < 100; ++sweep) {
-    std::vector<char> in_set(m.n_vertices(), 0);
-    std::vector<Index> set;
-    int flipped = 0;
+  auto flipped_faces = [&] {
+    std::vector<Index> faces;
     for (Index f = 0; f < m.n_faces(); ++f) {
       const auto& t = m.triangle(f);
       if (!s.mapped(t[0]) || !s.mapped(t[1]) || !s.mapped(t[2])) continue;
       const Eigen::Vector3d n = s.normal_of(t[0]) + s.normal_of(t[1]) + s.normal_of(t[2]);
-      if (!image_flipped(image[t[0]], image[t[1]], image[t[2]], n)) continue;
-      ++flipped;
-      for (Index v : t) {
-        auto add = [&](Index u) {
-          if (!fixed[u] && !in_set[u]) in_set[u] = 1, set.push_back(u);
-        };
-        add(v);
-        m.for_each_neighbor(v, [&](Index u) {
-          add(u);
-          if (sweep >= 10) m.for_each_neighbor(u, add);  // stubborn folds: two rings
-        });
+      if (image_flipped(image[t[0]], image[t[1]], image[t[2]], n)) faces.push_back(f);
+    }
+    return faces;
+  };
+  // The movable vertices within `rings` rings of the given faces' corners.
+  auto around = [&](const std::vector<Index>& faces, int rings) {
+    std::vector<char> in_set(m.n_vertices(), 0);
+    std::vector<Index> set, frontier;
+    auto add = [&](Index u) {
+      if (!in_set[u]) in_set[u] = 1, frontier.push_back(u);
+    };
+    for (Index f : faces)
+      for (Index v : m.triangle(f)) add(v);
+    for (int r = 0; r <= rings; ++r) {
+      std::vector<Index> current = std::move(frontier);
+      frontier.clear();
+      for (Index v : current) {
+        if (!fixed[v]) set.push_back(v);
+        if (r < rings) m.for_each_neighbor(v, add);
       }
     }
-    stats.flipped_before_untangling = sweep == 0 ? flipped : stats.flipped_before_untangling;
-    if (flipped == 0) break;
+    return set;
+  };
+  // Untangling: wherever an image triangle is flipped (the chord criterion
+  // of the metrics), move its corners and their neighbours while that
+  // removes flips.
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    const std::vector<Index> folds = flipped_faces();
+    if (sweep == 0) stats.flipped_before_untangling = static_cast<int>(folds.size());
+    if (folds.empty()) break;
     long moved = 0;
-    for (Index v : set) {
+    for (Index v : around(folds, sweep >= 10 ? 2 : 1)) {  // stubborn folds: two rings
       bool rejected = false;
       if (s.try_move(v, true, &rejected) > 0) ++moved;
     }
@@ -305,6 +415,53 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     stats.untangle_sweeps = sweep + 1;
     if (moved == 0 && sweep >= 10) break;
   }
+  // The folds left: the foldover-free energy around them (3 rings), its
+  // eps lowered by the rule of Garanzha et al. (2021) as the energy falls.
+  // Each round runs L-BFGS on all of them jointly, then a Gauss-Seidel sweep
+  // of single-vertex Newton steps. The first phase lets a sweep's move add a
+  // fold where the energy says so; the second, from the best state (fewest
+  // folds) so far, keeps only moves that add none. The best state is kept.
+  std::vector<Index> folds = flipped_faces();
+  stats.flipped_before_energy = static_cast<int>(folds.size());
+  if (!folds.empty() && options.untangle_rounds > 0) {
+    std::vector<Eigen::Vector3d> best_image = image;
+    std::vector<Index> best_face = image_face;
+    std::vector<Eigen::Vector3d> best_normal = s.image_normal;
+    std::size_t best = folds.size();
+    const FoldoverProblem problem{&m,      &image,          &image_face, &s.image_normal,
+                                  &target, &target_normals, target_scale};
+    for (int phase = 0; phase < 2 && !folds.empty(); ++phase) {
+      s.guard = phase == 1;
+      double eps = 0.01;  // in units of det (the target is scaled to the source's area)
+      for (int round = 0; round < options.untangle_rounds && !folds.empty(); ++round) {
+        const std::vector<Index> active = around(folds, 3);
+        auto energy = [&] {
+          double e = 0;
+          for (Index v : active) e += s.untangling_energy(v, image[v], s.normal_of(v), eps);
+          return e;
+        };
+        const double e_before = energy();
+        minimize_foldover_energy(problem, active, eps, options.untangle_iterations);
+        for (Index v : active)
+          if (s.untangle_vertex(v, eps)) ++stats.energy_moves;
+        const double e_after = energy();
+        double dmin = std::numeric_limits<double>::infinity();
+        for (Index v : active) dmin = std::min(dmin, s.min_det(v));
+        const double sigma = std::max(e_before > 0 ? 1 - e_after / e_before : 0.0, 0.1);
+        const double mu = (1 - sigma) * 0.5 * (dmin + std::sqrt(eps * eps + dmin * dmin));
+        eps = dmin < mu ? std::max(2 * std::sqrt(mu * (mu - dmin)), 1e-9) : 1e-9;
+        ++stats.energy_rounds;
+        folds = flipped_faces();
+        if (folds.size() < best) {
+          best = folds.size();
+          best_image = image, best_face = image_face, best_normal = s.image_normal;
+        }
+      }
+      image = best_image, image_face = best_face, s.image_normal = best_normal;
+      folds = flipped_faces();
+    }
+  }
+  stats.flipped_after = static_cast<int>(folds.size());
   return stats;
 }
 

@@ -24,7 +24,9 @@ namespace tailor::map {
 struct SmoothingOptions {
   int iterations = 20;  // sweeps; 0 = no smoothing
   int band = 2;         // rings around the cycles that move (0 = cycle vertices only, as the paper)
-  double tolerance = 1e-3;  // stop when no image moves more than this times the mean target edge
+  double tolerance = 1e-3;   // stop when no image moves more than this times the mean target edge
+  int untangle_rounds = 30;  // per phase, of the foldover-free energy around flips left (0 = off)
+  int untangle_iterations = 200;  // L-BFGS iterations per round
 };
 
 struct SmoothingStats {
@@ -36,6 +38,10 @@ struct SmoothingStats {
   int flipped_before_untangling = 0;  // image triangles flipped after the relaxation
   int untangle_sweeps = 0;
   long untangle_moves = 0;
+  int flipped_before_energy = 0;  // flipped after that, before the energy untangling
+  int energy_rounds = 0;
+  long energy_moves = 0;
+  int flipped_after = 0;
   nlohmann::json to_json() const;
 };
 

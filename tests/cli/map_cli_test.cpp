@@ -101,11 +101,9 @@ void expect_direction(const io::H5Reader& h5, const std::string& group,
   EXPECT_EQ(image_mesh.triangles(), source.triangles());
 }
 
-// Checks a successful run's outputs; returns metrics.json. With
-// `validate_map` the whole folder must validate (the validator rejects a map
-// with flipped triangles), else only its consistent decompositions.
-nlohmann::json expect_map_outputs(const fs::path& out, const fs::path& a, const fs::path& b,
-                                  bool validate_map = true) {
+// Checks a successful run's outputs; returns metrics.json. The whole folder
+// must validate (the validator rejects a map with flipped triangles).
+nlohmann::json expect_map_outputs(const fs::path& out, const fs::path& a, const fs::path& b) {
   const MapFiles f = map_files(out, a, b);
   for (const fs::path& p : {f.metrics, f.h5, f.a_on_b, f.b_on_a}) EXPECT_TRUE(fs::exists(p)) << p;
   for (const char* p : {"consistent.json", "correspondence.json"})
@@ -113,7 +111,7 @@ nlohmann::json expect_map_outputs(const fs::path& out, const fs::path& a, const 
   for (const fs::path& dec : {out / ("0-" + a.stem().string()) / "decomposition.json",
                               out / ("1-" + b.stem().string()) / "decomposition.json"})
     EXPECT_TRUE(fs::exists(dec)) << dec;
-  const auto v = run_cli("validate " + (validate_map ? out : out / "consistent.json").string());
+  const auto v = run_cli("validate " + out.string());
   EXPECT_EQ(v.exit_code, 0) << v.output;
   EXPECT_NE(v.output.find("2 consistent decompositions"), std::string::npos) << v.output;
   if (!fs::exists(f.metrics)) return {};
@@ -199,6 +197,11 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
     EXPECT_EQ(m[d]["smoothing"]["sweeps"], 0) << d;
     EXPECT_EQ(m[d]["metrics"], m[d]["before_smoothing"]) << d << ": nothing moved";
   }
+  // The foldover-free untangling off: recorded, and no energy round run.
+  const nlohmann::json mu = map_with("no_untangle", "--untangle-rounds 0");
+  ASSERT_FALSE(mu.is_null());
+  EXPECT_EQ(mu["options"]["untangle_rounds"], 0);
+  for (const char* d : {"a_to_b", "b_to_a"}) EXPECT_EQ(mu[d]["smoothing"]["energy_rounds"], 0) << d;
   // Interiors refined to a lower symmetric Dirichlet energy.
   const nlohmann::json md = map_with("sd", "--interior symmetric-dirichlet");
   ASSERT_FALSE(md.is_null());
@@ -238,6 +241,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {pair + " --interior bogus", "unknown flattening interior 'bogus'", 2},
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},
+      {pair + " --untangle-rounds -1", "--untangle-rounds", 2},
       {pair + " --hexagon-iterations -5", "iterations", 2},
       {g2.string() + " " + g3.string(), "different genus", 2},
       {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},
@@ -313,13 +317,15 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
     const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
                            " --surgery " + plan.string() + " --max-steps 10");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const nlohmann::json m = expect_map_outputs(out, a, b, /*validate_map=*/false);
+    const nlohmann::json m = expect_map_outputs(out, a, b);
     ASSERT_FALSE(m.is_null());
-    // Every vertex is mapped and every hole centre onto its hole's centre.
-    // Not yet fold-free: 1-76 image triangles stay flipped (docs/mapping.md).
+    // Every vertex is mapped, every hole centre onto its hole's centre, and
+    // no image triangle is flipped (the foldover-free untangling removes the
+    // 21-205 flips the composition leaves).
     for (const char* d : {"a_to_b", "b_to_a"}) {
       SCOPED_TRACE(d);
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
       EXPECT_EQ(m[d]["centres_onto_boundary"], 0);
       std::printf("[ info     ] %s / %s %s: %d flipped, round trip %.4f\n", p.a, p.b, d,
                   m[d]["metrics"]["flipped_triangles"].get<int>(),
