@@ -527,7 +527,13 @@ ConsistentResult consistent_initial_decomposition(
       const Similarity to_k = align[k].b_to_a.inverse();
       const auto& p0 = dec[0]->positions();
       bool transfer = options.loop_transfer == LoopTransfer::Always;
-      if (!transfer) {
+      // Auto traces loops only under a good alignment: guides carried over
+      // by a poor one lie in other places (3holes / genus3, Chamfer 0.19:
+      // traced loops gave cycles 0.4-4.5 times as long as their partners
+      // and a map with 7 / 23 flipped triangles; the matched own loops 0 / 0).
+      const bool well_aligned =
+          landmarks != nullptr || align[k].chamfer <= options.loop_transfer_max_chamfer;
+      if (!transfer && well_aligned) {
         const LoopMatch m =
             match_loops(points_of(dec[0]->cut_loops(), p0, Similarity{}),
                         points_of(dec[k]->cut_loops(), dec[k]->positions(), align[k].b_to_a),

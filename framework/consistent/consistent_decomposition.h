@@ -130,6 +130,10 @@ struct ConsistentOptions {
   /// Auto guides a surface whose alignment's Chamfer distance (in surface
   /// 0's RMS radius) is at most this: beyond, the guide may lie elsewhere.
   double arc_guide_max_chamfer = 0.05;
+  /// Auto traces surface k's loops along surface 0's (when they match badly)
+  /// only if its alignment's Chamfer distance is at most this (or with
+  /// landmarks); beyond, surface k keeps its own loops, matched.
+  double loop_transfer_max_chamfer = 0.05;
   /// A matched pair of cut loops is doubtful when their direction agreement
   /// is below this (|cos| of the vector areas) ...
   double min_agreement = 0.7;

@@ -25,7 +25,7 @@ struct SmoothingOptions {
   int iterations = 20;  // sweeps; 0 = no smoothing
   int band = 2;         // rings around the cycles that move (0 = cycle vertices only, as the paper)
   double tolerance = 1e-3;   // stop when no image moves more than this times the mean target edge
-  int untangle_rounds = 30;  // per phase, of the foldover-free energy around flips left (0 = off)
+  int untangle_rounds = 60;  // per phase, of the foldover-free energy around flips left (0 = off)
   int untangle_iterations = 200;  // L-BFGS iterations per round
 };
 
