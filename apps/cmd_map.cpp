@@ -5,6 +5,7 @@
 // to the consistent outputs: map_<A>_to_<B>.h5 (both directions per vertex),
 // <A>_on_<B>.ply and <B>_on_<A>.ply (each mesh at its image positions) and
 // metrics.json.
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -35,13 +36,36 @@ struct MapCliOptions {
   int smooth_iterations = 20;
   int smooth_band = 2;
   int untangle_rounds = map::SmoothingOptions{}.untangle_rounds;
+  std::string map_mesh = "auto";
   int optimizer_iterations = 50;
 };
 
-map::MapSurface surface_of(const ConsistentOutputs& run, int k) {
+// The mesh whose vertices the map carries: the input's, or (`--map-mesh
+// auto`) the decomposition's mesh where the consistent stage refined a
+// coarse input to match the other's resolution. That mesh keeps the input's
+// vertices first, and only at its resolution is a map of the other surface
+// representable: CGAL's 19-vertex 3torus mapped onto genus3.off as 46
+// triangles had round trips of 19-31 % of the diagonal and flipped chords
+// across its cones; its refined mesh (5168 vertices) 1.0 % and none.
+struct MappedMesh {
+  mesh::TriangleMesh mesh;  // when refined
+  bool refined = false;
+};
+
+MappedMesh mapped_mesh(const ConsistentOutputs& run, int k, const std::string& mode) {
+  MappedMesh m;
+  const bool surgery = k < static_cast<int>(run.surgery.size());
+  if (mode == "input" || surgery || run.correspondence.surfaces[k].resolution_splits <= 0) return m;
+  const pd::Decomposition& d = run.decompositions[k];
+  m.mesh = mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector());
+  m.refined = true;
+  return m;
+}
+
+map::MapSurface surface_of(const ConsistentOutputs& run, int k, const MappedMesh& mapped) {
   map::MapSurface s;
   s.decomposition = &run.decompositions[k];
-  s.input = &run.meshes[k];
+  s.input = mapped.refined ? &mapped.mesh : &run.meshes[k];
   if (k < static_cast<int>(run.surgery.size())) {
     s.input_to_decomposition = run.surgery[k].old_to_new;
     const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[k];
@@ -96,7 +120,11 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
     log(fmt::format("map: decompositions read from {}", m.from));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const map::MapSurface a = surface_of(run, 0), b = surface_of(run, 1);
+  if (m.map_mesh != "auto" && m.map_mesh != "input")
+    throw InvalidInput(fmt::format("--map-mesh must be auto or input, not '{}'", m.map_mesh));
+  const std::array<MappedMesh, 2> mapped = {mapped_mesh(run, 0, m.map_mesh),
+                                            mapped_mesh(run, 1, m.map_mesh)};
+  const map::MapSurface a = surface_of(run, 0, mapped[0]), b = surface_of(run, 1, mapped[1]);
   // The consistent stage's outputs are complete files (written atomically);
   // when the map fails, say that they stay and how to retry on them.
   auto failed = [&](const std::string& why) {
@@ -117,8 +145,22 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   for (const auto& w : result.warnings) log("warning: " + w);
 
   MapOutputNames names = map_output_names(c.inputs[0], c.inputs[1]);
-  write_map_outputs(c.out, names, c.inputs[0], c.inputs[1], run.meshes[0], run.meshes[1], result,
-                    options, seconds);
+  std::array<MappedSurface, 2> surfaces;
+  for (int k = 0; k < 2; ++k) {
+    surfaces[k].input = c.inputs[k];
+    surfaces[k].mesh = mapped[k].refined ? &mapped[k].mesh : &run.meshes[k];
+    surfaces[k].input_vertices = run.meshes[k].n_vertices();
+    if (mapped[k].refined) {
+      surfaces[k].mesh_file =
+          (fs::path(c.out) / ((k == 0 ? names.a : names.b) + "_refined.off")).string();
+      log(
+          fmt::format("map: {} is mapped at the resolution it was refined to ({} vertices, the "
+                      "input's {} first): {}",
+                      k == 0 ? names.a : names.b, mapped[k].mesh.n_vertices(),
+                      run.meshes[k].n_vertices(), surfaces[k].mesh_file));
+    }
+  }
+  write_map_outputs(c.out, names, surfaces, result, options, seconds);
   const map::MapMetrics& ab = result.a_to_b.metrics;
   const map::MapMetrics& ba = result.b_to_a.metrics;
   log(fmt::format(
@@ -164,6 +206,11 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--untangle-rounds", o->untangle_rounds,
                   "Rounds (per phase) of the foldover-free energy that untangles the flipped "
                   "triangles the smoothing leaves (0 = off: the paper's smoothing alone)")
+      ->capture_default_str();
+  sub->add_option("--map-mesh", o->map_mesh,
+                  "Which mesh of each surface the map carries: auto (the input's, or where the "
+                  "consistent stage refined a coarse input, that refined mesh: the input's "
+                  "vertices first, written as DIR/<name>_refined.off) | input (always the input's)")
       ->capture_default_str();
   sub->add_option("--hexagon-sides", o->sides,
                   "Optimized layout: curved (the sides are quadratic Bezier curves whose control "

@@ -18,6 +18,7 @@
 #include "framework/io/json_file.h"
 #include "framework/io/read_mesh.h"
 #include "framework/io/write_mesh.h"
+#include "framework/map/triangle_locator.h"
 #include "framework/mesh/mesh_check.h"
 
 namespace tailor::apps {
@@ -58,13 +59,21 @@ int run_morph(const MorphOptions& o) {
   const io::H5Reader h5((dir / json_string(metrics["files"]["map"], "the map file")).string());
   std::size_t rows = 0, cols = 0;
   const std::vector<double> image = h5.read_f64(from + "_to_" + to + "/position", &rows, &cols);
-  const mesh::TriangleMesh source = mesh::load_mesh(from_input);
-  const mesh::TriangleMesh target = mesh::load_mesh(to_input);
+  // The mapped meshes: the inputs, or their refinements (older maps name
+  // only the inputs).
+  auto mesh_path = [&](const std::string& side) {
+    const auto& s = metrics["surfaces"][side];
+    return s.contains("mesh") ? json_string(s["mesh"], "the mapped mesh")
+                              : json_string(s["input"], "the input");
+  };
+  const std::string from_mesh = mesh_path(from), to_mesh = mesh_path(to);
+  const mesh::TriangleMesh source = mesh::load_mesh(from_mesh);
+  const mesh::TriangleMesh target = mesh::load_mesh(to_mesh);
   if (cols != 3 || rows != static_cast<std::size_t>(source.n_vertices()))
     throw InvalidInput(
         fmt::format("{}: {} image positions for {} vertices of {} (the mesh changed "
                     "since the map was made?)",
-                    o.dir, rows, source.n_vertices(), from_input));
+                    o.dir, rows, source.n_vertices(), from_mesh));
   fs::create_directories(o.out);
   for (int f = 0; f < o.frames; ++f) {
     const double t = static_cast<double>(f) / (o.frames - 1);
@@ -88,11 +97,14 @@ int run_morph(const MorphOptions& o) {
                             {"target", to_input},
                             {"textured", nullptr}};
   const mesh::PolygonSoup soup = io::read_mesh(from_input);
+  const std::size_t input_vertices = metrics["surfaces"][from].value(
+      "input_vertices", static_cast<std::size_t>(source.n_vertices()));
   if (soup.vertex_property_names.empty()) {
     if (!o.quiet)
       std::cerr << fmt::format("morph: {} has no per-vertex colours or UVs: no texture transfer\n",
                                from_input);
-  } else if (soup.points.size() != static_cast<std::size_t>(source.n_vertices())) {
+  } else if (soup.points.size() != input_vertices ||
+             input_vertices > static_cast<std::size_t>(source.n_vertices())) {
     std::cerr << fmt::format(
         "warning: {}: its vertices were renumbered when read ({} in the file, {} used): no "
         "texture transfer\n",
@@ -107,7 +119,22 @@ int run_morph(const MorphOptions& o) {
       throw InvalidInput(fmt::format("{}: the reverse map does not fit {}", o.dir, to_input));
     io::PlyVertexAttributes attrs;
     attrs.names = soup.vertex_property_names;
-    for (const auto& values : soup.vertex_properties) {
+    // On a refined source the input's vertices come first; the others lie on
+    // the input's faces and take their values from there.
+    std::vector<std::pair<std::array<Index, 3>, Eigen::Vector3d>> on_input;
+    if (input_vertices < static_cast<std::size_t>(source.n_vertices())) {
+      const mesh::TriangleMesh input = mesh::load_mesh(from_input);
+      const map::TriangleLocator locate(input.positions(), input.triangles());
+      for (Index v = static_cast<Index>(input_vertices); v < source.n_vertices(); ++v) {
+        const map::SurfacePoint p = locate.closest(source.position(v)).at;
+        on_input.push_back({input.triangle(p.face), p.bary});
+      }
+    }
+    for (const auto& input_values : soup.vertex_properties) {
+      std::vector<double> values = input_values;
+      for (const auto& [corners, bary] : on_input)
+        values.push_back(bary[0] * input_values[corners[0]] + bary[1] * input_values[corners[1]] +
+                         bary[2] * input_values[corners[2]]);
       std::vector<double> carried(target.n_vertices(), 0);
       for (Index w = 0; w < target.n_vertices(); ++w) {
         const std::int32_t f = face[w];

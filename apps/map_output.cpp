@@ -93,23 +93,32 @@ void write_flattening_picture(const std::string& path, const map::HalfPatchRepor
 }  // namespace
 
 void write_map_outputs(const std::string& dir, const MapOutputNames& names,
-                       const std::string& input_a, const std::string& input_b,
-                       const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
-                       const map::CrossMap& result, const map::CrossMapOptions& options,
-                       double seconds) {
+                       const std::array<MappedSurface, 2>& surfaces, const map::CrossMap& result,
+                       const map::CrossMapOptions& options, double seconds) {
   const fs::path out(dir);
+  const mesh::TriangleMesh& a = *surfaces[0].mesh;
+  const mesh::TriangleMesh& b = *surfaces[1].mesh;
+  // The mapped mesh of each surface, as a file the readers (validate,
+  // morph, view) load: the input, or the refined mesh written here.
+  std::array<std::string, 2> mesh_path;
+  for (int k = 0; k < 2; ++k) {
+    const MappedSurface& s = surfaces[k];
+    if (!s.mesh_file.empty()) io::write_off(s.mesh_file, s.mesh->positions(), s.mesh->triangles());
+    mesh_path[k] = fs::absolute(s.mesh_file.empty() ? s.input : s.mesh_file).string();
+  }
   nlohmann::json metrics = result.to_json();
   metrics["schema"] = "tailor-map";
-  metrics["surfaces"] = {{"a",
-                          {{"name", names.a},
-                           {"input", fs::absolute(input_a).string()},
-                           {"vertices", a.n_vertices()},
-                           {"faces", a.n_faces()}}},
-                         {"b",
-                          {{"name", names.b},
-                           {"input", fs::absolute(input_b).string()},
-                           {"vertices", b.n_vertices()},
-                           {"faces", b.n_faces()}}}};
+  metrics["surfaces"] = nlohmann::json::object();
+  for (int k = 0; k < 2; ++k) {
+    const MappedSurface& s = surfaces[k];
+    metrics["surfaces"][k == 0 ? "a" : "b"] = {{"name", k == 0 ? names.a : names.b},
+                                               {"input", fs::absolute(s.input).string()},
+                                               {"mesh", mesh_path[k]},
+                                               {"refined", !s.mesh_file.empty()},
+                                               {"input_vertices", s.input_vertices},
+                                               {"vertices", s.mesh->n_vertices()},
+                                               {"faces", s.mesh->n_faces()}};
+  }
   metrics["options"] = {{"hexagon", map::to_string(options.layout)},
                         {"interior", map::to_string(options.interior)},
                         {"curve_anchor", map::to_string(options.anchor)},
@@ -127,8 +136,10 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
   io::H5Writer h5((out / names.map_file).string());
   h5.attr("/", "schema", std::string("tailor-map"));
   h5.attr("/", "schema_version", std::int64_t{1});
-  h5.attr("/", "input_a", fs::absolute(input_a).string());
-  h5.attr("/", "input_b", fs::absolute(input_b).string());
+  h5.attr("/", "input_a", fs::absolute(surfaces[0].input).string());
+  h5.attr("/", "input_b", fs::absolute(surfaces[1].input).string());
+  h5.attr("/", "mesh_a", mesh_path[0]);
+  h5.attr("/", "mesh_b", mesh_path[1]);
   h5.attr("/", "vertices_a", static_cast<std::int64_t>(a.n_vertices()));
   h5.attr("/", "vertices_b", static_cast<std::int64_t>(b.n_vertices()));
   h5.attr("/", "faces_a", static_cast<std::int64_t>(a.n_faces()));

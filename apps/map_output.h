@@ -3,6 +3,7 @@
 // metrics as JSON (metrics.json last).
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "framework/map/cross_map.h"
@@ -17,11 +18,18 @@ struct MapOutputNames {
 };
 MapOutputNames map_output_names(const std::string& input_a, const std::string& input_b);
 
-/// Writes the map files into `dir` (which exists).
+/// One surface of a map: its input file and the mesh whose vertices are
+/// mapped (the input's, or its refinement: the input's vertices first).
+struct MappedSurface {
+  std::string input;
+  const mesh::TriangleMesh* mesh = nullptr;
+  mesh::Index input_vertices = 0;
+  std::string mesh_file;  // where a refined mesh is written; empty = the input
+};
+
+/// Writes the map files into `dir` (which exists), and each refined mesh.
 void write_map_outputs(const std::string& dir, const MapOutputNames& names,
-                       const std::string& input_a, const std::string& input_b,
-                       const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
-                       const map::CrossMap& result, const map::CrossMapOptions& options,
-                       double seconds);
+                       const std::array<MappedSurface, 2>& surfaces, const map::CrossMap& result,
+                       const map::CrossMapOptions& options, double seconds);
 
 }  // namespace tailor::apps

@@ -64,8 +64,16 @@ std::string check_direction(const io::H5Reader& h5, const std::string& group,
 int run_validate_map(const std::string& path, bool quiet) {
   try {
     const io::H5Reader h5(path);
-    const mesh::TriangleMesh a = mesh::load_mesh(h5.attr_string("/", "input_a"));
-    const mesh::TriangleMesh b = mesh::load_mesh(h5.attr_string("/", "input_b"));
+    // The mapped meshes (the inputs, or their refinements; older maps name
+    // only the inputs).
+    auto mesh_of = [&](const char* side) {
+      const std::string key = std::string("mesh_") + side;
+      return mesh::load_mesh(h5.has_attr("/", key)
+                                 ? h5.attr_string("/", key)
+                                 : h5.attr_string("/", std::string("input_") + side));
+    };
+    const mesh::TriangleMesh a = mesh_of("a");
+    const mesh::TriangleMesh b = mesh_of("b");
     if (a.n_vertices() != h5.attr_i64("/", "vertices_a") ||
         b.n_vertices() != h5.attr_i64("/", "vertices_b"))
       throw std::runtime_error("the input meshes changed since the map was made");

@@ -401,8 +401,11 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
   const io::H5Reader h5((dir / metrics.at("files").at("map").get<std::string>()).string());
   const std::array<std::string, 2> side = {"a", "b"};
   std::array<mesh::TriangleMesh, 2> meshes;
-  for (int k = 0; k < 2; ++k)
-    meshes[k] = mesh::load_mesh(metrics.at("surfaces").at(side[k]).at("input").get<std::string>());
+  for (int k = 0; k < 2; ++k) {
+    // The mapped mesh (the input, or its refinement; older maps name the input).
+    const nlohmann::json& s = metrics.at("surfaces").at(side[k]);
+    meshes[k] = mesh::load_mesh(s.value("mesh", s.at("input").get<std::string>()));
+  }
   // The morph moves each surface onto its images brought into its own frame
   // (the alignment of the correspondence), so it is a change of shape, not a
   // rigid motion of one surface onto the other's place.

@@ -173,6 +173,12 @@ bool H5Reader::has(const std::string& name) const {
   return H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0;
 }
 
+bool H5Reader::has_attr(const std::string& object, const std::string& name) const {
+  Quiet quiet;
+  if (object != "/" && !has(object)) return false;
+  return H5Aexists_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 namespace {
 template <class T>
 std::vector<T> read_any(hid_t file, const std::string& path, const std::string& name,

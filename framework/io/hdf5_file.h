@@ -45,6 +45,8 @@ class H5Reader {
   H5Reader& operator=(const H5Reader&) = delete;
 
   bool has(const std::string& name) const;
+  /// Whether `object` ("/" or a group / dataset path) has attribute `name`.
+  bool has_attr(const std::string& object, const std::string& name) const;
   /// Data and its shape (rows, cols; cols = 1 for 1-D). \throw ReadError.
   std::vector<double> read_f64(const std::string& name, std::size_t* rows, std::size_t* cols) const;
   std::vector<std::int32_t> read_i32(const std::string& name, std::size_t* rows,

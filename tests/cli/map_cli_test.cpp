@@ -242,6 +242,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},
       {pair + " --untangle-rounds -1", "--untangle-rounds", 2},
+      {pair + " --map-mesh bogus", "--map-mesh must be auto or input", 2},
       {pair + " --hexagon-iterations -5", "iterations", 2},
       {g2.string() + " " + g3.string(), "different genus", 2},
       {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/io/hdf5_file.h"
 #include "framework/io/read_mesh.h"
 #include "framework/io/write_mesh.h"
 #include "framework/mesh/mesh_check.h"
@@ -146,6 +147,82 @@ TEST(MorphCli, FramesTextureTransferFromAndValidate) {
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.output.find("error:"), std::string::npos) << r.output;
   }
+}
+
+TEST(MorphCli, ACoarseSurfaceIsMappedAtItsRefinedResolution) {
+  // A (3000 vertices) is over twice as coarse as B (16000): the consistent
+  // stage refines it, and by default the map carries the refined mesh (the
+  // input's vertices first), written next to the map; `--map-mesh input`
+  // maps the input's vertices only.
+  const fs::path dir = scratch_dir("morph_refined");
+  const Inputs in = make_inputs(dir);
+  const fs::path b = dir / "b_fine.off";
+  ASSERT_EQ(run_cli("generate --genus 2 --vertices 16000 --out " + b.string()).exit_code, 0);
+  const mesh::TriangleMesh input = mesh::load_mesh(in.coloured.string());
+  const mesh::TriangleMesh fine = mesh::load_mesh(b.string());
+  const fs::path out = dir / "map";
+  const auto r = run_cli("map -q " + in.coloured.string() + " " + b.string() + " --out " +
+                         out.string() + " --search none");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  const auto& sa = m["surfaces"]["a"];
+  ASSERT_TRUE(sa["refined"].get<bool>()) << sa.dump();
+  EXPECT_FALSE(m["surfaces"]["b"]["refined"].get<bool>());
+  EXPECT_EQ(sa["input_vertices"], input.n_vertices());
+  const fs::path refined_file = out / "a_coloured_refined.off";
+  EXPECT_EQ(fs::path(sa["mesh"].get<std::string>()), fs::absolute(refined_file));
+  const mesh::TriangleMesh refined = mesh::load_mesh(refined_file.string());
+  EXPECT_EQ(sa["vertices"], refined.n_vertices());
+  EXPECT_GT(refined.n_vertices(), 3 * input.n_vertices() / 2);
+  for (mesh::Index v = 0; v < input.n_vertices(); ++v)
+    ASSERT_LT((refined.position(v) - input.position(v)).norm(), 1e-12) << "input vertex " << v;
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+    EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0) << d;
+  }
+  const io::H5Reader h5((out / m["files"]["map"].get<std::string>()).string());
+  std::size_t rows = 0, cols = 0;
+  h5.read_f64("a_to_b/position", &rows, &cols);
+  EXPECT_EQ(rows, static_cast<std::size_t>(refined.n_vertices()));
+  EXPECT_EQ(run_cli("validate -q " + out.string()).exit_code, 0);
+
+  // Morph frames of the refined mesh; the colours and UVs reach B through
+  // the refined mesh (its added vertices take them from the input's faces).
+  // The chains are alike and symmetric: B's UV u is about its own normalized
+  // x, or 1 - that if the map turned the chain around.
+  const fs::path frames = dir / "frames";
+  const auto mo = run_cli("morph -q " + out.string() + " --frames 2 --out " + frames.string());
+  ASSERT_EQ(mo.exit_code, 0) << mo.output;
+  EXPECT_EQ(mesh::load_mesh((frames / "frame_0001.ply").string()).n_vertices(),
+            refined.n_vertices());
+  const nlohmann::json j = read_json(frames / "morph.json");
+  ASSERT_TRUE(j["textured"].is_string()) << j.dump();
+  const mesh::PolygonSoup textured =
+      io::read_mesh((frames / j["textured"].get<std::string>()).string());
+  ASSERT_EQ(textured.vertex_properties.size(), 5u);
+  ASSERT_EQ(textured.vertex_properties[3].size(), static_cast<std::size_t>(fine.n_vertices()));
+  Eigen::Vector3d lo = fine.position(0), hi = fine.position(0);
+  for (const auto& p : fine.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  double same = 0, turned = 0;
+  for (mesh::Index w = 0; w < fine.n_vertices(); ++w) {
+    const double x = (fine.position(w).x() - lo.x()) / (hi.x() - lo.x());
+    same += std::abs(textured.vertex_properties[3][w] - x);
+    turned += std::abs(textured.vertex_properties[3][w] - (1 - x));
+  }
+  EXPECT_LT(std::min(same, turned) / fine.n_vertices(), 0.05);
+
+  // The input's vertices only.
+  const fs::path plain = dir / "map_input";
+  const auto ri =
+      run_cli("map -q --from " + out.string() + " --out " + plain.string() + " --map-mesh input");
+  ASSERT_EQ(ri.exit_code, 0) << ri.output;
+  const nlohmann::json mi = read_json(plain / "metrics.json");
+  EXPECT_FALSE(mi["surfaces"]["a"]["refined"].get<bool>());
+  EXPECT_EQ(mi["surfaces"]["a"]["vertices"], input.n_vertices());
+  EXPECT_FALSE(fs::exists(plain / "a_coloured_refined.off"));
+  const io::H5Reader hi5((plain / mi["files"]["map"].get<std::string>()).string());
+  hi5.read_f64("a_to_b/position", &rows, &cols);
+  EXPECT_EQ(rows, static_cast<std::size_t>(input.n_vertices()));
 }
 
 }  // namespace
