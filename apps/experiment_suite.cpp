@@ -87,6 +87,7 @@ const std::map<std::string, KeyInfo>& keys() {
         {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
         {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
         {"untangle_rounds", {"--untangle-rounds", KeyInfo::Integer, {}, true}},
+        {"map_mesh", {"--map-mesh", KeyInfo::Name, {"auto", "input"}, true}},
     };
     add_plugin_keys(k, criteria::CriterionRegistry::instance(), "criterion");
     add_plugin_keys(k, search::StrategyRegistry::instance(), "search");

@@ -57,7 +57,8 @@ nlohmann::json job_evaluation(const fs::path& job) {
 const std::vector<std::string>& map_columns() {
   static const std::vector<std::string> c = {"map_flipped_ab",  "map_flipped_ba", "map_unmapped_ab",
                                              "map_unmapped_ba", "map_sd_ab",      "map_sd_ba",
-                                             "map_round_trip",  "map_eps_mean",   "map_s"};
+                                             "map_round_trip",  "map_eps_mean",   "map_s",
+                                             "map_vertices_a",  "map_vertices_b"};
   return c;
 }
 
@@ -75,6 +76,11 @@ void add_map_columns(const nlohmann::json& m, nlohmann::json& row) {
     row[std::string("map_sd_") + suffix] = mm.value("symmetric_dirichlet", 0.0);
   }
   row["map_round_trip"] = m.value("a_to_b", nlohmann::json::object()).value("round_trip_mean", 0.0);
+  // The mapped meshes' sizes (a coarse input is mapped at its refined resolution).
+  const nlohmann::json surfaces = m.value("surfaces", nlohmann::json::object());
+  for (const auto& [side, column] :
+       {std::pair{"a", "map_vertices_a"}, std::pair{"b", "map_vertices_b"}})
+    row[column] = surfaces.value(side, nlohmann::json::object()).value("vertices", 0);
   double eps = 0;
   int n = 0;
   for (const auto& h : m.value("half_patches", nlohmann::json::array())) {

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/mesh/mesh_check.h"
 #include "test_support.h"
 
 namespace tailor::testing {
@@ -173,6 +174,38 @@ TEST(ExperimentCli, MapSuitesTakeEveryFlatteningInterior) {
       "models": [[{"generate": {"genus": 2, "vertices": 1500}},
                   {"generate": {"genus": 2, "vertices": 1800}}]],
       "grid": {"interior": "sd"}})");
+  EXPECT_EQ(run_cli("experiment -q --dry-run " + (dir / "bad.json").string()).exit_code, 2);
+}
+
+TEST(ExperimentCli, MapSuitesTakeEveryMapMesh) {
+  // A is over twice as coarse as B: `auto` maps its refined mesh, `input`
+  // its 1500 vertices.
+  const fs::path dir = scratch_dir("experiment_cli_map_mesh");
+  write_text(dir / "map.json", R"({"name": "meshes", "command": "map",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 8000}}]],
+      "grid": {"map_mesh": ["auto", "input"], "search": "none"}})");
+  const fs::path out = dir / "meshes";
+  const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + out.string() +
+                         " --jobs 2 --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_tsv(out / "summary.tsv");
+  ASSERT_EQ(rows.size(), 2u);
+  std::map<std::string, int> vertices_a;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+    EXPECT_EQ(row.at("map_flipped_ab"), "0");
+    EXPECT_EQ(row.at("map_flipped_ba"), "0");
+    vertices_a[row.at("map_mesh")] = std::stoi(row.at("map_vertices_a"));
+  }
+  ASSERT_EQ(vertices_a.size(), 2u);
+  const int input = mesh::load_mesh(generated_surface_file(dir, 2, 1500).string()).n_vertices();
+  EXPECT_EQ(vertices_a.at("input"), input);
+  EXPECT_GT(vertices_a.at("auto"), 3 * input / 2);
+  write_text(dir / "bad.json", R"({"name": "bad", "command": "map",
+      "models": [[{"generate": {"genus": 2, "vertices": 1500}},
+                  {"generate": {"genus": 2, "vertices": 1800}}]],
+      "grid": {"map_mesh": "refined"}})");
   EXPECT_EQ(run_cli("experiment -q --dry-run " + (dir / "bad.json").string()).exit_code, 2);
 }
 
