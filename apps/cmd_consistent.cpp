@@ -19,6 +19,7 @@
 #include "apps/profile_output.h"
 #include "apps/run_options.h"
 #include "framework/consistent/consistent_decomposition.h"
+#include "framework/consistent/extremity_surgery.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
@@ -104,7 +105,9 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
           "--correspondence gives the loops and so does --loops: use one (a correspondence file "
           "with landmarks only may be combined with --loops)");
   }
-  if (!o.surgery_file.empty()) copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
+  const int auto_points = consistent::parse_auto_surgery(o.surgery_file);
+  if (!o.surgery_file.empty() && auto_points == 0)
+    copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
   if (!copt.is_valid(&why)) throw InvalidInput(why);
 
   core::Profile profile(o.profile);  // the whole joint run
@@ -119,7 +122,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
         &warnings));
     for (const auto& w : warnings) log(fmt::format("warning: {}: {}", c.inputs[k], w.message));
     const topology::Topology topo = topology::compute_topology(meshes.back());
-    if (copt.surgery.empty() && !topo.type.admits_pants_decomposition())
+    if (copt.surgery.empty() && auto_points == 0 && !topo.type.admits_pants_decomposition())
       throw InvalidInput(
           fmt::format("{}: {} (surgery points, --surgery, would make it decomposable)", c.inputs[k],
                       topo.type.why_no_decomposition()));
@@ -127,6 +130,13 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     log(fmt::format("surface {}: {}: {} vertices, {} faces, genus {}, {} boundaries", k,
                     c.inputs[k], meshes.back().n_vertices(), meshes.back().n_faces(),
                     topo.type.genus, topo.type.boundaries));
+  }
+  if (auto_points > 0) {
+    std::vector<const mesh::TriangleMesh*> all;
+    for (const auto& m : meshes) all.push_back(&m);
+    copt.surgery = consistent::extremity_surgery_plans(all, auto_points, copt.alignment);
+    if (!copt.is_valid(&why)) throw InvalidInput(why);
+    log(fmt::format("surgery: {} points at the surfaces' extremities", auto_points));
   }
   const double read_seconds = since(t0);
   for (int k = 1; k < n && c.refuse_torn_handles; ++k)

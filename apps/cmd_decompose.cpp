@@ -16,6 +16,7 @@
 #include "apps/profile_output.h"
 #include "apps/run_options.h"
 #include "criteria/builtin.h"
+#include "framework/consistent/extremity_surgery.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
@@ -54,7 +55,9 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   pd::InitialDecompositionOptions opts = initial_options(o);
   if (!d.loops_file.empty()) opts.given_loops = pd::read_loops_file(d.loops_file);
   std::optional<consistent::SurgeryPlan> surgery;
-  if (!o.surgery_file.empty()) surgery = consistent::read_surgery_file(o.surgery_file, 1)[0];
+  const int auto_points = consistent::parse_auto_surgery(o.surgery_file);
+  if (!o.surgery_file.empty() && auto_points == 0)
+    surgery = consistent::read_surgery_file(o.surgery_file, 1)[0];
 
   // Every phase and hot spot below adds to this profile (framework/core/profile.h).
   core::Profile profile(o.profile);
@@ -64,6 +67,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   const mesh::TriangleMesh m = mesh::load_mesh(
       d.input, {.keep_largest_component = o.largest_component, .reorient = o.reorient}, &warnings);
   for (const auto& w : warnings) log("warning: " + w.message);
+  if (auto_points > 0) surgery = consistent::extremity_surgery_plans({&m}, auto_points)[0];
   const topology::Topology topo = topology::compute_topology(m);
   if (!surgery && !topo.type.admits_pants_decomposition())
     throw InvalidInput(fmt::format("{}: {} (surgery points, --surgery, would make it decomposable)",

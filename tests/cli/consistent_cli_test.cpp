@@ -320,6 +320,22 @@ TEST(SurgeryCli, DecomposeAGenusZeroSurfaceWithSurgery) {
     const nlohmann::json j = read_json(out / "decomposition.json");
     EXPECT_EQ(j["surgery"]["pair_cycles"].size(), 1u);
   }
+  // Automatic points: 4 holes at the sphere's extremities (no pairs).
+  const fs::path automatic = dir / "out_auto";
+  const auto ra = run_cli("decompose -q " + mesh.string() + " --out " + automatic.string() +
+                          " --surgery auto:4");
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  const auto va = run_cli("validate " + (automatic / "decomposition.json").string());
+  EXPECT_EQ(va.exit_code, 0) << va.output;
+  EXPECT_NE(va.output.find("4 boundaries"), std::string::npos) << va.output;
+  EXPECT_EQ(read_json(automatic / "decomposition.json")["surgery"]["plan"]["points"].size(), 4u);
+  for (const char* spec : {"auto:0", "auto:x"}) {
+    const auto rb = run_cli("decompose -q " + mesh.string() + " --out " +
+                            (dir / "out_auto_bad").string() + " --surgery " + spec);
+    EXPECT_EQ(rb.exit_code, 2) << rb.output;
+    EXPECT_NE(rb.output.find("auto:N"), std::string::npos) << rb.output;
+    EXPECT_FALSE(fs::exists(dir / "out_auto_bad" / "decomposition.json"));
+  }
   // A tampered record is caught: the pair's pants must hold both holes.
   nlohmann::json j = read_json(dir / "out_greedy" / "decomposition.json");
   j["surgery"]["pairs"][0] = {0, 1};  // holes 0 and 1 lie in different pants

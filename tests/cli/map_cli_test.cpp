@@ -243,6 +243,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {pair + " --smooth-band -3", "--smooth-band", 2},
       {pair + " --untangle-rounds -1", "--untangle-rounds", 2},
       {pair + " --map-mesh bogus", "--map-mesh must be auto or input", 2},
+      {pair + " --surgery auto:99", "auto:N", 2},
       {pair + " --hexagon-iterations -5", "iterations", 2},
       {g2.string() + " " + g3.string(), "different genus", 2},
       {g2.string() + " " + (dir / "missing.off").string(), "missing.off", 1},
@@ -297,32 +298,49 @@ TEST(MapCli, SurgeryPairMapsEveryVertex) {
   expect_direction(h5, "b_to_a", mb, ma, mesh::load_mesh(f.b_on_a.string()));
 }
 
+TEST(MapCli, AutomaticSurgeryPointsMapTwoTori) {
+  // `--surgery auto:2`: two holes at each torus's extremities, matched after
+  // alignment; the genus-1 surfaces become decomposable and map fold-free.
+  const fs::path dir = scratch_dir("map_auto_surgery");
+  const fs::path a = generated_surface_file(dir, 1, 2000), b = generated_surface_file(dir, 1, 3500);
+  const fs::path out = dir / "out";
+  const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                         " --surgery auto:2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b);
+  ASSERT_FALSE(m.is_null());
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+    EXPECT_EQ(m[d]["centres_onto_boundary"], 0) << d;
+  }
+  for (const fs::path& dec : {out / ("0-" + a.stem().string()), out / ("1-" + b.stem().string())})
+    EXPECT_EQ(read_json(dec / "decomposition.json")["surgery"]["plan"]["points"].size(), 2u);
+}
+
 TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
   const auto models = shared_models_dir();
   if (!models) GTEST_SKIP() << "../shared/models not found";
   const fs::path dir = scratch_dir("map_shared_surgery");
+  // Holes at the extremities (`--surgery auto:N`): fingertips, hooves, head
+  // and tail become pants boundaries matched on both surfaces.
   struct Pair {
     const char *a, *b;
     int points;
   };
   for (const Pair& p :
-       {Pair{"hand_868", "hand_4k", 2}, Pair{"cow", "horse", 4}, Pair{"camel", "horse", 4}}) {
+       {Pair{"hand_868", "hand_4k", 8}, Pair{"cow", "horse", 6}, Pair{"camel", "horse", 6}}) {
     SCOPED_TRACE(std::string(p.a) + " / " + p.b);
     const fs::path a = *models / (std::string(p.a) + ".off");
     const fs::path b = *models / (std::string(p.b) + ".off");
-    const fs::path plan = dir / (std::string(p.a) + ".json");
-    const auto plans = corresponding_surgery_plans(mesh::load_mesh(a.string()),
-                                                   mesh::load_mesh(b.string()), p.points, {{0, 1}});
-    write_text(plan, nlohmann::json{{"surfaces", {plans[0].to_json(), plans[1].to_json()}}}.dump());
     const fs::path out = dir / p.a;
     const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
-                           " --surgery " + plan.string() + " --max-steps 10");
+                           " --surgery auto:" + std::to_string(p.points) + " --max-steps 10");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const nlohmann::json m = expect_map_outputs(out, a, b);
     ASSERT_FALSE(m.is_null());
     // Every vertex is mapped, every hole centre onto its hole's centre, and
     // no image triangle is flipped (the foldover-free untangling removes the
-    // 21-205 flips the composition leaves).
+    // flips the composition leaves).
     for (const char* d : {"a_to_b", "b_to_a"}) {
       SCOPED_TRACE(d);
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
