@@ -228,6 +228,38 @@ std::vector<Index> faces_of_points(const std::vector<SurfacePoint>& points) {
   return f;
 }
 
+// Per source vertex: the point of the target that `back` sends to it, found
+// on back's image mesh (the target's triangles at their images on the
+// source), or none where that mesh does not come near the vertex.
+std::vector<std::optional<LocatedPoint>> preimages(const mesh::TriangleMesh& source,
+                                                   const mesh::TriangleMesh& target,
+                                                   const InputMap& back) {
+  std::vector<std::optional<LocatedPoint>> out(source.n_vertices());
+  std::vector<std::array<Index, 3>> triangles;
+  std::vector<Index> face_of;
+  for (Index f = 0; f < target.n_faces(); ++f) {
+    const auto& t = target.triangle(f);
+    if (back.position[t[0]].allFinite() && back.position[t[1]].allFinite() &&
+        back.position[t[2]].allFinite())
+      triangles.push_back(t), face_of.push_back(f);
+  }
+  if (triangles.empty()) return out;
+  const TriangleLocator image(back.position, triangles);
+  const double near = 2 * mesh::mean_edge_length(source);
+  for (Index v = 0; v < source.n_vertices(); ++v) {
+    const LocatedPoint q = image.closest(source.position(v));
+    if (!(q.distance <= near)) continue;
+    const Index f = face_of[q.at.face];
+    const auto& t = target.triangle(f);
+    LocatedPoint p;
+    p.at = {f, q.at.bary};
+    p.point = q.at.bary[0] * target.position(t[0]) + q.at.bary[1] * target.position(t[1]) +
+              q.at.bary[2] * target.position(t[2]);
+    out[v] = p;
+  }
+  return out;
+}
+
 void round_trip(DirectionalMap& there, const DirectionalMap& back, const mesh::TriangleMesh& source,
                 const mesh::TriangleMesh& target, const TriangleLocator& source_locator) {
   const double diag = mesh::bounding_box_diagonal(source);
@@ -498,6 +530,35 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         smooth(a, sa, map_a, *b.input, on_b, normals_b, mesh::mean_edge_length(*b.input), ab);
     out.b_to_a.smoothing =
         smooth(b, sb, map_b, *a.input, on_a, normals_a, mesh::mean_edge_length(*a.input), 1 / ab);
+  }
+  if (options.smoothing.iterations > 0) {
+    // The two directions were smoothed and untangled apart: each image goes
+    // back to where the other direction's map sends it home, where that
+    // keeps the map fold-free (one-ring energy at most 4 times as high).
+    // genus3 / 3torus round trips 1.07 / 1.08 % -> 0.78 / 0.67 %.
+    const double ab = std::sqrt(surface_area(a.input->positions(), a.input->triangles()) /
+                                surface_area(b.input->positions(), b.input->triangles()));
+    auto bring_home = [&](const MapSurface& from, const MapSurface& to, InputMap& there,
+                          const InputMap& back, const TriangleLocator& target,
+                          const SurfaceNormals& normals, double scale) {
+      std::vector<Index> faces = faces_of_points(there.on_target);
+      const long moved =
+          move_where_fold_free(*from.input, preimages(*from.input, *to.input, back), there.position,
+                               faces, target, normals, scale, 4.0, 3);
+      for (std::size_t v = 0; v < faces.size(); ++v)
+        if (there.position[v].allFinite() && faces[v] >= 0) {
+          const auto& t = to.input->triangle(faces[v]);
+          there.on_target[v] = {
+              faces[v], clamped_barycentric(there.position[v], to.input->position(t[0]),
+                                            to.input->position(t[1]), to.input->position(t[2]))};
+        }
+      return moved;
+    };
+    for (int pass = 0; pass < options.smoothing.consistency_passes; ++pass) {
+      out.a_to_b.smoothing.consistency_moves += bring_home(a, b, map_a, map_b, on_b, normals_b, ab);
+      out.b_to_a.smoothing.consistency_moves +=
+          bring_home(b, a, map_b, map_a, on_a, normals_a, 1 / ab);
+    }
   }
   out.timings.push_back({"smoothing", since(t0)});
 

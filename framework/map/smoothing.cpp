@@ -25,7 +25,8 @@ nlohmann::json SmoothingStats::to_json() const {
           {"flipped_before_energy", flipped_before_energy},
           {"energy_rounds", energy_rounds},
           {"energy_moves", energy_moves},
-          {"flipped_after", flipped_after}};
+          {"flipped_after", flipped_after},
+          {"consistency_moves", consistency_moves}};
 }
 
 std::vector<char> movable_band(const mesh::TriangleMesh& m, const std::vector<Index>& seeds,
@@ -335,6 +336,41 @@ struct Smoother {
 };
 
 }  // namespace
+
+long move_where_fold_free(const mesh::TriangleMesh& m,
+                          const std::vector<std::optional<LocatedPoint>>& candidate,
+                          std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
+                          const TriangleLocator& target, const SurfaceNormals& target_normals,
+                          double target_scale, double max_energy_ratio, int sweeps) {
+  Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
+  s.image_normal.resize(m.n_vertices(), Eigen::Vector3d::Zero());
+  for (Index v = 0; v < m.n_vertices(); ++v)
+    if (s.mapped(v)) s.image_normal[v] = target_normals.at(image_face[v], image[v]);
+  s.faces_at.resize(m.n_vertices());
+  for (Index f = 0; f < m.n_faces(); ++f)
+    for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);
+  long moves = 0;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    long moved = 0;
+    for (Index v = 0; v < m.n_vertices(); ++v) {
+      if (!candidate[v] || !s.mapped(v) || m.is_boundary_vertex(v)) continue;
+      const LocatedPoint& p = *candidate[v];
+      if ((p.point - image[v]).squaredNorm() == 0) continue;
+      const int before = s.fan_flips(v, image[v], image_face[v]);
+      if (s.fan_flips(v, p.point, p.at.face) > before) continue;
+      const double e_before = s.fan_energy(v, image[v], image_face[v]);
+      const double e_after = s.fan_energy(v, p.point, p.at.face);
+      if (std::isfinite(e_before) && !(e_after <= max_energy_ratio * e_before)) continue;
+      image[v] = p.point;
+      image_face[v] = p.at.face;
+      s.image_normal[v] = target_normals.at(p.at.face, p.point);
+      ++moved;
+    }
+    moves += moved;
+    if (moved == 0) break;
+  }
+  return moves;
+}
 
 SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,

@@ -11,6 +11,7 @@
 // neighbours) by the same averages, keeping a move when it removes flips.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +28,9 @@ struct SmoothingOptions {
   double tolerance = 1e-3;   // stop when no image moves more than this times the mean target edge
   int untangle_rounds = 60;  // per phase, of the foldover-free energy around flips left (0 = off)
   int untangle_iterations = 200;  // L-BFGS iterations per round
+  /// Passes that bring each direction's images back to where the other
+  /// direction sends them home (where fold-free), after both are smoothed.
+  int consistency_passes = 2;
 };
 
 struct SmoothingStats {
@@ -42,6 +46,7 @@ struct SmoothingStats {
   int energy_rounds = 0;
   long energy_moves = 0;
   int flipped_after = 0;
+  long consistency_moves = 0;  // images brought back home (see consistency_passes)
   nlohmann::json to_json() const;
 };
 
@@ -58,6 +63,17 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<ch
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_mean_edge, double target_scale,
                           const SmoothingOptions& options);
+
+/// Moves the image of every vertex that has a candidate (the point of the
+/// target where the other direction's map sends it back to itself) there,
+/// when that adds no flipped triangle to its one-ring and raises the
+/// one-ring's symmetric Dirichlet energy at most `max_energy_ratio` times;
+/// `sweeps` Gauss-Seidel sweeps. Boundary vertices stay. Returns the moves.
+long move_where_fold_free(const mesh::TriangleMesh& source,
+                          const std::vector<std::optional<LocatedPoint>>& candidate,
+                          std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
+                          const TriangleLocator& target, const SurfaceNormals& target_normals,
+                          double target_scale, double max_energy_ratio, int sweeps);
 
 /// The vertices within `band` rings of the given seed vertices, minus the
 /// `fixed` ones (original boundaries, which must stay on the boundary).

@@ -3,8 +3,10 @@
 // of its mirror and of a collapsed one; a grid mapped onto a bent copy of
 // itself with a block of images mirrored (a fold cluster that no single-vertex
 // move undoes) comes out with no flipped triangle and its boundary in place;
-// an exact map is left as it is.
+// an exact map is left as it is; images go back to given points where that
+// keeps the map fold-free, and not where it would fold it.
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -123,6 +125,41 @@ TEST(Untangling, LeavesAnExactMapAsItIs) {
   EXPECT_EQ(stats.energy_rounds, 0);
   for (Index v = 0; v < map.source.n_vertices(); ++v)
     EXPECT_LT((map.image[v] - start[v]).norm(), 1e-12);
+}
+
+TEST(Untangling, ImagesGoHomeWhereThatKeepsTheMapFoldFree) {
+  // The identity map of the bent grid with interior images pushed along x by
+  // a third of an edge: the exact images as candidates bring them all back.
+  GridMap map(false);
+  const std::vector<Eigen::Vector3d> exact = map.image;
+  const std::vector<Index> exact_face = map.face;
+  std::vector<std::optional<LocatedPoint>> home(map.source.n_vertices());
+  for (Index v = 0; v < map.source.n_vertices(); ++v) {
+    home[v] = LocatedPoint{{exact_face[v], Eigen::Vector3d::Zero()}, exact[v], 0};
+    if (map.source.is_boundary_vertex(v)) continue;
+    const LocatedPoint p =
+        map.locator.closest(Eigen::Vector3d(exact[v] + Eigen::Vector3d(0.02, 0, 0)));
+    map.image[v] = p.point;
+    map.face[v] = p.at.face;
+  }
+  ASSERT_EQ(map.flipped(), 0);
+  const long moved = move_where_fold_free(map.source, home, map.image, map.face, map.locator,
+                                          map.normals, 1.0, 4.0, 3);
+  EXPECT_GT(moved, 0);
+  for (Index v = 0; v < map.source.n_vertices(); ++v)
+    EXPECT_LT((map.image[v] - exact[v]).norm(), 1e-12) << v;
+  // A candidate that would fold the map is refused: one vertex sent across
+  // its neighbours.
+  const int n = 16;
+  const Index v = 7 * n + 7;
+  home.assign(map.source.n_vertices(), std::nullopt);
+  const LocatedPoint across = map.locator.closest(map.target.position(7 * n + 10));
+  home[v] = across;
+  EXPECT_EQ(move_where_fold_free(map.source, home, map.image, map.face, map.locator, map.normals,
+                                 1.0, 1e9, 1),
+            0);
+  EXPECT_EQ(map.image[v], exact[v]);
+  EXPECT_EQ(map.flipped(), 0);
 }
 
 }  // namespace
