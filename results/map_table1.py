@@ -158,6 +158,12 @@ def write_subdivided(src, dst, levels):
 def pairs(tailor, models, tmp, prefix):
     cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
              for a, b in PAIRS]
+    # The surgery pairs: holes at the extremities (--surgery auto:N).
+    for a, b, n in (("hand_868", "hand_4k", 8), ("cow", "horse", 6), ("camel", "horse", 6)):
+        pa, pb = os.path.join(models, a + ".off"), os.path.join(models, b + ".off")
+        if os.path.exists(pa) and os.path.exists(pb):
+            cases.append((a, f"{b} (surgery auto:{n})", pa, pb,
+                          ["--surgery", f"auto:{n}", "--max-steps", "10"]))
     # A same-shape pair with boundaries: hand_868_holes2 and its own 1-to-16 subdivision.
     hand = os.path.join(models, "hand_868_holes2.off")
     if os.path.exists(hand):
@@ -200,7 +206,7 @@ def pairs(tailor, models, tmp, prefix):
              "`tailor map A B` with the defaults; flipped = image triangles facing against the target",
              "(after smoothing; before smoothing in brackets); symmetric Dirichlet with the target",
              "scaled to the source's area (4 = isometric); round trip in fractions of the diagonal.", "",
-             "| A | B | flipped A->B | flipped B->A | unmapped | sym. Dirichlet A->B / B->A | coverage | round trip | s |",
+             "| A | B | flipped A->B | flipped B->A | unmapped | sym. Dirichlet A->B / B->A | coverage | round trip A->B->A / B->A->B | s |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["error"]:
@@ -210,7 +216,8 @@ def pairs(tailor, models, tmp, prefix):
             f"| {r['a']} | {r['b']} | {r['a_to_b_flipped']} ({r['a_to_b_flipped_before_smoothing']}) | "
             f"{r['b_to_a_flipped']} ({r['b_to_a_flipped_before_smoothing']}) | "
             f"{r['a_to_b_unmapped'] + r['b_to_a_unmapped']} | {r['a_to_b_sym_dirichlet']} / {r['b_to_a_sym_dirichlet']} | "
-            f"{r['a_to_b_coverage']} / {r['b_to_a_coverage']} | {r['a_to_b_round_trip_mean']} | {r['seconds']} |")
+            f"{r['a_to_b_coverage']} / {r['b_to_a_coverage']} | {r['a_to_b_round_trip_mean']} / "
+            f"{r['b_to_a_round_trip_mean']} | {r['seconds']} |")
     with open(prefix + "_pairs.md", "w") as f:
         f.write("\n".join(lines) + "\n")
 
