@@ -82,6 +82,16 @@ struct Smoother {
   std::vector<Eigen::Vector3d> image_normal;  // the target's normal at each image (unit)
   bool guard = true;
 
+  // The faces at every vertex and the target's normal at every image.
+  void prepare() {
+    image_normal.assign(m.n_vertices(), Eigen::Vector3d::Zero());
+    for (Index v = 0; v < m.n_vertices(); ++v)
+      if (mapped(v)) image_normal[v] = normals.at(image_face[v], image[v]);
+    faces_at.assign(m.n_vertices(), {});
+    for (Index f = 0; f < m.n_faces(); ++f)
+      for (Index v : m.triangle(f)) faces_at[v].push_back(f);
+  }
+
   bool mapped(Index v) const { return image[v].allFinite() && image_face[v] >= 0; }
   const Eigen::Vector3d& normal_of(Index v) const { return image_normal[v]; }
 
@@ -343,12 +353,7 @@ long move_where_fold_free(const mesh::TriangleMesh& m,
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_scale, double max_energy_ratio, int sweeps) {
   Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
-  s.image_normal.resize(m.n_vertices(), Eigen::Vector3d::Zero());
-  for (Index v = 0; v < m.n_vertices(); ++v)
-    if (s.mapped(v)) s.image_normal[v] = target_normals.at(image_face[v], image[v]);
-  s.faces_at.resize(m.n_vertices());
-  for (Index f = 0; f < m.n_faces(); ++f)
-    for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);
+  s.prepare();
   long moves = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     long moved = 0;
@@ -379,12 +384,7 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
                           const SmoothingOptions& options) {
   SmoothingStats stats;
   Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
-  s.image_normal.resize(m.n_vertices(), Eigen::Vector3d::Zero());
-  for (Index v = 0; v < m.n_vertices(); ++v)
-    if (s.mapped(v)) s.image_normal[v] = target_normals.at(image_face[v], image[v]);
-  s.faces_at.resize(m.n_vertices());
-  for (Index f = 0; f < m.n_faces(); ++f)
-    for (Index v : m.triangle(f)) s.faces_at[v].push_back(f);
+  s.prepare();
   std::vector<Index> candidates;
   for (Index v = 0; v < m.n_vertices(); ++v)
     if (movable[v] && s.mapped(v)) candidates.push_back(v);
