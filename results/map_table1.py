@@ -159,11 +159,16 @@ def pairs(tailor, models, tmp, prefix):
     cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
              for a, b in PAIRS]
     # The surgery pairs: holes at the extremities (--surgery auto:N).
-    for a, b, n in (("hand_868", "hand_4k", 8), ("cow", "horse", 6), ("camel", "horse", 6)):
+    # cow / horse once more with the interiors refined (--interior symmetric-dirichlet,
+    # for protrusions that the harmonic flattening squeezes).
+    for a, b, n, interior in (("hand_868", "hand_4k", 8, "harmonic"), ("cow", "horse", 6, "harmonic"),
+                              ("cow", "horse", 6, "symmetric-dirichlet"),
+                              ("camel", "horse", 6, "harmonic")):
         pa, pb = os.path.join(models, a + ".off"), os.path.join(models, b + ".off")
         if os.path.exists(pa) and os.path.exists(pb):
-            cases.append((a, f"{b} (surgery auto:{n})", pa, pb,
-                          ["--surgery", f"auto:{n}", "--max-steps", "10"]))
+            label = f"{b} (surgery auto:{n})" + ("" if interior == "harmonic" else f", --interior {interior}")
+            cases.append((a, label, pa, pb,
+                          ["--surgery", f"auto:{n}", "--max-steps", "10", "--interior", interior]))
     # A same-shape pair with boundaries: hand_868_holes2 and its own 1-to-16 subdivision.
     hand = os.path.join(models, "hand_868_holes2.off")
     if os.path.exists(hand):

@@ -323,18 +323,25 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
   const fs::path dir = scratch_dir("map_shared_surgery");
   // Holes at the extremities (`--surgery auto:N`): fingertips, hooves, head
   // and tail become pants boundaries matched on both surfaces.
+  // Round trips below 1 % of the diagonal, except cow / horse with harmonic
+  // interiors (1.4 / 1.6 %): its refined interiors get there.
   struct Pair {
     const char *a, *b;
     int points;
+    const char* options;
+    bool round_trip_below_1_percent;
   };
   for (const Pair& p :
-       {Pair{"hand_868", "hand_4k", 8}, Pair{"cow", "horse", 6}, Pair{"camel", "horse", 6}}) {
-    SCOPED_TRACE(std::string(p.a) + " / " + p.b);
+       {Pair{"hand_868", "hand_4k", 8, "", true}, Pair{"cow", "horse", 6, "", false},
+        Pair{"cow", "horse", 6, " --interior symmetric-dirichlet", true},
+        Pair{"camel", "horse", 6, "", true}}) {
+    SCOPED_TRACE(std::string(p.a) + " / " + p.b + p.options);
     const fs::path a = *models / (std::string(p.a) + ".off");
     const fs::path b = *models / (std::string(p.b) + ".off");
-    const fs::path out = dir / p.a;
-    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
-                           " --surgery auto:" + std::to_string(p.points) + " --max-steps 10");
+    const fs::path out = dir / (std::string(p.a) + (*p.options ? "_refined_interiors" : ""));
+    const auto r =
+        run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                " --surgery auto:" + std::to_string(p.points) + " --max-steps 10" + p.options);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const nlohmann::json m = expect_map_outputs(out, a, b);
     ASSERT_FALSE(m.is_null());
@@ -346,8 +353,11 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0);
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
       EXPECT_EQ(m[d]["centres_onto_boundary"], 0);
-      std::printf("[ info     ] %s / %s %s: %d flipped, round trip %.4f\n", p.a, p.b, d,
-                  m[d]["metrics"]["flipped_triangles"].get<int>(),
+      if (p.round_trip_below_1_percent) {
+        EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01);
+      }
+      std::printf("[ info     ] %s / %s%s %s: %d flipped, round trip %.4f\n", p.a, p.b, p.options,
+                  d, m[d]["metrics"]["flipped_triangles"].get<int>(),
                   m[d]["round_trip_mean"].get<double>());
     }
   }
