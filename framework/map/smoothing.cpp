@@ -468,8 +468,10 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
                                   &target, &target_normals, target_scale};
     for (int phase = 0; phase < 2 && !folds.empty(); ++phase) {
       s.guard = phase == 1;
-      double eps = 0.01;  // in units of det (the target is scaled to the source's area)
-      for (int round = 0; round < options.untangle_rounds && !folds.empty(); ++round) {
+      double eps = 0.01;   // in units of det (the target is scaled to the source's area)
+      int since_best = 0;  // rounds since the fewest folds went down: 20 end the phase
+      for (int round = 0; round < options.untangle_rounds && !folds.empty() && since_best < 20;
+           ++round) {
         const std::vector<Index> active = around(folds, 3);
         auto energy = [&] {
           double e = 0;
@@ -488,9 +490,11 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
         eps = dmin < mu ? std::max(2 * std::sqrt(mu * (mu - dmin)), 1e-9) : 1e-9;
         ++stats.energy_rounds;
         folds = flipped_faces();
+        ++since_best;
         if (folds.size() < best) {
           best = folds.size();
           best_image = image, best_face = image_face, best_normal = s.image_normal;
+          since_best = 0;
         }
       }
       image = best_image, image_face = best_face, s.image_normal = best_normal;
