@@ -155,6 +155,33 @@ def write_subdivided(src, dst, levels):
         f.writelines(f"3 {a} {b} {c}\n" for a, b, c in faces)
 
 
+def table1_round_model(tailor, models, tmp, prefix):
+    """The same layouts on a round genus-3 model (genus3.off) mapped onto its own 1-to-4
+    subdivision: appended to PREFIX.md. The chain's half-patches are long strips; these are
+    not, and the arc-length layout comes much closer to the paper there."""
+    src = os.path.join(models, "genus3.off")
+    if not os.path.exists(src):
+        return
+    fine = os.path.join(tmp, "genus3_x4.off")
+    write_subdivided(src, fine, 1)
+    out = os.path.join(tmp, "table1_genus3")
+    wall, err = run([tailor, "map", src, fine, "--out", out, "-q"])
+    if err:
+        sys.exit(f"error: tailor map genus3.off: {err}")
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+    lines = ["", "## The same on a round genus-3 model", "",
+             "`genus3.off` (../shared/models) mapped onto its own 1-to-4 subdivision; eps over all "
+             f"{2 * len(m['half_patches'])} flattenings (both surfaces):", "",
+             "| layout | mean eps | min | max |", "|---|---|---|---|"]
+    for l in LAYOUTS:
+        vals = [p[f"eps_{s}"][l] for p in m["half_patches"] for s in "ab" if p[f"eps_{s}"][l] is not None]
+        if vals:
+            lines.append(f"| {l} | {fmt(statistics.mean(vals))} | {fmt(min(vals))} | {fmt(max(vals))} |")
+    with open(prefix + ".md", "a") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def pairs(tailor, models, tmp, prefix):
     cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
              for a, b in PAIRS]
@@ -238,6 +265,7 @@ def main():
     tmp = tempfile.mkdtemp(prefix="tailor-map-")
     table1(args.tailor, tmp, args.out)
     if os.path.isdir(args.models):
+        table1_round_model(args.tailor, args.models, tmp, args.out)
         pairs(args.tailor, args.models, tmp, args.out)
     else:
         print(f"note: {args.models} not found: pairs skipped", file=sys.stderr)
