@@ -274,9 +274,11 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
   return 0;
 }
 
-// A map folder (`tailor map` output): its consistent decompositions, then the map.
+// A map folder (`tailor map` output): its consistent decompositions (unless
+// the map was made `--from` another folder into this one), then the map.
 int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::path& dir) {
-  if (const int r = run_validate_consistent(o, dir / "consistent.json"); r != 0) return r;
+  if (std::filesystem::exists(dir / "consistent.json"))
+    if (const int r = run_validate_consistent(o, dir / "consistent.json"); r != 0) return r;
   std::string map_file;
   try {
     const nlohmann::json m = io::read_json_file((dir / "metrics.json").string(), "map metrics");
@@ -293,7 +295,8 @@ int run_validate(const ValidateOptions& o) {
     return is_map_file(o.input) ? run_validate_map(o.input, o.quiet) : run_validate_log(o);
   if (std::filesystem::is_directory(o.input) &&
       std::filesystem::exists(std::filesystem::path(o.input) / "metrics.json") &&
-      std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json"))
+      (std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json") ||
+       !std::filesystem::exists(std::filesystem::path(o.input) / "decomposition.json")))
     return run_validate_map_folder(o, o.input);
   if (std::filesystem::is_directory(o.input) &&
       std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json"))

@@ -211,6 +211,17 @@ TEST(MorphCli, ACoarseSurfaceIsMappedAtItsRefinedResolution) {
   }
   EXPECT_LT(std::min(same, turned) / fine.n_vertices(), 0.05);
 
+  // --from the folder into another: the refinement is read back (the refined
+  // mesh is mapped again), and the map-only folder validates.
+  const fs::path again = dir / "map_again";
+  const auto ra = run_cli("map -q --from " + out.string() + " --out " + again.string());
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  const nlohmann::json ma = read_json(again / "metrics.json");
+  EXPECT_TRUE(ma["surfaces"]["a"]["refined"].get<bool>());
+  EXPECT_EQ(ma["surfaces"]["a"]["vertices"], refined.n_vertices());
+  const auto va = run_cli("validate " + again.string());
+  EXPECT_EQ(va.exit_code, 0) << va.output;
+
   // The input's vertices only.
   const fs::path plain = dir / "map_input";
   const auto ri =
