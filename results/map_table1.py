@@ -47,6 +47,15 @@ def fmt(x, digits=3):
     return "-" if x is None else f"{x:.{digits}f}"
 
 
+def map_metrics(tailor, a, b, out):
+    """`tailor map -q A B --out OUT` with the defaults: (seconds, metrics.json); exits on failure."""
+    wall, err = run([tailor, "map", a, b, "--out", out, "-q"])
+    if err:
+        sys.exit(f"error: tailor map {os.path.basename(a)}: {err}")
+    with open(os.path.join(out, "metrics.json")) as f:
+        return wall, json.load(f)
+
+
 def table1(tailor, tmp, prefix):
     a = os.path.join(tmp, "chain_30k.off")
     b = os.path.join(tmp, "chain_28k_bent.off")
@@ -55,12 +64,7 @@ def table1(tailor, tmp, prefix):
         wall, err = run([tailor, "generate"] + args)
         if err:
             sys.exit(f"error: tailor generate: {err}")
-    out = os.path.join(tmp, "table1")
-    wall, err = run([tailor, "map", a, b, "--out", out, "-q"])
-    if err:
-        sys.exit(f"error: tailor map: {err}")
-    with open(os.path.join(out, "metrics.json")) as f:
-        m = json.load(f)
+    wall, m = map_metrics(tailor, a, b, os.path.join(tmp, "table1"))
     rows = []
     for p in m["half_patches"]:
         row = {"pants": p["pants"], "half": p["half"], "faces_a": p["faces_a"], "faces_b": p["faces_b"],
@@ -164,12 +168,7 @@ def table1_round_model(tailor, models, tmp, prefix):
         return
     fine = os.path.join(tmp, "genus3_x4.off")
     write_subdivided(src, fine, 1)
-    out = os.path.join(tmp, "table1_genus3")
-    wall, err = run([tailor, "map", src, fine, "--out", out, "-q"])
-    if err:
-        sys.exit(f"error: tailor map genus3.off: {err}")
-    with open(os.path.join(out, "metrics.json")) as f:
-        m = json.load(f)
+    _, m = map_metrics(tailor, src, fine, os.path.join(tmp, "table1_genus3"))
     lines = ["", "## The same on a round genus-3 model", "",
              "`genus3.off` (../shared/models) mapped onto its own 1-to-4 subdivision; eps over all "
              f"{2 * len(m['half_patches'])} flattenings (both surfaces):", "",
