@@ -228,6 +228,20 @@ std::vector<Index> faces_of_points(const std::vector<SurfacePoint>& points) {
   return f;
 }
 
+// The images' surface points in the faces the smoothing left them in (not
+// re-located: a point on an edge re-located could land in the face across
+// it, whose normal, on a crease or a thin rim, can flip a triangle that the
+// smoothing left unflipped).
+void set_surface_points(InputMap& m, const std::vector<Index>& faces,
+                        const mesh::TriangleMesh& target) {
+  for (std::size_t v = 0; v < faces.size(); ++v) {
+    if (!m.position[v].allFinite() || faces[v] < 0) continue;
+    const auto& t = target.triangle(faces[v]);
+    m.on_target[v] = {faces[v], clamped_barycentric(m.position[v], target.position(t[0]),
+                                                    target.position(t[1]), target.position(t[2]))};
+  }
+}
+
 // Per source vertex: the point of the target that `back` sends to it, found
 // on back's image mesh (the target's triangles at their images on the
 // source), or none where that mesh does not come near the vertex.
@@ -510,16 +524,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     std::vector<Index> faces = faces_of_points(m.on_target);
     SmoothingStats stats = smooth_map(input, movable, m.position, faces, target, normals,
                                       target_edge, target_scale, options.smoothing);
-    // The smoother's own faces: a point on an edge re-located could land in
-    // the face across it, whose normal (on a crease or a thin rim) can flip
-    // a triangle that the smoother left unflipped.
-    const mesh::TriangleMesh& to = target_mesh;
-    for (std::size_t v = 0; v < faces.size(); ++v) {
-      if (!m.position[v].allFinite() || faces[v] < 0) continue;
-      const auto& t = to.triangle(faces[v]);
-      m.on_target[v] = {faces[v], clamped_barycentric(m.position[v], to.position(t[0]),
-                                                      to.position(t[1]), to.position(t[2]))};
-    }
+    set_surface_points(m, faces, target_mesh);
     return stats;
   };
   if (options.smoothing.iterations > 0) {
@@ -530,14 +535,10 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         smooth(a, sa, map_a, *b.input, on_b, normals_b, mesh::mean_edge_length(*b.input), ab);
     out.b_to_a.smoothing =
         smooth(b, sb, map_b, *a.input, on_a, normals_a, mesh::mean_edge_length(*a.input), 1 / ab);
-  }
-  if (options.smoothing.iterations > 0) {
     // The two directions were smoothed and untangled apart: each image goes
     // back to where the other direction's map sends it home, where that
     // keeps the map fold-free (one-ring energy at most 4 times as high).
     // genus3 / 3torus round trips 1.07 / 1.08 % -> 0.78 / 0.67 %.
-    const double ab = std::sqrt(surface_area(a.input->positions(), a.input->triangles()) /
-                                surface_area(b.input->positions(), b.input->triangles()));
     auto bring_home = [&](const MapSurface& from, const MapSurface& to, InputMap& there,
                           const InputMap& back, const TriangleLocator& target,
                           const SurfaceNormals& normals, double scale) {
@@ -545,13 +546,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       const long moved =
           move_where_fold_free(*from.input, preimages(*from.input, *to.input, back), there.position,
                                faces, target, normals, scale, 4.0, 3);
-      for (std::size_t v = 0; v < faces.size(); ++v)
-        if (there.position[v].allFinite() && faces[v] >= 0) {
-          const auto& t = to.input->triangle(faces[v]);
-          there.on_target[v] = {
-              faces[v], clamped_barycentric(there.position[v], to.input->position(t[0]),
-                                            to.input->position(t[1]), to.input->position(t[2]))};
-        }
+      set_surface_points(there, faces, *to.input);
       return moved;
     };
     for (int pass = 0; pass < options.smoothing.consistency_passes; ++pass) {

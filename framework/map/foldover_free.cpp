@@ -24,31 +24,30 @@ class FoldoverEnergy final : public ceres::FirstOrderFunction {
     const mesh::TriangleMesh& m = *p.source;
     std::vector<int> slot(m.n_vertices(), -1);
     for (std::size_t i = 0; i < active.size(); ++i) slot[active[i]] = static_cast<int>(i);
-    std::vector<char> taken(m.n_faces(), 0);
     auto mapped = [&](Index v) { return (*p.image)[v].allFinite() && (*p.image_face)[v] >= 0; };
-    std::vector<std::vector<Index>> faces_at(m.n_vertices());
-    for (Index f = 0; f < m.n_faces(); ++f)
-      for (Index v : m.triangle(f))
-        if (slot[v] >= 0) faces_at[v].push_back(f);
+    // The faces around the active vertices, each once, in the order the
+    // active vertices list them (the sums and so L-BFGS's path follow it).
+    std::vector<Index> faces;
+    std::vector<char> taken(m.n_faces(), 0);
     for (Index v : active)
-      for (Index f : faces_at[v]) {
-        if (taken[f]) continue;
-        taken[f] = 1;
-        const auto& t = m.triangle(f);
-        if (!mapped(t[0]) || !mapped(t[1]) || !mapped(t[2])) continue;
-        Term term;
-        term.corner = t;
-        Eigen::Vector3d n = Eigen::Vector3d::Zero();
-        for (int c = 0; c < 3; ++c) {
-          term.slot[c] = slot[t[c]];
-          n += (*p.image_normal)[t[c]];
-        }
-        term.e1 = m.position(t[1]) - m.position(t[0]);
-        term.e2 = m.position(t[2]) - m.position(t[0]);
-        if (n.squaredNorm() == 0 || !(term.e1.cross(term.e2).squaredNorm() > 0)) continue;
-        term.normal = n.normalized();
-        terms_.push_back(term);
+      for (Index f : (*p.faces_at)[v])
+        if (!taken[f]) taken[f] = 1, faces.push_back(f);
+    for (Index f : faces) {
+      const auto& t = m.triangle(f);
+      if (!mapped(t[0]) || !mapped(t[1]) || !mapped(t[2])) continue;
+      Term term;
+      term.corner = t;
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      for (int c = 0; c < 3; ++c) {
+        term.slot[c] = slot[t[c]];
+        n += (*p.image_normal)[t[c]];
       }
+      term.e1 = m.position(t[1]) - m.position(t[0]);
+      term.e2 = m.position(t[2]) - m.position(t[0]);
+      if (n.squaredNorm() == 0 || !(term.e1.cross(term.e2).squaredNorm() > 0)) continue;
+      term.normal = n.normalized();
+      terms_.push_back(term);
+    }
     for (Index v : active) {
       const Eigen::Vector3d& n = (*p.image_normal)[v];
       const Eigen::Vector3d t1 =

@@ -243,11 +243,10 @@ struct Smoother {
     double lowest = std::numeric_limits<double>::infinity();
     for_each_fan_triangle(v, [&](Index p, Index q) {
       const Eigen::Vector3d e1 = m.position(p) - m.position(v), e2 = m.position(q) - m.position(v);
-      const Eigen::Vector3d i1 = scale * (image[p] - image[v]), i2 = scale * (image[q] - image[v]);
-      const double area_s = 0.5 * e1.cross(e2).norm();
       const Eigen::Vector3d n = normal_of(v) + normal_of(p) + normal_of(q);
-      if (!(area_s > 0) || n.squaredNorm() == 0) return;
-      lowest = std::min(lowest, 0.5 * i1.cross(i2).dot(n.normalized()) / area_s);
+      if (!(e1.cross(e2).squaredNorm() > 0) || n.squaredNorm() == 0) return;
+      lowest = std::min(lowest, foldover_det<double>(image[v], image[p], image[q], e1, e2,
+                                                     n.normalized(), scale));
     });
     return lowest;
   }
@@ -464,8 +463,8 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     std::vector<Index> best_face = image_face;
     std::vector<Eigen::Vector3d> best_normal = s.image_normal;
     std::size_t best = folds.size();
-    const FoldoverProblem problem{&m,      &image,          &image_face, &s.image_normal,
-                                  &target, &target_normals, target_scale};
+    const FoldoverProblem problem{&m,          &image,  &image_face,     &s.image_normal,
+                                  &s.faces_at, &target, &target_normals, target_scale};
     for (int phase = 0; phase < 2 && !folds.empty(); ++phase) {
       s.guard = phase == 1;
       double eps = 0.01;   // in units of det (the target is scaled to the source's area)

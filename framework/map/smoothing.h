@@ -8,7 +8,10 @@
 // fold-free move; this also leaves an exact map exact), so vertices may
 // migrate across cycles without folding the map. Then an
 // untangling pass moves the corners of any flipped triangle (and their
-// neighbours) by the same averages, keeping a move when it removes flips.
+// neighbours) by the same averages, keeping a move when it removes flips;
+// the clusters left are untangled by the foldover-free energy
+// (foldover_free.h). move_where_fold_free() brings images to given points
+// (where the other direction sends them home) where that folds nothing.
 #pragma once
 
 #include <optional>
