@@ -363,6 +363,36 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
   }
 }
 
+TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
+  // The consistent test list's same-genus pairs (fertility has its own
+  // test): fold-free both ways and validated; round trips below 1 % of the
+  // diagonal except 3holes / genus3 (1.3 / 1.7 %, docs/mapping.md).
+  const auto models = shared_models_dir();
+  if (!models) GTEST_SKIP() << "../shared/models not found";
+  const fs::path dir = scratch_dir("map_shared_pairs");
+  struct Pair {
+    const char *a, *b;
+    double round_trip_below;
+  };
+  for (const Pair& p : {Pair{"eight", "eight_5k", 0.01}, Pair{"anchor", "anchor_dense", 0.01},
+                        Pair{"double_torus", "double_torus_coarse", 0.01},
+                        Pair{"genus3", "3torus", 0.01}, Pair{"3holes", "genus3", 0.02}}) {
+    SCOPED_TRACE(std::string(p.a) + " / " + p.b);
+    const fs::path a = *models / (std::string(p.a) + ".off");
+    const fs::path b = *models / (std::string(p.b) + ".off");
+    const fs::path out = dir / p.a;
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b);
+    ASSERT_FALSE(m.is_null());
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      SCOPED_TRACE(d);
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
+      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), p.round_trip_below);
+    }
+  }
+}
+
 TEST(MapCli, SharedFertilityPairMapsFoldFree) {
   const auto models = shared_models_dir();
   if (!models) GTEST_SKIP() << "../shared/models not found";
