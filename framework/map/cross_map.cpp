@@ -492,6 +492,14 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     progress(fmt::format("map: pants {} of {} flattened", done, n_pants));
   });
   out.timings.push_back({"flatten_compose", since(t0)});
+  for (const HalfPatchReport& r : out.half_patches) {
+    const double squeeze = std::min(r.squeeze_a, r.squeeze_b);
+    if (r.interior == FlatteningInterior::Harmonic && squeeze < kSqueezeWarning)
+      out.warnings.push_back(fmt::format(
+          "pants {} half {}: the harmonic flattening squeezes a triangle to {:.0e} of its share of "
+          "the area (a protrusion; round trips suffer): --interior symmetric-dirichlet spreads it",
+          r.pants, r.half, squeeze));
+  }
 
   // Onto the input meshes, then smoothing across the cycles there.
   t0 = Clock::now();
@@ -606,6 +614,8 @@ nlohmann::json CrossMap::to_json() const {
                     {"seconds", r.optimization.seconds},
                     {"termination", r.optimization.termination}};
     p["interior"] = to_string(r.interior);
+    p["squeeze_a"] = r.squeeze_a;
+    p["squeeze_b"] = r.squeeze_b;
     if (r.interior == FlatteningInterior::SymmetricDirichlet)
       p["interior_refinement"] = {{"a", r.interior_a.to_json()},
                                   {"b", r.interior_b.to_json()},

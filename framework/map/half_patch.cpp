@@ -117,6 +117,8 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
   report.weights_b = use_b->weights;
   report.uv_a = flatten(*use_a, shape);
   report.uv_b = flatten(*use_b, shape);
+  report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
+  report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
   report.interior = interior;
   if (interior == FlatteningInterior::SymmetricDirichlet) {
     report.interior_a = refine_interior(ha.mesh, report.uv_a);

@@ -37,6 +37,8 @@ struct HalfPatchReport {
   std::vector<Eigen::Vector2d> uv_a, uv_b;
   std::vector<std::array<Index, 3>> triangles_a, triangles_b;
   std::vector<double> triangle_eps_a, triangle_eps_b;  // per triangle angle distortion
+  /// The harmonic flattenings' area_squeeze() on each surface.
+  double squeeze_a = 1, squeeze_b = 1;
   /// The interior used; with symmetric-dirichlet, both refinements and the
   /// flattenings' eps after them (the eps_* entries are the harmonic ones).
   FlatteningInterior interior = FlatteningInterior::Harmonic;

@@ -1,6 +1,7 @@
 // Symmetric Dirichlet minimization of a flattening's interior (Ceres).
 #include "framework/map/interior_refinement.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -194,6 +195,28 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& m, std::vector<Eige
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+double area_squeeze(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv) {
+  double surface = 0, flat = 0;
+  std::vector<double> area_s(mesh.n_faces()), area_f(mesh.n_faces());
+  for (Index f = 0; f < mesh.n_faces(); ++f) {
+    const auto& t = mesh.triangle(f);
+    area_s[f] = 0.5 * (mesh.position(t[1]) - mesh.position(t[0]))
+                          .cross(mesh.position(t[2]) - mesh.position(t[0]))
+                          .norm();
+    const Eigen::Vector2d e1 = uv[t[1]] - uv[t[0]], e2 = uv[t[2]] - uv[t[0]];
+    area_f[f] = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+    surface += area_s[f];
+    flat += area_f[f];
+  }
+  if (!(surface > 0) || !(flat > 0)) return 0;
+  double squeeze = 1;
+  for (Index f = 0; f < mesh.n_faces(); ++f) {
+    if (!(area_f[f] > 0)) return 0;
+    if (area_s[f] > 0) squeeze = std::min(squeeze, (area_f[f] / flat) / (area_s[f] / surface));
+  }
+  return squeeze;
 }
 
 }  // namespace tailor::map

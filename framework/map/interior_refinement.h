@@ -33,6 +33,10 @@ std::string to_string(FlatteningInterior interior);
 inline constexpr std::array<FlatteningInterior, 2> kAllFlatteningInteriors = {
     FlatteningInterior::Harmonic, FlatteningInterior::SymmetricDirichlet};
 
+/// Below this area_squeeze() a harmonic half-patch is reported as squeezed:
+/// the map warns and suggests the symmetric-dirichlet interior.
+inline constexpr double kSqueezeWarning = 1e-5;
+
 struct InteriorOptions {
   int max_iterations = 100;
   double function_tolerance = 1e-4;
@@ -52,6 +56,12 @@ struct InteriorRefinement {
 /// \pre every triangle of `uv` is counter-clockwise.
 InteriorRefinement refine_interior(const mesh::TriangleMesh& mesh, std::vector<Eigen::Vector2d>& uv,
                                    const InteriorOptions& options = {});
+
+/// The smallest ratio, over the triangles, of a triangle's share of the
+/// flattening's area to its share of the surface's area: 1 for a map that
+/// keeps area proportions, exponentially small where a harmonic map squeezes
+/// a protrusion (cow / horse legs: 1e-11). 0 if a triangle folds.
+double area_squeeze(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv);
 
 /// The area-weighted mean symmetric Dirichlet energy of a flattening (the
 /// surface scaled to the flattening's area); +infinity if a triangle folds.

@@ -3,6 +3,7 @@
 // metrics and the consistent outputs; every hexagon layout, both interiors and no smoothing
 // work; bad inputs get one error line, a non-zero exit and no map files; a
 // surgery pair maps every vertex; the shared fertility pair maps fold-free.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -360,6 +361,16 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
                   d, m[d]["metrics"]["flipped_triangles"].get<int>(),
                   m[d]["round_trip_mean"].get<double>());
     }
+    // Where the harmonic interiors squeeze a protrusion (the cow's legs),
+    // the map says so and names the option that spreads it.
+    double squeeze = 1;
+    for (const auto& h : m["half_patches"])
+      squeeze = std::min({squeeze, h["squeeze_a"].get<double>(), h["squeeze_b"].get<double>()});
+    bool warned = false;
+    for (const auto& w : m["warnings"])
+      warned = warned ||
+               w.get<std::string>().find("--interior symmetric-dirichlet") != std::string::npos;
+    EXPECT_EQ(warned, !*p.options && squeeze < 1e-5) << "smallest squeeze " << squeeze;
   }
 }
 

@@ -935,6 +935,34 @@ TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoF
   EXPECT_FALSE(std::isfinite(none.initial_energy));
 }
 
+TEST(InteriorRefinement, AreaSqueezeMeasuresTheSmallestAreaShare) {
+  // A planar 5 x 5 grid: its own coordinates keep every area share (1), a
+  // uniform scaling too; pulling one interior vertex onto its neighbour
+  // squeezes the triangles between them; a fold gives 0.
+  const int n = 5;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<std::array<Index, 3>> t;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) p.emplace_back(i, j, 0);
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const Index v = j * n + i;
+      t.push_back({v, v + 1, v + n + 1});
+      t.push_back({v, v + n + 1, v + n});
+    }
+  const mesh::TriangleMesh m(p, t);
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto& q : p) uv.emplace_back(3 * q.x(), 3 * q.y());
+  EXPECT_NEAR(area_squeeze(m, uv), 1.0, 1e-12);
+  const Index v = 2 * n + 2;  // the centre; it moves 99.9 % of the way to v + 1
+  uv[v] += 0.999 * (uv[v + 1] - uv[v]);
+  const double squeezed = area_squeeze(m, uv);
+  EXPECT_GT(squeezed, 0);
+  EXPECT_LT(squeezed, 0.01);
+  uv[v] += 2.0 * (uv[v + 1] - uv[v]);  // past its neighbour: folds
+  EXPECT_EQ(area_squeeze(m, uv), 0);
+}
+
 TEST(MapMetrics, ImagesOnACreaseFaceTheWayTheSurfaceTurns) {
   // A thin box (2 x 2 x 0.1) mapped onto itself, each corner's image given
   // with a top or bottom face (it lies on both those and the rim's faces). A
