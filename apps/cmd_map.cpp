@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 struct MapCliOptions {
   ConsistentCliOptions consistent;
   std::string hexagon = "optimized";
-  std::string interior = "harmonic";
+  std::string interior = "auto";
   std::string anchor = "alignment";
   std::string sides = "curved";
   std::string from;  // an earlier consistent (or map) output folder
@@ -185,9 +185,10 @@ Runner add_map_command(CLI::App& app) {
                   "surfaces)")
       ->capture_default_str();
   sub->add_option("--interior", o->interior,
-                  "Half-patch interiors: harmonic (the paper's) | symmetric-dirichlet (the "
-                  "harmonic map refined by Ceres to a lower symmetric Dirichlet energy, for "
-                  "protrusions that a harmonic map squeezes)")
+                  "Half-patch interiors: auto (symmetric-dirichlet where a harmonic flattening "
+                  "squeezes a triangle below 1e-5 of its share of the area, a protrusion, else "
+                  "harmonic) | harmonic (the paper's) | symmetric-dirichlet (the harmonic map "
+                  "refined by Ceres to a lower symmetric Dirichlet energy)")
       ->capture_default_str();
   sub->add_option("--from", o->from,
                   "Map the decompositions of an earlier `tailor consistent` (or `map`) output "

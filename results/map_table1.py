@@ -184,15 +184,15 @@ def table1_round_model(tailor, models, tmp, prefix):
 def pairs(tailor, models, tmp, prefix):
     cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
              for a, b in PAIRS]
-    # The surgery pairs: holes at the extremities (--surgery auto:N).
-    # cow / horse once more with the interiors refined (--interior symmetric-dirichlet,
-    # for protrusions that the harmonic flattening squeezes).
-    for a, b, n, interior in (("hand_868", "hand_4k", 8, "harmonic"), ("cow", "horse", 6, "harmonic"),
-                              ("cow", "horse", 6, "symmetric-dirichlet"),
-                              ("camel", "horse", 6, "harmonic")):
+    # The surgery pairs: holes at the extremities (--surgery auto:N), default
+    # interiors (auto: refined where a harmonic flattening squeezes a protrusion,
+    # the cow's legs); cow / horse once more with the paper's harmonic interiors.
+    for a, b, n, interior in (("hand_868", "hand_4k", 8, "auto"), ("cow", "horse", 6, "auto"),
+                              ("cow", "horse", 6, "harmonic"),
+                              ("camel", "horse", 6, "auto")):
         pa, pb = os.path.join(models, a + ".off"), os.path.join(models, b + ".off")
         if os.path.exists(pa) and os.path.exists(pb):
-            label = f"{b} (surgery auto:{n})" + ("" if interior == "harmonic" else f", --interior {interior}")
+            label = f"{b} (surgery auto:{n})" + ("" if interior == "auto" else f", --interior {interior}")
             cases.append((a, label, pa, pb,
                           ["--surgery", f"auto:{n}", "--max-steps", "10", "--interior", interior]))
     # A same-shape pair with boundaries: hand_868_holes2 and its own 1-to-16 subdivision.

@@ -453,6 +453,9 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   out.half_patches.resize(2 * n_pants);
   std::mutex progress_mutex;
   int done = 0;
+  // Per pants: both surfaces' hexagons, B's matched to A's (hex_b[p][j]
+  // corresponds to hex_a[p][j]).
+  std::vector<std::array<HexagonPatch, 2>> hex_a(n_pants), hex_b(n_pants);
   tbb::parallel_for(0, n_pants, [&](int p) {
     PantsPatch& pb = pants_b[p];
     match_resolution(pb, pants_a[p].mesh.n_faces());
@@ -463,7 +466,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         ends[s][e] =
             local_on_slot(pb, e == 0 ? s : (s + 1) % 3, inserted.vertex[6 * p + 2 * s + e]);
     const Seams seams_b = with_refinement(pb, [&] { return seams_between(pb, ends); });
-    std::array<HexagonPatch, 2> ha = slice_pants(pants_a[p], seams_a[p]);
+    std::array<HexagonPatch, 2>& ha = hex_a[p];
+    ha = slice_pants(pants_a[p], seams_a[p]);
     std::array<HexagonPatch, 2> hb = slice_pants(pb, seams_b);
     for (int j = 0; j < 2; ++j) {
       int jb = -1;
@@ -472,29 +476,47 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       if (jb < 0)
         throw AlgorithmError(
             fmt::format("pants {}: the hexagons of the two surfaces do not correspond", p));
-      for (HexagonPatch* h : {&ha[j], &hb[jb]}) {
+      hex_b[p][j] = std::move(hb[jb]);
+      for (HexagonPatch* h : {&ha[j], &hex_b[p][j]}) {
         split_boundary_chords(*h);
         h->pants_vertex.resize(h->mesh.n_vertices(), mesh::kInvalid);
       }
-      follow_curve_maps(hb[jb], ha[j], pb, sa, sb2, maps);
+      follow_curve_maps(hex_b[p][j], ha[j], pb, sa, sb2, maps);
       HalfPatchReport& report = out.half_patches[2 * p + j];
       report.pants = p;
       report.half = j;
-      flatten_half_patch(ha[j], hb[jb], options.layout, options.optimizer, options.interior,
+      flatten_half_patch(ha[j], hex_b[p][j], options.layout, options.optimizer, options.interior,
                          report);
-      compose_on_hexagon(ha[j], report.uv_a, hb[jb], report.uv_b, sa.mesh.n_vertices(), sa.curve_of,
-                         image_a);
-      compose_on_hexagon(hb[jb], report.uv_b, ha[j], report.uv_a,
-                         static_cast<Index>(dec_b.positions.size()), sb2.curve_of, image_b);
     }
     std::lock_guard lock(progress_mutex);
     ++done;
     progress(fmt::format("map: pants {} of {} flattened", done, n_pants));
   });
+  // auto: where a harmonic half-patch squeezes a protrusion, every half-patch
+  // is refined. Refining only the squeezed ones left cow / horse with 2
+  // flipped triangles (round trip 0.98 / 0.50 %), all of them none (0.93 /
+  // 0.49 %); the Table 1 chain (smallest squeeze 1e-4) stays harmonic.
+  double squeeze = 1;
+  for (const HalfPatchReport& r : out.half_patches)
+    squeeze = std::min({squeeze, r.squeeze_a, r.squeeze_b});
+  const bool refine = options.interior == FlatteningInterior::Auto && squeeze < kAutoSqueeze;
+  if (refine)
+    progress(fmt::format("map: a flattening squeezes to {:.0e}: refining interiors", squeeze));
+  tbb::parallel_for(0, n_pants, [&](int p) {
+    for (int j = 0; j < 2; ++j) {
+      HalfPatchReport& report = out.half_patches[2 * p + j];
+      const HexagonPatch &ha = hex_a[p][j], &hb = hex_b[p][j];
+      if (refine) refine_half_patch(ha, hb, report);
+      compose_on_hexagon(ha, report.uv_a, hb, report.uv_b, sa.mesh.n_vertices(), sa.curve_of,
+                         image_a);
+      compose_on_hexagon(hb, report.uv_b, ha, report.uv_a,
+                         static_cast<Index>(dec_b.positions.size()), sb2.curve_of, image_b);
+    }
+  });
   out.timings.push_back({"flatten_compose", since(t0)});
   for (const HalfPatchReport& r : out.half_patches) {
     const double squeeze = std::min(r.squeeze_a, r.squeeze_b);
-    if (r.interior == FlatteningInterior::Harmonic && squeeze < kSqueezeWarning)
+    if (r.interior == FlatteningInterior::Harmonic && squeeze < kAutoSqueeze)
       out.warnings.push_back(fmt::format(
           "pants {} half {}: the harmonic flattening squeezes a triangle to {:.0e} of its share of "
           "the area (a protrusion; round trips suffer): --interior symmetric-dirichlet spreads it",

@@ -55,7 +55,7 @@ std::string to_string(CurveAnchor anchor);
 
 struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
-  FlatteningInterior interior = FlatteningInterior::Harmonic;
+  FlatteningInterior interior = FlatteningInterior::Auto;
   CurveAnchor anchor = CurveAnchor::Alignment;
   CornerOptimizerOptions optimizer;
   SmoothingOptions smoothing;

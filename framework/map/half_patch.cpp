@@ -119,13 +119,7 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
   report.uv_b = flatten(*use_b, shape);
   report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
   report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
-  report.interior = interior;
-  if (interior == FlatteningInterior::SymmetricDirichlet) {
-    report.interior_a = refine_interior(ha.mesh, report.uv_a);
-    report.interior_b = refine_interior(hb.mesh, report.uv_b);
-    report.interior_eps_a = angle_distortion(ha.mesh, report.uv_a);
-    report.interior_eps_b = angle_distortion(hb.mesh, report.uv_b);
-  }
+  report.interior = FlatteningInterior::Harmonic;
   report.triangles_a = ha.mesh.triangles();
   report.triangles_b = hb.mesh.triangles();
   report.faces_a = ha.mesh.n_faces();
@@ -139,6 +133,17 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
         "pants {} half {}: the flattening folds ({} and {} triangles) even with mean value "
         "weights",
         report.pants, report.half, flips_a, flips_b));
+  if (interior == FlatteningInterior::SymmetricDirichlet) refine_half_patch(ha, hb, report);
+}
+
+void refine_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatchReport& report) {
+  report.interior = FlatteningInterior::SymmetricDirichlet;
+  report.interior_a = refine_interior(ha.mesh, report.uv_a);
+  report.interior_b = refine_interior(hb.mesh, report.uv_b);
+  report.interior_eps_a = angle_distortion(ha.mesh, report.uv_a);
+  report.interior_eps_b = angle_distortion(hb.mesh, report.uv_b);
+  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
+  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
 }
 
 void compose_on_hexagon(const HexagonPatch& from, const std::vector<Eigen::Vector2d>& uv_from,

@@ -47,12 +47,17 @@ struct HalfPatchReport {
 };
 
 /// Flattens both hexagons (corresponding corner for corner) onto one planar
-/// hexagon by `layout`, the interiors by `interior`, filling `report` (pants
-/// and half are the caller's).
+/// hexagon by `layout`, the interiors by `interior` (auto: harmonic here; the
+/// caller decides for the whole map and calls refine_half_patch()), filling
+/// `report` (pants and half are the caller's).
 /// \throw AlgorithmError when no fold-free flattening exists.
 void flatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HexagonLayout layout,
                         const CornerOptimizerOptions& optimizer, FlatteningInterior interior,
                         HalfPatchReport& report);
+
+/// Refines both harmonic flattenings of a report (refine_interior(), fold-free
+/// as they are) and records it.
+void refine_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
 
 /// Composes on the common hexagon: every vertex of `from` with a decomposition
 /// vertex d < limit that `skip` does not exclude is located in `to`'s

@@ -21,7 +21,7 @@ FlatteningInterior parse_flattening_interior(const std::string& name) {
   for (FlatteningInterior i : kAllFlatteningInteriors)
     if (to_string(i) == name) return i;
   throw InvalidInput(fmt::format(
-      "unknown flattening interior '{}' (choose harmonic or symmetric-dirichlet)", name));
+      "unknown flattening interior '{}' (choose auto, harmonic or symmetric-dirichlet)", name));
 }
 
 std::string to_string(FlatteningInterior interior) {
@@ -30,6 +30,8 @@ std::string to_string(FlatteningInterior interior) {
       return "harmonic";
     case FlatteningInterior::SymmetricDirichlet:
       return "symmetric-dirichlet";
+    case FlatteningInterior::Auto:
+      return "auto";
   }
   return "?";
 }

@@ -27,15 +27,18 @@ namespace tailor::map {
 enum class FlatteningInterior {
   Harmonic,            // the harmonic map (paper §5.1)
   SymmetricDirichlet,  // the harmonic map, then refine_interior()
+  /// symmetric-dirichlet for every half-patch when a harmonic one squeezes a
+  /// triangle below kAutoSqueeze (area_squeeze()), else harmonic.
+  Auto,
 };
 FlatteningInterior parse_flattening_interior(const std::string& name);  // \throw InvalidInput
 std::string to_string(FlatteningInterior interior);
-inline constexpr std::array<FlatteningInterior, 2> kAllFlatteningInteriors = {
-    FlatteningInterior::Harmonic, FlatteningInterior::SymmetricDirichlet};
+inline constexpr std::array<FlatteningInterior, 3> kAllFlatteningInteriors = {
+    FlatteningInterior::Harmonic, FlatteningInterior::SymmetricDirichlet, FlatteningInterior::Auto};
 
-/// Below this area_squeeze() a harmonic half-patch is reported as squeezed:
-/// the map warns and suggests the symmetric-dirichlet interior.
-inline constexpr double kSqueezeWarning = 1e-5;
+/// Below this area_squeeze() a harmonic half-patch squeezes a protrusion:
+/// auto refines the whole map's interiors, harmonic warns.
+inline constexpr double kAutoSqueeze = 1e-5;
 
 struct InteriorOptions {
   int max_iterations = 100;

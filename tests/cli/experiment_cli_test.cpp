@@ -153,13 +153,13 @@ TEST(ExperimentCli, MapSuitesTakeEveryFlatteningInterior) {
   write_text(dir / "map.json", R"({"name": "interiors", "command": "map",
       "models": [[{"generate": {"genus": 2, "vertices": 1500}},
                   {"generate": {"genus": 2, "vertices": 1800}}]],
-      "grid": {"interior": ["harmonic", "symmetric-dirichlet"], "search": "none"}})");
+      "grid": {"interior": ["harmonic", "symmetric-dirichlet", "auto"], "search": "none"}})");
   const fs::path out = dir / "interiors";
   const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + out.string() +
                          " --jobs 2 --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = read_tsv(out / "summary.tsv");
-  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows.size(), 3u);
   std::map<std::string, double> energy;  // per interior: the map's symmetric Dirichlet
   for (const auto& row : rows) {
     EXPECT_EQ(row.at("status"), "ok") << row.at("error");
@@ -167,9 +167,11 @@ TEST(ExperimentCli, MapSuitesTakeEveryFlatteningInterior) {
     EXPECT_EQ(row.at("map_unmapped_ab"), "0");
     energy[row.at("interior")] = std::stod(row.at("map_sd_ab"));
   }
-  ASSERT_EQ(energy.size(), 2u);
-  // The key reached the map: the refined interiors give another (lower) energy.
+  ASSERT_EQ(energy.size(), 3u);
+  // The key reached the map: the refined interiors give another (lower)
+  // energy; auto keeps the harmonic ones on these tori (nothing squeezed).
   EXPECT_LT(energy.at("symmetric-dirichlet"), energy.at("harmonic"));
+  EXPECT_DOUBLE_EQ(energy.at("auto"), energy.at("harmonic"));
   write_text(dir / "bad.json", R"({"name": "bad", "command": "map",
       "models": [[{"generate": {"genus": 2, "vertices": 1500}},
                   {"generate": {"genus": 2, "vertices": 1800}}]],

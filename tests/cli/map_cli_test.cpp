@@ -1,6 +1,6 @@
 // End-to-end `tailor map`: the default run on two generated surfaces writes
 // the map file (both directions per vertex), the two image meshes, the
-// metrics and the consistent outputs; every hexagon layout, both interiors and no smoothing
+// metrics and the consistent outputs; every hexagon layout, every interior and no smoothing
 // work; bad inputs get one error line, a non-zero exit and no map files; a
 // surgery pair maps every vertex; the shared fertility pair maps fold-free.
 #include <algorithm>
@@ -218,6 +218,20 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
     }
   }
   EXPECT_GT(lowered, 0) << "the refinement moved some interior";
+  // The paper's harmonic interiors; and auto (the default), which keeps them
+  // on these tori (no protrusion squeezed below 1e-5).
+  for (const std::string interior : {"harmonic", "auto"}) {
+    SCOPED_TRACE(interior);
+    const nlohmann::json mi = map_with("interior_" + interior, "--interior " + interior);
+    ASSERT_FALSE(mi.is_null());
+    EXPECT_EQ(mi["options"]["interior"], interior);
+    for (const auto& p : mi["half_patches"]) {
+      EXPECT_EQ(p["interior"], "harmonic");
+      EXPECT_GT(std::min(p["squeeze_a"].get<double>(), p["squeeze_b"].get<double>()), 1e-5);
+      EXPECT_FALSE(p.contains("interior_refinement"));
+    }
+  }
+  EXPECT_EQ(m["options"]["interior"], "auto") << "the default";
   // Curve maps through the seams instead of the alignment.
   const nlohmann::json ms = map_with("seams", "--curve-anchor seams");
   ASSERT_FALSE(ms.is_null());
@@ -325,21 +339,21 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
   // Holes at the extremities (`--surgery auto:N`): fingertips, hooves, head
   // and tail become pants boundaries matched on both surfaces.
   // Round trips below 1 % of the diagonal, except cow / horse with harmonic
-  // interiors (1.4 / 1.6 %): its refined interiors get there.
+  // interiors (1.4 / 1.6 %): the default (auto) refines its interiors, since
+  // its legs are squeezed, and gets there.
   struct Pair {
     const char *a, *b;
     int points;
     const char* options;
     bool round_trip_below_1_percent;
   };
-  for (const Pair& p :
-       {Pair{"hand_868", "hand_4k", 8, "", true}, Pair{"cow", "horse", 6, "", false},
-        Pair{"cow", "horse", 6, " --interior symmetric-dirichlet", true},
-        Pair{"camel", "horse", 6, "", true}}) {
+  for (const Pair& p : {Pair{"hand_868", "hand_4k", 8, "", true}, Pair{"cow", "horse", 6, "", true},
+                        Pair{"cow", "horse", 6, " --interior harmonic", false},
+                        Pair{"camel", "horse", 6, "", true}}) {
     SCOPED_TRACE(std::string(p.a) + " / " + p.b + p.options);
     const fs::path a = *models / (std::string(p.a) + ".off");
     const fs::path b = *models / (std::string(p.b) + ".off");
-    const fs::path out = dir / (std::string(p.a) + (*p.options ? "_refined_interiors" : ""));
+    const fs::path out = dir / (std::string(p.a) + (*p.options ? "_harmonic" : ""));
     const auto r =
         run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
                 " --surgery auto:" + std::to_string(p.points) + " --max-steps 10" + p.options);
@@ -362,15 +376,22 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
                   m[d]["round_trip_mean"].get<double>());
     }
     // Where the harmonic interiors squeeze a protrusion (the cow's legs),
-    // the map says so and names the option that spreads it.
+    // auto refines every half-patch; harmonic keeps them and says so, naming
+    // the option that spreads it.
     double squeeze = 1;
     for (const auto& h : m["half_patches"])
       squeeze = std::min({squeeze, h["squeeze_a"].get<double>(), h["squeeze_b"].get<double>()});
+    const bool harmonic = *p.options != 0;
+    if (std::string(p.a) == "cow") {
+      EXPECT_LT(squeeze, 1e-5);
+    }
+    for (const auto& h : m["half_patches"])
+      EXPECT_EQ(h["interior"], !harmonic && squeeze < 1e-5 ? "symmetric-dirichlet" : "harmonic");
     bool warned = false;
     for (const auto& w : m["warnings"])
       warned = warned ||
                w.get<std::string>().find("--interior symmetric-dirichlet") != std::string::npos;
-    EXPECT_EQ(warned, !*p.options && squeeze < 1e-5) << "smallest squeeze " << squeeze;
+    EXPECT_EQ(warned, harmonic && squeeze < 1e-5) << "smallest squeeze " << squeeze;
   }
 }
 
