@@ -892,17 +892,15 @@ TEST(MapMetrics, KnownDistortionAndTheSameForAnyThreadCount) {
   EXPECT_EQ(flipped.flipped, m.n_faces());
 }
 
-TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoFold) {
-  // A 21 x 21 grid over the unit square with a tall bump (a protrusion):
-  // flattened by its (x, y), the bump's triangles are squeezed.
-  const int n = 21;
+// An n x n grid over the unit square, lifted to the height h(x, y).
+template <class Height>
+mesh::TriangleMesh height_grid(int n, Height&& h) {
   std::vector<Eigen::Vector3d> p;
   std::vector<std::array<Index, 3>> t;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double x = i / double(n - 1), y = j / double(n - 1);
-      const double r2 = (x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5);
-      p.emplace_back(x, y, 0.6 * std::exp(-r2 / 0.01));
+      p.emplace_back(x, y, h(x, y));
     }
   for (int j = 0; j + 1 < n; ++j)
     for (int i = 0; i + 1 < n; ++i) {
@@ -910,9 +908,18 @@ TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoF
       t.push_back({v, v + 1, v + n + 1});
       t.push_back({v, v + n + 1, v + n});
     }
-  const mesh::TriangleMesh m(p, t);
+  return mesh::TriangleMesh(p, t);
+}
+
+TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoFold) {
+  // A 21 x 21 grid over the unit square with a tall bump (a protrusion):
+  // flattened by its (x, y), the bump's triangles are squeezed.
+  const int n = 21;
+  const mesh::TriangleMesh m = height_grid(n, [](double x, double y) {
+    return 0.6 * std::exp(-((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) / 0.01);
+  });
   std::vector<Eigen::Vector2d> uv;
-  for (const auto& q : p) uv.emplace_back(q.x(), q.y());
+  for (const auto& q : m.positions()) uv.emplace_back(q.x(), q.y());
   const std::vector<Eigen::Vector2d> start = uv;
   const double before = flattening_symmetric_dirichlet(m, uv);
   const InteriorRefinement r = refine_interior(m, uv);
@@ -936,23 +943,13 @@ TEST(InteriorRefinement, LowersTheEnergyOfASqueezedBumpAndKeepsTheBoundaryAndNoF
 }
 
 TEST(InteriorRefinement, AreaSqueezeMeasuresTheSmallestAreaShare) {
-  // A planar 5 x 5 grid: its own coordinates keep every area share (1), a
-  // uniform scaling too; pulling one interior vertex onto its neighbour
-  // squeezes the triangles between them; a fold gives 0.
+  // A planar 5 x 5 grid: its own coordinates, scaled, keep every area share
+  // (1); pulling one interior vertex onto its neighbour squeezes the
+  // triangles between them; a fold gives 0.
   const int n = 5;
-  std::vector<Eigen::Vector3d> p;
-  std::vector<std::array<Index, 3>> t;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) p.emplace_back(i, j, 0);
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const Index v = j * n + i;
-      t.push_back({v, v + 1, v + n + 1});
-      t.push_back({v, v + n + 1, v + n});
-    }
-  const mesh::TriangleMesh m(p, t);
+  const mesh::TriangleMesh m = height_grid(n, [](double, double) { return 0.0; });
   std::vector<Eigen::Vector2d> uv;
-  for (const auto& q : p) uv.emplace_back(3 * q.x(), 3 * q.y());
+  for (const auto& q : m.positions()) uv.emplace_back(3 * q.x(), 3 * q.y());
   EXPECT_NEAR(area_squeeze(m, uv), 1.0, 1e-12);
   const Index v = 2 * n + 2;  // the centre; it moves 99.9 % of the way to v + 1
   uv[v] += 0.999 * (uv[v + 1] - uv[v]);
