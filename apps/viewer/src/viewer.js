@@ -708,15 +708,6 @@ Object.assign(api, {
     const b = s.mesh.geometry.boundingBox;
     return [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].map((x) => Number(x.toFixed(5)));
   }),
-  renderNow: () => renderer.render(scene, camera),
-  // The drawn meshes' bounding boxes (tests check that the morph moves them).
-  drawnExtent: () => surfaces.map((s) => {
-    s.mesh.geometry.computeBoundingBox();
-    const b = s.mesh.geometry.boundingBox;
-    return [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].map((x) => Number(x.toFixed(5)));
-  }),
-  debugMesh: () => surfaces.map((s) => { const a = s.mesh.geometry.getAttribute("position").array; const r = [[1e9,-1e9],[1e9,-1e9],[1e9,-1e9]]; for (let i = 0; i < a.length; ++i) { const j = i % 3; r[j] = [Math.min(r[j][0], a[i]), Math.max(r[j][1], a[i])]; } return r; }),
-  debugSurfaces: () => surfaces.map((s) => { const a = s.positions, t = s.target; let zs = [1e9, -1e9], tz = [1e9, -1e9]; for (let i = 2; i < a.length; i += 3) { zs = [Math.min(zs[0], a[i]), Math.max(zs[1], a[i])]; if (t) tz = [Math.min(tz[0], t[i]), Math.max(tz[1], t[i])]; } return { zs, tz }; }),
 });
 
 try {
