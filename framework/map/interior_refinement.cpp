@@ -68,12 +68,15 @@ std::vector<RestTriangle> rest_triangles(const mesh::TriangleMesh& m, double sca
   return out;
 }
 
+// Signed area of a flattened triangle (positive counter-clockwise).
+double signed_area(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, w = c - a;
+  return 0.5 * (u.x() * w.y() - u.y() * w.x());
+}
+
 double uv_area(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
   double s = 0;
-  for (const auto& t : m.triangles()) {
-    const Eigen::Vector2d a = uv[t[1]] - uv[t[0]], b = uv[t[2]] - uv[t[0]];
-    s += 0.5 * (a.x() * b.y() - a.y() * b.x());
-  }
+  for (const auto& t : m.triangles()) s += signed_area(uv[t[0]], uv[t[1]], uv[t[2]]);
   return s;
 }
 
@@ -109,8 +112,7 @@ struct FoldGuard {
 };
 
 bool folds(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  const Eigen::Vector2d u = b - a, w = c - a;
-  return !(u.x() * w.y() - u.y() * w.x() > 0);
+  return !(signed_area(a, b, c) > 0);
 }
 
 double scale_to(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
@@ -199,24 +201,17 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& m, std::vector<Eige
   return out;
 }
 
-double area_squeeze(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv) {
-  double surface = 0, flat = 0;
-  std::vector<double> area_s(mesh.n_faces()), area_f(mesh.n_faces());
-  for (Index f = 0; f < mesh.n_faces(); ++f) {
-    const auto& t = mesh.triangle(f);
-    area_s[f] = 0.5 * (mesh.position(t[1]) - mesh.position(t[0]))
-                          .cross(mesh.position(t[2]) - mesh.position(t[0]))
-                          .norm();
-    const Eigen::Vector2d e1 = uv[t[1]] - uv[t[0]], e2 = uv[t[2]] - uv[t[0]];
-    area_f[f] = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
-    surface += area_s[f];
-    flat += area_f[f];
-  }
-  if (!(surface > 0) || !(flat > 0)) return 0;
+double area_squeeze(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& uv) {
+  if (!(uv_area(m, uv) > 0)) return 0;
+  // The surface's triangles scaled to the flattening's area: their areas are
+  // the shares the flattening would keep.
+  const std::vector<RestTriangle> rest = rest_triangles(m, scale_to(m, uv));
   double squeeze = 1;
-  for (Index f = 0; f < mesh.n_faces(); ++f) {
-    if (!(area_f[f] > 0)) return 0;
-    if (area_s[f] > 0) squeeze = std::min(squeeze, (area_f[f] / flat) / (area_s[f] / surface));
+  for (mesh::Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    const double flat = signed_area(uv[t[0]], uv[t[1]], uv[t[2]]);
+    if (!(flat > 0)) return 0;
+    if (rest[f].area > 0) squeeze = std::min(squeeze, flat / rest[f].area);
   }
   return squeeze;
 }

@@ -63,7 +63,7 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& mesh, std::vector<E
 /// The smallest ratio, over the triangles, of a triangle's share of the
 /// flattening's area to its share of the surface's area: 1 for a map that
 /// keeps area proportions, exponentially small where a harmonic map squeezes
-/// a protrusion (cow / horse legs: 1e-11). 0 if a triangle folds.
+/// a protrusion (cow / horse legs: 5e-12 and 1e-7). 0 if a triangle folds.
 double area_squeeze(const mesh::TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& uv);
 
 /// The area-weighted mean symmetric Dirichlet energy of a flattening (the

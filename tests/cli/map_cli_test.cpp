@@ -381,7 +381,7 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
     double squeeze = 1;
     for (const auto& h : m["half_patches"])
       squeeze = std::min({squeeze, h["squeeze_a"].get<double>(), h["squeeze_b"].get<double>()});
-    const bool harmonic = *p.options != 0;
+    const bool harmonic = std::string(p.options).find("--interior harmonic") != std::string::npos;
     if (std::string(p.a) == "cow") {
       EXPECT_LT(squeeze, 1e-5);
     }
