@@ -210,6 +210,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   const search::SearchState initial = search::make_state(std::move(init.decompositions), c.weights);
   if (!copt.surgery.empty())  // each surgery pair stays one pants with its two holes
     sopts.frozen_cycles = init.correspondence.surfaces[0].pair_cycles;
+  sopts.move_guide = consistent::move_guides(init);  // moves follow surface 0's, as Algorithm 1
   std::string log_path;
   if (!o.no_log) {
     log_path = o.log_path.empty() ? (fs::path(c.out) / "trajectory.h5").string() : o.log_path;

@@ -42,6 +42,12 @@ struct SearchOptions {
   /// takes it. Off: every move is evaluated from every state (for ablations
   /// and to check that both give the same search).
   bool incremental = true;
+  /// Joint searches: the guide of surface k's move (k >= 1), made from
+  /// surface 0's route for the same move (pd::MoveResult::route, in surface
+  /// 0's frame), so that corresponding cycles stay in corresponding places
+  /// (consistent::move_guides() carries it by the surfaces' alignment). An
+  /// empty guide, or no function, leaves that surface's move unguided.
+  std::function<pd::ArcGuide(int surface, const std::vector<Eigen::Vector3d>& route)> move_guide;
   /// One line per step for long runs; may be empty.
   std::function<void(const std::string&)> progress;
   bool is_valid(std::string* why) const;

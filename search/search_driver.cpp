@@ -276,15 +276,35 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
       keep_candidate_states_ && state_bytes * todo.size() / n_surfaces <= kCandidateStateBudget;
   std::vector<pd::MoveResult> results(moves.size() * n_surfaces);
   std::vector<Summary> summaries(results.size());
-  tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t t) {
-    const std::size_t i = todo[t] / n_surfaces, k = todo[t] % n_surfaces;
-    pd::MoveResult& r = results[todo[t]];
-    r = pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel);
-    if (!r.ok) return;
-    summaries[todo[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
-                          patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
-    if (!keep) r.result = pd::Decomposition{};
-  });
+  // Guided joint search: surface 0's moves first, then the others along
+  // their routes (a move surface 0 cannot make fails as a whole).
+  const bool guided = n_surfaces > 1 && static_cast<bool>(options_.move_guide);
+  auto evaluate_tasks = [&](const std::vector<std::size_t>& tasks) {
+    tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t t) {
+      const std::size_t i = tasks[t] / n_surfaces, k = tasks[t] % n_surfaces;
+      pd::MoveResult& r = results[tasks[t]];
+      pd::ArcGuide guide;
+      if (guided && k > 0) {
+        const pd::MoveResult& first = results[i * n_surfaces];
+        if (!first.ok) return;
+        guide = options_.move_guide(static_cast<int>(k), first.route);
+      }
+      r = pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel,
+                         guide.empty() ? nullptr : &guide);
+      if (!r.ok) return;
+      summaries[tasks[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
+                             patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
+      if (!keep) r.result = pd::Decomposition{};
+    });
+  };
+  if (guided) {
+    std::vector<std::size_t> first, rest;
+    for (std::size_t t : todo) (t % n_surfaces == 0 ? first : rest).push_back(t);
+    evaluate_tasks(first);
+    evaluate_tasks(rest);
+  } else {
+    evaluate_tasks(todo);
+  }
 
   std::vector<std::vector<std::size_t>> from_keys;  // per surface, per cycle
   for (int k = 0; k < n_surfaces; ++k) from_keys.push_back(cycle_keys(from->surface(k)));
@@ -370,8 +390,17 @@ bool SearchDriver::materialize(Candidate& c) {
   const SearchState& from = *c.origin;
   const int n = from.n_surfaces();
   std::vector<pd::MoveResult> results(n);
-  tbb::parallel_for(0, n, [&](int k) {
-    results[k] = pd::apply_move(from.surface(k), c.move, criterion_, options_.kernel);
+  const bool guided = n > 1 && static_cast<bool>(options_.move_guide);
+  // As evaluate() made them: surface 0 first, the others along its route.
+  if (guided) results[0] = pd::apply_move(from.surface(0), c.move, criterion_, options_.kernel);
+  tbb::parallel_for(guided ? 1 : 0, n, [&](int k) {
+    pd::ArcGuide guide;
+    if (guided) {
+      if (!results[0].ok) return;  // reported below, as surface 0's failure
+      guide = options_.move_guide(k, results[0].route);
+    }
+    results[k] = pd::apply_move(from.surface(k), c.move, criterion_, options_.kernel,
+                                guide.empty() ? nullptr : &guide);
   });
   SearchState state;
   std::vector<double> costs;

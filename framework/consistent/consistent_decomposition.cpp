@@ -98,6 +98,24 @@ std::string to_string(ArcGuideMode m) {
   return "auto";
 }
 
+pd::ArcGuide GuideFrame::carry(const std::vector<Eigen::Vector3d>& points) const {
+  pd::ArcGuide guide;
+  guide.width = width;
+  guide.points.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) guide.points.push_back(to_surface.apply(p));
+  return guide;
+}
+
+std::function<pd::ArcGuide(int, const std::vector<Eigen::Vector3d>&)> move_guides(
+    const ConsistentResult& result) {
+  return [frames = result.guide_frames](int surface, const std::vector<Eigen::Vector3d>& route) {
+    if (surface <= 0 || surface >= static_cast<int>(frames.size()) || !frames[surface] ||
+        route.size() < 2)
+      return pd::ArcGuide{};
+    return frames[surface]->carry(route);
+  };
+}
+
 LoopTransfer parse_loop_transfer(const std::string& name) {
   if (name == "auto") return LoopTransfer::Auto;
   if (name == "always") return LoopTransfer::Always;
@@ -717,6 +735,7 @@ ConsistentResult consistent_initial_decomposition(
   // correspondence is aligned again the same way, so that a run repeated
   // with the correspondence it wrote gives the same decompositions.
   std::vector<std::vector<pd::ArcGuide>> guides(n);
+  result.guide_frames.assign(n, std::nullopt);
   if (options.arc_guide != ArcGuideMode::Never)
     tbb::parallel_for(1, n, [&](int k) {
       AlignmentResult a = align[k];
@@ -727,18 +746,15 @@ ConsistentResult consistent_initial_decomposition(
       if (options.arc_guide == ArcGuideMode::Auto && !landmarks &&
           !(a.chamfer <= options.arc_guide_max_chamfer))
         return;
-      const Similarity to_k = a.b_to_a.inverse();
       // Width: a few of surface k's edges, plus the alignment's error.
       const mesh::TriangleMesh& mk = *work[k];
       const double radius_k = surface_frame(mk).rms_radius;
-      const double width =
+      GuideFrame frame;
+      frame.to_surface = a.b_to_a.inverse();
+      frame.width =
           2 * mesh::mean_edge_length(mk) + (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
-      for (const auto& arc : dec[0]->arcs()) {
-        pd::ArcGuide guide;
-        guide.width = width;
-        for (const Eigen::Vector3d& p : arc) guide.points.push_back(to_k.apply(p));
-        guides[k].push_back(std::move(guide));
-      }
+      for (const auto& arc : dec[0]->arcs()) guides[k].push_back(frame.carry(arc));
+      result.guide_frames[k] = frame;
       corr.surfaces[k].arc_guided = true;
     });
   tbb::parallel_for(1, n, [&](int k) {

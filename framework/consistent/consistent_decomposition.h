@@ -12,6 +12,7 @@
 // given by the user (e.g. the correspondence.json of an earlier run).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "framework/consistent/surgery.h"
 #include "framework/core/criterion.h"
 #include "framework/mesh/triangle_mesh.h"
+#include "framework/pd/arc_guide.h"
 #include "framework/pd/decomposition.h"
 #include "framework/pd/initial_decomposition.h"
 
@@ -151,6 +153,15 @@ struct ConsistentOptions {
   bool is_valid(std::string* why) const;
 };
 
+/// How surface 0's paths are carried onto an arc-guided surface: the
+/// alignment's inverse and the guide's width there (arc_guide.h).
+struct GuideFrame {
+  Similarity to_surface;  // surface 0's frame -> this surface's
+  double width = 0;
+  /// A polyline of surface 0 as a guide on this surface.
+  pd::ArcGuide carry(const std::vector<Eigen::Vector3d>& points) const;
+};
+
 struct ConsistentResult {
   std::vector<pd::Decomposition> decompositions;  // one per surface, consistent
   /// Per surface with surgery: the punched mesh the decomposition is of.
@@ -161,6 +172,9 @@ struct ConsistentResult {
   std::vector<TearResult> tears;
   Correspondence correspondence;
   std::vector<pd::InitialDecompositionStats> stats;
+  /// Per surface: set when it is arc-guided (surface 0 never is). The joint
+  /// search's moves follow surface 0's there too (move_guides()).
+  std::vector<std::optional<GuideFrame>> guide_frames;
   /// Per surface: the splits of match_resolution (0 = not refined).
   std::vector<int> resolution_splits;
   double seconds = 0;
@@ -177,5 +191,16 @@ struct ConsistentResult {
 ConsistentResult consistent_initial_decomposition(
     const std::vector<const mesh::TriangleMesh*>& meshes, const criteria::Criterion& criterion,
     const ConsistentOptions& options = {});
+
+/// For search::SearchOptions::move_guide: surface k's guide from surface 0's
+/// route of the same move, on the surfaces the initial decomposition guided
+/// (an empty guide elsewhere). Copies the frames. Each surface's own move
+/// may otherwise put a corresponding cycle on the other side of a boundary:
+/// the minima criterion on two resolutions of one generated genus-2 chain
+/// put the tori's meridians on opposite sides of the neck (1.3 apart after
+/// alignment, against 0.1 for the initial ones), and the map between them
+/// had 29 flipped triangles and a round trip of 7.5 % of the diagonal.
+std::function<pd::ArcGuide(int, const std::vector<Eigen::Vector3d>&)> move_guides(
+    const ConsistentResult& result);
 
 }  // namespace tailor::consistent

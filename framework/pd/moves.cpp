@@ -5,6 +5,7 @@
 #include <chrono>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -107,7 +108,7 @@ namespace {
 MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
                    const criteria::Criterion& criterion, KernelKind kernel,
                    const std::vector<int>* only_pants, std::vector<Index>* split_log,
-                   const std::vector<std::pair<Index, Index>>* aliases = nullptr) {
+                   const std::vector<std::pair<Index, Index>>* aliases, const ArcGuide* guide) {
   // Loop identification, with the other sides of cycles inside a region.
   auto identifier = [&](const std::vector<std::vector<Index>>& cycles, Index n_base) {
     LoopIdentifier id = identifier_for(dec, cycles, n_base);
@@ -158,9 +159,10 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
       refine_boundary_full(lm, face_comp, region);
       const std::vector<std::vector<Index>> region_loops = {
           loop_of(a1).vertices, loop_of(a2).vertices, loop_of(b1).vertices, loop_of(b2).vertices};
-      const TraceResult tr = trace_homotopic_cycle(lm, region_loops, 0, 1, kernel);
+      const TraceResult tr = trace_homotopic_cycle(lm, region_loops, 0, 1, kernel, {}, guide);
       new_cycle = tr.cycle;
       result.kernel_settled = tr.settled;
+      result.route = tr.arc;
       pants_a.slots = {a1, a2, BoundaryRef{}};
       pants_b.slots = {b1, b2, BoundaryRef{}};
       keep_a = {a1, a2};
@@ -187,14 +189,21 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
           },
           [&](Index f) { return f >= n_known || face_comp[f] == region; });
       const TriangleMesh& m1 = lm.level(1);
+      std::optional<GuideDistance> near_guide;
+      if (guide && !guide->empty()) near_guide.emplace(*guide);
       const SlicedGraph sg = build_sliced_graph(
           m1, cyc, [&](Index v) { return !m1.is_boundary_vertex(v); },
-          [&](Index a, Index b) { return lm.weight(1, a, b); }, /*closed=*/true);
+          [&](Index a, Index b) {
+            const double w = lm.weight(1, a, b);
+            return near_guide ? w * near_guide->factor(0.5 * (m1.position(a) + m1.position(b))) : w;
+          },
+          /*closed=*/true);
       const AcrossCutResult kr = shortest_across_cut(sg, kernel);
       if (!kr.found || kr.cycle.size() < 3)
         throw AlgorithmError("S-move: no cycle crosses the self-loop");
       new_cycle = kr.cycle;
       result.kernel_settled = kr.settled;
+      for (Index v : new_cycle) result.route.push_back(m1.position(v));
       pants_a.slots = {G, BoundaryRef{}, BoundaryRef{}};
       keep_a = {G, G};
     }
@@ -525,7 +534,8 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
 }  // namespace
 
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
-                      const criteria::Criterion& criterion, KernelKind kernel) {
+                      const criteria::Criterion& criterion, KernelKind kernel,
+                      const ArcGuide* guide) {
   const core::ScopedTimer timer(move.type == MoveType::A ? "a_move" : "s_move");
   const auto t0 = std::chrono::steady_clock::now();
   // The region path needs every face's pants (a decomposition read back
@@ -536,7 +546,7 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
                         });
   if (!region_tracing() || !labelled || dec.opposite.size() != 3 * dec.triangles.size() ||
       move.cycle < 0 || move.cycle >= static_cast<int>(dec.cycles.size()))
-    return move_on(dec, move, criterion, kernel, nullptr, nullptr);
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide);
   const PdGraph graph =
       build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
   const PdGraphEdge& edge = graph.edges[move.cycle];
@@ -549,11 +559,11 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   for (int p : pants) is_region_pants[p] = 1;
   for (int p : dec.face_patch) region_faces += is_region_pants[p];
   if (3 * region_faces > dec.triangles.size())
-    return move_on(dec, move, criterion, kernel, nullptr, nullptr);
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide);
   const PantsRegion region = region_of(dec, pants, move.cycle);
   std::vector<Index> split_log;
-  MoveResult local =
-      move_on(region.sub, move, criterion, kernel, &region.pants, &split_log, &region.aliases);
+  MoveResult local = move_on(region.sub, move, criterion, kernel, &region.pants, &split_log,
+                             &region.aliases, guide);
   if (!local.ok) {
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return local;

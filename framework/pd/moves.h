@@ -16,6 +16,7 @@
 
 #include "framework/core/criterion.h"
 #include "framework/pd/across_cut.h"
+#include "framework/pd/arc_guide.h"
 #include "framework/pd/decomposition.h"
 
 namespace tailor::pd {
@@ -40,6 +41,11 @@ struct MoveResult {
   Decomposition result;
   double seconds = 0;
   std::int64_t kernel_settled = 0;
+  /// The route the same move on another surface of a joint search follows
+  /// (as that surface's `guide`, carried into its frame): an A-move's
+  /// connecting path (which fixes the new cycle's class), an S-move's new
+  /// cycle. Positions, in this decomposition's frame.
+  std::vector<Eigen::Vector3d> route;
 };
 
 /// Applies one move. The pants on the cycle's sides are copied into a
@@ -51,8 +57,16 @@ struct MoveResult {
 /// identified as one cycle). Never throws for geometric failures (they are
 /// reported in `failure`); throws InvalidInput for a move that does not
 /// exist (bad cycle index, A-move on a self-loop, S-move on a non-loop).
+/// With a `guide` (non-empty), the move follows another surface's route
+/// (MoveResult::route): an A-move's connecting path follows it (the cycle is
+/// still the shortest of the class that path fixes), an S-move's path across
+/// the cycle costs up to 5 times its weight away from it (arc_guide.h). Each
+/// surface's own shortest choice can pass a boundary on the other side or
+/// wind differently when two are about as long; the corresponding cycles
+/// then lie in different places and a map between the surfaces is twisted.
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
-                      const criteria::Criterion& criterion, KernelKind kernel = KernelKind::Fast);
+                      const criteria::Criterion& criterion, KernelKind kernel = KernelKind::Fast,
+                      const ArcGuide* guide = nullptr);
 
 /// Recomputes the patch of every face by cutting along all cycles and
 /// matching each patch's boundary slots to a recorded pants.
