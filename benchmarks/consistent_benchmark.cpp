@@ -55,8 +55,10 @@ void BM_ConsistentInitialAndGreedy(benchmark::State& state) {
     const consistent::ConsistentResult init =
         consistent::consistent_initial_decomposition({&surfaces()[0], &surfaces()[1]}, length);
     initial_seconds = init.seconds;
-    r = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length, {},
-                                             nullptr);
+    search::SearchOptions options;
+    options.move_guide = consistent::move_guides(init);  // as `tailor consistent`
+    r = search::make_strategy("greedy")->run(search::make_state(init.decompositions), length,
+                                             options, nullptr);
     // The const overload: the other (Debian's benchmark 1.7, asm "+r,m") garbles doubles.
     benchmark::DoNotOptimize(std::as_const(r.best.total_cost));
   }

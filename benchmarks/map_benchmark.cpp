@@ -49,8 +49,10 @@ Decomposed decompose_and_search() {
   const auto& ms = pair_of_surfaces();
   consistent::ConsistentResult init =
       consistent::consistent_initial_decomposition({&ms[0], &ms[1]}, length);
+  search::SearchOptions options;
+  options.move_guide = consistent::move_guides(init);  // as `tailor consistent`
   const search::SearchResult r = search::make_strategy("greedy")->run(
-      search::make_state(std::move(init.decompositions)), length, {}, nullptr);
+      search::make_state(std::move(init.decompositions)), length, options, nullptr);
   return {{r.best_surface(0), r.best_surface(1)}, init.correspondence.surfaces[1].to_first};
 }
 

@@ -590,6 +590,14 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   t0 = Clock::now();
   out.a_to_b.metrics = metrics_of(a, b, map_a);
   out.b_to_a.metrics = metrics_of(b, a, map_b);
+  for (const auto& [name, d] : {std::pair{"A->B", &out.a_to_b}, std::pair{"B->A", &out.b_to_a}})
+    if (d->metrics.flipped > 0)
+      out.warnings.push_back(fmt::format(
+          "{}: {} image triangles stay flipped{}", name, d->metrics.flipped,
+          options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0
+              ? " (smoothing or untangling is off)"
+              : " (the pants of the two decompositions do not cover alike regions: check the "
+                "cycles' length ratios in metrics.json, or try --criterion length)"));
   out.a_to_b.position = std::move(map_a.position);
   out.a_to_b.on_target = std::move(map_a.on_target);
   out.a_to_b.onto_boundary = map_a.onto_boundary;

@@ -240,6 +240,29 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
 }
 
+// The criteria that put cycles where two positions cost about the same: the
+// minima rule prefers the concave fillets on both sides of the chain's neck,
+// and before the joint search's moves followed surface 0's, the two
+// resolutions' meridians ended on opposite sides of it (29 flipped
+// triangles, round trip 7.5 % of the diagonal).
+TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
+  const fs::path dir = scratch_dir("map_criteria");
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
+  for (const std::string criterion : {"minima", "length2", "combined"}) {
+    SCOPED_TRACE(criterion);
+    const fs::path out = dir / ("out_" + criterion);
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                           " --criterion " + criterion);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b);
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0) << d;
+      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01) << d;
+    }
+  }
+}
+
 TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
   const fs::path dir = scratch_dir("map_bad");
   const fs::path g2 = generated_surface_file(dir, 2, 1500),

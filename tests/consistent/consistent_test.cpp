@@ -5,6 +5,7 @@
 // them consistent and valid, never raises the summed cost (greedy), beam is
 // no worse than greedy, results do not depend on the thread count, and a
 // written correspondence reproduces the run.
+#include <limits>
 #include <map>
 #include <random>
 
@@ -307,6 +308,45 @@ TEST(Consistent, JointIncrementalSearchIsTheSameSearch) {
     }
     for (int k = 0; k < 2; ++k) EXPECT_EQ(full.best_surface(k).cycles, inc.best_surface(k).cycles);
   }
+}
+
+// Mean distance from a's points to b's nearest.
+double mean_distance_to(const std::vector<Eigen::Vector3d>& a,
+                        const std::vector<Eigen::Vector3d>& b) {
+  double sum = 0;
+  for (const Eigen::Vector3d& p : a) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& q : b) best = std::min(best, (p - q).norm());
+    sum += best;
+  }
+  return a.empty() ? 0 : sum / static_cast<double>(a.size());
+}
+
+// The minima rule makes the meridians next to the chain's neck cheapest on
+// both of its sides; each surface's own S-moves put two resolutions' on
+// opposite sides (1.26 apart, 1.3 minor radii), the guided ones together.
+TEST(Consistent, GuidedJointSearchKeepsCorrespondingCyclesTogether) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(generated_surface(2, 1500));
+  ms.push_back(generated_surface(2, 2500));
+  const std::unique_ptr<criteria::Criterion> minima = criteria::make_criterion("minima");
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), *minima, {});
+  ASSERT_TRUE(init.guide_frames.at(1).has_value()) << "aligned well: arc-guided";
+  EXPECT_FALSE(init.guide_frames.at(0).has_value());
+  search::SearchOptions o;
+  o.move_guide = move_guides(init);
+  const search::SearchResult r = search::make_strategy("greedy")->run(
+      search::make_state(init.decompositions), *minima, o, nullptr);
+  EXPECT_GT(r.accepted_steps, 1) << "the search moved";
+  const pd::Decomposition &a = r.best_surface(0), &b = r.best_surface(1);
+  for (std::size_t c = 0; c < a.cycles.size(); ++c) {
+    SCOPED_TRACE("cycle " + std::to_string(c));
+    EXPECT_LT(
+        mean_distance_to(loop_points(a, static_cast<int>(c)), loop_points(b, static_cast<int>(c))),
+        0.6);
+  }
+  expect_valid(a);
+  expect_valid(b);
 }
 
 TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
