@@ -136,6 +136,8 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   };
   map::CrossMap result;
   try {
+    // B's seams follow A's where the consistent stage guided B (a good alignment).
+    options.guide_seams = run.correspondence.surfaces[1].arc_guided;
     result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
   } catch (const AlgorithmError& e) {
     throw AlgorithmError(failed(e.what()));

@@ -82,6 +82,7 @@ ConsistentOutputs load_consistent_outputs(const std::string& dir) {
       consistent::SurfaceCorrespondence sc;
       const nlohmann::json& cj = corr.at("surfaces").at(k);
       if (cj.contains("to_first")) sc.to_first = similarity_from_json(cj.at("to_first"));
+      sc.arc_guided = cj.value("arc_guided", false);
       sc.resolution_splits = cj.value("resolution_splits", 0);  // a refined surface is mapped so
       if (file.json.contains("surgery")) {
         const nlohmann::json& s = file.json.at("surgery");

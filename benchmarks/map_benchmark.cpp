@@ -42,6 +42,7 @@ const std::vector<mesh::TriangleMesh>& pair_of_surfaces() {
 struct Decomposed {
   std::vector<pd::Decomposition> decompositions;
   consistent::Similarity b_to_a;
+  bool guided = false;  // B arc-guided: its seams follow A's, as in `tailor map`
 };
 
 Decomposed decompose_and_search() {
@@ -53,7 +54,9 @@ Decomposed decompose_and_search() {
   options.move_guide = consistent::move_guides(init);  // as `tailor consistent`
   const search::SearchResult r = search::make_strategy("greedy")->run(
       search::make_state(std::move(init.decompositions)), length, options, nullptr);
-  return {{r.best_surface(0), r.best_surface(1)}, init.correspondence.surfaces[1].to_first};
+  return {{r.best_surface(0), r.best_surface(1)},
+          init.correspondence.surfaces[1].to_first,
+          init.correspondence.surfaces[1].arc_guided};
 }
 
 const Decomposed& searched() {
@@ -67,6 +70,7 @@ map::CrossMap run_map(const Decomposed& d, map::HexagonLayout layout) {
   map::MapSurface b{.decomposition = &d.decompositions[1], .input = &ms[1]};
   map::CrossMapOptions options;
   options.layout = layout;
+  options.guide_seams = d.guided;
   return map::compute_cross_map(a, b, d.b_to_a, options);
 }
 

@@ -444,6 +444,12 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   const SurfaceData sb2(dec_b2);
   std::vector<PantsPatch> pants_b = extract_pants(dec_b2, sb2.mesh, sb2.curves);
   out.timings.push_back({"seams_a", since(t0)});
+  // Guides of B's seams (options.guide_seams): A's seams in B's frame, a few
+  // of B's edges plus 2 % of its diagonal wide (about the arc guides' width
+  // for a good alignment).
+  const consistent::Similarity a_to_b_frame = b_to_a.inverse();
+  const double seam_guide_width =
+      2 * mesh::mean_edge_length(sb2.mesh) + 0.02 * mesh::bounding_box_diagonal(sb2.mesh);
 
   t0 = Clock::now();
   std::vector<Eigen::Vector3d> image_a(dec_a.positions.size(), kNaN);
@@ -465,7 +471,15 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       for (int e = 0; e < 2; ++e)
         ends[s][e] =
             local_on_slot(pb, e == 0 ? s : (s + 1) % 3, inserted.vertex[6 * p + 2 * s + e]);
-    const Seams seams_b = with_refinement(pb, [&] { return seams_between(pb, ends); });
+    std::array<pd::ArcGuide, 3> guides;
+    if (options.guide_seams)
+      for (int s = 0; s < 3; ++s) {
+        guides[s].width = seam_guide_width;
+        for (Index v : seams_a[p][s])
+          guides[s].points.push_back(a_to_b_frame.apply(pants_a[p].mesh.position(v)));
+      }
+    const Seams seams_b = with_refinement(
+        pb, [&] { return seams_between(pb, ends, options.guide_seams ? &guides : nullptr); });
     std::array<HexagonPatch, 2>& ha = hex_a[p];
     ha = slice_pants(pants_a[p], seams_a[p]);
     std::array<HexagonPatch, 2> hb = slice_pants(pb, seams_b);

@@ -57,6 +57,11 @@ struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
   FlatteningInterior interior = FlatteningInterior::Auto;
   CurveAnchor anchor = CurveAnchor::Alignment;
+  /// B's seams follow A's, carried into B's frame by the alignment, instead
+  /// of being B's shortest paths between the corresponding ends. For a good
+  /// alignment only (as the consistent stage's arc guides): `tailor map`
+  /// sets it where that stage guided surface B.
+  bool guide_seams = false;
   CornerOptimizerOptions optimizer;
   SmoothingOptions smoothing;
   std::function<void(const std::string&)> progress;  // may be empty

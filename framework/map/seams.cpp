@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <limits>
+#include <optional>
 #include <queue>
 
 #include "framework/core/error.h"
@@ -21,7 +22,8 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
                                           const std::vector<char>& blocked,
-                                          double near_boundary_cost) {
+                                          double near_boundary_cost,
+                                          const pd::GuideDistance* guide) {
   const Index n = m.n_vertices();
   std::vector<char> near_boundary(n, 0);
   for (Index v = 0; v < n; ++v)
@@ -48,7 +50,8 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
     m.for_each_neighbor(v, [&](Index u) {
       if (blocked[u]) return;
       if (m.is_boundary_vertex(u) && !is_target[u]) return;
-      const double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
+      double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
+      if (guide) factor *= guide->factor(0.5 * (m.position(v) + m.position(u)));
       const double nd = d + factor * m.edge_length(v, u);
       if (nd < dist[u]) {
         dist[u] = nd;
@@ -130,9 +133,13 @@ Seams free_seams(const PantsPatch& pants) {
   return seams;
 }
 
-Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends) {
+Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
+                    const std::array<pd::ArcGuide, 3>* guides) {
   const mesh::TriangleMesh& m = pants.mesh;
   const Index n = m.n_vertices();
+  std::array<std::optional<pd::GuideDistance>, 3> near;
+  for (int s = 0; s < 3 && guides; ++s)
+    if (!(*guides)[s].empty()) near[s].emplace((*guides)[s]);
   std::vector<char> blocked(n, 0);
   for (const auto& e : ends) blocked[e[0]] = blocked[e[1]] = 1;
   Seams seams;
@@ -148,11 +155,12 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
         m.for_each_neighbor(e, [&](Index u) {
           if (!own[u] && !m.is_boundary_vertex(u)) here[u] = 1;
         });
-    seams[s] =
-        shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here, kNearBoundaryCost);
+    const pd::GuideDistance* guide = near[s] ? &*near[s] : nullptr;
+    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here,
+                                      kNearBoundaryCost, guide);
     if (seams[s].empty())
       seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked,
-                                        kNearBoundaryCost);
+                                        kNearBoundaryCost, guide);
     if (seams[s].empty()) no_seam(pants, s);
     block(blocked, seams[s]);
   }

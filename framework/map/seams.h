@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "framework/map/pants_patch.h"
+#include "framework/pd/arc_guide.h"
 
 namespace tailor::map {
 
@@ -20,19 +21,25 @@ using Seams = std::array<std::vector<Index>, 3>;
 /// Shortest path (edge lengths) from any source to any target whose inner
 /// vertices are interior vertices of the mesh and not blocked; steps onto an
 /// inner vertex next to the boundary cost `near_boundary_cost` times their
-/// length. Empty when there is none.
+/// length; with a `guide`, every step also pays its factor (arc_guide.h).
+/// Empty when there is none.
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& mesh,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
                                           const std::vector<char>& blocked,
-                                          double near_boundary_cost = 1.0);
+                                          double near_boundary_cost = 1.0,
+                                          const pd::GuideDistance* guide = nullptr);
 
 /// Seams of a pants chosen freely. \throw AlgorithmError when none exist
 /// (the pants is too thin for three disjoint paths at this resolution).
 Seams free_seams(const PantsPatch& pants);
 
 /// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
+/// With `guides` (one per seam, empty ones ignored), seam s follows guide s:
+/// the other surface's seam carried into this one's frame, so that the two
+/// surfaces' seams run alike, not merely between corresponding ends.
 /// \throw AlgorithmError when none exist.
-Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends);
+Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
+                    const std::array<pd::ArcGuide, 3>* guides = nullptr);
 
 }  // namespace tailor::map

@@ -242,23 +242,36 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
 
 // The criteria that put cycles where two positions cost about the same: the
 // minima rule prefers the concave fillets on both sides of the chain's neck,
-// and before the joint search's moves followed surface 0's, the two
-// resolutions' meridians ended on opposite sides of it (29 flipped
-// triangles, round trip 7.5 % of the diagonal).
+// and before the joint search's moves followed surface 0's, two resolutions'
+// meridians ended on opposite sides of it (29 flipped triangles, round trip
+// 7.5 % of the diagonal). Against a bent, tapered copy B's own shortest
+// seams also swapped a tube pants' halves (76 % of it on A, 21 % on B: 59
+// flipped triangles) until they followed A's.
 TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   const fs::path dir = scratch_dir("map_criteria");
   const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
-  for (const std::string criterion : {"minima", "length2", "combined"}) {
-    SCOPED_TRACE(criterion);
-    const fs::path out = dir / ("out_" + criterion);
-    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
-                           " --criterion " + criterion);
+  const fs::path bent = dir / "g2_2500_bent.off";
+  ASSERT_EQ(
+      run_cli("generate --genus 2 --vertices 2500 --bend 40 --taper 0.1 --out " + bent.string())
+          .exit_code,
+      0);
+  struct Case {
+    std::string criterion;
+    fs::path b;
+  };
+  for (const Case& c : {Case{"minima", b}, Case{"length2", b}, Case{"combined", b},
+                        Case{"minima", bent}, Case{"length", bent}}) {
+    SCOPED_TRACE(c.criterion + " onto " + c.b.filename().string());
+    const fs::path out = dir / ("out_" + c.criterion + "_" + c.b.stem().string());
+    const auto r = run_cli("map -q " + a.string() + " " + c.b.string() + " --out " + out.string() +
+                           " --criterion " + c.criterion);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const nlohmann::json m = expect_map_outputs(out, a, b);
+    const nlohmann::json m = expect_map_outputs(out, a, c.b);
+    EXPECT_TRUE(m["warnings"].empty()) << m["warnings"].dump();
     for (const char* d : {"a_to_b", "b_to_a"}) {
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
       EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"], 0) << d;
-      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01) << d;
+      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.005) << d;
     }
   }
 }
