@@ -283,14 +283,16 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
     tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t t) {
       const std::size_t i = tasks[t] / n_surfaces, k = tasks[t] % n_surfaces;
       pd::MoveResult& r = results[tasks[t]];
-      pd::ArcGuide guide;
+      pd::ArcGuide guide, cycle_guide;
       if (guided && k > 0) {
         const pd::MoveResult& first = results[i * n_surfaces];
         if (!first.ok) return;
         guide = options_.move_guide(static_cast<int>(k), first.route);
+        cycle_guide = options_.move_guide(static_cast<int>(k), first.cycle_route);
       }
       r = pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel,
-                         guide.empty() ? nullptr : &guide);
+                         guide.empty() ? nullptr : &guide,
+                         cycle_guide.empty() ? nullptr : &cycle_guide);
       if (!r.ok) return;
       summaries[tasks[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
                              patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
@@ -394,13 +396,15 @@ bool SearchDriver::materialize(Candidate& c) {
   // As evaluate() made them: surface 0 first, the others along its route.
   if (guided) results[0] = pd::apply_move(from.surface(0), c.move, criterion_, options_.kernel);
   tbb::parallel_for(guided ? 1 : 0, n, [&](int k) {
-    pd::ArcGuide guide;
+    pd::ArcGuide guide, cycle_guide;
     if (guided) {
       if (!results[0].ok) return;  // reported below, as surface 0's failure
       guide = options_.move_guide(k, results[0].route);
+      cycle_guide = options_.move_guide(k, results[0].cycle_route);
     }
     results[k] = pd::apply_move(from.surface(k), c.move, criterion_, options_.kernel,
-                                guide.empty() ? nullptr : &guide);
+                                guide.empty() ? nullptr : &guide,
+                                cycle_guide.empty() ? nullptr : &cycle_guide);
   });
   SearchState state;
   std::vector<double> costs;

@@ -734,7 +734,7 @@ ConsistentResult consistent_initial_decomposition(
   // that is aligned well enough, guide that surface's (arc_guide.h). A given
   // correspondence is aligned again the same way, so that a run repeated
   // with the correspondence it wrote gives the same decompositions.
-  std::vector<std::vector<pd::ArcGuide>> guides(n);
+  std::vector<std::vector<pd::ArcGuide>> guides(n), cycle_guides(n);
   result.guide_frames.assign(n, std::nullopt);
   if (options.arc_guide != ArcGuideMode::Never)
     tbb::parallel_for(1, n, [&](int k) {
@@ -754,12 +754,15 @@ ConsistentResult consistent_initial_decomposition(
       frame.width =
           2 * mesh::mean_edge_length(mk) + (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
       for (const auto& arc : dec[0]->arcs()) guides[k].push_back(frame.carry(arc));
+      for (const auto& cycle : dec[0]->traced_cycles())
+        cycle_guides[k].push_back(frame.carry(cycle));
       result.guide_frames[k] = frame;
       corr.surfaces[k].arc_guided = true;
     });
   tbb::parallel_for(1, n, [&](int k) {
     try {
-      dec[k]->cut_pants(corr.pairing, true, guides[k].empty() ? nullptr : &guides[k]);
+      dec[k]->cut_pants(corr.pairing, true, guides[k].empty() ? nullptr : &guides[k],
+                        cycle_guides[k].empty() ? nullptr : &cycle_guides[k]);
     } catch (const InvalidInput& e) {
       throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
     } catch (const AlgorithmError& e) {

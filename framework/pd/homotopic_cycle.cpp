@@ -66,7 +66,7 @@ namespace {
 TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>& region_loops,
                           int i, int j, KernelKind kernel,
                           const std::function<void(const SlicedGraph&)>& on_graph,
-                          const ArcGuide* guide) {
+                          const ArcGuide* guide, const ArcGuide* cycle_guide) {
   DijkstraBuffers d;
   const int n_loops = static_cast<int>(region_loops.size());
   // The region's faces (shared by levels 1 and 2); refinement stays inside.
@@ -219,14 +219,26 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
   const std::vector<Index> gamma = shortest_wall_path(
       lm, 2, loops[a_loop].first, free2, [&](Index v) { return is_b[v] != 0; }, d);
   if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
-  const SlicedGraph graph =
-      build_sliced_graph(m2, gamma, free2, [&](Index a, Index b) { return lm.weight(2, a, b); });
+  std::optional<GuideDistance> near_cycle;
+  if (cycle_guide && !cycle_guide->empty()) near_cycle.emplace(*cycle_guide);
+  std::vector<double> cycle_factor(near_cycle ? m2.n_vertices() : 0, 0.0);  // 0 = not yet
+  auto cycle_factor_of = [&](Index v) {
+    if (cycle_factor[v] == 0.0) cycle_factor[v] = near_cycle->factor(m2.position(v));
+    return cycle_factor[v];
+  };
+  const SlicedGraph graph = build_sliced_graph(m2, gamma, free2, [&](Index a, Index b) {
+    const double w = lm.weight(2, a, b);
+    return near_cycle ? 0.5 * (cycle_factor_of(a) + cycle_factor_of(b)) * w : w;
+  });
   if (on_graph) on_graph(graph);
   const AcrossCutResult kr = shortest_across_cut(graph, kernel);
   if (!kr.found || kr.cycle.size() < 3)
     throw AlgorithmError("homotopic cycle: kernel found no cycle");
   TraceResult r;
-  for (Index v : kr.cycle) r.cycle.push_back(lm.to_parent(2, v));
+  for (Index v : kr.cycle) {
+    r.cycle.push_back(lm.to_parent(2, v));
+    r.cycle_points.push_back(m2.position(v));
+  }
   r.length = kr.length;
   r.searches = kr.searches;
   r.settled = kr.settled;
@@ -253,7 +265,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph,
-                                  const ArcGuide* guide) {
+                                  const ArcGuide* guide, const ArcGuide* cycle_guide) {
   const core::ScopedTimer timer("trace_cycle");
   if (lm.n_levels() != 2) throw AlgorithmError("homotopic cycle: expects a mesh with two levels");
   const TriangleMesh& m1 = lm.level(1);
@@ -281,7 +293,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
   // cycle and the same splits.
   if (!region_tracing() || 3 * faces.size() > static_cast<std::size_t>(m1.n_faces())) {
     copy_timer.reset();
-    return trace_in_mesh(lm, region_loops, i, j, kernel, on_graph, guide);
+    return trace_in_mesh(lm, region_loops, i, j, kernel, on_graph, guide, cycle_guide);
   }
   std::sort(faces.begin(), faces.end());
   std::vector<Index> vertices;  // local id -> level-1 id
@@ -324,7 +336,7 @@ TraceResult trace_homotopic_cycle(LayeredMesh& lm,
       v = local[v];
     }
   copy_timer.reset();
-  TraceResult r = trace_in_mesh(region, loops, i, j, kernel, on_graph, guide);
+  TraceResult r = trace_in_mesh(region, loops, i, j, kernel, on_graph, guide, cycle_guide);
   const core::ScopedTimer replay_timer("trace_region_replay");
   // Replay the region's splits on the whole mesh, extending both maps.
   std::vector<Index> face_of = std::move(faces);

@@ -109,6 +109,8 @@ struct TraceResult {
   /// The path that connected w_i to w_j (positions, from w_i's side): what
   /// another surface's trace of the corresponding cycle follows as its guide.
   std::vector<Eigen::Vector3d> arc;
+  /// The cycle's positions: the other surface's `cycle_guide`.
+  std::vector<Eigen::Vector3d> cycle_points;
 };
 
 /// Shortest cycle homotopic to w_i o w_j inside the region of level 1
@@ -122,12 +124,18 @@ struct TraceResult {
 /// The region's faces are traced in a mesh of their own and the splits
 /// replayed on `lm`, so the cost follows the region's size; the cycle and the
 /// splits are the same as when tracing on the whole mesh. With a `guide`
-/// (non-empty), the connecting path of w_i and w_j follows it (arc_guide.h).
+/// (non-empty), the connecting path of w_i and w_j follows it (arc_guide.h);
+/// with a `cycle_guide`, the cycle's search pays the guide's factor too, so
+/// that of the cycles of that class it takes one near the guide (another
+/// surface's corresponding cycle) when the class has several about as
+/// cheap: the minima criterion's meridians beside either neck of a chain's
+/// middle torus.
 TraceResult trace_homotopic_cycle(LayeredMesh& lm,
                                   const std::vector<std::vector<Index>>& region_loops, int i, int j,
                                   KernelKind kernel,
                                   const std::function<void(const SlicedGraph&)>& on_graph = {},
-                                  const ArcGuide* guide = nullptr);
+                                  const ArcGuide* guide = nullptr,
+                                  const ArcGuide* cycle_guide = nullptr);
 
 /// Whether trace_homotopic_cycle and apply_move work on copies of their
 /// regions (the default) or on the whole mesh (the earlier way; for the

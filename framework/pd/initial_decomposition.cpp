@@ -159,7 +159,8 @@ struct InitialDecomposer::Impl {
   LayeredMesh lm;
   LoopIdentifier ident;
   std::vector<BoundaryRef> W;
-  std::vector<std::vector<Eigen::Vector3d>> arcs;  // per Algorithm 1 step
+  std::vector<std::vector<Eigen::Vector3d>> arcs;           // per Algorithm 1 step
+  std::vector<std::vector<Eigen::Vector3d>> traced_cycles;  // per Algorithm 1 step
   std::int64_t searches = 0, settled = 0;
   enum class Phase { Created, CutSystem, Pants, Finished } phase = Phase::Created;
 
@@ -270,9 +271,13 @@ const std::vector<std::vector<Eigen::Vector3d>>& InitialDecomposer::arcs() const
   return impl_->arcs;
 }
 
+const std::vector<std::vector<Eigen::Vector3d>>& InitialDecomposer::traced_cycles() const {
+  return impl_->traced_cycles;
+}
+
 std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     const std::vector<std::pair<int, int>>& replay, bool complete,
-    const std::vector<ArcGuide>* guides) {
+    const std::vector<ArcGuide>* guides, const std::vector<ArcGuide>* cycle_guides) {
   Impl& m = *impl_;
   if (m.phase == Impl::Phase::Created) compute_cut_system();
   if (m.phase != Impl::Phase::CutSystem)
@@ -313,6 +318,9 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     TraceResult tr;
     const ArcGuide* guide =
         guides && step < static_cast<int>(guides->size()) ? &(*guides)[step] : nullptr;
+    const ArcGuide* cycle_guide = cycle_guides && step < static_cast<int>(cycle_guides->size())
+                                      ? &(*cycle_guides)[step]
+                                      : nullptr;
     if (step < static_cast<int>(replay.size())) {
       std::tie(bi, bj) = replay[step];
       if (bi < 0 || bj <= bi || bj >= static_cast<int>(W.size()))
@@ -320,14 +328,14 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
             fmt::format("pairing step {}: ({}, {}) is not a pair of the {} boundaries", step, bi,
                         bj, W.size()));
       tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph,
-                                 guide);
+                                 guide, cycle_guide);
     } else if (options.pairing == Pairing::Order) {
       tr = trace_homotopic_cycle(lm, region_loops, 0, 1, options.kernel, options.on_sliced_graph,
-                                 guide);
+                                 guide, cycle_guide);
     } else if (options.pairing == Pairing::Nearest) {
       std::tie(bi, bj) = nearest_pair(lm, region_loops);
       tr = trace_homotopic_cycle(lm, region_loops, bi, bj, options.kernel, options.on_sliced_graph,
-                                 guide);
+                                 guide, cycle_guide);
     } else {
       const auto pairs = candidate_pairs(lm, region_loops, options.pairing_candidates);
       std::mutex mutex;
@@ -354,6 +362,7 @@ std::vector<std::pair<int, int>> InitialDecomposer::cut_pants(
     }
     used.push_back({bi, bj});
     m.arcs.push_back(tr.arc);
+    m.traced_cycles.push_back(tr.cycle_points);
     m.searches += tr.searches;
     m.settled += tr.settled;
     // Cut along the new cycle and make its two sides full subcomplexes.

@@ -88,13 +88,18 @@ class InitialDecomposer {
   /// pairing option chooses the remaining steps. Returns the pairs used.
   /// `guides` (optional): per step, a guide for its connecting path (e.g.
   /// another surface's arcs() carried into this surface's frame; an empty
-  /// guide or a step beyond the list is traced unguided).
+  /// guide or a step beyond the list is traced unguided). `cycle_guides`
+  /// (optional): per step, a guide for the cycle itself (the other surface's
+  /// cycles(), carried over): of the cycles of the class, one near it.
   /// \throw InvalidInput for a replay of the wrong length or with bad pairs.
   std::vector<std::pair<int, int>> cut_pants(const std::vector<std::pair<int, int>>& replay = {},
                                              bool complete = true,
-                                             const std::vector<ArcGuide>* guides = nullptr);
+                                             const std::vector<ArcGuide>* guides = nullptr,
+                                             const std::vector<ArcGuide>* cycle_guides = nullptr);
   /// Per step of cut_pants: the path that connected the pair (positions).
   const std::vector<std::vector<Eigen::Vector3d>>& arcs() const;
+  /// Per step of cut_pants: the cycle it traced (positions).
+  const std::vector<std::vector<Eigen::Vector3d>>& traced_cycles() const;
   /// Phase 3: the decomposition (mesh, cycles, costs, pants, face labels).
   Decomposition finish(InitialDecompositionStats* stats = nullptr);
 

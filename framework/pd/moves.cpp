@@ -108,7 +108,8 @@ namespace {
 MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
                    const criteria::Criterion& criterion, KernelKind kernel,
                    const std::vector<int>* only_pants, std::vector<Index>* split_log,
-                   const std::vector<std::pair<Index, Index>>* aliases, const ArcGuide* guide) {
+                   const std::vector<std::pair<Index, Index>>* aliases, const ArcGuide* guide,
+                   const ArcGuide* cycle_guide) {
   // Loop identification, with the other sides of cycles inside a region.
   auto identifier = [&](const std::vector<std::vector<Index>>& cycles, Index n_base) {
     LoopIdentifier id = identifier_for(dec, cycles, n_base);
@@ -159,10 +160,12 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
       refine_boundary_full(lm, face_comp, region);
       const std::vector<std::vector<Index>> region_loops = {
           loop_of(a1).vertices, loop_of(a2).vertices, loop_of(b1).vertices, loop_of(b2).vertices};
-      const TraceResult tr = trace_homotopic_cycle(lm, region_loops, 0, 1, kernel, {}, guide);
+      const TraceResult tr =
+          trace_homotopic_cycle(lm, region_loops, 0, 1, kernel, {}, guide, cycle_guide);
       new_cycle = tr.cycle;
       result.kernel_settled = tr.settled;
       result.route = tr.arc;
+      result.cycle_route = tr.cycle_points;
       pants_a.slots = {a1, a2, BoundaryRef{}};
       pants_b.slots = {b1, b2, BoundaryRef{}};
       keep_a = {a1, a2};
@@ -190,7 +193,7 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
           [&](Index f) { return f >= n_known || face_comp[f] == region; });
       const TriangleMesh& m1 = lm.level(1);
       std::optional<GuideDistance> near_guide;
-      if (guide && !guide->empty()) near_guide.emplace(*guide);
+      if (cycle_guide && !cycle_guide->empty()) near_guide.emplace(*cycle_guide);
       const SlicedGraph sg = build_sliced_graph(
           m1, cyc, [&](Index v) { return !m1.is_boundary_vertex(v); },
           [&](Index a, Index b) {
@@ -203,7 +206,7 @@ MoveResult move_on(const Decomposition& dec, const MoveSpec& move,
         throw AlgorithmError("S-move: no cycle crosses the self-loop");
       new_cycle = kr.cycle;
       result.kernel_settled = kr.settled;
-      for (Index v : new_cycle) result.route.push_back(m1.position(v));
+      for (Index v : new_cycle) result.cycle_route.push_back(m1.position(v));
       pants_a.slots = {G, BoundaryRef{}, BoundaryRef{}};
       keep_a = {G, G};
     }
@@ -535,7 +538,7 @@ MoveResult splice(const Decomposition& dec, const PantsRegion& region, MoveResul
 
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
                       const criteria::Criterion& criterion, KernelKind kernel,
-                      const ArcGuide* guide) {
+                      const ArcGuide* guide, const ArcGuide* cycle_guide) {
   const core::ScopedTimer timer(move.type == MoveType::A ? "a_move" : "s_move");
   const auto t0 = std::chrono::steady_clock::now();
   // The region path needs every face's pants (a decomposition read back
@@ -546,7 +549,7 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
                         });
   if (!region_tracing() || !labelled || dec.opposite.size() != 3 * dec.triangles.size() ||
       move.cycle < 0 || move.cycle >= static_cast<int>(dec.cycles.size()))
-    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide);
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide, cycle_guide);
   const PdGraph graph =
       build_pd_graph(dec.pants, static_cast<int>(dec.cycles.size()), dec.boundaries);
   const PdGraphEdge& edge = graph.edges[move.cycle];
@@ -559,11 +562,11 @@ MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
   for (int p : pants) is_region_pants[p] = 1;
   for (int p : dec.face_patch) region_faces += is_region_pants[p];
   if (3 * region_faces > dec.triangles.size())
-    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide);
+    return move_on(dec, move, criterion, kernel, nullptr, nullptr, nullptr, guide, cycle_guide);
   const PantsRegion region = region_of(dec, pants, move.cycle);
   std::vector<Index> split_log;
   MoveResult local = move_on(region.sub, move, criterion, kernel, &region.pants, &split_log,
-                             &region.aliases, guide);
+                             &region.aliases, guide, cycle_guide);
   if (!local.ok) {
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return local;

@@ -41,11 +41,11 @@ struct MoveResult {
   Decomposition result;
   double seconds = 0;
   std::int64_t kernel_settled = 0;
-  /// The route the same move on another surface of a joint search follows
-  /// (as that surface's `guide`, carried into its frame): an A-move's
-  /// connecting path (which fixes the new cycle's class), an S-move's new
-  /// cycle. Positions, in this decomposition's frame.
-  std::vector<Eigen::Vector3d> route;
+  /// What the same move on another surface of a joint search follows,
+  /// carried into its frame (positions, in this decomposition's frame): an
+  /// A-move's connecting path (which fixes the new cycle's class; empty for
+  /// S-moves) as that surface's `guide`, the new cycle as its `cycle_guide`.
+  std::vector<Eigen::Vector3d> route, cycle_route;
 };
 
 /// Applies one move. The pants on the cycle's sides are copied into a
@@ -57,16 +57,17 @@ struct MoveResult {
 /// identified as one cycle). Never throws for geometric failures (they are
 /// reported in `failure`); throws InvalidInput for a move that does not
 /// exist (bad cycle index, A-move on a self-loop, S-move on a non-loop).
-/// With a `guide` (non-empty), the move follows another surface's route
-/// (MoveResult::route): an A-move's connecting path follows it (the cycle is
-/// still the shortest of the class that path fixes), an S-move's path across
-/// the cycle costs up to 5 times its weight away from it (arc_guide.h). Each
-/// surface's own shortest choice can pass a boundary on the other side or
-/// wind differently when two are about as long; the corresponding cycles
-/// then lie in different places and a map between the surfaces is twisted.
+/// With guides (non-empty), the move follows another surface's
+/// (MoveResult::route, cycle_route): an A-move's connecting path follows
+/// `guide`, which fixes the class; the new cycle's search (both moves) pays
+/// `cycle_guide`'s factor, up to 5 times an edge's weight away from it
+/// (arc_guide.h). Each surface's own shortest choice can pass a boundary on
+/// the other side, wind differently, or take another of a class's cheap
+/// places when several cost about the same; the corresponding cycles then
+/// lie in different places and a map between the surfaces is distorted.
 MoveResult apply_move(const Decomposition& dec, const MoveSpec& move,
                       const criteria::Criterion& criterion, KernelKind kernel = KernelKind::Fast,
-                      const ArcGuide* guide = nullptr);
+                      const ArcGuide* guide = nullptr, const ArcGuide* cycle_guide = nullptr);
 
 /// Recomputes the patch of every face by cutting along all cycles and
 /// matching each patch's boundary slots to a recorded pants.
