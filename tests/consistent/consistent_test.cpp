@@ -349,6 +349,30 @@ TEST(Consistent, GuidedJointSearchKeepsCorrespondingCyclesTogether) {
   expect_valid(b);
 }
 
+// Algorithm 1's cycle on an arc-guided surface is the cheap one of its class
+// near surface 0's: the minima criterion's middle meridian of a genus-3 chain
+// is about as cheap beside either neck, and the bent, tapered copy's sat
+// beside the other one (5.0 apart after alignment) when only the connecting
+// paths were guided.
+TEST(Consistent, GuidedCyclesStayBesideTheirPartnersOnABentCopy) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(generated_surface(3, 3000));
+  auto bent = generate::generate_genus_surface(
+      {.genus = 3, .target_vertices = 4500, .bend_degrees = 60, .taper = 0.2});
+  ms.push_back(mesh::TriangleMesh(std::move(bent.positions), std::move(bent.triangles)));
+  const std::unique_ptr<criteria::Criterion> minima = criteria::make_criterion("minima");
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), *minima, {});
+  ASSERT_TRUE(init.guide_frames.at(1).has_value()) << "aligned well: arc-guided";
+  const Similarity to_0 = init.correspondence.surfaces[1].to_first;
+  const pd::Decomposition &a = init.decompositions[0], &b = init.decompositions[1];
+  for (std::size_t c = 0; c < a.cycles.size(); ++c) {
+    SCOPED_TRACE("cycle " + std::to_string(c));
+    EXPECT_LT(mean_distance_to(loop_points(a, static_cast<int>(c)),
+                               loop_points(b, static_cast<int>(c), to_0)),
+              1.5);
+  }
+}
+
 TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
   std::vector<mesh::TriangleMesh> ms;
   ms.push_back(asymmetric_surface(3, 2500));
