@@ -607,7 +607,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   for (const auto& [name, d] : {std::pair{"A->B", &out.a_to_b}, std::pair{"B->A", &out.b_to_a}})
     if (d->metrics.flipped > 0)
       out.warnings.push_back(fmt::format(
-          "{}: {} image triangles stay flipped{}", name, d->metrics.flipped,
+          "{}: {} image triangle{} flipped{}", name, d->metrics.flipped,
+          d->metrics.flipped == 1 ? " stays" : "s stay",
           options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0
               ? " (smoothing or untangling is off)"
               : " (the pants of the two decompositions do not cover alike regions: check the "
