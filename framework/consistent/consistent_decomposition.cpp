@@ -1,6 +1,7 @@
 // Consistent initial decompositions (see consistent_decomposition.h).
 #include "framework/consistent/consistent_decomposition.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -38,6 +39,33 @@ std::vector<std::vector<Eigen::Vector3d>> points_of(const std::vector<std::vecto
   std::vector<std::vector<Eigen::Vector3d>> out;
   for (const auto& l : loops) out.push_back(points_of(l, positions, map));
   return out;
+}
+
+// How much a criterion's edge weights per unit length vary over a mesh: the
+// ratio of their 95th to their 5th percentile over (up to) 20'000 edges, in
+// 1..100; 1 for plain lengths. Guides scale their factors by it
+// (pd::ArcGuide::strength): with the minima rule's fields (floor 0.05) a
+// crease off the guide is otherwise up to 20 times cheaper than the guide's
+// own route, and a cut loop beside a neck passed it on the other side.
+double weight_spread(const mesh::TriangleMesh& m, const criteria::Criterion& criterion) {
+  const criteria::VertexFields fields = criterion.vertex_fields(m);
+  std::vector<double> ratio;
+  const Index step = std::max<Index>(1, m.n_faces() / 20000);
+  for (Index f = 0; f < m.n_faces(); f += step) {
+    const auto& t = m.triangle(f);
+    const double len = (m.position(t[0]) - m.position(t[1])).norm();
+    if (!(len > 0)) continue;
+    const double w = criterion.weight(m.positions(), fields, t[0], t[1]) / len;
+    if (std::isfinite(w) && w > 0) ratio.push_back(w);
+  }
+  if (ratio.size() < 20) return 1.0;
+  auto at = [&](double q) {
+    const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(ratio.size() - 1));
+    std::nth_element(ratio.begin(), ratio.begin() + k, ratio.end());
+    return ratio[k];
+  };
+  const double lo = at(0.05), hi = at(0.95);
+  return lo > 0 ? std::clamp(hi / lo, 1.0, 100.0) : 1.0;
 }
 
 // Resolution matching (ConsistentOptions::match_resolution): every surface
@@ -101,6 +129,7 @@ std::string to_string(ArcGuideMode m) {
 pd::ArcGuide GuideFrame::carry(const std::vector<Eigen::Vector3d>& points) const {
   pd::ArcGuide guide;
   guide.width = width;
+  guide.strength = strength;
   guide.points.reserve(points.size());
   for (const Eigen::Vector3d& p : points) guide.points.push_back(to_surface.apply(p));
   return guide;
@@ -483,6 +512,10 @@ ConsistentResult consistent_initial_decomposition(
                                  ? refine_coarse_surfaces(work, refined)
                                  : std::vector<int>(n, 0);
 
+  // Per surface: its criterion weights' spread, the strength of its guides.
+  std::vector<double> spread(n, 1.0);
+  tbb::parallel_for(1, n, [&](int k) { spread[k] = weight_spread(*work[k], criterion); });
+
   // Phase 1: cut systems (given or computed), in parallel over surfaces.
   std::vector<std::unique_ptr<pd::InitialDecomposer>> dec(n);
   tbb::parallel_for(0, n, [&](int k) {
@@ -568,6 +601,7 @@ ConsistentResult consistent_initial_decomposition(
       if (!transfer) return;
       pd::InitialDecompositionOptions o = options.initial;
       o.progress = nullptr;
+      o.cut_system.guide_strength = spread[k];
       for (const auto& loop : dec[0]->cut_loops())
         o.cut_system.guides.push_back(points_of(loop, p0, to_k));
       auto guided = std::make_unique<pd::InitialDecomposer>(*work[k], criterion, o);
@@ -753,6 +787,7 @@ ConsistentResult consistent_initial_decomposition(
       frame.to_surface = a.b_to_a.inverse();
       frame.width =
           2 * mesh::mean_edge_length(mk) + (0.03 + 2 * std::min(a.chamfer, 0.1)) * radius_k;
+      frame.strength = spread[k];
       for (const auto& arc : dec[0]->arcs()) guides[k].push_back(frame.carry(arc));
       for (const auto& cycle : dec[0]->traced_cycles())
         cycle_guides[k].push_back(frame.carry(cycle));

@@ -158,6 +158,7 @@ struct ConsistentOptions {
 struct GuideFrame {
   Similarity to_surface;  // surface 0's frame -> this surface's
   double width = 0;
+  double strength = 1;  // pd::ArcGuide::strength: the criterion's weight spread there
   /// A polyline of surface 0 as a guide on this surface.
   pd::ArcGuide carry(const std::vector<Eigen::Vector3d>& points) const;
 };

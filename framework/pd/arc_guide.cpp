@@ -8,6 +8,7 @@ namespace tailor::pd {
 
 GuideDistance::GuideDistance(const ArcGuide& guide) {
   width_ = guide.width > 0 ? guide.width : 1.0;
+  strength_ = guide.strength > 0 ? guide.strength : 1.0;
   cell_ = 2 * width_;
   // Samples every width / 4 along the polyline, so a sample is within
   // width / 8 of every point of it.
@@ -51,7 +52,7 @@ double GuideDistance::operator()(const Eigen::Vector3d& p) const {
 
 double GuideDistance::factor(const Eigen::Vector3d& p) const {
   const double r = (*this)(p) / width_;
-  return 1 + r * r;
+  return 1 + strength_ * r * r;
 }
 
 }  // namespace tailor::pd

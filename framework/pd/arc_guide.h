@@ -23,8 +23,13 @@ namespace tailor::pd {
 struct ArcGuide {
   std::vector<Eigen::Vector3d> points;  // the polyline, from w_i's side to w_j's
   /// Distance within which an edge costs its plain weight scaled by at most
-  /// 1 + (d / width)^2: about the alignment's error plus a few edges.
+  /// 1 + strength (d / width)^2: about the alignment's error plus a few edges.
   double width = 0;
+  /// How much dearer edges away from the guide get: 1 for plain lengths
+  /// (factors up to 5); for a criterion whose weights per unit length vary
+  /// by a factor of k (the minima rule's fields: about 20), k, so that a
+  /// cheap crease off the guide does not outweigh it.
+  double strength = 1;
   bool empty() const { return points.empty() || !(width > 0); }
 };
 
@@ -35,13 +40,14 @@ class GuideDistance {
   explicit GuideDistance(const ArcGuide& guide);
   /// min(distance to the polyline, 2 * width), within width / 4.
   double operator()(const Eigen::Vector3d& p) const;
-  /// The edge-weight factor of a point: 1 + (d / width)^2, at most 5.
+  /// The edge-weight factor of a point: 1 + strength (d / width)^2, at most
+  /// 1 + 4 strength.
   double factor(const Eigen::Vector3d& p) const;
 
  private:
   std::int64_t key(const Eigen::Vector3i& c) const;
   Eigen::Vector3i cell(const Eigen::Vector3d& p) const;
-  double width_ = 1, cell_ = 2;
+  double width_ = 1, cell_ = 2, strength_ = 1;
   std::vector<Eigen::Vector3d> samples_;
   std::unordered_map<std::int64_t, std::vector<int>> grid_;
 };

@@ -532,7 +532,7 @@ std::vector<Index> guided_cycle(const LayeredMesh& lm, const CutSystemOptions& o
     std::vector<double> factor(n, 1.0);
     for (Index v = 0; v < n; ++v) {
       allowed[v] = geo[v] <= radius;
-      factor[v] = 1.0 + 4.0 * geo[v] * geo[v] / (radius * radius);
+      factor[v] = 1.0 + 4.0 * options.guide_strength * geo[v] * geo[v] / (radius * radius);
     }
     std::vector<Index> cycle = restricted_cycle(lm, options, allowed, roots, &factor);
     if (cycle.size() < 3) continue;
@@ -592,6 +592,8 @@ std::vector<std::vector<Index>> compute_cut_system(LayeredMesh& lm, int genus,
         fmt::format("cut system: {} guides for {} cycles", options.guides.size(), genus));
   if (!(options.guide_radius > 0) || !std::isfinite(options.guide_radius))
     throw InvalidInput("cut system: the guide radius must be a positive number of edge lengths");
+  if (!(options.guide_strength > 0) || !std::isfinite(options.guide_strength))
+    throw InvalidInput("cut system: the guide strength must be a positive number");
   if (lm.n_levels() == 1) {
     lm.push_cut({});
   }

@@ -31,6 +31,9 @@ struct CutSystemOptions {
   /// length) until the tube holds a non-separating cycle that winds around
   /// the guide's axis. > 0.
   double guide_radius = 3.0;
+  /// Edges at the tube's edge cost 1 + 4 strength times their weight (see
+  /// ArcGuide::strength). > 0.
+  double guide_strength = 1.0;
 };
 
 /// Finds a short simple non-separating cycle among the interior vertices of

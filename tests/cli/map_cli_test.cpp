@@ -255,18 +255,28 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
       run_cli("generate --genus 2 --vertices 2500 --bend 40 --taper 0.1 --out " + bent.string())
           .exit_code,
       0);
+  // Genus 3 against a copy bent by 60 degrees: the minima rule's cut loop
+  // beside a neck followed its guide only once guides were as strong as the
+  // rule's weights vary (136 / 155 flipped before).
+  const fs::path a3 = generated_surface_file(dir, 3, 3000);
+  const fs::path bent3 = dir / "g3_4500_bent.off";
+  ASSERT_EQ(
+      run_cli("generate --genus 3 --vertices 4500 --bend 60 --taper 0.2 --out " + bent3.string())
+          .exit_code,
+      0);
   struct Case {
     std::string criterion;
-    fs::path b;
+    fs::path a, b;
   };
-  for (const Case& c : {Case{"minima", b}, Case{"length2", b}, Case{"combined", b},
-                        Case{"minima", bent}, Case{"length", bent}}) {
+  for (const Case& c :
+       {Case{"minima", a, b}, Case{"length2", a, b}, Case{"combined", a, b},
+        Case{"minima", a, bent}, Case{"length", a, bent}, Case{"minima", a3, bent3}}) {
     SCOPED_TRACE(c.criterion + " onto " + c.b.filename().string());
     const fs::path out = dir / ("out_" + c.criterion + "_" + c.b.stem().string());
-    const auto r = run_cli("map -q " + a.string() + " " + c.b.string() + " --out " + out.string() +
-                           " --criterion " + c.criterion);
+    const auto r = run_cli("map -q " + c.a.string() + " " + c.b.string() + " --out " +
+                           out.string() + " --criterion " + c.criterion);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const nlohmann::json m = expect_map_outputs(out, a, c.b);
+    const nlohmann::json m = expect_map_outputs(out, c.a, c.b);
     EXPECT_TRUE(m["warnings"].empty()) << m["warnings"].dump();
     for (const char* d : {"a_to_b", "b_to_a"}) {
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
