@@ -6,10 +6,11 @@
 // alone can take different routes around the other boundaries when two are
 // about as long, and the surfaces' corresponding cycles then lie in
 // different places (a map between them is then strongly distorted). Edges
-// on the guide cost their weight, edges further away up to 5 times it, so
+// on the guide cost their weight, edges further away up to 1 + 4 strength times it, so
 // the path follows the guide's route where one exists and still finds a
-// path where the guide is off the surface. Only the connecting path is
-// guided: the cycle is still the shortest of its class.
+// path where the guide is off the surface. The same kind of guide made of
+// the other surface's cycle steers the cycle's own search
+// (trace_homotopic_cycle's cycle_guide), S-moves and the loop transfer.
 #pragma once
 
 #include <cstdint>

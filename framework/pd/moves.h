@@ -60,7 +60,7 @@ struct MoveResult {
 /// With guides (non-empty), the move follows another surface's
 /// (MoveResult::route, cycle_route): an A-move's connecting path follows
 /// `guide`, which fixes the class; the new cycle's search (both moves) pays
-/// `cycle_guide`'s factor, up to 5 times an edge's weight away from it
+/// `cycle_guide`'s factor, up to 1 + 4 strength times an edge's weight away from it
 /// (arc_guide.h). Each surface's own shortest choice can pass a boundary on
 /// the other side, wind differently, or take another of a class's cheap
 /// places when several cost about the same; the corresponding cycles then
