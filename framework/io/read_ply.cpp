@@ -426,8 +426,15 @@ void parse_binary(const std::string& path, std::string_view data, const Header& 
     const bool is_face = static_cast<int>(ei) == l.face_element && l.face_list >= 0;
 
     if (!e.has_list()) {
-      // Fixed-size records: one bounds check for the whole block.
+      // Fixed-size records: one bounds check for the whole block. The check of
+      // all counts above took every list at its shortest, so after a list
+      // element that was longer the block may no longer fit (the PLY fuzzer
+      // read past the end here).
       const std::size_t stride = e.min_binary_size();
+      if (stride > 0 && e.count > static_cast<std::uint64_t>(end - p) / stride)
+        fail(path, fmt::format("truncated: header says {} {} ({} bytes each), but only {} bytes "
+                               "are left for them",
+                               e.count, plural(e), stride, static_cast<std::uint64_t>(end - p)));
       if (is_vertex) {
         std::size_t off[3];
         const int axes[3] = {l.x, l.y, l.z};

@@ -358,6 +358,21 @@ TEST(ReadPly, TruncatedBinaryFaces) {
                    {"truncated", "header says 1 faces, file ends after 0"});
 }
 
+// Faces first, with lists longer than their shortest: the vertices after them
+// fit the header's size check but not the bytes that are left.
+TEST(ReadPly, TruncatedBinaryVerticesAfterLongFaceLists) {
+  PlyData d(Encoding::Little);
+  d.put("uchar", 8);
+  for (int i = 0; i < 8; ++i) d.put("int", i % 3);
+  for (int i = 0; i < 6; ++i) d.put("float", i);  // 2 of 3 vertices
+  expect_ply_error(
+      "ply\nformat binary_little_endian 1.0\nelement face 1\n"
+      "property list uchar int vertex_indices\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n" +
+          d.bytes(),
+      {"truncated", "3 vertices", "24 bytes are left"});
+}
+
 TEST(ReadPly, AbsurdBinaryCountFailsFastWithoutAllocating) {
   const auto start = std::chrono::steady_clock::now();
   expect_ply_error(
