@@ -278,28 +278,20 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
   std::vector<Summary> summaries(results.size());
   // Guided joint search: surface 0's moves first, then the others along
   // their routes (a move surface 0 cannot make fails as a whole).
-  const bool guided = n_surfaces > 1 && static_cast<bool>(options_.move_guide);
+  const bool guided_search = guided(n_surfaces);
   auto evaluate_tasks = [&](const std::vector<std::size_t>& tasks) {
     tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t t) {
       const std::size_t i = tasks[t] / n_surfaces, k = tasks[t] % n_surfaces;
       pd::MoveResult& r = results[tasks[t]];
-      pd::ArcGuide guide, cycle_guide;
-      if (guided && k > 0) {
-        const pd::MoveResult& first = results[i * n_surfaces];
-        if (!first.ok) return;
-        guide = options_.move_guide(static_cast<int>(k), first.route);
-        cycle_guide = options_.move_guide(static_cast<int>(k), first.cycle_route);
-      }
-      r = pd::apply_move(from->surface(static_cast<int>(k)), moves[i], criterion_, options_.kernel,
-                         guide.empty() ? nullptr : &guide,
-                         cycle_guide.empty() ? nullptr : &cycle_guide);
+      r = apply_on_surface(*from, static_cast<int>(k), moves[i],
+                           guided_search && k > 0 ? &results[i * n_surfaces] : nullptr);
       if (!r.ok) return;
       summaries[tasks[t]] = {r.result.total_cost, r.result.cycle_costs[moves[i].cycle],
                              patch_part(r.result), cycle_key(r.result, moves[i].cycle)};
       if (!keep) r.result = pd::Decomposition{};
     });
   };
-  if (guided) {
+  if (guided_search) {
     std::vector<std::size_t> first, rest;
     for (std::size_t t : todo) (t % n_surfaces == 0 ? first : rest).push_back(t);
     evaluate_tasks(first);
@@ -387,24 +379,31 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
   return out;
 }
 
+pd::MoveResult SearchDriver::apply_on_surface(const SearchState& from, int k,
+                                              const pd::MoveSpec& move,
+                                              const pd::MoveResult* first) const {
+  pd::ArcGuide guide, cycle_guide;
+  if (first) {
+    if (!first->ok) return {};
+    guide = options_.move_guide(k, first->route);
+    cycle_guide = options_.move_guide(k, first->cycle_route);
+  }
+  return pd::apply_move(from.surface(k), move, criterion_, options_.kernel,
+                        guide.empty() ? nullptr : &guide,
+                        cycle_guide.empty() ? nullptr : &cycle_guide);
+}
+
 bool SearchDriver::materialize(Candidate& c) {
   if (c.state || !c.ok) return c.ok;
   const SearchState& from = *c.origin;
   const int n = from.n_surfaces();
   std::vector<pd::MoveResult> results(n);
-  const bool guided = n > 1 && static_cast<bool>(options_.move_guide);
-  // As evaluate() made them: surface 0 first, the others along its route.
-  if (guided) results[0] = pd::apply_move(from.surface(0), c.move, criterion_, options_.kernel);
-  tbb::parallel_for(guided ? 1 : 0, n, [&](int k) {
-    pd::ArcGuide guide, cycle_guide;
-    if (guided) {
-      if (!results[0].ok) return;  // reported below, as surface 0's failure
-      guide = options_.move_guide(k, results[0].route);
-      cycle_guide = options_.move_guide(k, results[0].cycle_route);
-    }
-    results[k] = pd::apply_move(from.surface(k), c.move, criterion_, options_.kernel,
-                                guide.empty() ? nullptr : &guide,
-                                cycle_guide.empty() ? nullptr : &cycle_guide);
+  // As evaluate() made them: surface 0 first, the others along its route
+  // (a failure of surface 0 is reported below as its own).
+  const bool guided_search = guided(n);
+  if (guided_search) results[0] = apply_on_surface(from, 0, c.move, nullptr);
+  tbb::parallel_for(guided_search ? 1 : 0, n, [&](int k) {
+    results[k] = apply_on_surface(from, k, c.move, guided_search ? &results[0] : nullptr);
   });
   SearchState state;
   std::vector<double> costs;

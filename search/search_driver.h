@@ -95,6 +95,13 @@ class SearchDriver {
   void finish(SearchResult& r) const;
 
  private:
+  /// Whether surface k > 0's moves follow surface 0's (options.move_guide).
+  bool guided(int n_surfaces) const { return n_surfaces > 1 && bool(options_.move_guide); }
+  /// The move on surface k of `from`; on a guided search (k > 0) along
+  /// surface 0's result `first`, and failed without trying when that failed.
+  pd::MoveResult apply_on_surface(const SearchState& from, int k, const pd::MoveSpec& move,
+                                  const pd::MoveResult* first) const;
+
   const criteria::Criterion& criterion_;
   SearchOptions options_;
   SearchObserver* observer_;

@@ -53,4 +53,24 @@ class GuideDistance {
   std::unordered_map<std::int64_t, std::vector<int>> grid_;
 };
 
+/// A guide's factors at a mesh's vertices, each computed when first asked
+/// for (a search that stops early reaches few vertices). An edge's factor is
+/// the mean of its two ends'.
+class VertexGuideFactors {
+ public:
+  /// Keeps `positions` by reference (it must outlive this).
+  VertexGuideFactors(const ArcGuide& guide, const std::vector<Eigen::Vector3d>& positions)
+      : near_(guide), positions_(&positions), factor_(positions.size(), 0.0) {}
+  double at(std::size_t v) {
+    if (factor_[v] == 0.0) factor_[v] = near_.factor((*positions_)[v]);  // factors are >= 1
+    return factor_[v];
+  }
+  double edge(std::size_t a, std::size_t b) { return 0.5 * (at(a) + at(b)); }
+
+ private:
+  GuideDistance near_;
+  const std::vector<Eigen::Vector3d>* positions_;
+  std::vector<double> factor_;  // 0 = not computed yet
+};
+
 }  // namespace tailor::pd

@@ -93,19 +93,10 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
     auto target = [&](Index v) { return loop_of_level1(v) == j; };
     std::vector<Index> p1;
     if (guide && !guide->empty()) {
-      // Factors only of the vertices the search reaches (it stops at w_j).
-      const GuideDistance near(*guide);
-      std::vector<double> factor(m1.n_vertices(), 0.0);  // 0 = not computed yet (factors >= 1)
-      auto factor_of = [&](Index v) {
-        if (factor[v] == 0.0) factor[v] = near.factor(m1.position(v));
-        return factor[v];
-      };
+      VertexGuideFactors factor(*guide, m1.positions());  // only where the search reaches
       p1 = shortest_wall_path_by(
           m1, region_loops[i], free1, target,
-          [&](Index a, Index b) {
-            return 0.5 * (factor_of(a) + factor_of(b)) * lm.weight(1, a, b);
-          },
-          d);
+          [&](Index a, Index b) { return factor.edge(a, b) * lm.weight(1, a, b); }, d);
     } else {
       p1 = shortest_wall_path(lm, 1, region_loops[i], free1, target, d);
     }
@@ -219,16 +210,11 @@ TraceResult trace_in_mesh(LayeredMesh& lm, const std::vector<std::vector<Index>>
   const std::vector<Index> gamma = shortest_wall_path(
       lm, 2, loops[a_loop].first, free2, [&](Index v) { return is_b[v] != 0; }, d);
   if (gamma.size() < 3) throw AlgorithmError("homotopic cycle: no path across the annulus");
-  std::optional<GuideDistance> near_cycle;
-  if (cycle_guide && !cycle_guide->empty()) near_cycle.emplace(*cycle_guide);
-  std::vector<double> cycle_factor(near_cycle ? m2.n_vertices() : 0, 0.0);  // 0 = not yet
-  auto cycle_factor_of = [&](Index v) {
-    if (cycle_factor[v] == 0.0) cycle_factor[v] = near_cycle->factor(m2.position(v));
-    return cycle_factor[v];
-  };
+  std::optional<VertexGuideFactors> near_cycle;
+  if (cycle_guide && !cycle_guide->empty()) near_cycle.emplace(*cycle_guide, m2.positions());
   const SlicedGraph graph = build_sliced_graph(m2, gamma, free2, [&](Index a, Index b) {
     const double w = lm.weight(2, a, b);
-    return near_cycle ? 0.5 * (cycle_factor_of(a) + cycle_factor_of(b)) * w : w;
+    return near_cycle ? near_cycle->edge(a, b) * w : w;
   });
   if (on_graph) on_graph(graph);
   const AcrossCutResult kr = shortest_across_cut(graph, kernel);
