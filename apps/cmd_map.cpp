@@ -31,6 +31,7 @@ struct MapCliOptions {
   std::string hexagon = "optimized";
   std::string interior = "auto";
   std::string anchor = "alignment";
+  std::string seams = "surface";
   std::string sides = "curved";
   std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
@@ -92,6 +93,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.layout = map::parse_hexagon_layout(m.hexagon);
   options.interior = map::parse_flattening_interior(m.interior);
   options.anchor = map::parse_curve_anchor(m.anchor);
+  options.seams = map::parse_seam_metric(m.seams);
   if (m.sides != "curved" && m.sides != "straight")
     throw InvalidInput(
         fmt::format("--hexagon-sides must be curved or straight, not '{}'", m.sides));
@@ -209,6 +211,12 @@ Runner add_map_command(CLI::App& app) {
   sub->add_option("--untangle-rounds", o->untangle_rounds,
                   "Rounds (per phase) of the foldover-free energy that untangles the flipped "
                   "triangles the smoothing leaves (0 = off: the paper's smoothing alone)")
+      ->capture_default_str();
+  sub->add_option("--seams", o->seams,
+                  "Where A's seams cut each pants into two hexagons: surface (shortest paths on "
+                  "the surface, each boundary halved) | disk (the paper's: shortest paths in a "
+                  "harmonic flattening of the pants onto a disk, its longest boundary on the "
+                  "circle); the seams run between those ends on the surface")
       ->capture_default_str();
   sub->add_option("--map-mesh", o->map_mesh,
                   "Which mesh of each surface the map carries: auto (the input's, or where the "

@@ -335,7 +335,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     if (task % 2 == 0) {
       match_resolution(pants_a[p], faces_b_of[p]);
       split_boundary_chords(pants_a[p]);
-      seams_a[p] = with_refinement(pants_a[p], [&] { return free_seams(pants_a[p]); });
+      seams_a[p] =
+          with_refinement(pants_a[p], [&] { return free_seams(pants_a[p], options.seams); });
       // The final seams between those ends by the very procedure B's seams
       // use, so that alike surfaces get alike seams (identical ones for a copy).
       std::array<std::array<Index, 2>, 3> ends;

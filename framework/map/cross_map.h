@@ -19,6 +19,7 @@
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
 #include "framework/map/map_metrics.h"
+#include "framework/map/seams.h"
 #include "framework/map/smoothing.h"
 #include "framework/pd/decomposition.h"
 
@@ -57,6 +58,9 @@ struct CrossMapOptions {
   HexagonLayout layout = HexagonLayout::Optimized;
   FlatteningInterior interior = FlatteningInterior::Auto;
   CurveAnchor anchor = CurveAnchor::Alignment;
+  /// The metric A's free seams (their ends, where they cut the boundaries)
+  /// are chosen in; the seams then run between those ends on the surface.
+  SeamMetric seams = SeamMetric::Surface;
   /// B's seams follow A's, carried into B's frame by the alignment, instead
   /// of being B's shortest paths between the corresponding ends. For a good
   /// alignment only (as the consistent stage's arc guides): `tailor map`

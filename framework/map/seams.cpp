@@ -2,8 +2,11 @@
 #include "framework/map/seams.h"
 
 #include <fmt/format.h>
+#include <Eigen/Sparse>
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <queue>
 
@@ -106,7 +109,106 @@ Index opposite_on(const mesh::TriangleMesh& m, const std::vector<Index>& loop, I
 }
 }  // namespace
 
-Seams free_seams(const PantsPatch& pants) {
+SeamMetric parse_seam_metric(const std::string& name) {
+  if (name == "surface") return SeamMetric::Surface;
+  if (name == "disk") return SeamMetric::Disk;
+  throw InvalidInput(fmt::format("unknown seam metric '{}' (choose surface or disk)", name));
+}
+
+std::string to_string(SeamMetric metric) { return metric == SeamMetric::Disk ? "disk" : "surface"; }
+
+std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants) {
+  const mesh::TriangleMesh& m = pants.mesh;
+  const Index n = m.n_vertices();
+  auto loop_length = [&](const std::vector<Index>& loop) {
+    double total = 0;
+    for (std::size_t k = 0; k < loop.size(); ++k)
+      total += m.edge_length(loop[k], loop[(k + 1) % loop.size()]);
+    return total;
+  };
+  int outer = 0;
+  for (int s = 1; s < 3; ++s)
+    if (loop_length(pants.curve_vertices[s]) > loop_length(pants.curve_vertices[outer])) outer = s;
+  // The outer boundary on the unit circle by arc length; every other vertex
+  // (the inner boundaries' too: natural boundary conditions) is unknown.
+  std::vector<Eigen::Vector2d> uv(n, Eigen::Vector2d::Zero());
+  std::vector<Index> unknown(n, 0);
+  const std::vector<Index>& loop = pants.curve_vertices[outer];
+  const double total = loop_length(loop);
+  double acc = 0;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const double angle = 2 * std::numbers::pi * acc / total;
+    uv[loop[k]] = {std::cos(angle), std::sin(angle)};
+    unknown[loop[k]] = mesh::kInvalid;
+    acc += m.edge_length(loop[k], loop[(k + 1) % loop.size()]);
+  }
+  Index count = 0;
+  for (Index v = 0; v < n; ++v)
+    if (unknown[v] != mesh::kInvalid) unknown[v] = count++;
+  // Cotangent weights, clamped positive (the system stays definite on
+  // obtuse meshes; the seams only need a fold-free-ish picture).
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    for (int i = 0; i < 3; ++i) {
+      const Index a = t[(i + 1) % 3], b = t[(i + 2) % 3];
+      const Eigen::Vector3d u = m.position(a) - m.position(t[i]),
+                            w = m.position(b) - m.position(t[i]);
+      const double cot = u.dot(w) / std::max(u.cross(w).norm(), 1e-300);
+      const double weight = std::max(0.5 * cot, 1e-6);
+      for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (unknown[x] == mesh::kInvalid) continue;
+        entries.emplace_back(unknown[x], unknown[x], weight);
+        if (unknown[y] == mesh::kInvalid)
+          rhs.row(unknown[x]) += weight * uv[y].transpose();
+        else
+          entries.emplace_back(unknown[x], unknown[y], -weight);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> lap(count, count);
+  lap.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(lap);
+  if (solver.info() != Eigen::Success)
+    throw AlgorithmError(
+        fmt::format("pants {}: its disk flattening (seams) cannot be solved", pants.pants));
+  const Eigen::MatrixXd x = solver.solve(rhs);
+  for (Index v = 0; v < n; ++v)
+    if (unknown[v] != mesh::kInvalid) uv[v] = x.row(unknown[v]).transpose();
+  return uv;
+}
+
+namespace {
+
+// Surface A's free seams in its own metric (see free_seams).
+Seams free_surface_seams(const PantsPatch& pants);
+
+}  // namespace
+
+Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
+  if (metric == SeamMetric::Surface) return free_surface_seams(pants);
+  // The same procedure on a copy of the pants laid flat on the disk: its
+  // edge lengths are the flattening's.
+  const std::vector<Eigen::Vector2d> uv = disk_flattening(pants);
+  std::vector<Eigen::Vector3d> flat(uv.size());
+  for (std::size_t v = 0; v < uv.size(); ++v) flat[v] = {uv[v].x(), uv[v].y(), 0.0};
+  PantsPatch disk = pants;
+  disk.mesh =
+      mesh::TriangleMesh(std::move(flat), pants.mesh.triangles(), pants.mesh.opposite_table());
+  const Seams first = free_surface_seams(disk);
+  std::array<std::array<Index, 2>, 3> ends;
+  for (int s = 0; s < 3; ++s) ends[s] = {first[s].front(), first[s].back()};
+  try {
+    return seams_between(disk, ends);
+  } catch (const AlgorithmError&) {
+    return first;
+  }
+}
+
+namespace {
+
+Seams free_surface_seams(const PantsPatch& pants) {
   // Seam 0 is the shortest path between boundaries 0 and 1. Each later seam
   // leaves a boundary at the point opposite (half its length away from) the
   // seam already ending there, so every boundary is split into two arcs of
@@ -132,6 +234,8 @@ Seams free_seams(const PantsPatch& pants) {
   if (seams[2].empty()) no_seam(pants, 2);
   return seams;
 }
+
+}  // namespace
 
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
                     const std::array<pd::ArcGuide, 3>* guides) {

@@ -8,7 +8,10 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "framework/map/pants_patch.h"
 #include "framework/pd/arc_guide.h"
@@ -30,9 +33,27 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& mesh,
                                           double near_boundary_cost = 1.0,
                                           const pd::GuideDistance* guide = nullptr);
 
-/// Seams of a pants chosen freely. \throw AlgorithmError when none exist
+/// The metric surface A's free seams are shortest in.
+enum class SeamMetric {
+  /// The surface's own edge lengths.
+  Surface,
+  /// The paper's (§5.1): a harmonic flattening of the pants onto the unit
+  /// disk, its longest boundary on the circle by arc length (the other two
+  /// free, natural boundary conditions), and shortest paths there.
+  Disk,
+};
+SeamMetric parse_seam_metric(const std::string& name);  // "surface" | "disk"; \throw InvalidInput
+std::string to_string(SeamMetric metric);
+
+/// The pants' harmonic flattening onto the unit disk (SeamMetric::Disk):
+/// per local vertex its position. \throw AlgorithmError when the cotangent
+/// system cannot be solved.
+std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants);
+
+/// Seams of a pants chosen freely; with SeamMetric::Disk they are shortest in
+/// the disk flattening, between ends chosen there too. \throw AlgorithmError when none exist
 /// (the pants is too thin for three disjoint paths at this resolution).
-Seams free_seams(const PantsPatch& pants);
+Seams free_seams(const PantsPatch& pants, SeamMetric metric = SeamMetric::Surface);
 
 /// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
 /// With `guides` (one per seam, empty ones ignored), seam s follows guide s:

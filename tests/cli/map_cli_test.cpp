@@ -238,6 +238,16 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   EXPECT_EQ(ms["options"]["curve_anchor"], "seams");
   ASSERT_EQ(ms["curves"].size(), 3u);
   for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
+  // The paper's seams (chosen in each pants' disk flattening), and the
+  // default surface seams, each fold-free and recorded.
+  EXPECT_EQ(m["options"]["seams"], "surface") << "the default";
+  const nlohmann::json mk = map_with("disk_seams", "--seams disk");
+  ASSERT_FALSE(mk.is_null());
+  EXPECT_EQ(mk["options"]["seams"], "disk");
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    EXPECT_EQ(mk[d]["metrics"]["flipped_triangles"], 0) << d;
+    EXPECT_EQ(mk[d]["metrics"]["unmapped_vertices"], 0) << d;
+  }
 }
 
 // The criteria that put cycles where two positions cost about the same: the
@@ -299,6 +309,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {g2.string(), "two meshes", 2},
       {pair + " --hexagon bogus", "unknown hexagon layout 'bogus'", 2},
       {pair + " --curve-anchor bogus", "unknown curve anchor 'bogus'", 2},
+      {pair + " --seams bogus", "unknown seam metric 'bogus'", 2},
       {pair + " --interior bogus", "unknown flattening interior 'bogus'", 2},
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},

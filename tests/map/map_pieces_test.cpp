@@ -573,6 +573,30 @@ double loop_arc(const mesh::TriangleMesh& m, const std::vector<Index>& loop, std
   return s;
 }
 
+// Three seams joining slots s and s + 1, vertex-disjoint, along edges,
+// touching the boundaries only at their ends.
+void expect_valid_seams(const PantsPatch& p, const Seams& seams) {
+  std::vector<int> owner(p.mesh.n_vertices(), -1);
+  for (int s = 0; s < 3; ++s) {
+    const std::vector<Index>& seam = seams[s];
+    ASSERT_GE(seam.size(), 2u);
+    const std::vector<Index>& from = p.curve_vertices[s];
+    const std::vector<Index>& to = p.curve_vertices[(s + 1) % 3];
+    EXPECT_NE(std::find(from.begin(), from.end(), seam.front()), from.end());
+    EXPECT_NE(std::find(to.begin(), to.end(), seam.back()), to.end());
+    for (std::size_t i = 0; i < seam.size(); ++i) {
+      EXPECT_EQ(owner[seam[i]], -1) << "the seams are vertex-disjoint";
+      owner[seam[i]] = s;
+      if (i > 0 && i + 1 < seam.size()) {
+        EXPECT_FALSE(p.mesh.is_boundary_vertex(seam[i])) << "touches a boundary inside";
+      }
+      if (i > 0) {
+        EXPECT_NE(p.mesh.find_edge(seam[i - 1], seam[i]), mesh::kInvalid);
+      }
+    }
+  }
+}
+
 TEST_F(GenusTwoPair, PantsSeamsAndHexagonsHaveTheStructureTheMapNeeds) {
   ASSERT_EQ(result_->decompositions.size(), 2u);
   for (int surface = 0; surface < 2; ++surface) {
@@ -631,24 +655,29 @@ TEST_F(GenusTwoPair, PantsSeamsAndHexagonsHaveTheStructureTheMapNeeds) {
                   p.mesh.is_boundary_vertex(p.mesh.head(h));
       EXPECT_EQ(chords, 0) << "no interior edge between boundary vertices is left";
       const Seams seams = free_seams(p);
-      std::vector<int> owner(p.mesh.n_vertices(), -1);
-      for (int s = 0; s < 3; ++s) {
-        const std::vector<Index>& seam = seams[s];
-        ASSERT_GE(seam.size(), 2u);
-        const std::vector<Index>& from = p.curve_vertices[s];
-        const std::vector<Index>& to = p.curve_vertices[(s + 1) % 3];
-        EXPECT_NE(std::find(from.begin(), from.end(), seam.front()), from.end());
-        EXPECT_NE(std::find(to.begin(), to.end(), seam.back()), to.end());
-        for (std::size_t i = 0; i < seam.size(); ++i) {
-          EXPECT_EQ(owner[seam[i]], -1) << "the seams are vertex-disjoint";
-          owner[seam[i]] = s;
-          if (i > 0 && i + 1 < seam.size()) {
-            EXPECT_FALSE(p.mesh.is_boundary_vertex(seam[i])) << "touches a boundary inside";
-          }
-          if (i > 0) {
-            EXPECT_NE(p.mesh.find_edge(seam[i - 1], seam[i]), mesh::kInvalid);
-          }
+      expect_valid_seams(p, seams);
+      // The paper's seams (shortest in the pants' disk flattening): the
+      // longest boundary on the unit circle, everything else inside it.
+      {
+        SCOPED_TRACE("disk seams");
+        const std::vector<Eigen::Vector2d> uv = disk_flattening(p);
+        auto length = [&](const std::vector<Index>& loop) {
+          return loop_arc(p.mesh, loop, 0, loop.size() - 1) +
+                 p.mesh.edge_length(loop.back(), loop.front());
+        };
+        int outer = 0;
+        for (int slot = 1; slot < 3; ++slot)
+          if (length(p.curve_vertices[slot]) > length(p.curve_vertices[outer])) outer = slot;
+        std::vector<char> on_outer(p.mesh.n_vertices(), 0);
+        for (Index v : p.curve_vertices[outer]) on_outer[v] = 1;
+        for (Index v = 0; v < p.mesh.n_vertices(); ++v) {
+          ASSERT_TRUE(uv[v].allFinite());
+          if (on_outer[v])
+            EXPECT_NEAR(uv[v].norm(), 1.0, 1e-12);
+          else
+            EXPECT_LT(uv[v].norm(), 1.0);
         }
+        expect_valid_seams(p, free_seams(p, SeamMetric::Disk));
       }
       // Balanced: on every boundary the two seam ends split it in halves
       // (up to an edge or two).
