@@ -685,6 +685,7 @@ nlohmann::json CrossMap::to_json() const {
                       {"length_ratio", curve_length_ratio[k]}});
   j["curves"] = curves;
   j["warnings"] = warnings;
+  j["notes"] = notes;
   nlohmann::json t = nlohmann::json::object();
   for (const auto& [name, s] : timings) t[name] = s;
   j["timings"] = t;

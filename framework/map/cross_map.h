@@ -99,6 +99,9 @@ struct CrossMap {
   std::vector<double> curve_length_ratio;
   /// One line per problem a user should know of (e.g. such cycles).
   std::vector<std::string> warnings;
+  /// One line per decision the caller took about this map (e.g. `tailor map`
+  /// running the consistent stage again with other loops).
+  std::vector<std::string> notes;
   std::vector<std::pair<std::string, double>> timings;
   nlohmann::json to_json() const;  // metrics.json (without the per-vertex data)
 };

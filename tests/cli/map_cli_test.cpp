@@ -296,6 +296,44 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   }
 }
 
+// A chain of four tori against a copy bent by 90 degrees and tapered by 30 %:
+// the alignment (Chamfer 0.067) is too poor for --loop-transfer auto to trace
+// B's cut loops along A's, so B kept its own, matched to A's by position;
+// three pairs lay 5-7 loop sizes apart and the map had 56 / 0 flipped
+// triangles. `tailor map` then runs the consistent stage again with the
+// loops traced and keeps that run (0 / 0 flipped, round trip 0.04 / 0.02 %).
+TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
+  const fs::path dir = scratch_dir("map_traced_retry");
+  const fs::path a = generated_surface_file(dir, 4, 4000);
+  const fs::path b = dir / "g4_5000_bent.off";
+  ASSERT_EQ(run_cli("generate --genus 4 --vertices 5000 --bend 90 --taper 0.3 --out " + b.string())
+                .exit_code,
+            0);
+  const fs::path out = dir / "out";
+  const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
+  const nlohmann::json m = expect_map_outputs(out, a, b);
+  ASSERT_FALSE(m.is_null());
+  ASSERT_EQ(m["notes"].size(), 1u);
+  EXPECT_NE(m["notes"][0].get<std::string>().find("kept"), std::string::npos) << m["notes"];
+  EXPECT_EQ(read_json(out / "correspondence.json")["surfaces"][1]["loops"], "transferred");
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+    EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.005) << d;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".first"), std::string::npos) << "left over: " << e.path();
+  // The user's choice stands: never traced loops, no second run.
+  const fs::path never = dir / "never";
+  const auto rn = run_cli("map -q " + a.string() + " " + b.string() + " --out " + never.string() +
+                          " --loop-transfer never");
+  ASSERT_EQ(rn.exit_code, 0) << rn.output;
+  const nlohmann::json mn = read_json(never / "metrics.json");
+  EXPECT_TRUE(mn["notes"].empty()) << mn["notes"];
+  EXPECT_EQ(read_json(never / "correspondence.json")["surfaces"][1]["loops"], "matched");
+}
+
 TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
   const fs::path dir = scratch_dir("map_bad");
   const fs::path g2 = generated_surface_file(dir, 2, 1500),

@@ -1,0 +1,63 @@
+// A consistent run's outputs moved aside and back (see consistent_backup.h).
+#include "apps/consistent_backup.h"
+
+#include <system_error>
+
+namespace tailor::apps {
+
+namespace fs = std::filesystem;
+
+fs::path ConsistentBackup::aside(const fs::path& p) {
+  fs::path a = p;
+  a += ".first";
+  return a;
+}
+
+ConsistentBackup::ConsistentBackup(const ConsistentCliOptions& c, const ConsistentOutputs& run) {
+  std::vector<fs::path> paths(run.folders.begin(), run.folders.end());
+  const fs::path dir(c.out);
+  paths.push_back(dir / "correspondence.json");
+  paths.push_back(dir / "consistent.json");
+  paths.push_back(dir / "profile.h5");
+  if (!c.run.no_log)
+    paths.push_back(c.run.log_path.empty() ? dir / "trajectory.h5" : fs::path(c.run.log_path));
+  try {
+    for (const fs::path& p : paths) {
+      if (!fs::exists(p)) continue;
+      fs::remove_all(aside(p));
+      // Files are copied (the output folder keeps its consistent.json, so
+      // the next run recognizes it as a tailor folder), folders renamed.
+      if (fs::is_directory(p))
+        fs::rename(p, aside(p));
+      else
+        fs::copy_file(p, aside(p));
+      moved_.push_back(p);
+    }
+  } catch (...) {
+    restore();
+    throw;
+  }
+}
+
+void ConsistentBackup::restore() {
+  done_ = true;
+  std::error_code ignored;
+  for (const fs::path& p : moved_) {
+    fs::remove_all(p, ignored);
+    fs::rename(aside(p), p, ignored);
+  }
+  moved_.clear();
+}
+
+void ConsistentBackup::discard() {
+  done_ = true;
+  std::error_code ignored;
+  for (const fs::path& p : moved_) fs::remove_all(aside(p), ignored);
+  moved_.clear();
+}
+
+ConsistentBackup::~ConsistentBackup() {
+  if (!done_) restore();
+}
+
+}  // namespace tailor::apps
