@@ -5,22 +5,19 @@
 // to the consistent outputs: map_<A>_to_<B>.h5 (both directions per vertex),
 // <A>_on_<B>.ply and <B>_on_<A>.ply (each mesh at its image positions) and
 // metrics.json.
-#include <algorithm>
 #include <array>
 #include <chrono>
 #include <filesystem>
-#include <functional>
 #include <iostream>
-#include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
-#include "apps/consistent_backup.h"
 #include "apps/consistent_run.h"
 #include "apps/map_from.h"
 #include "apps/map_output.h"
+#include "apps/map_run.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 #include "framework/map/cross_map.h"
@@ -44,138 +41,6 @@ struct MapCliOptions {
   std::string map_mesh = "auto";
   int optimizer_iterations = 50;
 };
-
-// The mesh whose vertices the map carries: the input's, or (`--map-mesh
-// auto`) the decomposition's mesh where the consistent stage refined a
-// coarse input to match the other's resolution. That mesh keeps the input's
-// vertices first, and only at its resolution is a map of the other surface
-// representable: CGAL's 19-vertex 3torus mapped onto genus3.off as 46
-// triangles had round trips of 19-31 % of the diagonal and flipped chords
-// across its cones; its refined mesh (5168 vertices) 1.0 % and none.
-struct MappedMesh {
-  mesh::TriangleMesh mesh;  // when refined
-  bool refined = false;
-};
-
-MappedMesh mapped_mesh(const ConsistentOutputs& run, int k, const std::string& mode) {
-  MappedMesh m;
-  const bool surgery = k < static_cast<int>(run.surgery.size());
-  if (mode == "input" || surgery || run.correspondence.surfaces[k].resolution_splits <= 0) return m;
-  const pd::Decomposition& d = run.decompositions[k];
-  m.mesh = mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector());
-  m.refined = true;
-  return m;
-}
-
-map::MapSurface surface_of(const ConsistentOutputs& run, int k, const MappedMesh& mapped) {
-  map::MapSurface s;
-  s.decomposition = &run.decompositions[k];
-  s.input = mapped.refined ? &mapped.mesh : &run.meshes[k];
-  if (k < static_cast<int>(run.surgery.size())) {
-    s.input_to_decomposition = run.surgery[k].old_to_new;
-    const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[k];
-    s.hole_centre.assign(run.decompositions[k].boundaries, mesh::kInvalid);
-    for (std::size_t q = 0; q < sc.hole_boundaries.size(); ++q)
-      s.hole_centre[sc.hole_boundaries[q]] = sc.surgery_vertices[q];
-  }
-  return s;
-}
-
-struct MapAttempt {
-  std::array<MappedMesh, 2> mapped;
-  map::CrossMap result;
-};
-
-// The map of a consistent run's two decompositions. \throw AlgorithmError.
-MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
-                              map::CrossMapOptions options) {
-  MapAttempt out;
-  out.mapped = {mapped_mesh(run, 0, map_mesh), mapped_mesh(run, 1, map_mesh)};
-  const map::MapSurface a = surface_of(run, 0, out.mapped[0]),
-                        b = surface_of(run, 1, out.mapped[1]);
-  // B's seams follow A's where the consistent stage guided B (a good alignment).
-  options.guide_seams = run.correspondence.surfaces[1].arc_guided;
-  out.result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
-  return out;
-}
-
-int flipped_of(const map::CrossMap& r) {
-  return r.a_to_b.metrics.flipped + r.b_to_a.metrics.flipped + r.a_to_b.metrics.unmapped +
-         r.b_to_a.metrics.unmapped;
-}
-double worst_round_trip(const map::CrossMap& r) {
-  return std::max(r.a_to_b.round_trip_mean, r.b_to_a.round_trip_mean);
-}
-
-// With the default --loop-transfer auto, B keeps its own cut loops (matched
-// to A's by position) when its alignment is too poor to trace them along
-// A's (Chamfer above ConsistentOptions::loop_transfer_max_chamfer). When the
-// map then has flipped triangles or a round trip over 1 %, the loops may
-// not correspond: a chain of four tori against a copy bent by 90 degrees
-// and tapered by 30 % (Chamfer 0.067) had three matched pairs 5-7 loop sizes
-// apart and 56 / 0 flipped triangles; traced, 0 / 0 and 0.04 / 0.02 %.
-bool traced_loops_may_help(const MapCliOptions& m, const ConsistentCliOptions& c,
-                           const ConsistentOutputs& run, const map::CrossMap& first) {
-  if (!m.from.empty() || c.loop_transfer != "auto" || !c.correspondence_file.empty() ||
-      !c.loops_files.empty())
-    return false;
-  const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];
-  if (sc.loops != "matched" ||
-      sc.chamfer <= consistent::ConsistentOptions{}.loop_transfer_max_chamfer)
-    return false;
-  return flipped_of(first) > 0 || worst_round_trip(first) > 0.01;
-}
-
-// Runs the consistent stage again in the same folder with B's loops traced
-// along A's, maps it, and keeps it when its map has fewer flipped triangles
-// (and unmapped vertices), or as many and a smaller worst round trip; else
-// the first run's files are put back. Either way metrics.json says so.
-void retry_with_traced_loops(const ConsistentCliOptions& c, const CLI::App& app,
-                             const std::string& map_mesh, const map::CrossMapOptions& options,
-                             ConsistentOutputs& run, MapAttempt& attempt,
-                             const std::function<void(const std::string&)>& log) {
-  const map::CrossMap& first = attempt.result;
-  const std::string before =
-      fmt::format("{} / {} flipped, round trip {:.2f} / {:.2f} %", first.a_to_b.metrics.flipped,
-                  first.b_to_a.metrics.flipped, 100 * first.a_to_b.round_trip_mean,
-                  100 * first.b_to_a.round_trip_mean);
-  log(fmt::format(
-      "map: {} with B's own cut loops (alignment Chamfer {:.3f}, too poor to trace them): "
-      "running the consistent stage again with B's loops traced along A's",
-      before, run.correspondence.surfaces[1].chamfer));
-  ConsistentBackup backup(c, run);
-  ConsistentCliOptions again = c;
-  again.loop_transfer = "always";
-  std::string outcome;
-  try {
-    ConsistentOutputs run2 = run_consistent(again, app);
-    MapAttempt second = map_consistent_run(run2, map_mesh, options);
-    const map::CrossMap& r = second.result;
-    const std::string after = fmt::format(
-        "{} / {} flipped, round trip {:.2f} / {:.2f} %", r.a_to_b.metrics.flipped,
-        r.b_to_a.metrics.flipped, 100 * r.a_to_b.round_trip_mean, 100 * r.b_to_a.round_trip_mean);
-    const bool better =
-        flipped_of(r) < flipped_of(first) ||
-        (flipped_of(r) == flipped_of(first) && worst_round_trip(r) < worst_round_trip(first));
-    if (better) {
-      backup.discard();
-      second.result.notes.push_back(fmt::format(
-          "B's own cut loops gave {}; traced along A's (--loop-transfer always): {}, kept", before,
-          after));
-      log("map: " + second.result.notes.back());
-      run = std::move(run2);
-      attempt = std::move(second);
-      return;
-    }
-    outcome = fmt::format("traced along A's they gave {}", after);
-  } catch (const std::runtime_error& e) {
-    outcome = fmt::format("tracing them along A's failed ({})", e.what());
-  }
-  backup.restore();
-  attempt.result.notes.push_back(
-      fmt::format("B's own cut loops gave {}; {}, so the own loops are kept", before, outcome));
-  log("map: " + attempt.result.notes.back());
-}
 
 int run_map(const MapCliOptions& m, const CLI::App& app) {
   ConsistentCliOptions c = m.consistent;
@@ -239,8 +104,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   } catch (const AlgorithmError& e) {
     throw AlgorithmError(failed(e.what()));
   }
-  if (traced_loops_may_help(m, c, run, attempt.result))
-    retry_with_traced_loops(c, app, m.map_mesh, options, run, attempt, log);
+  if (m.from.empty()) retry_with_forced_guides(c, app, m.map_mesh, options, run, attempt, log);
   const std::array<MappedMesh, 2>& mapped = attempt.mapped;
   const map::CrossMap& result = attempt.result;
   const double seconds =

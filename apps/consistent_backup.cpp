@@ -2,18 +2,21 @@
 #include "apps/consistent_backup.h"
 
 #include <system_error>
+#include <utility>
 
 namespace tailor::apps {
 
 namespace fs = std::filesystem;
 
-fs::path ConsistentBackup::aside(const fs::path& p) {
+fs::path ConsistentBackup::aside(const fs::path& p) const {
   fs::path a = p;
-  a += ".first";
+  a += suffix_;
   return a;
 }
 
-ConsistentBackup::ConsistentBackup(const ConsistentCliOptions& c, const ConsistentOutputs& run) {
+ConsistentBackup::ConsistentBackup(const ConsistentCliOptions& c, const ConsistentOutputs& run,
+                                   std::string suffix)
+    : suffix_(std::move(suffix)) {
   std::vector<fs::path> paths(run.folders.begin(), run.folders.end());
   const fs::path dir(c.out);
   paths.push_back(dir / "correspondence.json");

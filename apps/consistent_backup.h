@@ -1,12 +1,13 @@
 // Moving the files of a finished consistent run aside and back, so that
 // `tailor map` can run the consistent stage again in the same output folder
 // (with other options) and keep whichever run maps better. Each output is
-// put next to itself (`<name>.first`: folders renamed, files copied, so the
+// put next to itself (`<name>.first` by default: folders renamed, files copied, so the
 // folder stays recognizably a tailor output), and a log outside the folder
 // stays on its own file system; the paths the outputs record stay valid.
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "apps/consistent_run.h"
@@ -19,7 +20,9 @@ class ConsistentBackup {
   /// correspondence.json, consistent.json, the trajectory log, profile.h5)
   /// aside (files copied, folders renamed). \throw std::filesystem::filesystem_error when a rename
   /// fails (whatever was moved is moved back first).
-  ConsistentBackup(const ConsistentCliOptions& c, const ConsistentOutputs& run);
+  /// `suffix` names the copies (two backups of different runs can coexist).
+  ConsistentBackup(const ConsistentCliOptions& c, const ConsistentOutputs& run,
+                   std::string suffix = ".first");
   /// Removes what a newer run wrote at those paths and moves the first run's
   /// files back.
   void restore();
@@ -31,7 +34,8 @@ class ConsistentBackup {
   ConsistentBackup& operator=(const ConsistentBackup&) = delete;
 
  private:
-  static std::filesystem::path aside(const std::filesystem::path& p);
+  std::filesystem::path aside(const std::filesystem::path& p) const;
+  std::string suffix_;
   std::vector<std::filesystem::path> moved_;  // original paths whose files are aside
   bool done_ = false;
 };

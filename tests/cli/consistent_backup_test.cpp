@@ -89,6 +89,22 @@ TEST(ConsistentBackup, RestorePutsTheFirstRunBackAndDiscardKeepsTheSecond) {
   }
   expect_all(r, "second");
   expect_no_leftovers(root);
+  {
+    // Two runs aside at once (`tailor map`'s second tries): the first run's
+    // files, then a better second run's while a third runs; the third is
+    // worse, so the second comes back and the first is dropped.
+    apps::ConsistentBackup first(r.options, r.outputs, ".first");
+    write_all(r, "better");
+    {
+      apps::ConsistentBackup best(r.options, r.outputs, ".best");
+      write_all(r, "worse");
+      best.restore();
+    }
+    expect_all(r, "better");
+    first.discard();
+  }
+  expect_all(r, "better");
+  expect_no_leftovers(root);
 }
 
 }  // namespace

@@ -301,7 +301,8 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
 // B's cut loops along A's, so B kept its own, matched to A's by position;
 // three pairs lay 5-7 loop sizes apart and the map had 56 / 0 flipped
 // triangles. `tailor map` then runs the consistent stage again with the
-// loops traced and keeps that run (0 / 0 flipped, round trip 0.04 / 0.02 %).
+// loops traced and keeps that run (0 / 0 flipped, round trip 0.04 / 0.02 %);
+// where tracing fails, with the connecting paths guided.
 TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const fs::path dir = scratch_dir("map_traced_retry");
   const fs::path a = generated_surface_file(dir, 4, 4000);
@@ -316,7 +317,9 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const nlohmann::json m = expect_map_outputs(out, a, b);
   ASSERT_FALSE(m.is_null());
   ASSERT_EQ(m["notes"].size(), 1u);
-  EXPECT_NE(m["notes"][0].get<std::string>().find("kept"), std::string::npos) << m["notes"];
+  EXPECT_NE(m["notes"][0].get<std::string>().find("kept: B's cut loops traced along A's"),
+            std::string::npos)
+      << m["notes"];
   EXPECT_EQ(read_json(out / "correspondence.json")["surfaces"][1]["loops"], "transferred");
   for (const char* d : {"a_to_b", "b_to_a"}) {
     EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
@@ -324,10 +327,36 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   }
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".first"), std::string::npos) << "left over: " << e.path();
-  // The user's choice stands: never traced loops, no second run.
+  // Genus 6 (6K against 8K vertices, bent and tapered alike): tracing the
+  // loops fails there, guiding the connecting paths maps it (1 / 10 flipped
+  // on the own loops and paths before).
+  {
+    const fs::path a6 = generated_surface_file(dir, 6, 6000);
+    const fs::path b6 = dir / "g6_8000_bent.off";
+    ASSERT_EQ(
+        run_cli("generate --genus 6 --vertices 8000 --bend 90 --taper 0.3 --out " + b6.string())
+            .exit_code,
+        0);
+    const fs::path out6 = dir / "out6";
+    const auto r6 =
+        run_cli("map -q " + a6.string() + " " + b6.string() + " --out " + out6.string());
+    ASSERT_EQ(r6.exit_code, 0) << r6.output;
+    const nlohmann::json m6 = expect_map_outputs(out6, a6, b6);
+    ASSERT_FALSE(m6.is_null());
+    ASSERT_EQ(m6["notes"].size(), 1u);
+    EXPECT_NE(m6["notes"][0].get<std::string>().find("kept: B's connecting paths guided by A's"),
+              std::string::npos)
+        << m6["notes"];
+    EXPECT_TRUE(read_json(out6 / "correspondence.json")["surfaces"][1]["arc_guided"]);
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ(m6[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_LT(m6[d]["round_trip_mean"].get<double>(), 0.01) << d;
+    }
+  }
+  // The user's choices stand: neither traced loops nor guided paths, no second run.
   const fs::path never = dir / "never";
   const auto rn = run_cli("map -q " + a.string() + " " + b.string() + " --out " + never.string() +
-                          " --loop-transfer never");
+                          " --loop-transfer never --arc-guide never");
   ASSERT_EQ(rn.exit_code, 0) << rn.output;
   const nlohmann::json mn = read_json(never / "metrics.json");
   EXPECT_TRUE(mn["notes"].empty()) << mn["notes"];

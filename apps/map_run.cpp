@@ -1,0 +1,167 @@
+// A consistent run mapped, and the second tries with A's guides forced
+// (see map_run.h).
+#include "apps/map_run.h"
+
+#include <algorithm>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "apps/consistent_backup.h"
+
+namespace tailor::apps {
+
+namespace {
+
+MappedMesh mapped_mesh(const ConsistentOutputs& run, int k, const std::string& mode) {
+  MappedMesh m;
+  const bool surgery = k < static_cast<int>(run.surgery.size());
+  if (mode == "input" || surgery || run.correspondence.surfaces[k].resolution_splits <= 0) return m;
+  const pd::Decomposition& d = run.decompositions[k];
+  m.mesh = mesh::TriangleMesh(d.positions.to_vector(), d.triangles.to_vector());
+  m.refined = true;
+  return m;
+}
+
+map::MapSurface surface_of(const ConsistentOutputs& run, int k, const MappedMesh& mapped) {
+  map::MapSurface s;
+  s.decomposition = &run.decompositions[k];
+  s.input = mapped.refined ? &mapped.mesh : &run.meshes[k];
+  if (k < static_cast<int>(run.surgery.size())) {
+    s.input_to_decomposition = run.surgery[k].old_to_new;
+    const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[k];
+    s.hole_centre.assign(run.decompositions[k].boundaries, mesh::kInvalid);
+    for (std::size_t q = 0; q < sc.hole_boundaries.size(); ++q)
+      s.hole_centre[sc.hole_boundaries[q]] = sc.surgery_vertices[q];
+  }
+  return s;
+}
+
+int defects_of(const map::CrossMap& r) {
+  return r.a_to_b.metrics.flipped + r.b_to_a.metrics.flipped + r.a_to_b.metrics.unmapped +
+         r.b_to_a.metrics.unmapped;
+}
+
+double worst_round_trip(const map::CrossMap& r) {
+  return std::max(r.a_to_b.round_trip_mean, r.b_to_a.round_trip_mean);
+}
+
+bool fails(const map::CrossMap& r) {
+  return defects_of(r) > 0 || worst_round_trip(r) > kMapRoundTripBound;
+}
+
+bool better(const map::CrossMap& x, const map::CrossMap& y) {
+  return defects_of(x) < defects_of(y) ||
+         (defects_of(x) == defects_of(y) && worst_round_trip(x) < worst_round_trip(y));
+}
+
+std::string summary(const map::CrossMap& r) {
+  std::string s =
+      fmt::format("{} / {} flipped", r.a_to_b.metrics.flipped, r.b_to_a.metrics.flipped);
+  if (r.a_to_b.metrics.unmapped + r.b_to_a.metrics.unmapped > 0)
+    s += fmt::format(", {} / {} unmapped", r.a_to_b.metrics.unmapped, r.b_to_a.metrics.unmapped);
+  return s + fmt::format(", round trip {:.2f} / {:.2f} %", 100 * r.a_to_b.round_trip_mean,
+                         100 * r.b_to_a.round_trip_mean);
+}
+
+struct Alternative {
+  std::string what, flag;
+  void (*set)(ConsistentCliOptions&);
+};
+
+}  // namespace
+
+MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
+                              map::CrossMapOptions options) {
+  MapAttempt out;
+  out.mapped = {mapped_mesh(run, 0, map_mesh), mapped_mesh(run, 1, map_mesh)};
+  const map::MapSurface a = surface_of(run, 0, out.mapped[0]),
+                        b = surface_of(run, 1, out.mapped[1]);
+  // B's seams follow A's where the consistent stage guided B (a good alignment).
+  options.guide_seams = run.correspondence.surfaces[1].arc_guided;
+  out.result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  return out;
+}
+
+// Measured: chains of 4-6 tori (3K-8K vertices) against copies bent by 90
+// degrees and tapered by 30 % (Chamfer 0.067-0.075) mapped with 24-149
+// flipped triangles on their own loops; traced loops fixed the genus-4 and
+// genus-5 ones (0 / 0, round trips at most 0.08 %), guided paths the genus-6
+// one, where tracing fails (0 / 0, 0.25 / 0.20 %). 3holes / genus3
+// (Chamfer 0.19) keeps its own: traced 36 / 14 flipped, guided 22.
+void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
+                              const std::string& map_mesh, const map::CrossMapOptions& options,
+                              ConsistentOutputs& run, MapAttempt& attempt,
+                              const std::function<void(const std::string&)>& log) {
+  if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
+      run.correspondence.surfaces.size() != 2)
+    return;
+  if (!fails(attempt.result)) return;
+  const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];
+  const consistent::ConsistentOptions defaults;
+  std::vector<Alternative> alternatives;
+  if (c.loop_transfer == "auto" && sc.loops == "matched" &&
+      sc.chamfer > defaults.loop_transfer_max_chamfer)
+    alternatives.push_back({"B's cut loops traced along A's", "--loop-transfer always",
+                            [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }});
+  if (c.arc_guide == "auto" && !sc.arc_guided && sc.chamfer > defaults.arc_guide_max_chamfer)
+    alternatives.push_back({"B's connecting paths guided by A's", "--arc-guide always",
+                            [](ConsistentCliOptions& o) { o.arc_guide = "always"; }});
+  if (alternatives.empty()) return;
+  std::vector<std::string> tried = {"own loops and paths: " + summary(attempt.result)};
+  log(fmt::format(
+      "map: {} with B's own loops and paths (alignment Chamfer {:.3f}, too poor to carry A's "
+      "over): running the consistent stage again with A's guides forced",
+      tried.front(), sc.chamfer));
+  int best = -1;  // -1: the first run
+  try {
+    ConsistentBackup first_files(c, run, ".first");
+    for (int i = 0; i < static_cast<int>(alternatives.size()) && fails(attempt.result); ++i) {
+      const Alternative& alt = alternatives[i];
+      // The best alternative so far is on disk: set it aside while this one runs.
+      std::optional<ConsistentBackup> best_files;
+      if (best >= 0) best_files.emplace(c, run, ".best");
+      std::string outcome;
+      bool kept = false;
+      try {
+        ConsistentCliOptions o = c;
+        alt.set(o);
+        ConsistentOutputs again = run_consistent(o, app);
+        MapAttempt second = map_consistent_run(again, map_mesh, options);
+        outcome = summary(second.result);
+        if (better(second.result, attempt.result)) {
+          run = std::move(again);
+          attempt = std::move(second);
+          best = i;
+          kept = true;
+        }
+      } catch (const std::runtime_error& e) {
+        outcome = fmt::format("failed ({})", e.what());
+      }
+      if (best_files) {
+        if (kept)
+          best_files->discard();
+        else
+          best_files->restore();
+      }
+      tried.push_back(fmt::format("{} ({}): {}", alt.what, alt.flag, outcome));
+      log("map: " + tried.back());
+    }
+    if (best < 0)
+      first_files.restore();
+    else
+      first_files.discard();
+  } catch (const std::filesystem::filesystem_error& e) {
+    tried.push_back(fmt::format("stopped: {}", e.what()));
+  }
+  std::string note;
+  for (const std::string& t : tried) note += t + "; ";
+  note += "kept: " + (best < 0 ? std::string("own loops and paths") : alternatives[best].what);
+  attempt.result.notes.push_back(note);
+  log("map: " + note);
+}
+
+}  // namespace tailor::apps

@@ -1,0 +1,60 @@
+// One consistent run mapped (`tailor map`'s core), and its second tries:
+// where the consistent stage kept B's own loops or paths because the
+// alignment was too poor to carry A's over, and the map then fails, the
+// stage runs again with A's guides forced, and the best map is kept.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/consistent_run.h"
+#include "framework/map/cross_map.h"
+
+namespace tailor::apps {
+
+// The mesh whose vertices the map carries: the input's, or (`--map-mesh
+// auto`) the decomposition's mesh where the consistent stage refined a
+// coarse input to match the other's resolution. That mesh keeps the input's
+// vertices first, and only at its resolution is a map of the other surface
+// representable: CGAL's 19-vertex 3torus mapped onto genus3.off as 46
+// triangles had round trips of 19-31 % of the diagonal and flipped chords
+// across its cones; its refined mesh (5168 vertices) 1.0 % and none.
+struct MappedMesh {
+  mesh::TriangleMesh mesh;  // when refined
+  bool refined = false;
+};
+
+struct MapAttempt {
+  std::array<MappedMesh, 2> mapped;
+  map::CrossMap result;
+};
+
+/// The map of a consistent run's two decompositions ("auto" | "input").
+/// \throw AlgorithmError when a step of the map fails.
+MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
+                              map::CrossMapOptions options);
+
+/// A map fails here when it has flipped triangles or unmapped vertices, or
+/// a round trip above this fraction of the diagonal (issue 9's bound).
+inline constexpr double kMapRoundTripBound = 0.01;
+
+/// With the default --loop-transfer / --arc-guide auto, the consistent stage
+/// keeps B's own cut loops (matched by position) and connecting paths when
+/// B's alignment is too poor (Chamfer above 0.05 of the radius) to carry A's
+/// over. If `attempt`'s map then fails, the stage runs again in c.out with
+/// the loops traced (--loop-transfer always), then, if that map fails too,
+/// with the paths guided (--arc-guide always); the map with the fewest
+/// flipped triangles and unmapped vertices, then the smallest worst round
+/// trip, is kept with its run's files (the others' are removed), and
+/// metrics.json `notes` says what was tried. Not with given loops, a given
+/// correspondence or an explicit mode. On return `run` and `attempt` are the
+/// kept ones.
+void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
+                              const std::string& map_mesh, const map::CrossMapOptions& options,
+                              ConsistentOutputs& run, MapAttempt& attempt,
+                              const std::function<void(const std::string&)>& log);
+
+}  // namespace tailor::apps
