@@ -121,6 +121,16 @@ std::filesystem::path generated_surface_file(const std::filesystem::path& dir, i
   return p;
 }
 
+std::filesystem::path bent_surface_file(const std::filesystem::path& dir, int genus, int vertices,
+                                        double bend, double taper) {
+  const std::filesystem::path p = dir / fmt::format("g{}_{}_bent{}.off", genus, vertices, bend);
+  const auto r =
+      run_cli(fmt::format("generate --genus {} --vertices {} --bend {} --taper {} --out {}", genus,
+                          vertices, bend, taper, p.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return p;
+}
+
 std::vector<consistent::SurgeryPlan> corresponding_surgery_plans(
     const mesh::TriangleMesh& a, const mesh::TriangleMesh& b, int n_points,
     std::vector<std::pair<int, int>> pairs) {

@@ -47,6 +47,10 @@ std::vector<std::string> cli_strategies();
 /// `tailor generate --genus G --vertices N` into DIR/g<G>_<N>.off (expects success).
 std::filesystem::path generated_surface_file(const std::filesystem::path& dir, int genus,
                                              int vertices);
+/// The same family bent by `bend` degrees and tapered by `taper`
+/// (`tailor generate --bend --taper`): DIR/g<genus>_<vertices>_bent<bend>.off.
+std::filesystem::path bent_surface_file(const std::filesystem::path& dir, int genus, int vertices,
+                                        double bend, double taper);
 /// Parses a JSON file (a test's output).
 nlohmann::json read_json(const std::filesystem::path& path);
 

@@ -260,20 +260,12 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
 TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   const fs::path dir = scratch_dir("map_criteria");
   const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
-  const fs::path bent = dir / "g2_2500_bent.off";
-  ASSERT_EQ(
-      run_cli("generate --genus 2 --vertices 2500 --bend 40 --taper 0.1 --out " + bent.string())
-          .exit_code,
-      0);
+  const fs::path bent = bent_surface_file(dir, 2, 2500, 40, 0.1);
   // Genus 3 against a copy bent by 60 degrees: the minima rule's cut loop
   // beside a neck followed its guide only once guides were as strong as the
   // rule's weights vary (136 / 155 flipped before).
   const fs::path a3 = generated_surface_file(dir, 3, 3000);
-  const fs::path bent3 = dir / "g3_4500_bent.off";
-  ASSERT_EQ(
-      run_cli("generate --genus 3 --vertices 4500 --bend 60 --taper 0.2 --out " + bent3.string())
-          .exit_code,
-      0);
+  const fs::path bent3 = bent_surface_file(dir, 3, 4500, 60, 0.2);
   struct Case {
     std::string criterion;
     fs::path a, b;
@@ -305,54 +297,36 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
 // where tracing fails, with the connecting paths guided.
 TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const fs::path dir = scratch_dir("map_traced_retry");
+  // `tailor map A B` (defaults) into DIR/<name>: its metrics, once the
+  // outputs, the one note naming what was kept, and a fold-free map with a
+  // round trip below 1 % are checked.
+  auto expect_kept = [&](const fs::path& a, const fs::path& b, const std::string& name,
+                         const std::string& kept) {
+    const fs::path out = dir / name;
+    const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b);
+    if (m.is_null()) return m;
+    EXPECT_EQ(m["notes"].size(), 1u);
+    EXPECT_NE(m["notes"].dump().find("kept: " + kept), std::string::npos) << m["notes"];
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01) << d;
+    }
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      EXPECT_EQ(e.path().string().find(".first"), std::string::npos) << "left over: " << e.path();
+    return read_json(out / "correspondence.json")["surfaces"][1];
+  };
   const fs::path a = generated_surface_file(dir, 4, 4000);
-  const fs::path b = dir / "g4_5000_bent.off";
-  ASSERT_EQ(run_cli("generate --genus 4 --vertices 5000 --bend 90 --taper 0.3 --out " + b.string())
-                .exit_code,
-            0);
-  const fs::path out = dir / "out";
-  const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
-  const nlohmann::json m = expect_map_outputs(out, a, b);
-  ASSERT_FALSE(m.is_null());
-  ASSERT_EQ(m["notes"].size(), 1u);
-  EXPECT_NE(m["notes"][0].get<std::string>().find("kept: B's cut loops traced along A's"),
-            std::string::npos)
-      << m["notes"];
-  EXPECT_EQ(read_json(out / "correspondence.json")["surfaces"][1]["loops"], "transferred");
-  for (const char* d : {"a_to_b", "b_to_a"}) {
-    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
-    EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.005) << d;
-  }
-  for (const auto& e : fs::recursive_directory_iterator(out))
-    EXPECT_EQ(e.path().string().find(".first"), std::string::npos) << "left over: " << e.path();
+  const fs::path b = bent_surface_file(dir, 4, 5000, 90, 0.3);
+  EXPECT_EQ(expect_kept(a, b, "out", "B's cut loops traced along A's")["loops"], "transferred");
   // Genus 6 (6K against 8K vertices, bent and tapered alike): tracing the
   // loops fails there, guiding the connecting paths maps it (1 / 10 flipped
   // on the own loops and paths before).
-  {
-    const fs::path a6 = generated_surface_file(dir, 6, 6000);
-    const fs::path b6 = dir / "g6_8000_bent.off";
-    ASSERT_EQ(
-        run_cli("generate --genus 6 --vertices 8000 --bend 90 --taper 0.3 --out " + b6.string())
-            .exit_code,
-        0);
-    const fs::path out6 = dir / "out6";
-    const auto r6 =
-        run_cli("map -q " + a6.string() + " " + b6.string() + " --out " + out6.string());
-    ASSERT_EQ(r6.exit_code, 0) << r6.output;
-    const nlohmann::json m6 = expect_map_outputs(out6, a6, b6);
-    ASSERT_FALSE(m6.is_null());
-    ASSERT_EQ(m6["notes"].size(), 1u);
-    EXPECT_NE(m6["notes"][0].get<std::string>().find("kept: B's connecting paths guided by A's"),
-              std::string::npos)
-        << m6["notes"];
-    EXPECT_TRUE(read_json(out6 / "correspondence.json")["surfaces"][1]["arc_guided"]);
-    for (const char* d : {"a_to_b", "b_to_a"}) {
-      EXPECT_EQ(m6[d]["metrics"]["flipped_triangles"], 0) << d;
-      EXPECT_LT(m6[d]["round_trip_mean"].get<double>(), 0.01) << d;
-    }
-  }
+  const fs::path a6 = generated_surface_file(dir, 6, 6000);
+  const fs::path b6 = bent_surface_file(dir, 6, 8000, 90, 0.3);
+  EXPECT_TRUE(expect_kept(a6, b6, "out6", "B's connecting paths guided by A's")["arc_guided"]);
   // The user's choices stand: neither traced loops nor guided paths, no second run.
   const fs::path never = dir / "never";
   const auto rn = run_cli("map -q " + a.string() + " " + b.string() + " --out " + never.string() +

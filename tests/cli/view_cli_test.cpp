@@ -157,10 +157,7 @@ TEST(ViewCli, SharedModelAndConsistentPagesInChromium) {
 TEST(ViewCli, MapPageWithDistortionMorphAndHexagons) {
   const fs::path dir = scratch_dir("view_map");
   const fs::path a = generated_surface_file(dir, 2, 2000);
-  const fs::path b = dir / "bent.off";
-  ASSERT_EQ(run_cli("generate --genus 2 --vertices 2600 --bend 30 --taper 0.1 --out " + b.string())
-                .exit_code,
-            0);
+  const fs::path b = bent_surface_file(dir, 2, 2600, 30, 0.1);
   ASSERT_EQ(run_cli("map -q " + a.string() + " " + b.string() + " --out " + (dir / "m").string())
                 .exit_code,
             0);
