@@ -90,8 +90,12 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 // degrees and tapered by 30 % (Chamfer 0.067-0.075) mapped with 24-149
 // flipped triangles on their own loops; traced loops fixed the genus-4 and
 // genus-5 ones (0 / 0, round trips at most 0.08 %), guided paths the genus-6
-// one, where tracing fails (0 / 0, 0.25 / 0.20 %). 3holes / genus3
-// (Chamfer 0.19) keeps its own: traced 36 / 14 flipped, guided 22.
+// one, where tracing fails (0 / 0, 0.25 / 0.20 %). Under a good alignment
+// too: with --criterion symmetry two resolutions of one genus-2 chain
+// (Chamfer 0.002) got matched meridians that pass the neck on opposite
+// sides (another isotopy class, 226 / 333 flipped, 11 % round trip);
+// traced, 0 / 0 and 0.04 / 0.03 %. 3holes / genus3 (Chamfer 0.19) keeps its
+// own: traced 36 / 14 flipped, guided 47 / 84.
 void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
                               ConsistentOutputs& run, MapAttempt& attempt,
@@ -99,23 +103,30 @@ void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app
   if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
       run.correspondence.surfaces.size() != 2)
     return;
+  // With the smoothing or the untangling off, flips are the user's choice.
+  if (options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0) return;
   if (!fails(attempt.result)) return;
   const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];
-  const consistent::ConsistentOptions defaults;
   std::vector<Alternative> alternatives;
-  if (c.loop_transfer == "auto" && sc.loops == "matched" &&
-      sc.chamfer > defaults.loop_transfer_max_chamfer)
+  std::vector<std::string> own;
+  if (c.loop_transfer == "auto" && sc.loops == "matched") {
     alternatives.push_back({"B's cut loops traced along A's", "--loop-transfer always",
                             [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }});
-  if (c.arc_guide == "auto" && !sc.arc_guided && sc.chamfer > defaults.arc_guide_max_chamfer)
+    own.push_back("cut loops (matched to A's by position)");
+  }
+  if (c.arc_guide == "auto" && !sc.arc_guided) {
     alternatives.push_back({"B's connecting paths guided by A's", "--arc-guide always",
                             [](ConsistentCliOptions& o) { o.arc_guide = "always"; }});
+    own.push_back("connecting paths");
+  }
   if (alternatives.empty()) return;
   std::vector<std::string> tried = {"own loops and paths: " + summary(attempt.result)};
+  std::string kept_own = own.front();
+  if (own.size() > 1) kept_own += " and " + own.back();
   log(fmt::format(
-      "map: {} with B's own loops and paths (alignment Chamfer {:.3f}, too poor to carry A's "
-      "over): running the consistent stage again with A's guides forced",
-      tried.front(), sc.chamfer));
+      "map: with B's own {} (alignment Chamfer {:.3f}) the map has {}: running the consistent "
+      "stage again with A's guides forced",
+      kept_own, sc.chamfer, summary(attempt.result)));
   int best = -1;  // -1: the first run
   try {
     ConsistentBackup first_files(c, run, ".first");

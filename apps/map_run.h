@@ -1,7 +1,7 @@
 // One consistent run mapped (`tailor map`'s core), and its second tries:
-// where the consistent stage kept B's own loops or paths because the
-// alignment was too poor to carry A's over, and the map then fails, the
-// stage runs again with A's guides forced, and the best map is kept.
+// where the consistent stage kept B's own loops or paths and the map then
+// fails, the stage runs again with A's guides forced, and the best map is
+// kept.
 #pragma once
 
 #include <array>
@@ -42,16 +42,18 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 inline constexpr double kMapRoundTripBound = 0.01;
 
 /// With the default --loop-transfer / --arc-guide auto, the consistent stage
-/// keeps B's own cut loops (matched by position) and connecting paths when
-/// B's alignment is too poor (Chamfer above 0.05 of the radius) to carry A's
-/// over. If `attempt`'s map then fails, the stage runs again in c.out with
-/// the loops traced (--loop-transfer always), then, if that map fails too,
-/// with the paths guided (--arc-guide always); the map with the fewest
-/// flipped triangles and unmapped vertices, then the smallest worst round
-/// trip, is kept with its run's files (the others' are removed), and
-/// metrics.json `notes` says what was tried. Not with given loops, a given
-/// correspondence or an explicit mode. On return `run` and `attempt` are the
-/// kept ones.
+/// may keep B's own cut loops (matched to A's by position: always when B's
+/// alignment is too poor to trace A's, Chamfer above 0.05 of the radius, and
+/// under a good one when the matched pairs look alike) and B's own
+/// connecting paths (under a poor alignment). If `attempt`'s map then fails,
+/// the stage runs again in c.out with the loops traced (--loop-transfer
+/// always), then, if that map fails too, with the paths guided (--arc-guide
+/// always); the map with the fewest flipped triangles and unmapped vertices,
+/// then the smallest worst round trip, is kept with its run's files (the
+/// others' are removed), and metrics.json `notes` says what was tried. Not
+/// with given loops, a given correspondence, an explicit mode, or the
+/// smoothing or untangling off (flips are expected then). On return
+/// `run` and `attempt` are the kept ones.
 void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
                               ConsistentOutputs& run, MapAttempt& attempt,

@@ -294,16 +294,18 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
 // three pairs lay 5-7 loop sizes apart and the map had 56 / 0 flipped
 // triangles. `tailor map` then runs the consistent stage again with the
 // loops traced and keeps that run (0 / 0 flipped, round trip 0.04 / 0.02 %);
-// where tracing fails, with the connecting paths guided.
+// where tracing fails, with the connecting paths guided; and the same where
+// matched loops under a good alignment lie in other isotopy classes.
 TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const fs::path dir = scratch_dir("map_traced_retry");
   // `tailor map A B` (defaults) into DIR/<name>: its metrics, once the
   // outputs, the one note naming what was kept, and a fold-free map with a
   // round trip below 1 % are checked.
   auto expect_kept = [&](const fs::path& a, const fs::path& b, const std::string& name,
-                         const std::string& kept) {
+                         const std::string& kept, const std::string& options = "") {
     const fs::path out = dir / name;
-    const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
+    const auto r =
+        run_cli("map " + a.string() + " " + b.string() + " --out " + out.string() + options);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
     const nlohmann::json m = expect_map_outputs(out, a, b);
@@ -327,6 +329,14 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const fs::path a6 = generated_surface_file(dir, 6, 6000);
   const fs::path b6 = bent_surface_file(dir, 6, 8000, 90, 0.3);
   EXPECT_TRUE(expect_kept(a6, b6, "out6", "B's connecting paths guided by A's")["arc_guided"]);
+  // Under a good alignment too (Chamfer 0.002): with --criterion symmetry two
+  // resolutions of one genus-2 chain got matched meridians that pass the
+  // neck on opposite sides (226 / 333 flipped, 11 % round trip).
+  const fs::path a2 = generated_surface_file(dir, 2, 1500),
+                 b2 = generated_surface_file(dir, 2, 2500);
+  EXPECT_EQ(expect_kept(a2, b2, "out_symmetry", "B's cut loops traced along A's",
+                        " --criterion symmetry")["loops"],
+            "transferred");
   // The user's choices stand: neither traced loops nor guided paths, no second run.
   const fs::path never = dir / "never";
   const auto rn = run_cli("map -q " + a.string() + " " + b.string() + " --out " + never.string() +
