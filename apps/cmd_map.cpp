@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -98,15 +99,18 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
                                 why, c.out, c.out)
                           : fmt::format("map: {}", why);
   };
-  MapAttempt attempt;
+  std::optional<MapAttempt> attempt;
+  std::string map_error;
   try {
     attempt = map_consistent_run(run, m.map_mesh, options);
   } catch (const AlgorithmError& e) {
-    throw AlgorithmError(failed(e.what()));
+    map_error = e.what();
   }
-  if (m.from.empty()) retry_with_forced_guides(c, app, m.map_mesh, options, run, attempt, log);
-  const std::array<MappedMesh, 2>& mapped = attempt.mapped;
-  const map::CrossMap& result = attempt.result;
+  if (m.from.empty())
+    retry_with_forced_guides(c, app, m.map_mesh, options, run, attempt, map_error, log);
+  if (!attempt) throw AlgorithmError(failed(map_error));
+  const std::array<MappedMesh, 2>& mapped = attempt->mapped;
+  const map::CrossMap& result = attempt->result;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& w : result.warnings) log("warning: " + w);

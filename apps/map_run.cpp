@@ -98,39 +98,42 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 // own: traced 36 / 14 flipped, guided 47 / 84.
 void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
-                              ConsistentOutputs& run, MapAttempt& attempt,
+                              ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
+                              const std::string& map_error,
                               const std::function<void(const std::string&)>& log) {
   if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
       run.correspondence.surfaces.size() != 2)
     return;
   // With the smoothing or the untangling off, flips are the user's choice.
   if (options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0) return;
-  if (!fails(attempt.result)) return;
+  auto still_fails = [&] { return !attempt || fails(attempt->result); };
+  if (!still_fails()) return;
   const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];
   std::vector<Alternative> alternatives;
-  std::vector<std::string> own;
-  if (c.loop_transfer == "auto" && sc.loops == "matched") {
+  if (c.loop_transfer == "auto" && sc.loops == "matched")
     alternatives.push_back({"B's cut loops traced along A's", "--loop-transfer always",
                             [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }});
-    own.push_back("cut loops (matched to A's by position)");
-  }
-  if (c.arc_guide == "auto" && !sc.arc_guided) {
+  if (c.loop_transfer == "auto" && sc.loops == "transferred")
+    alternatives.push_back({"B's own cut loops, matched to A's", "--loop-transfer never",
+                            [](ConsistentCliOptions& o) { o.loop_transfer = "never"; }});
+  if (c.arc_guide == "auto" && !sc.arc_guided)
     alternatives.push_back({"B's connecting paths guided by A's", "--arc-guide always",
                             [](ConsistentCliOptions& o) { o.arc_guide = "always"; }});
-    own.push_back("connecting paths");
-  }
   if (alternatives.empty()) return;
-  std::vector<std::string> tried = {"own loops and paths: " + summary(attempt.result)};
-  std::string kept_own = own.front();
-  if (own.size() > 1) kept_own += " and " + own.back();
+  const std::string first_choice = fmt::format(
+      "B's cut loops {}, {}", sc.loops,
+      sc.arc_guided ? "its connecting paths guided by A's" : "its own connecting paths");
+  const std::string first_outcome =
+      attempt ? summary(attempt->result) : fmt::format("failed ({})", map_error);
+  std::vector<std::string> tried = {first_choice + ": " + first_outcome};
   log(fmt::format(
-      "map: with B's own {} (alignment Chamfer {:.3f}) the map has {}: running the consistent "
-      "stage again with A's guides forced",
-      kept_own, sc.chamfer, summary(attempt.result)));
+      "map: with {} (alignment Chamfer {:.3f}) the map {}: running the consistent stage again "
+      "with other loops or paths",
+      first_choice, sc.chamfer, attempt ? "has " + first_outcome : first_outcome));
   int best = -1;  // -1: the first run
   try {
     ConsistentBackup first_files(c, run, ".first");
-    for (int i = 0; i < static_cast<int>(alternatives.size()) && fails(attempt.result); ++i) {
+    for (int i = 0; i < static_cast<int>(alternatives.size()) && still_fails(); ++i) {
       const Alternative& alt = alternatives[i];
       // The best alternative so far is on disk: set it aside while this one runs.
       std::optional<ConsistentBackup> best_files;
@@ -143,7 +146,7 @@ void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app
         ConsistentOutputs again = run_consistent(o, app);
         MapAttempt second = map_consistent_run(again, map_mesh, options);
         outcome = summary(second.result);
-        if (better(second.result, attempt.result)) {
+        if (!attempt || better(second.result, attempt->result)) {
           run = std::move(again);
           attempt = std::move(second);
           best = i;
@@ -168,10 +171,11 @@ void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app
   } catch (const std::filesystem::filesystem_error& e) {
     tried.push_back(fmt::format("stopped: {}", e.what()));
   }
+  if (!attempt) return;  // every run's map failed: the caller reports the first error
   std::string note;
   for (const std::string& t : tried) note += t + "; ";
-  note += "kept: " + (best < 0 ? std::string("own loops and paths") : alternatives[best].what);
-  attempt.result.notes.push_back(note);
+  note += "kept: " + (best < 0 ? first_choice : alternatives[best].what);
+  attempt->result.notes.push_back(note);
   log("map: " + note);
 }
 

@@ -1,11 +1,12 @@
 // One consistent run mapped (`tailor map`'s core), and its second tries:
-// where the consistent stage kept B's own loops or paths and the map then
-// fails, the stage runs again with A's guides forced, and the best map is
-// kept.
+// where the map fails, the consistent stage runs again with B's other
+// choice of loops (own or traced along A's) or with A's paths, and the best
+// map is kept.
 #pragma once
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -42,21 +43,24 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 inline constexpr double kMapRoundTripBound = 0.01;
 
 /// With the default --loop-transfer / --arc-guide auto, the consistent stage
-/// may keep B's own cut loops (matched to A's by position: always when B's
-/// alignment is too poor to trace A's, Chamfer above 0.05 of the radius, and
-/// under a good one when the matched pairs look alike) and B's own
-/// connecting paths (under a poor alignment). If `attempt`'s map then fails,
-/// the stage runs again in c.out with the loops traced (--loop-transfer
-/// always), then, if that map fails too, with the paths guided (--arc-guide
-/// always); the map with the fewest flipped triangles and unmapped vertices,
-/// then the smallest worst round trip, is kept with its run's files (the
-/// others' are removed), and metrics.json `notes` says what was tried. Not
-/// with given loops, a given correspondence, an explicit mode, or the
-/// smoothing or untangling off (flips are expected then). On return
-/// `run` and `attempt` are the kept ones.
+/// chooses for B between its own cut loops (matched to A's by position) and
+/// loops traced along A's, and between its own connecting paths and A's
+/// carried over, by the alignment's quality and how alike the matched loops
+/// look. When `attempt`'s map fails (flipped triangles, unmapped vertices, a
+/// round trip above kMapRoundTripBound) or is empty (the map stage threw
+/// `map_error`), the stage runs again in c.out with the other loops
+/// (--loop-transfer always or never), then, if that map fails too, with A's
+/// paths (--arc-guide always, where B had its own); the map with the fewest
+/// flipped triangles and unmapped vertices, then the smallest worst round
+/// trip, is kept with its run's files (the others' are removed), and
+/// metrics.json `notes` says what was tried. Not with given loops, a given
+/// correspondence, an explicit mode, or the smoothing or untangling off
+/// (flips are expected then). On return `run` and `attempt` are the kept
+/// ones; `attempt` stays empty when every run's map failed.
 void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
-                              ConsistentOutputs& run, MapAttempt& attempt,
+                              ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
+                              const std::string& map_error,
                               const std::function<void(const std::string&)>& log);
 
 }  // namespace tailor::apps

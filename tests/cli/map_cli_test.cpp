@@ -337,6 +337,16 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   EXPECT_EQ(expect_kept(a2, b2, "out_symmetry", "B's cut loops traced along A's",
                         " --criterion symmetry")["loops"],
             "transferred");
+  // The other way round: a chain of eight tori (3K) against a copy bent by 60
+  // degrees (4.5K, Chamfer 0.046) got a traced loop that winds another way
+  // (18 / 0 flipped); its own loops map it. With --arc-guide never the first
+  // map even failed (a pants too thin for seams), and the own loops map it.
+  const fs::path a8 = generated_surface_file(dir, 8, 3000);
+  const fs::path b8 = bent_surface_file(dir, 8, 4500, 60, 0.15);
+  EXPECT_EQ(expect_kept(a8, b8, "out8", "B's own cut loops, matched to A's")["loops"], "matched");
+  EXPECT_EQ(expect_kept(a8, b8, "out8_never", "B's own cut loops, matched to A's",
+                        " --arc-guide never")["loops"],
+            "matched");
   // The user's choices stand: neither traced loops nor guided paths, no second run.
   const fs::path never = dir / "never";
   const auto rn = run_cli("map -q " + a.string() + " " + b.string() + " --out " + never.string() +
