@@ -107,7 +107,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
     map_error = e.what();
   }
   if (m.from.empty())
-    retry_with_forced_guides(c, app, m.map_mesh, options, run, attempt, map_error, log);
+    retry_with_other_choices(c, app, m.map_mesh, options, run, attempt, map_error, log);
   if (!attempt) throw AlgorithmError(failed(map_error));
   const std::array<MappedMesh, 2>& mapped = attempt->mapped;
   const map::CrossMap& result = attempt->result;

@@ -1,4 +1,4 @@
-// A consistent run mapped, and the second tries with A's guides forced
+// A consistent run mapped, and the second tries with other loops or paths
 // (see map_run.h).
 #include "apps/map_run.h"
 
@@ -96,7 +96,7 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 // sides (another isotopy class, 226 / 333 flipped, 11 % round trip);
 // traced, 0 / 0 and 0.04 / 0.03 %. 3holes / genus3 (Chamfer 0.19) keeps its
 // own: traced 36 / 14 flipped, guided 47 / 84.
-void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
+void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
                               ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
                               const std::string& map_error,

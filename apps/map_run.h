@@ -57,7 +57,7 @@ inline constexpr double kMapRoundTripBound = 0.01;
 /// correspondence, an explicit mode, or the smoothing or untangling off
 /// (flips are expected then). On return `run` and `attempt` are the kept
 /// ones; `attempt` stays empty when every run's map failed.
-void retry_with_forced_guides(const ConsistentCliOptions& c, const CLI::App& app,
+void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
                               ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
                               const std::string& map_error,
