@@ -130,46 +130,59 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
       "map: with {} (alignment Chamfer {:.3f}) the map {}: running the consistent stage again "
       "with other loops or paths",
       first_choice, sc.chamfer, attempt ? "has " + first_outcome : first_outcome));
-  int best = -1;  // -1: the first run
+  // The first run's files, set aside; the backups' constructors are the only
+  // steps that throw (a rename or copy that fails), and each leaves the
+  // files it was given in place.
+  std::optional<ConsistentBackup> first_files;
   try {
-    ConsistentBackup first_files(c, run, ".first");
-    for (int i = 0; i < static_cast<int>(alternatives.size()) && still_fails(); ++i) {
-      const Alternative& alt = alternatives[i];
-      // The best alternative so far is on disk: set it aside while this one runs.
-      std::optional<ConsistentBackup> best_files;
-      if (best >= 0) best_files.emplace(c, run, ".best");
-      std::string outcome;
-      bool kept = false;
-      try {
-        ConsistentCliOptions o = c;
-        alt.set(o);
-        ConsistentOutputs again = run_consistent(o, app);
-        MapAttempt second = map_consistent_run(again, map_mesh, options);
-        outcome = summary(second.result);
-        if (!attempt || better(second.result, attempt->result)) {
-          run = std::move(again);
-          attempt = std::move(second);
-          best = i;
-          kept = true;
-        }
-      } catch (const std::runtime_error& e) {
-        outcome = fmt::format("failed ({})", e.what());
-      }
-      if (best_files) {
-        if (kept)
-          best_files->discard();
-        else
-          best_files->restore();
-      }
-      tried.push_back(fmt::format("{} ({}): {}", alt.what, alt.flag, outcome));
-      log("map: " + tried.back());
-    }
-    if (best < 0)
-      first_files.restore();
-    else
-      first_files.discard();
+    first_files.emplace(c, run, ".first");
   } catch (const std::filesystem::filesystem_error& e) {
     tried.push_back(fmt::format("stopped: {}", e.what()));
+  }
+  int best = -1;  // -1: the first run
+  for (int i = 0; first_files && i < static_cast<int>(alternatives.size()) && still_fails(); ++i) {
+    const Alternative& alt = alternatives[i];
+    // The best alternative so far is on disk: set it aside while this one runs.
+    std::optional<ConsistentBackup> best_files;
+    if (best >= 0) {
+      try {
+        best_files.emplace(c, run, ".best");
+      } catch (const std::filesystem::filesystem_error& e) {
+        tried.push_back(fmt::format("stopped: {}", e.what()));
+        break;  // the best run's files stay on disk, as `run`
+      }
+    }
+    std::string outcome;
+    bool kept = false;
+    try {
+      ConsistentCliOptions o = c;
+      alt.set(o);
+      ConsistentOutputs again = run_consistent(o, app);
+      MapAttempt second = map_consistent_run(again, map_mesh, options);
+      outcome = summary(second.result);
+      if (!attempt || better(second.result, attempt->result)) {
+        run = std::move(again);
+        attempt = std::move(second);
+        best = i;
+        kept = true;
+      }
+    } catch (const std::runtime_error& e) {
+      outcome = fmt::format("failed ({})", e.what());
+    }
+    if (best_files) {
+      if (kept)
+        best_files->discard();
+      else
+        best_files->restore();
+    }
+    tried.push_back(fmt::format("{} ({}): {}", alt.what, alt.flag, outcome));
+    log("map: " + tried.back());
+  }
+  if (first_files) {
+    if (best < 0)
+      first_files->restore();
+    else
+      first_files->discard();
   }
   if (!attempt) return;  // every run's map failed: the caller reports the first error
   std::string note;

@@ -1,7 +1,9 @@
 // Sparse Laplace solves for the hexagon basis (Eigen).
 #include "framework/map/harmonic.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
@@ -14,6 +16,69 @@ namespace tailor::map {
 
 std::string to_string(HarmonicWeights w) {
   return w == HarmonicWeights::Cotangent ? "cotangent" : "mean-value";
+}
+
+Eigen::MatrixXd harmonic_extension(const mesh::TriangleMesh& m, const std::vector<char>& fixed,
+                                   const Eigen::MatrixXd& values, HarmonicWeights weights,
+                                   double min_cotangent) {
+  const Index n = m.n_vertices();
+  std::vector<Index> row(n, -1);
+  Index n_free = 0;
+  for (Index v = 0; v < n; ++v)
+    if (!fixed[v]) row[v] = n_free++;
+
+  // Directed weights w(i -> j), summed over the faces at edge {i, j}.
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_free, values.cols());
+  auto add = [&](Index i, Index j, double w) {
+    if (row[i] < 0) return;
+    triplets.emplace_back(row[i], row[i], w);
+    if (row[j] >= 0)
+      triplets.emplace_back(row[i], row[j], -w);
+    else
+      rhs.row(row[i]) += w * values.row(j);
+  };
+  for (Index f = 0; f < m.n_faces(); ++f) {
+    const auto& t = m.triangle(f);
+    for (int c = 0; c < 3; ++c) {
+      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
+      const Eigen::Vector3d &pi = m.position(i), &pj = m.position(j), &pk = m.position(k);
+      const double angle = mesh::corner_angle(pi, pj, pk);
+      if (weights == HarmonicWeights::Cotangent) {
+        // The angle at i weighs the opposite edge {j, k}.
+        const double w = std::max(0.5 / std::tan(std::max(angle, 1e-12)), min_cotangent);
+        add(j, k, w);
+        add(k, j, w);
+      } else {
+        const double h = std::tan(0.5 * angle);
+        add(i, j, h / std::max((pj - pi).norm(), 1e-300));
+        add(i, k, h / std::max((pk - pi).norm(), 1e-300));
+      }
+    }
+  }
+  Eigen::MatrixXd out = values;
+  if (n_free == 0) return out;
+  Eigen::SparseMatrix<double> A(n_free, n_free);
+  A.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::MatrixXd x;
+  if (weights == HarmonicWeights::Cotangent) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if (solver.info() != Eigen::Success)
+      throw AlgorithmError("harmonic flattening: the cotangent Laplacian cannot be factored");
+    x = solver.solve(rhs);
+  } else {
+    A.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+    solver.analyzePattern(A);
+    solver.factorize(A);
+    if (solver.info() != Eigen::Success)
+      throw AlgorithmError("harmonic flattening: the mean value system cannot be factored");
+    x = solver.solve(rhs);
+  }
+  if (!x.allFinite()) throw AlgorithmError("harmonic flattening: the solve gave non-finite values");
+  for (Index v = 0; v < n; ++v)
+    if (row[v] >= 0) out.row(v) = x.row(row[v]);
+  return out;
 }
 
 HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
@@ -36,64 +101,9 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
       acc += m.edge_length(side[i], side[i + 1]);
     }
   }
-  std::vector<Index> row(n, -1);
-  Index n_interior = 0;
-  for (Index v = 0; v < n; ++v)
-    if (!on_boundary[v]) row[v] = n_interior++;
-
-  // Directed weights w(i -> j), summed over the faces at edge {i, j}.
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 12);
-  auto add = [&](Index i, Index j, double w) {
-    if (row[i] < 0) return;
-    triplets.emplace_back(row[i], row[i], w);
-    if (row[j] >= 0)
-      triplets.emplace_back(row[i], row[j], -w);
-    else
-      rhs.row(row[i]) += w * P.row(j);
-  };
-  for (Index f = 0; f < m.n_faces(); ++f) {
-    const auto& t = m.triangle(f);
-    for (int c = 0; c < 3; ++c) {
-      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
-      const Eigen::Vector3d &pi = m.position(i), &pj = m.position(j), &pk = m.position(k);
-      const double angle = mesh::corner_angle(pi, pj, pk);
-      if (weights == HarmonicWeights::Cotangent) {
-        // The angle at i weighs the opposite edge {j, k}.
-        const double w = 0.5 / std::tan(std::max(angle, 1e-12));
-        add(j, k, w);
-        add(k, j, w);
-      } else {
-        const double h = std::tan(0.5 * angle);
-        add(i, j, h / std::max((pj - pi).norm(), 1e-300));
-        add(i, k, h / std::max((pk - pi).norm(), 1e-300));
-      }
-    }
-  }
   HexagonBasis basis;
   basis.weights = weights;
-  basis.W = P;
-  if (n_interior == 0) return basis;
-  Eigen::SparseMatrix<double> A(n_interior, n_interior);
-  A.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::MatrixXd x;
-  if (weights == HarmonicWeights::Cotangent) {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    if (solver.info() != Eigen::Success)
-      throw AlgorithmError("harmonic flattening: the cotangent Laplacian cannot be factored");
-    x = solver.solve(rhs);
-  } else {
-    A.makeCompressed();
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-    solver.analyzePattern(A);
-    solver.factorize(A);
-    if (solver.info() != Eigen::Success)
-      throw AlgorithmError("harmonic flattening: the mean value system cannot be factored");
-    x = solver.solve(rhs);
-  }
-  if (!x.allFinite()) throw AlgorithmError("harmonic flattening: the solve gave non-finite values");
-  for (Index v = 0; v < n; ++v)
-    if (row[v] >= 0) basis.W.row(v) = x.row(row[v]);
+  basis.W = harmonic_extension(m, on_boundary, P, weights);
   return basis;
 }
 

@@ -11,6 +11,7 @@
 // Floater's theorem the map onto a convex polygon is an embedding.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,17 @@ struct HexagonBasis {
   Eigen::MatrixXd W;
   HarmonicWeights weights = HarmonicWeights::Cotangent;
 };
+
+/// The harmonic extension of `values` (n x k, rows of the `fixed` vertices
+/// used): every other vertex's row is the weighted mean of its neighbours'
+/// (so a free boundary vertex gets natural boundary conditions). Cotangent
+/// weights below `min_cotangent` are raised to it (default: none; a small
+/// positive value keeps the system definite on obtuse meshes). The fixed
+/// rows are returned as given. \throw AlgorithmError when the linear system
+/// cannot be solved.
+Eigen::MatrixXd harmonic_extension(const mesh::TriangleMesh& mesh, const std::vector<char>& fixed,
+                                   const Eigen::MatrixXd& values, HarmonicWeights weights,
+                                   double min_cotangent = -std::numeric_limits<double>::infinity());
 
 /// \throw AlgorithmError when the linear system cannot be solved.
 HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights);

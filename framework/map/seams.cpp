@@ -2,7 +2,6 @@
 #include "framework/map/seams.h"
 
 #include <fmt/format.h>
-#include <Eigen/Sparse>
 
 #include <cmath>
 #include <limits>
@@ -11,6 +10,7 @@
 #include <queue>
 
 #include "framework/core/error.h"
+#include "framework/map/harmonic.h"
 
 namespace tailor::map {
 
@@ -130,80 +130,29 @@ std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants) {
   for (int s = 1; s < 3; ++s)
     if (loop_length(pants.curve_vertices[s]) > loop_length(pants.curve_vertices[outer])) outer = s;
   // The outer boundary on the unit circle by arc length; every other vertex
-  // (the inner boundaries' too: natural boundary conditions) is unknown.
-  std::vector<Eigen::Vector2d> uv(n, Eigen::Vector2d::Zero());
-  std::vector<Index> unknown(n, 0);
+  // (the inner boundaries' too: natural boundary conditions) is free.
+  Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(n, 2);
+  std::vector<char> fixed(n, 0);
   const std::vector<Index>& loop = pants.curve_vertices[outer];
   const double total = loop_length(loop);
   double acc = 0;
   for (std::size_t k = 0; k < loop.size(); ++k) {
     const double angle = 2 * std::numbers::pi * acc / total;
-    uv[loop[k]] = {std::cos(angle), std::sin(angle)};
-    unknown[loop[k]] = mesh::kInvalid;
+    uv.row(loop[k]) << std::cos(angle), std::sin(angle);
+    fixed[loop[k]] = 1;
     acc += m.edge_length(loop[k], loop[(k + 1) % loop.size()]);
   }
-  Index count = 0;
-  for (Index v = 0; v < n; ++v)
-    if (unknown[v] != mesh::kInvalid) unknown[v] = count++;
-  // Cotangent weights, clamped positive (the system stays definite on
-  // obtuse meshes; the seams only need a fold-free-ish picture).
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
-  for (Index f = 0; f < m.n_faces(); ++f) {
-    const auto& t = m.triangle(f);
-    for (int i = 0; i < 3; ++i) {
-      const Index a = t[(i + 1) % 3], b = t[(i + 2) % 3];
-      const Eigen::Vector3d u = m.position(a) - m.position(t[i]),
-                            w = m.position(b) - m.position(t[i]);
-      const double cot = u.dot(w) / std::max(u.cross(w).norm(), 1e-300);
-      const double weight = std::max(0.5 * cot, 1e-6);
-      for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
-        if (unknown[x] == mesh::kInvalid) continue;
-        entries.emplace_back(unknown[x], unknown[x], weight);
-        if (unknown[y] == mesh::kInvalid)
-          rhs.row(unknown[x]) += weight * uv[y].transpose();
-        else
-          entries.emplace_back(unknown[x], unknown[y], -weight);
-      }
-    }
-  }
-  Eigen::SparseMatrix<double> lap(count, count);
-  lap.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(lap);
-  if (solver.info() != Eigen::Success)
-    throw AlgorithmError(
-        fmt::format("pants {}: its disk flattening (seams) cannot be solved", pants.pants));
-  const Eigen::MatrixXd x = solver.solve(rhs);
-  for (Index v = 0; v < n; ++v)
-    if (unknown[v] != mesh::kInvalid) uv[v] = x.row(unknown[v]).transpose();
-  return uv;
-}
-
-namespace {
-
-// Surface A's free seams in its own metric (see free_seams).
-Seams free_surface_seams(const PantsPatch& pants);
-
-}  // namespace
-
-Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
-  if (metric == SeamMetric::Surface) return free_surface_seams(pants);
-  // The same procedure on a copy of the pants laid flat on the disk: its
-  // edge lengths are the flattening's.
-  const std::vector<Eigen::Vector2d> uv = disk_flattening(pants);
-  std::vector<Eigen::Vector3d> flat(uv.size());
-  for (std::size_t v = 0; v < uv.size(); ++v) flat[v] = {uv[v].x(), uv[v].y(), 0.0};
-  PantsPatch disk = pants;
-  disk.mesh =
-      mesh::TriangleMesh(std::move(flat), pants.mesh.triangles(), pants.mesh.opposite_table());
-  const Seams first = free_surface_seams(disk);
-  std::array<std::array<Index, 2>, 3> ends;
-  for (int s = 0; s < 3; ++s) ends[s] = {first[s].front(), first[s].back()};
+  // Cotangent weights clamped positive: the system stays definite on obtuse
+  // meshes, and the seams only need a fold-free-ish picture.
   try {
-    return seams_between(disk, ends);
-  } catch (const AlgorithmError&) {
-    return first;
+    uv = harmonic_extension(m, fixed, uv, HarmonicWeights::Cotangent, 1e-6);
+  } catch (const AlgorithmError& e) {
+    throw AlgorithmError(
+        fmt::format("pants {}: disk flattening for the seams: {}", pants.pants, e.what()));
   }
+  std::vector<Eigen::Vector2d> out(n);
+  for (Index v = 0; v < n; ++v) out[v] = uv.row(v).transpose();
+  return out;
 }
 
 namespace {
@@ -236,6 +185,19 @@ Seams free_surface_seams(const PantsPatch& pants) {
 }
 
 }  // namespace
+
+Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
+  if (metric == SeamMetric::Surface) return free_surface_seams(pants);
+  // The same procedure on a copy of the pants laid flat on the disk: its
+  // edge lengths are the flattening's.
+  const std::vector<Eigen::Vector2d> uv = disk_flattening(pants);
+  std::vector<Eigen::Vector3d> flat(uv.size());
+  for (std::size_t v = 0; v < uv.size(); ++v) flat[v] = {uv[v].x(), uv[v].y(), 0.0};
+  PantsPatch disk = pants;
+  disk.mesh =
+      mesh::TriangleMesh(std::move(flat), pants.mesh.triangles(), pants.mesh.opposite_table());
+  return free_surface_seams(disk);
+}
 
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
                     const std::array<pd::ArcGuide, 3>* guides) {

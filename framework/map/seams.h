@@ -50,9 +50,9 @@ std::string to_string(SeamMetric metric);
 /// system cannot be solved.
 std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants);
 
-/// Seams of a pants chosen freely; with SeamMetric::Disk they are shortest in
-/// the disk flattening, between ends chosen there too. \throw AlgorithmError when none exist
-/// (the pants is too thin for three disjoint paths at this resolution).
+/// Seams of a pants chosen freely; with SeamMetric::Disk by the same
+/// procedure in the disk flattening's metric. \throw AlgorithmError when none
+/// exist (the pants is too thin for three disjoint paths at this resolution).
 Seams free_seams(const PantsPatch& pants, SeamMetric metric = SeamMetric::Surface);
 
 /// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
