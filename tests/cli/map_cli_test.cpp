@@ -248,6 +248,14 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
     EXPECT_EQ(mk[d]["metrics"]["flipped_triangles"], 0) << d;
     EXPECT_EQ(mk[d]["metrics"]["unmapped_vertices"], 0) << d;
   }
+  // The disk's metric puts A's seam ends elsewhere on these tubes (seams
+  // 10.96 / 10.85 long on the surface, 11.29 / 10.95 by the disk).
+  double moved = 0;
+  for (std::size_t h = 0; h < mk["half_patches"].size(); ++h)
+    for (std::size_t k = 0; k < 6; ++k)
+      moved = std::max(moved, std::abs(mk["half_patches"][h]["sides_a"][k].get<double>() -
+                                       m["half_patches"][h]["sides_a"][k].get<double>()));
+  EXPECT_GT(moved, 0.01) << "--seams disk cut the pants where the surface seams do";
 }
 
 // The criteria that put cycles where two positions cost about the same: the
