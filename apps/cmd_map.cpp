@@ -180,10 +180,11 @@ Runner add_map_command(CLI::App& app) {
                   "triangles the smoothing leaves (0 = off: the paper's smoothing alone)")
       ->capture_default_str();
   sub->add_option("--seams", o->seams,
-                  "Where A's seams cut each pants into two hexagons: surface (shortest paths on "
-                  "the surface, each boundary halved) | disk (the paper's: shortest paths in a "
-                  "harmonic flattening of the pants onto a disk, its longest boundary on the "
-                  "circle); the seams run between those ends on the surface")
+                  "Where A's seams cut each pants into two hexagons: surface (along the pants' "
+                  "middle: the middle streamline between two boundaries and the curves opposite "
+                  "it, so a symmetric pants is cut into its mirror halves) | disk (the paper's: "
+                  "shortest paths in a harmonic flattening of the pants onto a disk, its longest "
+                  "boundary on the circle); the seams run between those ends on the surface")
       ->capture_default_str();
   sub->add_option("--map-mesh", o->map_mesh,
                   "Which mesh of each surface the map carries: auto (the input's, or where the "

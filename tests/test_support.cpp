@@ -13,6 +13,7 @@
 
 #include "criteria/builtin.h"
 #include "framework/consistent/alignment.h"
+#include "framework/io/read_mesh.h"
 #include "framework/mesh/mesh_check.h"
 #include "search/search.h"
 
@@ -128,6 +129,24 @@ std::filesystem::path bent_surface_file(const std::filesystem::path& dir, int ge
       run_cli(fmt::format("generate --genus {} --vertices {} --bend {} --taper {} --out {}", genus,
                           vertices, bend, taper, p.string()));
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  return p;
+}
+
+std::filesystem::path sheared_surface_file(const std::filesystem::path& dir, int genus,
+                                           int vertices) {
+  const mesh::PolygonSoup soup = io::read_off(generated_surface_file(dir, genus, vertices));
+  std::string text = fmt::format("OFF\n{} {} 0\n", soup.points.size(), soup.n_faces());
+  for (const auto& [x, y, z] : soup.points)  // triangular in (x, y, z): no self-intersections
+    text += fmt::format("{:.17g} {:.17g} {:.17g}\n", x, 1.2 * y + 0.05 * x * x,
+                        z + 0.07 * x * y + 0.02 * y * y);
+  for (std::size_t f = 0; f + 1 < soup.face_offsets.size(); ++f) {
+    text += std::to_string(soup.face_offsets[f + 1] - soup.face_offsets[f]);
+    for (auto i = soup.face_offsets[f]; i < soup.face_offsets[f + 1]; ++i)
+      text += fmt::format(" {}", soup.face_vertices[i]);
+    text += '\n';
+  }
+  const std::filesystem::path p = dir / fmt::format("g{}_{}_sheared.off", genus, vertices);
+  write_text(p, text);
   return p;
 }
 

@@ -51,6 +51,11 @@ std::filesystem::path generated_surface_file(const std::filesystem::path& dir, i
 /// (`tailor generate --bend --taper`): DIR/g<genus>_<vertices>_bent<bend>.off.
 std::filesystem::path bent_surface_file(const std::filesystem::path& dir, int genus, int vertices,
                                         double bend, double taper);
+/// The generated surface under a smooth map of space without symmetry (a
+/// shear and a bend out of the chain's plane, so no pants is mirror
+/// symmetric): DIR/g<genus>_<vertices>_sheared.off.
+std::filesystem::path sheared_surface_file(const std::filesystem::path& dir, int genus,
+                                           int vertices);
 /// Parses a JSON file (a test's output).
 nlohmann::json read_json(const std::filesystem::path& path);
 

@@ -20,7 +20,7 @@ std::string to_string(HarmonicWeights w) {
 
 Eigen::MatrixXd harmonic_extension(const mesh::TriangleMesh& m, const std::vector<char>& fixed,
                                    const Eigen::MatrixXd& values, HarmonicWeights weights,
-                                   double min_cotangent) {
+                                   double min_cotangent, const std::vector<double>* corner_offset) {
   const Index n = m.n_vertices();
   std::vector<Index> row(n, -1);
   Index n_free = 0;
@@ -30,29 +30,34 @@ Eigen::MatrixXd harmonic_extension(const mesh::TriangleMesh& m, const std::vecto
   // Directed weights w(i -> j), summed over the faces at edge {i, j}.
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_free, values.cols());
-  auto add = [&](Index i, Index j, double w) {
+  // Corner ci of face f sees vertex t[ci] at x + offset(ci): row i of w (x_j - x_i).
+  auto offset = [&](Index f, int c) { return corner_offset ? (*corner_offset)[3 * f + c] : 0.0; };
+  auto add = [&](Index f, int ci, int cj, double w) {
+    const Index i = m.triangle(f)[ci], j = m.triangle(f)[cj];
     if (row[i] < 0) return;
     triplets.emplace_back(row[i], row[i], w);
     if (row[j] >= 0)
       triplets.emplace_back(row[i], row[j], -w);
     else
       rhs.row(row[i]) += w * values.row(j);
+    if (const double d = offset(f, cj) - offset(f, ci); d != 0) rhs.row(row[i]).array() += w * d;
   };
   for (Index f = 0; f < m.n_faces(); ++f) {
     const auto& t = m.triangle(f);
     for (int c = 0; c < 3; ++c) {
-      const Index i = t[c], j = t[(c + 1) % 3], k = t[(c + 2) % 3];
-      const Eigen::Vector3d &pi = m.position(i), &pj = m.position(j), &pk = m.position(k);
+      const int cj = (c + 1) % 3, ck = (c + 2) % 3;
+      const Eigen::Vector3d &pi = m.position(t[c]), &pj = m.position(t[cj]),
+                            &pk = m.position(t[ck]);
       const double angle = mesh::corner_angle(pi, pj, pk);
       if (weights == HarmonicWeights::Cotangent) {
         // The angle at i weighs the opposite edge {j, k}.
         const double w = std::max(0.5 / std::tan(std::max(angle, 1e-12)), min_cotangent);
-        add(j, k, w);
-        add(k, j, w);
+        add(f, cj, ck, w);
+        add(f, ck, cj, w);
       } else {
         const double h = std::tan(0.5 * angle);
-        add(i, j, h / std::max((pj - pi).norm(), 1e-300));
-        add(i, k, h / std::max((pk - pi).norm(), 1e-300));
+        add(f, c, cj, h / std::max((pj - pi).norm(), 1e-300));
+        add(f, c, ck, h / std::max((pk - pi).norm(), 1e-300));
       }
     }
   }

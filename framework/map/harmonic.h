@@ -34,12 +34,15 @@ struct HexagonBasis {
 /// used): every other vertex's row is the weighted mean of its neighbours'
 /// (so a free boundary vertex gets natural boundary conditions). Cotangent
 /// weights below `min_cotangent` are raised to it (default: none; a small
-/// positive value keeps the system definite on obtuse meshes). The fixed
-/// rows are returned as given. \throw AlgorithmError when the linear system
-/// cannot be solved.
+/// positive value keeps the system definite on obtuse meshes). With a
+/// `corner_offset` (per corner 3 f + c), face f sees its corner c's vertex
+/// at x + offset in every column: a function with a jump (a period) across
+/// a cut, solved on the uncut mesh. The fixed rows are returned as given.
+/// \throw AlgorithmError when the linear system cannot be solved.
 Eigen::MatrixXd harmonic_extension(const mesh::TriangleMesh& mesh, const std::vector<char>& fixed,
                                    const Eigen::MatrixXd& values, HarmonicWeights weights,
-                                   double min_cotangent = -std::numeric_limits<double>::infinity());
+                                   double min_cotangent = -std::numeric_limits<double>::infinity(),
+                                   const std::vector<double>* corner_offset = nullptr);
 
 /// \throw AlgorithmError when the linear system cannot be solved.
 HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights);

@@ -11,6 +11,7 @@
 
 #include "framework/core/error.h"
 #include "framework/map/harmonic.h"
+#include "framework/pd/cut_mesh.h"
 
 namespace tailor::map {
 
@@ -19,14 +20,72 @@ namespace {
 // vertices next to a boundary, so they do not run along a boundary and wall
 // off the later seams' ends. Free seams (surface A) are plain shortest paths.
 constexpr double kNearBoundaryCost = 4.0;
+// Seams pay 1 + kMiddlePull * (distance of their function from 1/2) per unit
+// length: seam 0 of the stream function (stream_function), seams 1 and 2 of
+// seam 0's across-seam function (across_seam_harmonic). So seam 0 runs along
+// the middle streamline between its boundaries, and seams 1 and 2 opposite
+// it. Plain shortest paths do not keep to the middle: on the outer side of a
+// tube (positive curvature) the shortest path between two far points leaves
+// it for one flank, and the two hexagons come out unequal (a torus pants of
+// the Table 1 chain: 15K against 5K faces, arc-length eps 0.16 against 0.49;
+// with the pull 10K and 10K, 0.27 both). Measured with 5, 20 and 60 on the
+// chain, eight and fertility pairs: eps within 0.01 of each other.
+constexpr double kMiddlePull = 20.0;
 }  // namespace
+
+std::vector<double> right_bank_offsets(const mesh::TriangleMesh& m,
+                                       const std::vector<Index>& seam) {
+  const pd::CutResult cut = pd::cut_along_edges(m, pd::edges_of(seam, false));
+  std::vector<char> on_seam(m.n_vertices(), 0), left(cut.mesh.n_vertices(), 0);
+  for (Index v : seam) on_seam[v] = 1;
+  // Face indices survive the cut: the face of halfedge a -> b lies left of
+  // the seam's edge (a, b), and its copies of a and b are the left bank's.
+  for (std::size_t i = 0; i + 1 < seam.size(); ++i) {
+    const Index a = seam[i], b = seam[i + 1];
+    Index h = m.find_edge(a, b);
+    if (h == mesh::kInvalid) throw AlgorithmError("seam function: the seam is not a path");
+    if (m.tail(h) != a) h = m.opposite(h);
+    if (h == mesh::kInvalid) throw AlgorithmError("seam function: the seam runs on a boundary");
+    for (Index c : cut.mesh.triangle(h / 3))
+      if (cut.to_parent[c] == a || cut.to_parent[c] == b) left[c] = 1;
+  }
+  std::vector<double> offset(3 * static_cast<std::size_t>(m.n_faces()), 0.0);
+  for (Index f = 0; f < m.n_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index v = cut.mesh.triangle(f)[c];
+      if (on_seam[cut.to_parent[v]] && !left[v]) offset[3 * f + c] = 1.0;
+    }
+  return offset;
+}
+
+namespace {
+std::vector<double> harmonic_across(const mesh::TriangleMesh& m, const std::vector<Index>& seam,
+                                    const std::vector<Index>& zero) {
+  const std::vector<double> offset = right_bank_offsets(m, seam);
+  std::vector<char> fixed(m.n_vertices(), 0);
+  for (Index v : zero) fixed[v] = 1;
+  const Eigen::MatrixXd x = harmonic_extension(m, fixed, Eigen::MatrixXd::Zero(m.n_vertices(), 1),
+                                               HarmonicWeights::Cotangent, 1e-6, &offset);
+  return {x.col(0).data(), x.col(0).data() + x.rows()};
+}
+}  // namespace
+
+std::vector<double> across_seam_harmonic(const mesh::TriangleMesh& m,
+                                         const std::vector<Index>& seam) {
+  return harmonic_across(m, seam, seam);
+}
+
+std::vector<double> stream_function(const mesh::TriangleMesh& m, const std::vector<Index>& cut,
+                                    const std::vector<Index>& third) {
+  return harmonic_across(m, cut, third);
+}
 
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
                                           const std::vector<char>& blocked,
-                                          double near_boundary_cost,
-                                          const pd::GuideDistance* guide) {
+                                          double near_boundary_cost, const pd::GuideDistance* guide,
+                                          const std::vector<double>* vertex_factor) {
   const Index n = m.n_vertices();
   std::vector<char> near_boundary(n, 0);
   for (Index v = 0; v < n; ++v)
@@ -55,6 +114,7 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
       if (m.is_boundary_vertex(u) && !is_target[u]) return;
       double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
       if (guide) factor *= guide->factor(0.5 * (m.position(v) + m.position(u)));
+      if (vertex_factor) factor *= 0.5 * ((*vertex_factor)[v] + (*vertex_factor)[u]);
       const double nd = d + factor * m.edge_length(v, u);
       if (nd < dist[u]) {
         dist[u] = nd;
@@ -157,12 +217,50 @@ std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants) {
 
 namespace {
 
-Seams free_surface_seams(const PantsPatch& pants) {
-  // Seam 0 is the shortest path between boundaries 0 and 1. Each later seam
-  // leaves a boundary at the point opposite (half its length away from) the
-  // seam already ending there, so every boundary is split into two arcs of
-  // equal length and the two hexagons are the pants' two "halves" (for a
-  // symmetric pants: the hemispheres either side of the holes' equator).
+// Per vertex the cost factor that pulls seams 1 and 2 to the middle as seen
+// across seam 0; empty when the system cannot be solved (no pull then).
+std::vector<double> middle_pull(const mesh::TriangleMesh& m, const std::vector<Index>& seam0) {
+  try {
+    std::vector<double> factor = across_seam_harmonic(m, seam0);
+    for (double& f : factor) f = 1.0 + kMiddlePull * std::abs(f - 0.5);
+    return factor;
+  } catch (const AlgorithmError&) {
+    return {};
+  }
+}
+
+// Per vertex the cost factor that pulls seam 0 to the middle streamline (the
+// stream function's level 1/2, stream_function() with `cut` a first path
+// between the same boundaries); empty when the system cannot be solved.
+std::vector<double> streamline_pull(const mesh::TriangleMesh& m, const std::vector<Index>& cut,
+                                    const std::vector<Index>& third) {
+  try {
+    std::vector<double> factor = stream_function(m, cut, third);
+    for (double& f : factor) f = 1.0 + kMiddlePull * std::abs(f - std::floor(f) - 0.5);
+    return factor;
+  } catch (const AlgorithmError&) {
+    return {};
+  }
+}
+
+// The vertex of a loop (other than `not_this`) with the smallest factor: where
+// the middle meets the loop.
+Index middle_of(const std::vector<Index>& loop, const std::vector<double>& factor, Index not_this) {
+  Index best = mesh::kInvalid;
+  for (Index v : loop)
+    if (v != not_this && (best == mesh::kInvalid || factor[v] < factor[best])) best = v;
+  return best;
+}
+
+Seams free_surface_seams(const PantsPatch& pants, bool keep_to_middle) {
+  // Seam 0 runs along the middle streamline from boundary 0 to boundary 1
+  // (streamline_pull of a first, shortest path). Seams 1 and 2 keep to the
+  // middle as seen across seam 0 (middle_pull), leaving boundaries 1 and 0
+  // where that middle meets them; seam 2 leaves boundary 2 opposite (half its
+  // length away from) seam 1's end. Without a solvable system the seams are
+  // the plain shortest paths from the boundaries' opposite points, as they
+  // are without `keep_to_middle`. For a symmetric pants the two hexagons are
+  // its mirror halves.
   const mesh::TriangleMesh& m = pants.mesh;
   const Index n = m.n_vertices();
   std::vector<char> blocked(n, 0);
@@ -170,16 +268,25 @@ Seams free_surface_seams(const PantsPatch& pants) {
   const auto& g = pants.curve_vertices;
   seams[0] = shortest_interior_path(m, g[0], mark(n, g[1]), blocked);
   if (seams[0].empty()) no_seam(pants, 0);
+  if (const auto pull0 =
+          keep_to_middle ? streamline_pull(m, seams[0], g[2]) : std::vector<double>{};
+      !pull0.empty())
+    if (auto middle = shortest_interior_path(m, g[0], mark(n, g[1]), blocked, 1.0, nullptr, &pull0);
+        !middle.empty())
+      seams[0] = std::move(middle);
   block(blocked, seams[0]);
-  const Index start1 = opposite_on(m, g[1], seams[0].back());
-  std::vector<Index> targets;
-  for (Index v : g[2]) targets.push_back(v);
-  seams[1] = shortest_interior_path(m, {start1}, mark(n, targets), blocked);
+  const std::vector<double> pull =
+      keep_to_middle ? middle_pull(m, seams[0]) : std::vector<double>{};
+  const std::vector<double>* factor = pull.empty() ? nullptr : &pull;
+  const Index start1 =
+      factor ? middle_of(g[1], pull, seams[0].back()) : opposite_on(m, g[1], seams[0].back());
+  seams[1] = shortest_interior_path(m, {start1}, mark(n, g[2]), blocked, 1.0, nullptr, factor);
   if (seams[1].empty()) no_seam(pants, 1);
   block(blocked, seams[1]);
   const Index start2 = opposite_on(m, g[2], seams[1].back());
-  const Index end2 = opposite_on(m, g[0], seams[0].front());
-  seams[2] = shortest_interior_path(m, {start2}, mark(n, {end2}), blocked);
+  const Index end2 =
+      factor ? middle_of(g[0], pull, seams[0].front()) : opposite_on(m, g[0], seams[0].front());
+  seams[2] = shortest_interior_path(m, {start2}, mark(n, {end2}), blocked, 1.0, nullptr, factor);
   if (seams[2].empty()) no_seam(pants, 2);
   return seams;
 }
@@ -187,7 +294,7 @@ Seams free_surface_seams(const PantsPatch& pants) {
 }  // namespace
 
 Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
-  if (metric == SeamMetric::Surface) return free_surface_seams(pants);
+  if (metric == SeamMetric::Surface) return free_surface_seams(pants, true);
   // The same procedure on a copy of the pants laid flat on the disk: its
   // edge lengths are the flattening's.
   const std::vector<Eigen::Vector2d> uv = disk_flattening(pants);
@@ -196,7 +303,7 @@ Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
   PantsPatch disk = pants;
   disk.mesh =
       mesh::TriangleMesh(std::move(flat), pants.mesh.triangles(), pants.mesh.opposite_table());
-  return free_surface_seams(disk);
+  return free_surface_seams(disk, false);
 }
 
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
@@ -209,6 +316,7 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
   std::vector<char> blocked(n, 0);
   for (const auto& e : ends) blocked[e[0]] = blocked[e[1]] = 1;
   Seams seams;
+  std::vector<double> pull;  // seam 0's middle_pull, once seam 0 is found
   for (int s = 0; s < 3; ++s) {
     blocked[ends[s][0]] = blocked[ends[s][1]] = 0;
     // The later seams' ends keep their inner neighbours, unless this seam's
@@ -222,12 +330,23 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
           if (!own[u] && !m.is_boundary_vertex(u)) here[u] = 1;
         });
     const pd::GuideDistance* guide = near[s] ? &*near[s] : nullptr;
-    seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here,
-                                      kNearBoundaryCost, guide);
-    if (seams[s].empty())
-      seams[s] = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked,
-                                        kNearBoundaryCost, guide);
+    auto find = [&](const std::vector<double>* factor) {
+      std::vector<Index> path = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here,
+                                                       kNearBoundaryCost, guide, factor);
+      if (path.empty())
+        path = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), blocked,
+                                      kNearBoundaryCost, guide, factor);
+      return path;
+    };
+    seams[s] = find(pull.empty() ? nullptr : &pull);
     if (seams[s].empty()) no_seam(pants, s);
+    if (s == 0) {
+      // As the free seams: seam 0 along the middle streamline, seams 1 and 2
+      // in the middle as seen across it.
+      if (const auto pull0 = streamline_pull(m, seams[0], pants.curve_vertices[2]); !pull0.empty())
+        if (auto middle = find(&pull0); !middle.empty()) seams[0] = std::move(middle);
+      pull = middle_pull(m, seams[0]);
+    }
     block(blocked, seams[s]);
   }
   return seams;

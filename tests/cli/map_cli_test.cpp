@@ -239,22 +239,33 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   ASSERT_EQ(ms["curves"].size(), 3u);
   for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
   // The paper's seams (chosen in each pants' disk flattening), and the
-  // default surface seams, each fold-free and recorded.
+  // default surface seams, each fold-free and recorded. On these mirror
+  // symmetric tubes both cut along the mirror plane; on a sheared copy of A
+  // the disk's shortest paths and the surface's middle differ.
   EXPECT_EQ(m["options"]["seams"], "surface") << "the default";
-  const nlohmann::json mk = map_with("disk_seams", "--seams disk");
-  ASSERT_FALSE(mk.is_null());
+  const fs::path sheared = sheared_surface_file(dir, 2, 3000);
+  auto map_sheared = [&](const std::string& name, const std::string& options) {
+    const fs::path out = dir / name;
+    const auto r = run_cli("map -q " + sheared.string() + " " + b.string() + " --out " +
+                           out.string() + " " + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.exit_code == 0 ? read_json(out / "metrics.json") : nlohmann::json();
+  };
+  const nlohmann::json ms_surface = map_sheared("sheared_surface_seams", "");
+  const nlohmann::json mk = map_sheared("sheared_disk_seams", "--seams disk");
+  ASSERT_FALSE(mk.is_null() || ms_surface.is_null());
   EXPECT_EQ(mk["options"]["seams"], "disk");
-  for (const char* d : {"a_to_b", "b_to_a"}) {
-    EXPECT_EQ(mk[d]["metrics"]["flipped_triangles"], 0) << d;
-    EXPECT_EQ(mk[d]["metrics"]["unmapped_vertices"], 0) << d;
-  }
-  // The disk's metric puts A's seam ends elsewhere on these tubes (seams
-  // 10.96 / 10.85 long on the surface, 11.29 / 10.95 by the disk).
+  for (const nlohmann::json* mm : {&mk, &ms_surface})
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ((*mm)[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_EQ((*mm)[d]["metrics"]["unmapped_vertices"], 0) << d;
+    }
+  // Seam lengths 2.47 / 27.79 / 14.70 by the middle, 2.59 / 27.91 / 14.99 by the disk.
   double moved = 0;
   for (std::size_t h = 0; h < mk["half_patches"].size(); ++h)
     for (std::size_t k = 0; k < 6; ++k)
       moved = std::max(moved, std::abs(mk["half_patches"][h]["sides_a"][k].get<double>() -
-                                       m["half_patches"][h]["sides_a"][k].get<double>()));
+                                       ms_surface["half_patches"][h]["sides_a"][k].get<double>()));
   EXPECT_GT(moved, 0.01) << "--seams disk cut the pants where the surface seams do";
 }
 
@@ -296,14 +307,14 @@ TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   }
 }
 
-// A chain of four tori against a copy bent by 90 degrees and tapered by 30 %:
-// the alignment (Chamfer 0.067) is too poor for --loop-transfer auto to trace
-// B's cut loops along A's, so B kept its own, matched to A's by position;
-// three pairs lay 5-7 loop sizes apart and the map had 56 / 0 flipped
-// triangles. `tailor map` then runs the consistent stage again with the
-// loops traced and keeps that run (0 / 0 flipped, round trip 0.04 / 0.02 %);
-// where tracing fails, with the connecting paths guided; and the same where
-// matched loops under a good alignment lie in other isotopy classes.
+// When the default map fails (flips, unmapped vertices, a round trip over
+// 1 %, an error), `tailor map` runs the consistent stage again with B's other
+// loops (traced along A's, or its own) and then A's connecting paths, and
+// keeps the best run: with guided paths where tracing fails (genus 6), with
+// traced loops where matched loops under a good alignment lie in other
+// isotopy classes (--criterion symmetry), with the own loops where a map
+// fails outright (genus 8, --arc-guide never). Two pairs that needed a
+// second run while the seams were plain shortest paths map on the first.
 TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
   const fs::path dir = scratch_dir("map_traced_retry");
   // `tailor map A B` (defaults) into DIR/<name>: its metrics, once the
@@ -328,9 +339,24 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
       EXPECT_EQ(e.path().string().find(".first"), std::string::npos) << "left over: " << e.path();
     return read_json(out / "correspondence.json")["surfaces"][1];
   };
+  // Two pairs that needed a second run while the seams were plain shortest
+  // paths (their halves unequal) map on the first now: no note, no backup.
+  auto expect_first_run = [&](const fs::path& a, const fs::path& b, const std::string& name) {
+    const fs::path out = dir / name;
+    const auto r = run_cli("map " + a.string() + " " + b.string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
+    const nlohmann::json m = expect_map_outputs(out, a, b);
+    if (m.is_null()) return;
+    EXPECT_TRUE(m["notes"].empty()) << m["notes"];
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01) << d;
+    }
+  };
   const fs::path a = generated_surface_file(dir, 4, 4000);
   const fs::path b = bent_surface_file(dir, 4, 5000, 90, 0.3);
-  EXPECT_EQ(expect_kept(a, b, "out", "B's cut loops traced along A's")["loops"], "transferred");
+  expect_first_run(a, b, "out");  // 56 / 0 flipped on the own loops before
   // Genus 6 (6K against 8K vertices, bent and tapered alike): tracing the
   // loops fails there, guiding the connecting paths maps it (1 / 10 flipped
   // on the own loops and paths before).
@@ -347,11 +373,11 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
             "transferred");
   // The other way round: a chain of eight tori (3K) against a copy bent by 60
   // degrees (4.5K, Chamfer 0.046) got a traced loop that winds another way
-  // (18 / 0 flipped); its own loops map it. With --arc-guide never the first
-  // map even failed (a pants too thin for seams), and the own loops map it.
+  // (18 / 0 flipped, mapped on the first run now). With --arc-guide never the
+  // first map fails (a pants too thin for seams), and the own loops map it.
   const fs::path a8 = generated_surface_file(dir, 8, 3000);
   const fs::path b8 = bent_surface_file(dir, 8, 4500, 60, 0.15);
-  EXPECT_EQ(expect_kept(a8, b8, "out8", "B's own cut loops, matched to A's")["loops"], "matched");
+  expect_first_run(a8, b8, "out8");
   EXPECT_EQ(expect_kept(a8, b8, "out8_never", "B's own cut loops, matched to A's",
                         " --arc-guide never")["loops"],
             "matched");

@@ -842,7 +842,8 @@ TEST_F(GenusTwoPair, MapOntoAMovedRescaledCopyIsAnIsometry) {
       EXPECT_GT(r.faces_b, 0);
       ASSERT_EQ(r.triangles_a.size(), static_cast<std::size_t>(r.faces_a));
       ASSERT_EQ(r.triangles_b.size(), static_cast<std::size_t>(r.faces_b));
-      EXPECT_TRUE(is_simple_ccw(r.corners));
+      // The hexagon with its curved sides is simple (its corners alone need
+      // not be: a half of a torus pants is a bent strip).
       EXPECT_TRUE(is_simple_ccw(HexagonShape{r.corners, r.controls}));
       for (int l = 0; l < 2; ++l) {
         EXPECT_TRUE(std::isfinite(r.eps_a[l]));
