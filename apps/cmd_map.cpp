@@ -33,7 +33,7 @@ struct MapCliOptions {
   std::string hexagon = "optimized";
   std::string interior = "auto";
   std::string anchor = "alignment";
-  std::string seams = "surface";
+  std::string seams = "auto";
   std::string sides = "curved";
   std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
@@ -59,7 +59,9 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.layout = map::parse_hexagon_layout(m.hexagon);
   options.interior = map::parse_flattening_interior(m.interior);
   options.anchor = map::parse_curve_anchor(m.anchor);
-  options.seams = map::parse_seam_metric(m.seams);
+  // auto: the middle seams, and the shortest where their map fails.
+  const bool seams_fallback = m.seams == "auto";
+  options.seams = map::parse_seam_metric(seams_fallback ? "surface" : m.seams);
   if (m.sides != "curved" && m.sides != "straight")
     throw InvalidInput(
         fmt::format("--hexagon-sides must be curved or straight, not '{}'", m.sides));
@@ -102,12 +104,13 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   std::optional<MapAttempt> attempt;
   std::string map_error;
   try {
-    attempt = map_consistent_run(run, m.map_mesh, options);
+    attempt = map_consistent_run(run, m.map_mesh, options, seams_fallback, log);
   } catch (const AlgorithmError& e) {
     map_error = e.what();
   }
   if (m.from.empty())
-    retry_with_other_choices(c, app, m.map_mesh, options, run, attempt, map_error, log);
+    retry_with_other_choices(c, app, m.map_mesh, options, seams_fallback, run, attempt, map_error,
+                             log);
   if (!attempt) throw AlgorithmError(failed(map_error));
   const std::array<MappedMesh, 2>& mapped = attempt->mapped;
   const map::CrossMap& result = attempt->result;
@@ -131,6 +134,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
                       run.meshes[k].n_vertices(), surfaces[k].mesh_file));
     }
   }
+  options.seams = attempt->seams;  // metrics.json records the seams the kept map used
   write_map_outputs(c.out, names, surfaces, result, options, seconds);
   const map::MapMetrics& ab = result.a_to_b.metrics;
   const map::MapMetrics& ba = result.b_to_a.metrics;
@@ -180,11 +184,13 @@ Runner add_map_command(CLI::App& app) {
                   "triangles the smoothing leaves (0 = off: the paper's smoothing alone)")
       ->capture_default_str();
   sub->add_option("--seams", o->seams,
-                  "Where A's seams cut each pants into two hexagons: surface (along the pants' "
+                  "Where the seams cut each pants into two hexagons: auto (surface, and where "
+                  "that map fails, shortest, keeping the better map) | surface (along the pants' "
                   "middle: the middle streamline between two boundaries and the curves opposite "
-                  "it, so a symmetric pants is cut into its mirror halves) | disk (the paper's: "
+                  "it, so a symmetric pants is cut into its mirror halves) | shortest (plain "
+                  "shortest paths, each boundary halved) | disk (A's ends the paper's way: "
                   "shortest paths in a harmonic flattening of the pants onto a disk, its longest "
-                  "boundary on the circle); the seams run between those ends on the surface")
+                  "boundary on the circle; the seams run between those ends on the surface)")
       ->capture_default_str();
   sub->add_option("--map-mesh", o->map_mesh,
                   "Which mesh of each surface the map carries: auto (the input's, or where the "

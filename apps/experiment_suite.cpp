@@ -85,7 +85,7 @@ const std::map<std::string, KeyInfo>& keys() {
          {"--interior", KeyInfo::Name, {"auto", "harmonic", "symmetric-dirichlet"}, true}},
         {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
         {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
-        {"seams", {"--seams", KeyInfo::Name, {"surface", "disk"}, true}},
+        {"seams", {"--seams", KeyInfo::Name, {"auto", "surface", "shortest", "disk"}, true}},
         {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},
         {"smooth_band", {"--smooth-band", KeyInfo::Integer, {}, true}},
         {"untangle_rounds", {"--untangle-rounds", KeyInfo::Integer, {}, true}},

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "apps/consistent_backup.h"
+#include "framework/core/error.h"
 
 namespace tailor::apps {
 
@@ -75,14 +76,55 @@ struct Alternative {
 }  // namespace
 
 MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
-                              map::CrossMapOptions options) {
+                              map::CrossMapOptions options, bool shortest_seams_fallback,
+                              const std::function<void(const std::string&)>& log) {
   MapAttempt out;
   out.mapped = {mapped_mesh(run, 0, map_mesh), mapped_mesh(run, 1, map_mesh)};
   const map::MapSurface a = surface_of(run, 0, out.mapped[0]),
                         b = surface_of(run, 1, out.mapped[1]);
   // B's seams follow A's where the consistent stage guided B (a good alignment).
   options.guide_seams = run.correspondence.surfaces[1].arc_guided;
-  out.result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  out.seams = options.seams;
+  const consistent::Similarity& b_to_a = run.correspondence.surfaces[1].to_first;
+  // The middle seams cut most pants better (docs/mapping.md, step 3), but not
+  // every one: on 3holes / genus3, whose pants do not correspond, the
+  // shortest seams' map has round trips of 1.33 / 1.73 % against 1.93 / 1.66 %.
+  const bool fallback = shortest_seams_fallback && options.seams == map::SeamMetric::Surface &&
+                        options.smoothing.iterations > 0 && options.smoothing.untangle_rounds > 0;
+  std::string first_outcome;
+  try {
+    out.result = map::compute_cross_map(a, b, b_to_a, options);
+    if (!fallback || !fails(out.result)) return out;
+    first_outcome = summary(out.result);
+  } catch (const AlgorithmError& e) {
+    if (!fallback) throw;
+    first_outcome = fmt::format("failed ({})", e.what());
+  }
+  if (log)
+    log("map: with the seams along the pants' middle the map has " + first_outcome +
+        ": mapping again with the shortest seams");
+  map::CrossMapOptions shortest = options;
+  shortest.seams = map::SeamMetric::Shortest;
+  std::string second_outcome;
+  bool keep_second = false;
+  std::optional<map::CrossMap> second;
+  try {
+    second = map::compute_cross_map(a, b, b_to_a, shortest);
+    second_outcome = summary(*second);
+    keep_second = first_outcome.starts_with("failed") || better(*second, out.result);
+  } catch (const AlgorithmError& e) {
+    if (first_outcome.starts_with("failed")) throw;  // neither maps: the first error
+    second_outcome = fmt::format("failed ({})", e.what());
+  }
+  if (keep_second) {
+    out.result = std::move(*second);
+    out.seams = map::SeamMetric::Shortest;
+  }
+  const std::string note = fmt::format(
+      "seams along the pants' middle: {}; shortest seams (--seams shortest): {}; kept: {}",
+      first_outcome, second_outcome, keep_second ? "shortest seams" : "seams along the middle");
+  out.result.notes.push_back(note);
+  if (log) log("map: " + note);
   return out;
 }
 
@@ -98,8 +140,8 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 // own: traced 36 / 14 flipped, guided 47 / 84.
 void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
-                              ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
-                              const std::string& map_error,
+                              bool shortest_seams_fallback, ConsistentOutputs& run,
+                              std::optional<MapAttempt>& attempt, const std::string& map_error,
                               const std::function<void(const std::string&)>& log) {
   if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
       run.correspondence.surfaces.size() != 2)
@@ -158,7 +200,8 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
       ConsistentCliOptions o = c;
       alt.set(o);
       ConsistentOutputs again = run_consistent(o, app);
-      MapAttempt second = map_consistent_run(again, map_mesh, options);
+      MapAttempt second =
+          map_consistent_run(again, map_mesh, options, shortest_seams_fallback, log);
       outcome = summary(second.result);
       if (!attempt || better(second.result, attempt->result)) {
         run = std::move(again);

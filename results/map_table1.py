@@ -7,6 +7,8 @@ and the map quality on the consistent test pairs.
    family (~28K vertices, bent by 45 degrees and tapered by 15 %). For every
    half-patch (pants i, hexagon j) the angle distortion eps of both surfaces'
    flattenings with the regular, arc-length and optimized (Ceres) hexagons.
+   The same pair under every criterion (an ablation: the criterion decides the
+   pants' shapes).
 2. Pairs: `tailor map` on the shared model pairs of the consistent tests
    (when ../shared/models exists), hand_868_holes2 against its own 1-to-16
    subdivision (a same-shape pair with boundaries), and two generated tori
@@ -181,6 +183,41 @@ def table1_round_model(tailor, models, tmp, prefix):
         f.write("\n".join(lines) + "\n")
 
 
+CRITERIA = ["length", "length2", "minima", "symmetry", "combined"]
+
+
+def table1_by_criterion(tailor, tmp, prefix):
+    """The Table 1 pair under every criterion (an ablation): the criterion decides the cycles,
+    so the pants' shapes, which bound the arc-length layout (an end torus cut along its
+    meridian is a long tube; along its inner equator, a short wide one). Appended to PREFIX.md."""
+    a = os.path.join(tmp, "chain_30k.off")
+    b = os.path.join(tmp, "chain_28k_bent.off")
+    lines = ["", "## The same pair under every criterion", "",
+             "`tailor map A B --criterion C` (other options default); mean eps over the 16 "
+             "flattenings (min-max), the maps' flipped triangles and round trips (% of the diagonal).",
+             "", "| criterion | regular | arc-length | optimized | flipped A->B / B->A | round trip % | s |",
+             "|---|---|---|---|---|---|---|"]
+    for c in CRITERIA:
+        out = os.path.join(tmp, f"table1_{c}")
+        wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--criterion", c])
+        if err:
+            lines.append(f"| {c} | failed: {err} | | | | | {wall:.1f} |")
+            continue
+        with open(os.path.join(out, "metrics.json")) as f:
+            m = json.load(f)
+        cells = []
+        for l in LAYOUTS:
+            vals = [p[f"eps_{s}"][l] for p in m["half_patches"] for s in "ab"
+                    if p[f"eps_{s}"][l] is not None]
+            cells.append(f"{fmt(statistics.mean(vals))} ({fmt(min(vals))}-{fmt(max(vals))})")
+        ab, ba = m["a_to_b"], m["b_to_a"]
+        lines.append(f"| {c} | " + " | ".join(cells) +
+                     f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
+                     f"{100 * ab['round_trip_mean']:.2f} / {100 * ba['round_trip_mean']:.2f} | {wall:.1f} |")
+    with open(prefix + ".md", "a") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def pairs(tailor, models, tmp, prefix):
     cases = [(a, b, os.path.join(models, a + ".off"), os.path.join(models, b + ".off"), [])
              for a, b in PAIRS]
@@ -263,6 +300,7 @@ def main():
         sys.exit(f"error: {args.tailor} not found (build first)")
     tmp = tempfile.mkdtemp(prefix="tailor-map-")
     table1(args.tailor, tmp, args.out)
+    table1_by_criterion(args.tailor, tmp, args.out)
     if os.path.isdir(args.models):
         table1_round_model(args.tailor, args.models, tmp, args.out)
         pairs(args.tailor, args.models, tmp, args.out)

@@ -327,6 +327,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   std::vector<PantsPatch> free_b = extract_pants(dec_b, sb.mesh, sb.curves);
   const int n_pants = static_cast<int>(pants_a.size());
   std::vector<Seams> seams_a(n_pants);
+  const bool keep_to_middle = options.seams != SeamMetric::Shortest;
   std::vector<std::optional<Seams>> seams_free_b(n_pants);
   std::vector<Index> faces_b_of(n_pants, 0);
   for (int f : dec_b.face_patch) ++faces_b_of[f];
@@ -342,14 +343,15 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       std::array<std::array<Index, 2>, 3> ends;
       for (int s = 0; s < 3; ++s) ends[s] = {seams_a[p][s].front(), seams_a[p][s].back()};
       try {
-        seams_a[p] = seams_between(pants_a[p], ends);
+        seams_a[p] = seams_between(pants_a[p], ends, nullptr, keep_to_middle);
       } catch (const AlgorithmError&) {
         // keep the free seams
       }
     } else {
       split_boundary_chords(free_b[p]);
       try {
-        seams_free_b[p] = free_seams(free_b[p]);
+        seams_free_b[p] =
+            free_seams(free_b[p], keep_to_middle ? SeamMetric::Surface : SeamMetric::Shortest);
       } catch (const AlgorithmError&) {
         // B's pants too thin at its resolution: the alignment anchors its curves.
       }
@@ -479,8 +481,9 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         for (Index v : seams_a[p][s])
           guides[s].points.push_back(a_to_b_frame.apply(pants_a[p].mesh.position(v)));
       }
-    const Seams seams_b = with_refinement(
-        pb, [&] { return seams_between(pb, ends, options.guide_seams ? &guides : nullptr); });
+    const Seams seams_b = with_refinement(pb, [&] {
+      return seams_between(pb, ends, options.guide_seams ? &guides : nullptr, keep_to_middle);
+    });
     std::array<HexagonPatch, 2>& ha = hex_a[p];
     ha = slice_pants(pants_a[p], seams_a[p]);
     std::array<HexagonPatch, 2> hb = slice_pants(pb, seams_b);

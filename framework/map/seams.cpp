@@ -171,11 +171,23 @@ Index opposite_on(const mesh::TriangleMesh& m, const std::vector<Index>& loop, I
 
 SeamMetric parse_seam_metric(const std::string& name) {
   if (name == "surface") return SeamMetric::Surface;
+  if (name == "shortest") return SeamMetric::Shortest;
   if (name == "disk") return SeamMetric::Disk;
-  throw InvalidInput(fmt::format("unknown seam metric '{}' (choose surface or disk)", name));
+  throw InvalidInput(
+      fmt::format("unknown seam metric '{}' (choose surface, shortest or disk)", name));
 }
 
-std::string to_string(SeamMetric metric) { return metric == SeamMetric::Disk ? "disk" : "surface"; }
+std::string to_string(SeamMetric metric) {
+  switch (metric) {
+    case SeamMetric::Surface:
+      return "surface";
+    case SeamMetric::Shortest:
+      return "shortest";
+    case SeamMetric::Disk:
+      return "disk";
+  }
+  return "?";
+}
 
 std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants) {
   const mesh::TriangleMesh& m = pants.mesh;
@@ -294,7 +306,7 @@ Seams free_surface_seams(const PantsPatch& pants, bool keep_to_middle) {
 }  // namespace
 
 Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
-  if (metric == SeamMetric::Surface) return free_surface_seams(pants, true);
+  if (metric != SeamMetric::Disk) return free_surface_seams(pants, metric == SeamMetric::Surface);
   // The same procedure on a copy of the pants laid flat on the disk: its
   // edge lengths are the flattening's.
   const std::vector<Eigen::Vector2d> uv = disk_flattening(pants);
@@ -307,7 +319,7 @@ Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
 }
 
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
-                    const std::array<pd::ArcGuide, 3>* guides) {
+                    const std::array<pd::ArcGuide, 3>* guides, bool keep_to_middle) {
   const mesh::TriangleMesh& m = pants.mesh;
   const Index n = m.n_vertices();
   std::array<std::optional<pd::GuideDistance>, 3> near;
@@ -340,7 +352,7 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
     };
     seams[s] = find(pull.empty() ? nullptr : &pull);
     if (seams[s].empty()) no_seam(pants, s);
-    if (s == 0) {
+    if (s == 0 && keep_to_middle) {
       // As the free seams: seam 0 along the middle streamline, seams 1 and 2
       // in the middle as seen across it.
       if (const auto pull0 = streamline_pull(m, seams[0], pants.curve_vertices[2]); !pull0.empty())

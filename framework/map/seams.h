@@ -71,12 +71,18 @@ enum class SeamMetric {
   /// On the surface, along the pants' middle (the streamline and the
   /// across-seam level set above).
   Surface,
+  /// On the surface, plain shortest paths: seam 0 between boundaries 0 and
+  /// 1, the others from the points opposite (half a boundary away from) the
+  /// ends already there; B's seams plain shortest paths between their ends
+  /// too (the rule before the middle seams).
+  Shortest,
   /// The paper's (§5.1): plain shortest paths in a harmonic flattening of
   /// the pants onto the unit disk, its longest boundary on the circle by arc
   /// length (the other two free, natural boundary conditions).
   Disk,
 };
-SeamMetric parse_seam_metric(const std::string& name);  // "surface" | "disk"; \throw InvalidInput
+/// "surface" | "shortest" | "disk"; \throw InvalidInput
+SeamMetric parse_seam_metric(const std::string& name);
 std::string to_string(SeamMetric metric);
 
 /// The pants' harmonic flattening onto the unit disk (SeamMetric::Disk):
@@ -92,9 +98,11 @@ Seams free_seams(const PantsPatch& pants, SeamMetric metric = SeamMetric::Surfac
 /// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
 /// With `guides` (one per seam, empty ones ignored), seam s follows guide s:
 /// the other surface's seam carried into this one's frame, so that the two
-/// surfaces' seams run alike, not merely between corresponding ends.
+/// surfaces' seams run alike, not merely between corresponding ends. With
+/// `keep_to_middle` false, plain shortest paths (SeamMetric::Shortest).
 /// \throw AlgorithmError when none exist.
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
-                    const std::array<pd::ArcGuide, 3>* guides = nullptr);
+                    const std::array<pd::ArcGuide, 3>* guides = nullptr,
+                    bool keep_to_middle = true);
 
 }  // namespace tailor::map

@@ -242,7 +242,20 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   // default surface seams, each fold-free and recorded. On these mirror
   // symmetric tubes both cut along the mirror plane; on a sheared copy of A
   // the disk's shortest paths and the surface's middle differ.
-  EXPECT_EQ(m["options"]["seams"], "surface") << "the default";
+  EXPECT_EQ(m["options"]["seams"], "surface") << "the default (auto) used the middle seams";
+  // The other seam rules by name: plain shortest paths, and auto spelt out.
+  for (const char* rule : {"shortest", "auto"}) {
+    SCOPED_TRACE(rule);
+    const nlohmann::json mr =
+        map_with(std::string("seams_") + rule, std::string("--seams ") + rule);
+    ASSERT_FALSE(mr.is_null());
+    EXPECT_EQ(mr["options"]["seams"], std::string(rule) == "auto" ? "surface" : rule);
+    EXPECT_TRUE(mr["notes"].empty()) << "no second try on this easy pair" << mr["notes"];
+    for (const char* d : {"a_to_b", "b_to_a"}) {
+      EXPECT_EQ(mr[d]["metrics"]["flipped_triangles"], 0) << d;
+      EXPECT_LT(mr[d]["round_trip_mean"].get<double>(), 0.01) << d;
+    }
+  }
   const fs::path sheared = sheared_surface_file(dir, 2, 3000);
   auto map_sheared = [&](const std::string& name, const std::string& options) {
     const fs::path out = dir / name;
@@ -329,8 +342,17 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
     EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
     const nlohmann::json m = expect_map_outputs(out, a, b);
     if (m.is_null()) return m;
-    EXPECT_EQ(m["notes"].size(), 1u);
-    EXPECT_NE(m["notes"].dump().find("kept: " + kept), std::string::npos) << m["notes"];
+    // The note of the second tries last; before it, where the kept run's own
+    // map failed with the middle seams, the note of the shortest seams' try.
+    EXPECT_LE(m["notes"].size(), 2u) << m["notes"];
+    if (m["notes"].empty()) return m;
+    EXPECT_NE(m["notes"].back().get<std::string>().find("kept: " + kept), std::string::npos)
+        << m["notes"];
+    if (m["notes"].size() == 2) {
+      EXPECT_NE(m["notes"][0].get<std::string>().find("shortest seams (--seams shortest)"),
+                std::string::npos)
+          << m["notes"];
+    }
     for (const char* d : {"a_to_b", "b_to_a"}) {
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << d;
       EXPECT_LT(m[d]["round_trip_mean"].get<double>(), 0.01) << d;
@@ -550,7 +572,7 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
 TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
   // The consistent test list's same-genus pairs (fertility has its own
   // test): fold-free both ways and validated; round trips below 1 % of the
-  // diagonal except 3holes / genus3 (1.3 / 1.7 %, docs/mapping.md).
+  // diagonal except 3holes / genus3 (1.33 / 1.73 %, docs/mapping.md).
   const auto models = shared_models_dir();
   if (!models) GTEST_SKIP() << "../shared/models not found";
   const fs::path dir = scratch_dir("map_shared_pairs");
@@ -573,6 +595,14 @@ TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
       SCOPED_TRACE(d);
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0);
       EXPECT_LT(m[d]["round_trip_mean"].get<double>(), p.round_trip_below);
+    }
+    if (std::string(p.a) == "3holes") {
+      // Its middle seams' map has round trips of 1.93 / 1.66 %: --seams auto
+      // maps it again with the shortest seams (1.33 / 1.73 %) and keeps that.
+      EXPECT_EQ(m["options"]["seams"], "shortest");
+      ASSERT_FALSE(m["notes"].empty());
+      EXPECT_NE(m["notes"][0].get<std::string>().find("kept: shortest seams"), std::string::npos)
+          << m["notes"];
     }
   }
 }
