@@ -67,12 +67,18 @@ def main():
                             row[f"flipped_{d}"] = m[d]["metrics"]["flipped_triangles"]
                             row[f"round_trip_{d}"] = m[d]["round_trip_mean"]
                         notes = m.get("notes", [])
-                        if not notes:
-                            row["kept"] = "first run"
-                        else:  # "<first run's choice>: <outcome>; ...; kept: <choice>"
-                            kept = notes[-1].split("kept: ")[-1]
-                            first = notes[-1].split(": ")[0]
-                            row["kept"] = "first run (tried others)" if kept == first else kept
+                        parts = []
+                        # "<first run's choice>: <outcome>; ...; kept: <choice>", and
+                        # "seams along the pants' middle: ...; kept: <seams>" (--seams auto)
+                        for n in notes:
+                            kept = n.split("kept: ")[-1]
+                            if n.startswith("seams along"):
+                                if kept == "shortest seams":
+                                    parts.append("shortest seams")
+                                continue
+                            first = n.split(": ")[0]
+                            parts.append("first run (tried others)" if kept == first else kept)
+                        row["kept"] = ", ".join(parts) if parts else "first run"
                     rows.append(row)
                     print(row, file=sys.stderr)
     fields = ["genus", "bend", "taper", "flipped_a_to_b", "flipped_b_to_a", "round_trip_a_to_b",
