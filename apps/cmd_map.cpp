@@ -104,13 +104,13 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   std::optional<MapAttempt> attempt;
   std::string map_error;
   try {
-    attempt = map_consistent_run(run, m.map_mesh, options, seams_fallback, log);
+    attempt = map_consistent_run(run, m.map_mesh, options);
   } catch (const AlgorithmError& e) {
     map_error = e.what();
   }
   if (m.from.empty())
-    retry_with_other_choices(c, app, m.map_mesh, options, seams_fallback, run, attempt, map_error,
-                             log);
+    retry_with_other_choices(c, app, m.map_mesh, options, run, attempt, map_error, log);
+  if (seams_fallback) retry_with_shortest_seams(run, m.map_mesh, options, attempt, map_error, log);
   if (!attempt) throw AlgorithmError(failed(map_error));
   const std::array<MappedMesh, 2>& mapped = attempt->mapped;
   const map::CrossMap& result = attempt->result;

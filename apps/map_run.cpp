@@ -76,8 +76,7 @@ struct Alternative {
 }  // namespace
 
 MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
-                              map::CrossMapOptions options, bool shortest_seams_fallback,
-                              const std::function<void(const std::string&)>& log) {
+                              map::CrossMapOptions options) {
   MapAttempt out;
   out.mapped = {mapped_mesh(run, 0, map_mesh), mapped_mesh(run, 1, map_mesh)};
   const map::MapSurface a = surface_of(run, 0, out.mapped[0]),
@@ -85,47 +84,53 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
   // B's seams follow A's where the consistent stage guided B (a good alignment).
   options.guide_seams = run.correspondence.surfaces[1].arc_guided;
   out.seams = options.seams;
-  const consistent::Similarity& b_to_a = run.correspondence.surfaces[1].to_first;
-  // The middle seams cut most pants better (docs/mapping.md, step 3), but not
-  // every one: on 3holes / genus3, whose pants do not correspond, the
-  // shortest seams' map has round trips of 1.33 / 1.73 % against 1.93 / 1.66 %.
-  const bool fallback = shortest_seams_fallback && options.seams == map::SeamMetric::Surface &&
-                        options.smoothing.iterations > 0 && options.smoothing.untangle_rounds > 0;
-  std::string first_outcome;
-  try {
-    out.result = map::compute_cross_map(a, b, b_to_a, options);
-    if (!fallback || !fails(out.result)) return out;
-    first_outcome = summary(out.result);
-  } catch (const AlgorithmError& e) {
-    if (!fallback) throw;
-    first_outcome = fmt::format("failed ({})", e.what());
-  }
-  if (log)
-    log("map: with the seams along the pants' middle the map has " + first_outcome +
-        ": mapping again with the shortest seams");
+  out.result = map::compute_cross_map(a, b, run.correspondence.surfaces[1].to_first, options);
+  return out;
+}
+
+// The middle seams cut most pants better (docs/mapping.md, step 3), but not
+// every one: on 3holes / genus3, whose pants do not correspond, the shortest
+// seams' map has round trips of 1.33 / 1.73 % against 1.93 / 1.66 %. Tried
+// after the second tries, on the run they kept: before them, cow / horse and
+// a bent genus-8 chain kept the shortest seams (0.93 / 0.49 %, 0.26 / 0.31 %)
+// where another consistent run with the middle seams maps better (0.88 /
+// 0.47 %, 0.19 / 0.26 %), and every run was mapped twice (femur against its
+// subdivision: 181 s).
+void retry_with_shortest_seams(const ConsistentOutputs& run, const std::string& map_mesh,
+                               const map::CrossMapOptions& options,
+                               std::optional<MapAttempt>& attempt, const std::string& map_error,
+                               const std::function<void(const std::string&)>& log) {
+  if (options.seams != map::SeamMetric::Surface) return;
+  if (options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0) return;
+  if (attempt && !fails(attempt->result)) return;
+  const std::string first_outcome =
+      attempt ? summary(attempt->result) : fmt::format("failed ({})", map_error);
+  log("map: with the seams along the pants' middle the map " +
+      (attempt ? "has " + first_outcome : first_outcome) +
+      ": mapping again with the shortest seams");
   map::CrossMapOptions shortest = options;
   shortest.seams = map::SeamMetric::Shortest;
   std::string second_outcome;
   bool keep_second = false;
-  std::optional<map::CrossMap> second;
+  std::optional<MapAttempt> second;
   try {
-    second = map::compute_cross_map(a, b, b_to_a, shortest);
-    second_outcome = summary(*second);
-    keep_second = first_outcome.starts_with("failed") || better(*second, out.result);
+    second = map_consistent_run(run, map_mesh, shortest);
+    second_outcome = summary(second->result);
+    keep_second = !attempt || better(second->result, attempt->result);
   } catch (const AlgorithmError& e) {
-    if (first_outcome.starts_with("failed")) throw;  // neither maps: the first error
+    if (!attempt) return;  // neither maps: the caller reports the first error
     second_outcome = fmt::format("failed ({})", e.what());
   }
   if (keep_second) {
-    out.result = std::move(*second);
-    out.seams = map::SeamMetric::Shortest;
+    // The notes of the second tries stay with the run they describe.
+    if (attempt) second->result.notes = attempt->result.notes;
+    attempt = std::move(second);
   }
   const std::string note = fmt::format(
       "seams along the pants' middle: {}; shortest seams (--seams shortest): {}; kept: {}",
       first_outcome, second_outcome, keep_second ? "shortest seams" : "seams along the middle");
-  out.result.notes.push_back(note);
-  if (log) log("map: " + note);
-  return out;
+  attempt->result.notes.push_back(note);
+  log("map: " + note);
 }
 
 // Measured: chains of 4-6 tori (3K-8K vertices) against copies bent by 90
@@ -140,8 +145,8 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 // own: traced 36 / 14 flipped, guided 47 / 84.
 void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
-                              bool shortest_seams_fallback, ConsistentOutputs& run,
-                              std::optional<MapAttempt>& attempt, const std::string& map_error,
+                              ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
+                              const std::string& map_error,
                               const std::function<void(const std::string&)>& log) {
   if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
       run.correspondence.surfaces.size() != 2)
@@ -200,8 +205,7 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
       ConsistentCliOptions o = c;
       alt.set(o);
       ConsistentOutputs again = run_consistent(o, app);
-      MapAttempt second =
-          map_consistent_run(again, map_mesh, options, shortest_seams_fallback, log);
+      MapAttempt second = map_consistent_run(again, map_mesh, options);
       outcome = summary(second.result);
       if (!attempt || better(second.result, attempt->result)) {
         run = std::move(again);

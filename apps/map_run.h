@@ -35,15 +35,9 @@ struct MapAttempt {
 };
 
 /// The map of a consistent run's two decompositions ("auto" | "input").
-/// With `shortest_seams_fallback` (`--seams auto`) and seams along the
-/// pants' middle, a map that fails (see kMapRoundTripBound) or throws is
-/// made again with the shortest seams and the better one kept (fewest
-/// flipped triangles and unmapped vertices, then the smaller worst round
-/// trip), with a note saying so; `log` (may be empty) hears of it.
 /// \throw AlgorithmError when a step of the map fails.
 MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& map_mesh,
-                              map::CrossMapOptions options, bool shortest_seams_fallback = false,
-                              const std::function<void(const std::string&)>& log = {});
+                              map::CrossMapOptions options);
 
 /// A map fails here when it has flipped triangles or unmapped vertices, or
 /// a round trip above this fraction of the diagonal (issue 9's bound).
@@ -64,11 +58,22 @@ inline constexpr double kMapRoundTripBound = 0.01;
 /// correspondence, an explicit mode, or the smoothing or untangling off
 /// (flips are expected then). On return `run` and `attempt` are the kept
 /// ones; `attempt` stays empty when every run's map failed.
-/// Each run is mapped by map_consistent_run(..., shortest_seams_fallback).
 void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
-                              bool shortest_seams_fallback, ConsistentOutputs& run,
-                              std::optional<MapAttempt>& attempt, const std::string& map_error,
+                              ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
+                              const std::string& map_error,
                               const std::function<void(const std::string&)>& log);
+
+/// `--seams auto`: when `attempt`'s map with the middle seams (options.seams
+/// Surface) fails or is empty (the map threw `map_error`), `run` is mapped
+/// again with the shortest seams (SeamMetric::Shortest) and the better map
+/// kept (fewest flipped triangles and unmapped vertices, then the smaller
+/// worst round trip), with a note in metrics.json `notes`; MapAttempt::seams
+/// says which. Not with the smoothing or untangling off. Called after the
+/// second tries, on the run they kept. `attempt` stays empty when neither maps.
+void retry_with_shortest_seams(const ConsistentOutputs& run, const std::string& map_mesh,
+                               const map::CrossMapOptions& options,
+                               std::optional<MapAttempt>& attempt, const std::string& map_error,
+                               const std::function<void(const std::string&)>& log);
 
 }  // namespace tailor::apps

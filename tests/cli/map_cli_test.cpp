@@ -342,14 +342,17 @@ TEST(MapCli, TracesTheLoopsAgainWhenTheOwnLoopsMapBadly) {
     EXPECT_NE(r.output.find("running the consistent stage again"), std::string::npos) << r.output;
     const nlohmann::json m = expect_map_outputs(out, a, b);
     if (m.is_null()) return m;
-    // The note of the second tries last; before it, where the kept run's own
-    // map failed with the middle seams, the note of the shortest seams' try.
+    // The note of the second tries, and after it, where the kept run's map
+    // still failed with the middle seams, the note of the shortest seams' try.
+    if (m["notes"].empty()) {
+      ADD_FAILURE() << "no note of the second tries";
+      return m;
+    }
     EXPECT_LE(m["notes"].size(), 2u) << m["notes"];
-    if (m["notes"].empty()) return m;
-    EXPECT_NE(m["notes"].back().get<std::string>().find("kept: " + kept), std::string::npos)
+    EXPECT_NE(m["notes"][0].get<std::string>().find("kept: " + kept), std::string::npos)
         << m["notes"];
     if (m["notes"].size() == 2) {
-      EXPECT_NE(m["notes"][0].get<std::string>().find("shortest seams (--seams shortest)"),
+      EXPECT_NE(m["notes"][1].get<std::string>().find("shortest seams (--seams shortest)"),
                 std::string::npos)
           << m["notes"];
     }
@@ -601,7 +604,8 @@ TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
       // maps it again with the shortest seams (1.33 / 1.73 %) and keeps that.
       EXPECT_EQ(m["options"]["seams"], "shortest");
       ASSERT_FALSE(m["notes"].empty());
-      EXPECT_NE(m["notes"][0].get<std::string>().find("kept: shortest seams"), std::string::npos)
+      EXPECT_NE(m["notes"].back().get<std::string>().find("kept: shortest seams"),
+                std::string::npos)
           << m["notes"];
     }
   }
