@@ -18,7 +18,7 @@ namespace tailor::map {
 namespace {
 // Seams between prescribed ends (surface B) pay this factor on inner
 // vertices next to a boundary, so they do not run along a boundary and wall
-// off the later seams' ends. Free seams (surface A) are plain shortest paths.
+// off the later seams' ends. Free seams (surface A, their ends chosen) do not pay it.
 constexpr double kNearBoundaryCost = 4.0;
 // Seams pay 1 + kMiddlePull * (distance of their function from 1/2) per unit
 // length: seam 0 of the stream function (stream_function), seams 1 and 2 of
