@@ -68,6 +68,12 @@ std::string summary(const map::CrossMap& r) {
                          100 * r.b_to_a.round_trip_mean);
 }
 
+// With the smoothing or the untangling off, flips are the user's choice:
+// no second tries then.
+bool second_tries_allowed(const map::CrossMapOptions& options) {
+  return options.smoothing.iterations > 0 && options.smoothing.untangle_rounds > 0;
+}
+
 struct Alternative {
   std::string what, flag;
   void (*set)(ConsistentCliOptions&);
@@ -100,8 +106,7 @@ void retry_with_shortest_seams(const ConsistentOutputs& run, const std::string& 
                                const map::CrossMapOptions& options,
                                std::optional<MapAttempt>& attempt, const std::string& map_error,
                                const std::function<void(const std::string&)>& log) {
-  if (options.seams != map::SeamMetric::Surface) return;
-  if (options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0) return;
+  if (options.seams != map::SeamMetric::Surface || !second_tries_allowed(options)) return;
   if (attempt && !fails(attempt->result)) return;
   const std::string first_outcome =
       attempt ? summary(attempt->result) : fmt::format("failed ({})", map_error);
@@ -151,8 +156,7 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   if (!c.correspondence_file.empty() || !c.loops_files.empty() ||
       run.correspondence.surfaces.size() != 2)
     return;
-  // With the smoothing or the untangling off, flips are the user's choice.
-  if (options.smoothing.iterations == 0 || options.smoothing.untangle_rounds == 0) return;
+  if (!second_tries_allowed(options)) return;
   auto still_fails = [&] { return !attempt || fails(attempt->result); };
   if (!still_fails()) return;
   const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];

@@ -80,7 +80,12 @@ def main():
                             parts.append("first run (tried others)" if kept == first else kept)
                         row["kept"] = ", ".join(parts) if parts else "first run"
                     rows.append(row)
-                    print(row, file=sys.stderr)
+                    print(f"genus {g}, bend {bend}, taper {taper}: " +
+                          (f"failed ({row['error']})" if row.get("error") else
+                           f"{row['flipped_a_to_b']} / {row['flipped_b_to_a']} flipped, round trip "
+                           f"{100 * row['round_trip_a_to_b']:.2f} / "
+                           f"{100 * row['round_trip_b_to_a']:.2f} %, kept {row['kept']}") +
+                          f", {row['seconds']} s", file=sys.stderr)
     fields = ["genus", "bend", "taper", "flipped_a_to_b", "flipped_b_to_a", "round_trip_a_to_b",
               "round_trip_b_to_a", "kept", "seconds", "error"]
     with open(args.out + ".tsv", "w", newline="") as f:

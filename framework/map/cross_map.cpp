@@ -322,18 +322,22 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     maps[k] = CurveCorrespondence::rotation(best_curve_offset(
         sa.params[k], sb.params[k], [&](const Eigen::Vector3d& x) { return b_to_a.apply(x); }));
 
-  // A's pants and free seams; B's free seams too, to anchor the curve maps.
+  // A's pants and free seams; B's free seams too where they anchor the
+  // curve maps (--curve-anchor seams; each costs two harmonic solves).
   std::vector<PantsPatch> pants_a = extract_pants(dec_a, sa.mesh, sa.curves);
-  std::vector<PantsPatch> free_b = extract_pants(dec_b, sb.mesh, sb.curves);
+  const bool anchor_at_seams = options.anchor == CurveAnchor::Seams;
+  std::vector<PantsPatch> free_b;
+  if (anchor_at_seams) free_b = extract_pants(dec_b, sb.mesh, sb.curves);
   const int n_pants = static_cast<int>(pants_a.size());
   std::vector<Seams> seams_a(n_pants);
   const bool keep_to_middle = options.seams != SeamMetric::Shortest;
   std::vector<std::optional<Seams>> seams_free_b(n_pants);
   std::vector<Index> faces_b_of(n_pants, 0);
   for (int f : dec_b.face_patch) ++faces_b_of[f];
-  tbb::parallel_for(0, 2 * n_pants, [&](int task) {
-    const int p = task / 2;
-    if (task % 2 == 0) {
+  tbb::parallel_for(0, anchor_at_seams ? 2 * n_pants : n_pants, [&](int task) {
+    // Per pants A's seams, and with anchor_at_seams B's free seams as well.
+    const int p = anchor_at_seams ? task / 2 : task;
+    if (!anchor_at_seams || task % 2 == 0) {
       match_resolution(pants_a[p], faces_b_of[p]);
       split_boundary_chords(pants_a[p]);
       seams_a[p] =
@@ -361,7 +365,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   // seam ends, by label, on A and B), if they come in the same order on both:
   // then B's seams are its own shortest seams and do not wind. Otherwise the
   // ends of one adjacent pants, else the alignment's rotation.
-  if (options.anchor == CurveAnchor::Seams) {
+  if (anchor_at_seams) {
     std::vector<std::vector<std::pair<int, std::vector<std::pair<double, double>>>>> groups(
         n_curves);  // per curve: per pants, its anchors on the curve
     for (int p = 0; p < n_pants; ++p) {
