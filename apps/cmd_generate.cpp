@@ -17,13 +17,16 @@ namespace {
 struct GenerateOptions {
   int genus = 3;
   std::int64_t vertices = 10000;
-  double bend = 0, taper = 0;
+  double bend = 0, taper = 0, major_radius = 3;
   std::string out;
 };
 
 int run_generate(const GenerateOptions& o) {
-  generate::GenusSurfaceOptions g{
-      .genus = o.genus, .target_vertices = o.vertices, .bend_degrees = o.bend, .taper = o.taper};
+  generate::GenusSurfaceOptions g{.genus = o.genus,
+                                  .target_vertices = o.vertices,
+                                  .bend_degrees = o.bend,
+                                  .taper = o.taper,
+                                  .major_radius = o.major_radius};
   std::string why;
   if (!g.is_valid(&why)) throw InvalidInput(why);
   const auto t0 = std::chrono::steady_clock::now();
@@ -48,6 +51,10 @@ Runner add_generate_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--taper", o->taper,
                   "Scale the cross-section from 1 - taper to 1 + taper along the chain (0..0.5)")
+      ->capture_default_str();
+  sub->add_option("--major-radius", o->major_radius,
+                  "Major radius of each torus in tube radii (1.5..6): below 2 the tori are fat "
+                  "with small holes, like the chunky triple tori of the literature")
       ->capture_default_str();
   sub->add_option("--vertices", o->vertices, "Approximate vertex count, 1000..2000000")
       ->capture_default_str();

@@ -170,22 +170,27 @@ std::vector<fs::path> expand_models(const fs::path& base, const std::string& ent
 }
 
 // A generated-models entry {"generate": {"genus": G or [..], "vertices": N or
-// [..], "bend": B or [..], "taper": T or [..]}}: the product of its lists.
+// [..], "bend": B or [..], "taper": T or [..], "major_radius": R or [..]}}:
+// the product of its lists.
 std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
                                              std::vector<std::string>& problems) {
   std::vector<nlohmann::json> out;
   if (entry.size() != 1 || !entry.contains("generate") || !entry["generate"].is_object()) {
     problems.push_back(fmt::format(
-        "models: {} is neither a path nor {{\"generate\": {{genus, vertices, bend, taper}}}}",
+        "models: {} is neither a path nor {{\"generate\": {{genus, vertices, bend, taper, "
+        "major_radius}}}}",
         entry.dump()));
     return out;
   }
-  static const std::vector<std::string> known = {"genus", "vertices", "bend", "taper"};
+  static const std::vector<std::string> known = {"genus", "vertices", "bend", "taper",
+                                                 "major_radius"};
   std::vector<nlohmann::json> product = {nlohmann::json::object()};
   for (const auto& [k, v] : entry["generate"].items()) {
     if (std::find(known.begin(), known.end(), k) == known.end()) {
-      problems.push_back(fmt::format(
-          "models: generate: unknown key '{}' (known: genus, vertices, bend, taper)", k));
+      problems.push_back(
+          fmt::format("models: generate: unknown key '{}' (known: genus, vertices, bend, taper, "
+                      "major_radius)",
+                      k));
       continue;
     }
     const nlohmann::json values = v.is_array() ? v : nlohmann::json::array({v});
@@ -215,6 +220,7 @@ std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
     g.target_vertices = c["vertices"].get<std::int64_t>();
     g.bend_degrees = c.value("bend", 0.0);
     g.taper = c.value("taper", 0.0);
+    g.major_radius = c.value("major_radius", 3.0);
     std::string why;
     if (!g.is_valid(&why)) {
       problems.push_back(fmt::format("models: generate: {}: {}", c.dump(), why));
@@ -230,6 +236,8 @@ std::string generated_file_name(const nlohmann::json& g) {
       fmt::format("genus{}_v{}", g["genus"].get<int>(), g["vertices"].get<long long>());
   if (g.value("bend", 0.0) != 0) name += fmt::format("_bend{}", g["bend"].get<double>());
   if (g.value("taper", 0.0) != 0) name += fmt::format("_taper{}", g["taper"].get<double>());
+  if (g.value("major_radius", 3.0) != 3.0)
+    name += fmt::format("_R{}", g["major_radius"].get<double>());
   return name + ".ply";
 }
 
@@ -281,7 +289,8 @@ void prepare_models(ExperimentSuite& suite, const std::string& dir) {
           .genus = in.generate["genus"].get<int>(),
           .target_vertices = in.generate["vertices"].get<std::int64_t>(),
           .bend_degrees = in.generate.value("bend", 0.0),
-          .taper = in.generate.value("taper", 0.0)};
+          .taper = in.generate.value("taper", 0.0),
+          .major_radius = in.generate.value("major_radius", 3.0)};
       const generate::GeneratedSurface surface = generate::generate_genus_surface(g);
       io::write_ply(file.string(), surface.positions, surface.triangles);  // atomic
     }

@@ -21,17 +21,23 @@ namespace {
 using mesh::Index;
 constexpr double kPi = std::numbers::pi;
 
-// Shape constants (all lengths in units of the minor radius).
-constexpr double kMajor = 3.0;       // torus major radius R
+// Shape constants (all lengths in units of the minor radius; the major
+// radius R is an option).
 constexpr double kMinor = 1.0;       // torus minor radius r
 constexpr double kHoleRadius = 0.7;  // radius of the round hole, arc length
 constexpr double kFillet = 0.3;      // radius of the fillet between torus and tube
 constexpr double kGap = 1.5;         // gap between the outer equators of neighbours
-constexpr double kSpacing = 2.0 * (kMajor + kMinor) + kGap;  // centre distance
+constexpr double kMinMajor = 1.5, kMaxMajor = 6.0;
 
-// Minimum grid: 20 x 8 cells per torus.
-constexpr int kMinNu = 20;
+// Centre distance of neighbouring tori.
+double spacing(double major) { return 2.0 * (major + kMinor) + kGap; }
+
+// Minimum grid: 20 x 8 cells per torus of major radius 3; slenderer rings
+// need more cells around (the cells stay near-square with 8 rows).
 constexpr int kMinNw = 8;
+int min_nu(double major) {
+  return std::max(20, 2 * static_cast<int>(std::lround(2.5 * (major + kMinor))));
+}
 
 constexpr int kMaxGenus = 64;
 constexpr std::int64_t kMinTarget = 1000;
@@ -40,23 +46,25 @@ constexpr std::int64_t kMaxTarget = 2'000'000;
 // The torus is parameterized conformally: with dw = r dv / (R + r cos v) the
 // metric is (R + r cos v)^2 (du^2 + dw^2), and w has period 2 pi r / sqrt(R^2 - r^2).
 // A uniform (u, w) grid therefore has near-square cells everywhere.
-const double kPeriodW = 2.0 * kPi * kMinor / std::sqrt(kMajor * kMajor - kMinor * kMinor);
+double period_w(double major) {
+  return 2.0 * kPi * kMinor / std::sqrt(major * major - kMinor * kMinor);
+}
 
 // Signed offset of grid index i in [0, n) from 0, in [-n/2, n/2).
 int signed_offset(int i, int n) { return i < n / 2 ? i : i - n; }
 int wrap(int i, int n) { return ((i % n) + n) % n; }
 
 // Minor angle v at (real) row y in [-nw/2, nw/2]: uniform steps in w.
-double minor_angle(double y, int nw) {
+double minor_angle(double major, double y, int nw) {
   const double phi = kPi * y / nw;
-  const double stretch = std::sqrt((kMajor + kMinor) / (kMajor - kMinor));
+  const double stretch = std::sqrt((major + kMinor) / (major - kMinor));
   return 2.0 * std::atan2(stretch * std::sin(phi), std::cos(phi));
 }
 
 // Point of a torus centred at (cx, 0, 0) with axis z. (u, v) is positively
 // oriented: d/du x d/dv points outward.
-Eigen::Vector3d torus_point(double cx, double u, double v) {
-  const double rho = kMajor + kMinor * std::cos(v);
+Eigen::Vector3d torus_point(double major, double cx, double u, double v) {
+  const double rho = major + kMinor * std::cos(v);
   return {cx + rho * std::cos(u), rho * std::sin(u), kMinor * std::sin(v)};
 }
 
@@ -89,13 +97,14 @@ std::vector<std::pair<int, int>> hole_loop(int k) {
 }
 
 struct Layout {
-  int nu = 0;         // cells around the major circle (even)
-  int nw = 0;         // cells around the minor circle (even)
-  double cell = 0.0;  // cell size at the outer equator
-  int k = 0;          // the hole removes the vertices at Chebyshev distance < k
-  int fillet = 0;     // Chebyshev rings k .. k + fillet - 1 form the fillet
-  int outer = 0;      // Chebyshev distance where the hole's grid warp ends
-  int m = 0;          // intermediate vertex rings per tube
+  double major = 3.0;  // torus major radius R
+  int nu = 0;          // cells around the major circle (even)
+  int nw = 0;          // cells around the minor circle (even)
+  double cell = 0.0;   // cell size at the outer equator
+  int k = 0;           // the hole removes the vertices at Chebyshev distance < k
+  int fillet = 0;      // Chebyshev rings k .. k + fillet - 1 form the fillet
+  int outer = 0;       // Chebyshev distance where the hole's grid warp ends
+  int m = 0;           // intermediate vertex rings per tube
   std::int64_t vertices = 0;
 };
 
@@ -139,17 +148,18 @@ Warped warp(const Layout& L, int a, int b) {
 // Point of the hole loop (on the torus centred at 0, hole at u = 0).
 Eigen::Vector3d hole_point(const Layout& L, int a, int b) {
   const Warped w = warp(L, a, b);
-  Eigen::Vector3d p =
-      torus_point(0.0, 2.0 * kPi * w.grid.x() / L.nu, minor_angle(w.grid.y(), L.nw));
+  Eigen::Vector3d p = torus_point(L.major, 0.0, 2.0 * kPi * w.grid.x() / L.nu,
+                                  minor_angle(L.major, w.grid.y(), L.nw));
   p.x() += w.lift;
   return p;
 }
 
-Layout make_layout(int nu, int nw, int genus) {
+Layout make_layout(double major, int nu, int nw, int genus) {
   Layout L;
+  L.major = major;
   L.nu = nu;
   L.nw = nw;
-  L.cell = (kMajor + kMinor) * 2.0 * kPi / nu;
+  L.cell = (major + kMinor) * 2.0 * kPi / nu;
   const auto set_rings = [&](int k) {
     L.k = k;
     // Rings whose profile angle is below pi/2 are on the fillet.
@@ -169,7 +179,7 @@ Layout make_layout(int nu, int nw, int genus) {
       const auto [a1, b1] = ring_offset(L.k, (q + 1) % n);
       const Eigen::Vector3d p = hole_point(L, a0, b0);
       edge += (hole_point(L, a1, b1) - p).norm();
-      length += 2.0 * (kSpacing / 2.0 - p.x());
+      length += 2.0 * (spacing(major) / 2.0 - p.x());
     }
     L.m = std::max(1, static_cast<int>(std::lround(length / edge)) - 1);
   }
@@ -183,17 +193,17 @@ Layout make_layout(int nu, int nw, int genus) {
 // cells (aspect within 15%; the minimum grid may be less square). Holes and
 // tubes change the count by a few percent only, so only grids near the plain
 // torus estimate are tried.
-Layout choose_layout(int genus, std::int64_t target) {
+Layout choose_layout(double major, int genus, std::int64_t target) {
   const double cells_per_torus = static_cast<double>(target) / genus;
-  const double nu_estimate = std::sqrt(cells_per_torus * 2.0 * kPi / kPeriodW);
-  const int nu_lo = std::max(kMinNu, 2 * static_cast<int>(std::floor(0.35 * nu_estimate)));
+  const double nu_estimate = std::sqrt(cells_per_torus * 2.0 * kPi / period_w(major));
+  const int nu_lo = std::max(min_nu(major), 2 * static_cast<int>(std::floor(0.35 * nu_estimate)));
   const int nu_hi = std::max(nu_lo, 2 * static_cast<int>(std::ceil(0.65 * nu_estimate)));
   Layout best;
   double best_score = 0.0;
   const auto consider = [&](int nu, int nw, double square_nw) {
     const double aspect = std::abs(std::log(nw / square_nw));
     if (aspect > 0.15 && nw != kMinNw) return;
-    const Layout L = make_layout(nu, nw, genus);
+    const Layout L = make_layout(major, nu, nw, genus);
     const double score =
         std::abs(static_cast<double>(L.vertices - target)) / target + 0.25 * aspect;
     if (best.nu == 0 || score < best_score) {
@@ -202,11 +212,11 @@ Layout choose_layout(int genus, std::int64_t target) {
     }
   };
   for (int nu = nu_lo; nu <= nu_hi; nu += 2) {
-    const double square_nw = nu * kPeriodW / (2.0 * kPi);
+    const double square_nw = nu * period_w(major) / (2.0 * kPi);
     const int nw_square = std::max(kMinNw, 2 * static_cast<int>(std::lround(square_nw / 2.0)));
     // Each row of cells adds genus * nu vertices: try the row count nearest
     // the target and its neighbours.
-    const Layout L = make_layout(nu, nw_square, genus);
+    const Layout L = make_layout(major, nu, nw_square, genus);
     const double rows =
         static_cast<double>(target - L.vertices) / (static_cast<double>(genus) * nu);
     const int nw_fit = nw_square + 2 * static_cast<int>(std::lround(rows / 2.0));
@@ -238,7 +248,7 @@ class Builder {
     cos_v_.resize(L.nw);
     sin_v_.resize(L.nw);
     for (int j = 0; j < L.nw; ++j) {
-      const double v = minor_angle(signed_offset(j, L.nw), L.nw);
+      const double v = minor_angle(L.major, signed_offset(j, L.nw), L.nw);
       cos_v_[j] = std::cos(v);
       sin_v_[j] = std::sin(v);
     }
@@ -282,7 +292,7 @@ class Builder {
   static int chebyshev(int a, int b) { return std::max(std::abs(a), std::abs(b)); }
 
   std::vector<Index> add_torus(int t) {
-    const double cx = (t - 0.5 * (genus_ - 1)) * kSpacing;
+    const double cx = (t - 0.5 * (genus_ - 1)) * spacing(L_.major);
     const int nu = L_.nu, nw = L_.nw;
     std::vector<Index> id(static_cast<std::size_t>(nu) * nw, mesh::kInvalid);
     for (int i = 0; i < nu; ++i) {
@@ -294,14 +304,14 @@ class Builder {
         if (h.minus && chebyshev(h.a_minus, h.b) < L_.outer) side = 1, a = h.a_minus;
         Eigen::Vector3d p;
         if (side < 0) {
-          const double rho = kMajor + kMinor * cos_v_[j];
+          const double rho = L_.major + kMinor * cos_v_[j];
           p = Eigen::Vector3d(cx + rho * cos_u_[i], rho * sin_u_[i], kMinor * sin_v_[j]);
         } else if (chebyshev(a, h.b) < L_.k) {
           continue;  // removed: strictly inside the hole
         } else {
           const Warped w = warp(L_, a, h.b);
-          p = torus_point(cx, (side == 0 ? 0.0 : kPi) + 2.0 * kPi * w.grid.x() / nu,
-                          minor_angle(w.grid.y(), nw));
+          p = torus_point(L_.major, cx, (side == 0 ? 0.0 : kPi) + 2.0 * kPi * w.grid.x() / nu,
+                          minor_angle(L_.major, w.grid.y(), nw));
           p.x() += side == 0 ? w.lift : -w.lift;
         }
         id[static_cast<std::size_t>(i) * nw + j] = static_cast<Index>(out_.positions.size());
@@ -411,6 +421,9 @@ bool GenusSurfaceOptions::is_valid(std::string* why) const {
     reason = fmt::format("bend must be between 0 and 180 degrees, got {}", bend_degrees);
   } else if (!(taper >= 0 && taper <= 0.5)) {
     reason = fmt::format("taper must be between 0 and 0.5, got {}", taper);
+  } else if (!(major_radius >= kMinMajor && major_radius <= kMaxMajor)) {
+    reason = fmt::format("major radius must be between {} and {} (tube radii), got {}", kMinMajor,
+                         kMaxMajor, major_radius);
   }
   if (reason.empty()) return true;
   if (why) *why = std::move(reason);
@@ -445,7 +458,7 @@ void deform(GeneratedSurface& s, double bend_degrees, double taper) {
 GeneratedSurface generate_genus_surface(const GenusSurfaceOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("invalid genus surface options: " + why);
-  const Layout layout = choose_layout(options.genus, options.target_vertices);
+  const Layout layout = choose_layout(options.major_radius, options.genus, options.target_vertices);
   GeneratedSurface s = Builder(layout, options.genus).build();
   deform(s, options.bend_degrees, options.taper);
   return s;

@@ -30,6 +30,12 @@ struct GenusSurfaceOptions {
   /// ... and its cross-section scaled linearly along it, from 1 - taper at
   /// one end to 1 + taper at the other (0 <= taper <= 0.5).
   double taper = 0;
+  /// Major radius of every torus in units of its tube (minor) radius,
+  /// 1.5..6. The default 3 gives slender rings with wide holes; below 2
+  /// the tori are fat with small holes (the loop around a hole is then
+  /// shorter than the tube's meridian), like the chunky triple tori of the
+  /// literature (results/map_table1.py uses 1.8 for the paper's 3-torus).
+  double major_radius = 3.0;
 
   /// True when the options can be used; otherwise false, and *why (when not
   /// null) explains the bad value.
@@ -48,13 +54,12 @@ struct GeneratedSurface {
 /// well-shaped triangles (minimum angles mostly 40-45 degrees, none below
 /// about 25). Linear time; the output depends only on the options.
 ///
-/// Construction: torus i (major radius 3, minor radius 1, axis z) is centred
-/// at x = (i - (G-1)/2) * 9.5 and meshed by a conformal (u, w) grid, so its
-/// cells are near-square everywhere; each quad is split into two triangles
-/// with a checkerboard diagonal. Where neighbouring tori face each other (their
-/// outer equators) a round hole of radius ~0.7 is cut: the square rings of
-/// grid vertices around the hole are warped into circles (blending back to
-/// the grid further out), and the innermost rings are lifted towards the
+/// Construction: torus i (major radius R = options.major_radius, minor radius
+/// 1, axis z) is centred at x = (i - (G-1)/2) * (2 R + 3.5) and meshed by a conformal (u, w) grid,
+/// so its cells are near-square everywhere; each quad is split into two triangles with a
+/// checkerboard diagonal. Where neighbouring tori face each other (their outer equators) a round
+/// hole of radius ~0.7 is cut: the square rings of grid vertices around the hole are warped into
+/// circles (blending back to the grid further out), and the innermost rings are lifted towards the
 /// neighbour to form a quarter-circle fillet of radius 0.3. The two mirror-
 /// image hole loops are joined by a tube of quad rings whose cross-section
 /// is a circle at mid-tube. Near holes and in tubes each quad takes the

@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
@@ -151,11 +153,12 @@ SurfaceStats check_surface(const GeneratedSurface& s) {
   return st;
 }
 
-void check_case(int genus, std::int64_t target) {
-  SCOPED_TRACE("genus " + std::to_string(genus) + ", target " + std::to_string(target));
+GeneratedSurface check_case(int genus, std::int64_t target, double major_radius = 3.0) {
+  SCOPED_TRACE(fmt::format("genus {}, target {}, major radius {}", genus, target, major_radius));
   GenusSurfaceOptions options;
   options.genus = genus;
   options.target_vertices = target;
+  options.major_radius = major_radius;
   const GeneratedSurface s = generate_genus_surface(options);
   const SurfaceStats st = check_surface(s);
   EXPECT_EQ(st.vertices - st.edges + st.faces, 2 - 2 * genus) << "wrong Euler characteristic";
@@ -172,6 +175,7 @@ void check_case(int genus, std::int64_t target) {
   const GeneratedSurface again = generate_genus_surface(options);
   EXPECT_TRUE(again.positions == s.positions);
   EXPECT_TRUE(again.triangles == s.triangles);
+  return s;
 }
 
 TEST(GenusSurface, Genus1IsATorus) {
@@ -208,6 +212,23 @@ TEST(GenusSurface, ExtremeOptions) {
   check_case(1, 1000);
 }
 
+// Fat tori (small holes) to slender rings: every property holds, and the
+// tori have the asked shape: tube radius 1 (z extent 2) and outer radius
+// R + 1 (y extent 2 R + 2; the tubes joining the tori lie inside it).
+TEST(GenusSurface, MajorRadius) {
+  for (double major : {1.5, 1.8, 2.2, 4.0, 5.0, 6.0})
+    for (int genus : {1, 3, 8})
+      for (std::int64_t target : {2000, 20000}) {
+        // Fat tori need ~400 vertices per handle, slender ones more cells around.
+        if (genus * 100 * std::max(4.0, major) > target) continue;
+        const GeneratedSurface s = check_case(genus, target, major);
+        Eigen::AlignedBox3d box;
+        for (const auto& p : s.positions) box.extend(p);
+        EXPECT_NEAR(box.sizes().z(), 2.0, 0.02) << "major " << major;
+        EXPECT_NEAR(box.sizes().y(), 2 * major + 2, 0.02 * major) << "major " << major;
+      }
+}
+
 TEST(GenusSurface, InvalidOptions) {
   const auto expect_invalid = [](int genus, std::int64_t target) {
     GenusSurfaceOptions options;
@@ -224,6 +245,14 @@ TEST(GenusSurface, InvalidOptions) {
   expect_invalid(3, 999);
   expect_invalid(3, -5);
   expect_invalid(3, 2'000'001);
+  for (double major : {1.4, 6.5, std::numeric_limits<double>::quiet_NaN()}) {
+    GenusSurfaceOptions options;
+    options.major_radius = major;
+    std::string why;
+    EXPECT_FALSE(options.is_valid(&why));
+    EXPECT_NE(why.find("major radius"), std::string::npos) << why;
+    EXPECT_THROW(generate_genus_surface(options), InvalidInput);
+  }
   std::string why;
   EXPECT_TRUE(GenusSurfaceOptions{}.is_valid(&why));
   EXPECT_TRUE(GenusSurfaceOptions{}.is_valid(nullptr));
