@@ -4,11 +4,13 @@ and the map quality on the consistent test pairs.
 
 1. Table 1: a generated genus-3 surface (a chain of three tori, ~30K vertices,
    the paper's 3-torus stand-in) mapped onto a second generated shape of the
-   family (~28K vertices, bent by 45 degrees and tapered by 15 %). For every
-   half-patch (pants i, hexagon j) the angle distortion eps of both surfaces'
-   flattenings with the regular, arc-length and optimized (Ceres) hexagons.
-   The same pair under every criterion (an ablation: the criterion decides the
-   pants' shapes).
+   family (~28K vertices, bent by 45 degrees and tapered by 15 %), for two
+   chains: fat tori with small holes (`generate --major-radius 1.8`, mapped
+   with `--search beam`; also at 6K-20K vertices) and slender rings (the default radius 3, map
+   defaults). For every half-patch (pants i, hexagon j) the angle distortion
+   eps of both surfaces' flattenings with the regular, arc-length and
+   optimized (Ceres) hexagons. Both chains under every criterion (an
+   ablation: the criterion decides the pants' shapes).
 2. Pairs: `tailor map` on the shared model pairs of the consistent tests
    (when ../shared/models exists), hand_868_holes2 against its own 1-to-16
    subdivision (a same-shape pair with boundaries), and two generated tori
@@ -58,50 +60,73 @@ def map_metrics(tailor, a, b, out):
         return wall, json.load(f)
 
 
-def table1(tailor, tmp, prefix):
-    a = os.path.join(tmp, "chain_30k.off")
-    b = os.path.join(tmp, "chain_28k_bent.off")
+# The two chains of Table 1: (key, major radius, map options, description).
+CHAINS = [
+    ("fat", "1.8", ["--search", "beam"],
+     "fat tori (major radius 1.8 tube radii, so each hole is 1.6 across: the chunky triple torus "
+     "of the paper's Table 1), `--search beam`"),
+    ("slender", "3", [], "slender rings (major radius 3, the generator's default), `tailor map` defaults"),
+]
+
+
+def chain_pair(tailor, tmp, major):
+    """A (~30K vertices) and B (~28K, bent 45 degrees, tapered 15 %) with this major radius."""
+    a = os.path.join(tmp, f"chain_30k_R{major}.off")
+    b = os.path.join(tmp, f"chain_28k_bent_R{major}.off")
     for args in (["--genus", "3", "--vertices", "30000", "--out", a],
                  ["--genus", "3", "--vertices", "28000", "--bend", "45", "--taper", "0.15", "--out", b]):
-        wall, err = run([tailor, "generate"] + args)
+        wall, err = run([tailor, "generate", "--major-radius", major] + args)
         if err:
             sys.exit(f"error: tailor generate: {err}")
-    wall, m = map_metrics(tailor, a, b, os.path.join(tmp, "table1"))
-    rows = []
+    return a, b
+
+
+def layout_summary(m):
+    """Per layout: (mean, min, max) of eps over both surfaces' flattenings."""
+    out = {}
+    for l in LAYOUTS:
+        vals = [p[f"eps_{s}"][l] for p in m["half_patches"] for s in "ab" if p[f"eps_{s}"][l] is not None]
+        out[l] = (statistics.mean(vals), min(vals), max(vals)) if vals else None
+    return out
+
+
+def table1_chain(tailor, tmp, key, major, extra, description, rows):
+    """One chain's Table 1: the rows (appended to `rows`) and its markdown section."""
+    a, b = chain_pair(tailor, tmp, major)
+    out = os.path.join(tmp, f"table1_{key}")
+    wall, err = run([tailor, "map", a, b, "--out", out, "-q"] + extra)
+    if err:
+        sys.exit(f"error: tailor map ({key} chain): {err}")
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+    mine = []
     for p in m["half_patches"]:
-        row = {"pants": p["pants"], "half": p["half"], "faces_a": p["faces_a"], "faces_b": p["faces_b"],
+        row = {"chain": key, "major_radius": major, "options": " ".join(extra),
+               "pants": p["pants"], "half": p["half"], "faces_a": p["faces_a"], "faces_b": p["faces_b"],
                "layout_used": p["layout"], "weights_a": p["weights_a"], "weights_b": p["weights_b"],
                "ceres_iterations": p.get("ceres", {}).get("iterations", ""),
                "ceres_seconds": p.get("ceres", {}).get("seconds", "")}
         for l in LAYOUTS:
             row[f"eps_a_{l}"] = p["eps_a"][l]
             row[f"eps_b_{l}"] = p["eps_b"][l]
-        rows.append(row)
-    with open(prefix + ".tsv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()), delimiter="\t")
-        w.writeheader()
-        w.writerows(rows)
+        mine.append(row)
+    rows += mine
 
     def used(r, s):  # eps of the layout the map used
         return r[f"eps_{s}_{r['layout_used']}"]
 
-    lines = ["# Table 1: angle distortion of the hexagon flattenings", "",
-             "Generated genus-3 chain of tori (A, ~30K vertices) mapped onto a bent (45 degrees) and",
-             "tapered (15 %) chain (B, ~28K vertices); `tailor map` defaults (optimized hexagons).",
-             "eps = 1/(3 N_f) sum ((a - a') / a)^2 per flattening (paper §5.1); A / B per cell.",
-             "Paper (3-torus, Table 1): regular 0.234-0.400, arc-length 0.043-0.080.", "",
+    summary = layout_summary(m)
+    arc = [r[f"eps_{s}_arc-length"] for r in mine for s in "ab"]
+    lines = [f"## {key.capitalize()} chain: {description}", "",
+             f"`tailor map A B {' '.join(extra)}`".replace(" `", "`") + "; A / B per cell.", "",
              "| pants | half | faces A / B | regular | arc-length | optimized | used |",
              "|---|---|---|---|---|---|---|"]
-    for r in rows:
+    for r in mine:
         lines.append(f"| {r['pants']} | {r['half']} | {r['faces_a']} / {r['faces_b']} | "
                      + " | ".join(f"{fmt(r[f'eps_a_{l}'])} / {fmt(r[f'eps_b_{l}'])}" for l in LAYOUTS)
                      + f" | {r['layout_used']} |")
-    summary = {}
-    for l in LAYOUTS:
-        vals = [r[f"eps_{s}_{l}"] for r in rows for s in "ab" if r[f"eps_{s}_{l}"] is not None]
-        summary[l] = (statistics.mean(vals), min(vals), max(vals)) if vals else None
-    used_vals = [used(r, s) for r in rows for s in "ab"]
-    better = sum(1 for r in rows for s in "ab"
+    used_vals = [used(r, s) for r in mine for s in "ab"]
+    better = sum(1 for r in mine for s in "ab"
                  if r[f"eps_{s}_optimized"] is not None and r[f"eps_{s}_optimized"] < r[f"eps_{s}_arc-length"])
     lines += ["", "| layout | mean eps | min | max |", "|---|---|---|---|"]
     for l in LAYOUTS:
@@ -110,8 +135,9 @@ def table1(tailor, tmp, prefix):
     lines.append(f"| as used by the map | {fmt(statistics.mean(used_vals))} | {fmt(min(used_vals))} | {fmt(max(used_vals))} |")
     ab, ba = m["a_to_b"], m["b_to_a"]
     lines += ["",
-              f"Optimized below arc-length on {better} of {2 * len(rows)} flattenings; where the "
-              "optimizer's result had higher eps or was not a simple fold-free hexagon the map kept "
+              f"Arc-length: {sum(1 for x in arc if x <= 0.080)} of {len(arc)} flattenings at or below the "
+              f"paper's largest value (0.080). Optimized below arc-length on {better} of {len(arc)}; where "
+              "the optimizer's result had higher eps or was not a simple fold-free hexagon the map kept "
               "arc-length (column `used`).",
               "",
               f"Map A->B: {ab['metrics']['flipped_triangles']} flipped, {ab['metrics']['unmapped_vertices']} unmapped, "
@@ -120,9 +146,77 @@ def table1(tailor, tmp, prefix):
               f"Map B->A: {ba['metrics']['flipped_triangles']} flipped, {ba['metrics']['unmapped_vertices']} unmapped, "
               f"symmetric Dirichlet {ba['metrics']['symmetric_dirichlet']:.3f}, round trip "
               f"{100 * ba['round_trip_mean']:.4f} %.",
-              f"Whole command (consistent PD, greedy search, both maps, smoothing, outputs): {wall:.2f} s; "
-              f"map stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in m["timings"].items()) + ".",
-              "", "Regenerate: `/usr/bin/python3 results/map_table1.py` (after building)."]
+              f"Whole command (consistent PD, search, both maps, smoothing, outputs): {wall:.2f} s; "
+              f"map stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in m["timings"].items()) + ".", ""]
+    return lines, summary
+
+
+def fat_chain_by_resolution(tailor, tmp, prefix):
+    """The fat chain's Table 1 configuration at several resolutions (B at 93 % of A's
+    vertices): the decomposition, hence the arc-length eps, does not hang on one mesh.
+    Appended to PREFIX.md."""
+    key, major, extra, _ = CHAINS[0]
+    lines = ["", f"## The {key} chain at other resolutions", "",
+             f"`tailor generate --major-radius {major}` at N vertices (B bent and tapered at 0.93 N), "
+             f"`tailor map A B {' '.join(extra)}`; mean eps over the 16 flattenings (min-max).", "",
+             "| N | regular | arc-length | optimized | flipped A->B / B->A | round trip % | s |",
+             "|---|---|---|---|---|---|---|"]
+    for n in (6000, 10000, 20000):
+        a, b = os.path.join(tmp, f"fat_{n}.off"), os.path.join(tmp, f"fat_{n}_bent.off")
+        for args in (["--vertices", str(n), "--out", a],
+                     ["--vertices", str(n * 93 // 100), "--bend", "45", "--taper", "0.15", "--out", b]):
+            wall, err = run([tailor, "generate", "--genus", "3", "--major-radius", major] + args)
+            if err:
+                sys.exit(f"error: tailor generate: {err}")
+        out = os.path.join(tmp, f"fat_{n}_map")
+        wall, err = run([tailor, "map", a, b, "--out", out, "-q"] + extra)
+        if err:
+            lines.append(f"| {n} | failed: {err} | | | | | {wall:.1f} |")
+            continue
+        with open(os.path.join(out, "metrics.json")) as f:
+            m = json.load(f)
+        summary = layout_summary(m)
+        ab, ba = m["a_to_b"], m["b_to_a"]
+        lines.append(f"| {n} | " + " | ".join(
+            f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS) +
+            f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
+            f"{100 * ab['round_trip_mean']:.3f} / {100 * ba['round_trip_mean']:.3f} | {wall:.1f} |")
+        print(f"fat chain at {n}: arc-length {summary['arc-length'][0]:.3f}", file=sys.stderr)
+    with open(prefix + ".md", "a") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def table1(tailor, tmp, prefix):
+    rows, sections, headline = [], [], []
+    for key, major, extra, description in CHAINS:
+        lines, summary = table1_chain(tailor, tmp, key, major, extra, description, rows)
+        sections += lines
+        headline.append(f"| {key} (R = {major}) | " + " | ".join(
+            f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS) + " |")
+    with open(prefix + ".tsv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()), delimiter="\t")
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["# Table 1: angle distortion of the hexagon flattenings", "",
+             "A generated genus-3 chain of tori (A, ~30K vertices) mapped onto a bent (45 degrees) and",
+             "tapered (15 %) chain of the same family (B, ~28K vertices), optimized hexagons (the default).",
+             "eps = 1/(3 N_f) sum ((a - a') / a)^2 per flattening (paper §5.1), over the 16 flattenings",
+             "(4 pants x 2 halves x 2 surfaces): mean (min-max).",
+             "Paper (3-torus, Table 1): regular 0.234-0.400, arc-length 0.043-0.080.",
+             "Regenerate: `/usr/bin/python3 results/map_table1.py` (after building).", "",
+             "| chain | regular | arc-length | optimized |", "|---|---|---|---|"] + headline + [
+             "",
+             "The arc-length layout (the paper's: corners on a circle, central angles by side lengths)",
+             "is only as good as the halves are round. On the fat chain the decomposition is the natural",
+             "one (the end tori cut around their holes, the middle torus by two meridians), and every",
+             "half is a short, wide patch. On the slender chain each end torus is cut along its meridian",
+             "into a tube about 6 times as long as it is wide, which no circle-inscribed hexagon fits;",
+             "the optimized layout bends its sides into the strip instead. The criterion decides the",
+             "cycles, hence the halves (ablation below). On the fat chain the greedy chain keeps the middle",
+             "torus's hole loop (5.6, shorter than a meridian, 6.3) and must then close with a 12.5 loop",
+             "around a neck, two moves (the first uphill) from the two meridians; beam search finds them.",
+             "All meridians are equally long, so where they sit is a tie: the pants beside one neck can",
+             "come out smaller than the other (arc-length up to 0.13 there).", ""] + sections
     with open(prefix + ".md", "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -183,37 +277,37 @@ def table1_round_model(tailor, models, tmp, prefix):
         f.write("\n".join(lines) + "\n")
 
 
-CRITERIA = ["length", "length2", "minima", "symmetry", "combined"]
+CONFIGS = [[c] for c in ["length", "length2", "minima", "symmetry", "combined"]] + [["length", "beam"]]
 
 
 def table1_by_criterion(tailor, tmp, prefix):
-    """The Table 1 pair under every criterion (an ablation): the criterion decides the cycles,
-    so the pants' shapes, which bound the arc-length layout (an end torus cut along its
-    meridian is a long tube; along its inner equator, a short wide one). Appended to PREFIX.md."""
-    a = os.path.join(tmp, "chain_30k.off")
-    b = os.path.join(tmp, "chain_28k_bent.off")
-    lines = ["", "## The same pair under every criterion", "",
-             "`tailor map A B --criterion C` (other options default); mean eps over the 16 "
+    """Both chains under every criterion, and length with beam search (an ablation): the
+    criterion decides the cycles, so the pants' shapes, which bound the arc-length layout.
+    Appended to PREFIX.md."""
+    lines = ["", "## Both chains under every criterion", "",
+             "`tailor map A B --criterion C [--search S]` (other options default); mean eps over the 16 "
              "flattenings (min-max), the maps' flipped triangles and round trips (% of the diagonal).",
-             "", "| criterion | regular | arc-length | optimized | flipped A->B / B->A | round trip % | s |",
-             "|---|---|---|---|---|---|---|"]
-    for c in CRITERIA:
-        out = os.path.join(tmp, f"table1_{c}")
-        wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--criterion", c])
-        if err:
-            lines.append(f"| {c} | failed: {err} | | | | | {wall:.1f} |")
-            continue
-        with open(os.path.join(out, "metrics.json")) as f:
-            m = json.load(f)
-        cells = []
-        for l in LAYOUTS:
-            vals = [p[f"eps_{s}"][l] for p in m["half_patches"] for s in "ab"
-                    if p[f"eps_{s}"][l] is not None]
-            cells.append(f"{fmt(statistics.mean(vals))} ({fmt(min(vals))}-{fmt(max(vals))})")
-        ab, ba = m["a_to_b"], m["b_to_a"]
-        lines.append(f"| {c} | " + " | ".join(cells) +
-                     f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
-                     f"{100 * ab['round_trip_mean']:.2f} / {100 * ba['round_trip_mean']:.2f} | {wall:.1f} |")
+             "", "| chain | criterion | search | regular | arc-length | optimized | flipped A->B / B->A | round trip % | s |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for key, major, _, _ in CHAINS:
+        a, b = chain_pair(tailor, tmp, major)
+        for config in CONFIGS:
+            c, search = config[0], (config[1] if len(config) > 1 else "greedy")
+            out = os.path.join(tmp, f"table1_{key}_{c}_{search}")
+            wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--criterion", c, "--search", search])
+            if err:
+                lines.append(f"| {key} | {c} | {search} | failed: {err} | | | | | {wall:.1f} |")
+                continue
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            summary = layout_summary(m)
+            cells = [f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS]
+            ab, ba = m["a_to_b"], m["b_to_a"]
+            lines.append(f"| {key} | {c} | {search} | " + " | ".join(cells) +
+                         f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
+                         f"{100 * ab['round_trip_mean']:.2f} / {100 * ba['round_trip_mean']:.2f} | {wall:.1f} |")
+            print(f"ablation: {key} chain, {c}, {search}: arc-length {summary['arc-length'][0]:.3f}",
+                  file=sys.stderr)
     with open(prefix + ".md", "a") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -300,6 +394,7 @@ def main():
         sys.exit(f"error: {args.tailor} not found (build first)")
     tmp = tempfile.mkdtemp(prefix="tailor-map-")
     table1(args.tailor, tmp, args.out)
+    fat_chain_by_resolution(args.tailor, tmp, args.out)
     table1_by_criterion(args.tailor, tmp, args.out)
     if os.path.isdir(args.models):
         table1_round_model(args.tailor, args.models, tmp, args.out)

@@ -48,8 +48,8 @@ TEST(GenerateCli, EveryShapeOption) {
   const fs::path dir = scratch_dir("generate_shapes");
   for (const char* ext : {"off", "obj", "ply"}) {
     const fs::path f = dir / (std::string("fat.") + ext);
-    const auto r = run_cli("generate --genus 2 --vertices 3000 --major-radius 1.8 --out " +
-                           f.string());
+    const auto r =
+        run_cli("generate --genus 2 --vertices 3000 --major-radius 1.8 --out " + f.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const Extent e = extent_of(f);
     EXPECT_EQ(e.faces, 2 * (e.vertices - 2 + 4)) << ext;
@@ -57,9 +57,10 @@ TEST(GenerateCli, EveryShapeOption) {
   }
   const fs::path plain = dir / "plain.off", bent = dir / "bent.off";
   ASSERT_EQ(run_cli("generate --genus 3 --vertices 3000 --out " + plain.string()).exit_code, 0);
-  const auto r = run_cli("generate --genus 3 --vertices 3000 --bend 90 --taper 0.2 "
-                         "--major-radius 2.2 --out " +
-                         bent.string());
+  const auto r = run_cli(
+      "generate --genus 3 --vertices 3000 --bend 90 --taper 0.2 "
+      "--major-radius 2.2 --out " +
+      bent.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Extent p = extent_of(plain), b = extent_of(bent);
   EXPECT_LT(b.x, 0.9 * p.x);  // bent: the chain's length is folded into y

@@ -289,6 +289,47 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
 // 7.5 % of the diagonal). Against a bent, tapered copy B's own shortest
 // seams also swapped a tube pants' halves (76 % of it on A, 21 % on B: 59
 // flipped triangles) until they followed A's.
+// Table 1's regime (results/map_table1.md): on fat tori with small holes
+// (the chunky triple torus of the paper) beam search finds the natural pants
+// (the end tori cut around their holes, the middle one by two meridians),
+// whose halves are short and wide, and the paper's arc-length layout is
+// inside the paper's range (0.043-0.080) on average; on the default slender
+// rings the end tori are long strips and it is not. The optimized layout is
+// below arc-length on every flattening of both.
+TEST(MapCli, FatChainArcLengthLayoutIsInThePapersRange) {
+  const fs::path dir = scratch_dir("map_fat_chain");
+  auto eps_of = [&](const std::string& name, const std::string& shape, const std::string& options) {
+    const fs::path a = dir / (name + "_a.off"), b = dir / (name + "_b.off");
+    EXPECT_EQ(
+        run_cli("generate --genus 3 --vertices 6000 " + shape + " --out " + a.string()).exit_code,
+        0);
+    EXPECT_EQ(run_cli("generate --genus 3 --vertices 5600 --bend 45 --taper 0.15 " + shape +
+                      " --out " + b.string())
+                  .exit_code,
+              0);
+    const fs::path out = dir / ("out_" + name);
+    const auto r = run_cli("map -q " + a.string() + " " + b.string() + " --out " + out.string() +
+                           " " + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json m = read_json(out / "metrics.json");
+    for (const char* d : {"a_to_b", "b_to_a"})
+      EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << name << " " << d;
+    EXPECT_EQ(m["half_patches"].size(), 8u) << name;
+    double arc = 0;
+    int n = 0;
+    for (const auto& p : m["half_patches"])
+      for (const char* s : {"eps_a", "eps_b"}) {
+        EXPECT_LT(p[s]["optimized"].get<double>(), p[s]["arc-length"].get<double>()) << name;
+        arc += p[s]["arc-length"].get<double>(), ++n;
+      }
+    return n ? arc / n : 1.0;
+  };
+  const double fat = eps_of("fat", "--major-radius 1.8", "--search beam");
+  EXPECT_LT(fat, 0.08);
+  const double slender = eps_of("slender", "", "");
+  EXPECT_GT(slender, 1.5 * fat);
+}
+
 TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   const fs::path dir = scratch_dir("map_criteria");
   const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
