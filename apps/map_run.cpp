@@ -170,6 +170,15 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   if (c.arc_guide == "auto" && !sc.arc_guided)
     alternatives.push_back({"B's connecting paths guided by A's", "--arc-guide always",
                             [](ConsistentCliOptions& o) { o.arc_guide = "always"; }});
+  // Traced loops start where A's are; with B's cost counted twice the joint
+  // search moves them on to where B's own geometry wants them. 3holes /
+  // genus3 (equal weights: 36 / 14 flipped) maps fold-free at 0.41 / 0.88 %.
+  if (c.loop_transfer == "auto" && sc.loops == "matched" && c.weights.empty())
+    alternatives.push_back({"B's cut loops traced along A's, B's cost weighted twice",
+                            "--loop-transfer always --weights 1 2", [](ConsistentCliOptions& o) {
+                              o.loop_transfer = "always";
+                              o.weights = {1.0, 2.0};
+                            }});
   if (alternatives.empty()) return;
   const std::string first_choice = fmt::format(
       "B's cut loops {}, {}", sc.loops,

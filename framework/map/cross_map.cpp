@@ -595,16 +595,21 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
                           const InputMap& back, const TriangleLocator& target,
                           const SurfaceNormals& normals, double scale) {
       std::vector<Index> faces = faces_of_points(there.on_target);
-      const long moved =
-          move_where_fold_free(*from.input, preimages(*from.input, *to.input, back), there.position,
-                               faces, target, normals, scale, 4.0, 3);
+      long long_moves = 0;
+      const long moved = move_where_fold_free(
+          *from.input, preimages(*from.input, *to.input, back), there.position, faces, target,
+          normals, scale, 4.0, 3, 0.05 * mesh::mean_edge_length(*to.input), &long_moves);
       set_surface_points(there, faces, *to.input);
-      return moved;
+      return std::pair{moved, long_moves};
     };
+    const long few = (a.input->n_vertices() + b.input->n_vertices()) / 1000;
     for (int pass = 0; pass < options.smoothing.consistency_passes; ++pass) {
-      out.a_to_b.smoothing.consistency_moves += bring_home(a, b, map_a, map_b, on_b, normals_b, ab);
-      out.b_to_a.smoothing.consistency_moves +=
-          bring_home(b, a, map_b, map_a, on_a, normals_a, 1 / ab);
+      const auto [there, there_long] = bring_home(a, b, map_a, map_b, on_b, normals_b, ab);
+      const auto [back, back_long] = bring_home(b, a, map_b, map_a, on_a, normals_a, 1 / ab);
+      out.a_to_b.smoothing.consistency_moves += there;
+      out.b_to_a.smoothing.consistency_moves += back;
+      out.a_to_b.smoothing.consistency_passes = out.b_to_a.smoothing.consistency_passes = pass + 1;
+      if (there_long + back_long <= few) break;
     }
   }
   out.timings.push_back({"smoothing", since(t0)});

@@ -26,7 +26,8 @@ nlohmann::json SmoothingStats::to_json() const {
           {"energy_rounds", energy_rounds},
           {"energy_moves", energy_moves},
           {"flipped_after", flipped_after},
-          {"consistency_moves", consistency_moves}};
+          {"consistency_moves", consistency_moves},
+          {"consistency_passes", consistency_passes}};
 }
 
 std::vector<char> movable_band(const mesh::TriangleMesh& m, const std::vector<Index>& seeds,
@@ -350,7 +351,8 @@ long move_where_fold_free(const mesh::TriangleMesh& m,
                           const std::vector<std::optional<LocatedPoint>>& candidate,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
-                          double target_scale, double max_energy_ratio, int sweeps) {
+                          double target_scale, double max_energy_ratio, int sweeps,
+                          double long_move, long* long_moves) {
   Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
   s.prepare();
   long moves = 0;
@@ -359,7 +361,8 @@ long move_where_fold_free(const mesh::TriangleMesh& m,
     for (Index v = 0; v < m.n_vertices(); ++v) {
       if (!candidate[v] || !s.mapped(v) || m.is_boundary_vertex(v)) continue;
       const LocatedPoint& p = *candidate[v];
-      if ((p.point - image[v]).squaredNorm() == 0) continue;
+      const double move = (p.point - image[v]).squaredNorm();
+      if (move == 0) continue;
       const int before = s.fan_flips(v, image[v], image_face[v]);
       if (s.fan_flips(v, p.point, p.at.face) > before) continue;
       const double e_before = s.fan_energy(v, image[v], image_face[v]);
@@ -369,6 +372,7 @@ long move_where_fold_free(const mesh::TriangleMesh& m,
       image_face[v] = p.at.face;
       s.image_normal[v] = target_normals.at(p.at.face, p.point);
       ++moved;
+      if (long_moves && move > long_move * long_move) ++*long_moves;
     }
     moves += moved;
     if (moved == 0) break;

@@ -31,9 +31,13 @@ struct SmoothingOptions {
   double tolerance = 1e-3;   // stop when no image moves more than this times the mean target edge
   int untangle_rounds = 60;  // per phase, of the foldover-free energy around flips left (0 = off)
   int untangle_iterations = 200;  // L-BFGS iterations per round
-  /// Passes that bring each direction's images back to where the other
-  /// direction sends them home (where fold-free), after both are smoothed.
-  int consistency_passes = 2;
+  /// Passes at most that bring each direction's images back to where the
+  /// other direction sends them home (where fold-free), after both are
+  /// smoothed; they stop early once a pass moves fewer than 0.1 % of the
+  /// vertices by over 0.05 target edges. Each pass brings the two directions
+  /// closer to inverses: 3holes / genus3 round trips 1.33 / 1.73 % after 2
+  /// passes, 1.18 / 1.67 % after 8.
+  int consistency_passes = 8;
 };
 
 struct SmoothingStats {
@@ -50,6 +54,7 @@ struct SmoothingStats {
   long energy_moves = 0;
   int flipped_after = 0;
   long consistency_moves = 0;  // images brought back home (see consistency_passes)
+  int consistency_passes = 0;  // passes run
   nlohmann::json to_json() const;
 };
 
@@ -71,12 +76,14 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<ch
 /// target where the other direction's map sends it back to itself) there,
 /// when that adds no flipped triangle to its one-ring and raises the
 /// one-ring's symmetric Dirichlet energy at most `max_energy_ratio` times;
-/// `sweeps` Gauss-Seidel sweeps. Boundary vertices stay. Returns the moves.
+/// `sweeps` Gauss-Seidel sweeps. Boundary vertices stay. Returns the moves;
+/// `long_moves` (when not null) counts those longer than `long_move`.
 long move_where_fold_free(const mesh::TriangleMesh& source,
                           const std::vector<std::optional<LocatedPoint>>& candidate,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
-                          double target_scale, double max_energy_ratio, int sweeps);
+                          double target_scale, double max_energy_ratio, int sweeps,
+                          double long_move = 0, long* long_moves = nullptr);
 
 /// The vertices within `band` rings of the given seed vertices, minus the
 /// `fixed` ones (original boundaries, which must stay on the boundary).

@@ -616,7 +616,7 @@ TEST(MapCli, SharedSurgeryPairsMapEveryVertex) {
 TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
   // The consistent test list's same-genus pairs (fertility has its own
   // test): fold-free both ways and validated; round trips below 1 % of the
-  // diagonal except 3holes / genus3 (1.33 / 1.73 %, docs/mapping.md).
+  // diagonal, 3holes / genus3 on its second tries (docs/mapping.md, step 12).
   const auto models = shared_models_dir();
   if (!models) GTEST_SKIP() << "../shared/models not found";
   const fs::path dir = scratch_dir("map_shared_pairs");
@@ -626,7 +626,7 @@ TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
   };
   for (const Pair& p : {Pair{"eight", "eight_5k", 0.01}, Pair{"anchor", "anchor_dense", 0.01},
                         Pair{"double_torus", "double_torus_coarse", 0.01},
-                        Pair{"genus3", "3torus", 0.01}, Pair{"3holes", "genus3", 0.02}}) {
+                        Pair{"genus3", "3torus", 0.01}, Pair{"3holes", "genus3", 0.01}}) {
     SCOPED_TRACE(std::string(p.a) + " / " + p.b);
     const fs::path a = *models / (std::string(p.a) + ".off");
     const fs::path b = *models / (std::string(p.b) + ".off");
@@ -641,12 +641,17 @@ TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
       EXPECT_LT(m[d]["round_trip_mean"].get<double>(), p.round_trip_below);
     }
     if (std::string(p.a) == "3holes") {
-      // Its middle seams' map has round trips of 1.93 / 1.66 %: --seams auto
-      // maps it again with the shortest seams (1.33 / 1.73 %) and keeps that.
-      EXPECT_EQ(m["options"]["seams"], "shortest");
-      ASSERT_FALSE(m["notes"].empty());
-      EXPECT_NE(m["notes"].back().get<std::string>().find("kept: shortest seams"),
+      // Its own loops map at 1.79 / 1.60 %, traced loops with 24 flips:
+      // traced loops with B's cost weighted twice map at 0.35 / 1.04 % with
+      // the middle seams, and --seams auto then keeps the shortest seams
+      // (0.41 / 0.88 %).
+      ASSERT_EQ(m["notes"].size(), 2u) << m["notes"];
+      EXPECT_NE(m["notes"][0].get<std::string>().find("kept: B's cut loops traced along A's, "
+                                                      "B's cost weighted twice"),
                 std::string::npos)
+          << m["notes"];
+      EXPECT_EQ(m["options"]["seams"], "shortest");
+      EXPECT_NE(m["notes"][1].get<std::string>().find("kept: shortest seams"), std::string::npos)
           << m["notes"];
     }
   }

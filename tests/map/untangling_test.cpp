@@ -143,9 +143,21 @@ TEST(Untangling, ImagesGoHomeWhereThatKeepsTheMapFoldFree) {
     map.face[v] = p.at.face;
   }
   ASSERT_EQ(map.flipped(), 0);
+  // Every move is 0.02 long: all are longer than 0.01, none than 0.03.
+  const std::vector<Eigen::Vector3d> pushed = map.image;
+  const std::vector<Index> pushed_face = map.face;
+  long long_moves = 0;
   const long moved = move_where_fold_free(map.source, home, map.image, map.face, map.locator,
-                                          map.normals, 1.0, 4.0, 3);
+                                          map.normals, 1.0, 4.0, 3, 0.01, &long_moves);
   EXPECT_GT(moved, 0);
+  EXPECT_EQ(long_moves, moved);
+  std::vector<Eigen::Vector3d> again = pushed;
+  std::vector<Index> again_face = pushed_face;
+  long longer = 0;
+  EXPECT_EQ(move_where_fold_free(map.source, home, again, again_face, map.locator, map.normals, 1.0,
+                                 4.0, 3, 0.03, &longer),
+            moved);
+  EXPECT_EQ(longer, 0);
   for (Index v = 0; v < map.source.n_vertices(); ++v)
     EXPECT_LT((map.image[v] - exact[v]).norm(), 1e-12) << v;
   // A candidate that would fold the map is refused: one vertex sent across
