@@ -6,7 +6,8 @@ and the map quality on the consistent test pairs.
    the paper's 3-torus stand-in) mapped onto a second generated shape of the
    family (~28K vertices, bent by 45 degrees and tapered by 15 %), for two
    chains: fat tori with small holes (`generate --major-radius 1.8`, mapped
-   with `--search beam`; also at 6K-20K vertices) and slender rings (the default radius 3, map
+   with beam search and length with a faint symmetry term; also at 6K-20K
+   vertices) and slender rings (the default radius 3, map
    defaults). For every half-patch (pants i, hexagon j) the angle distortion
    eps of both surfaces' flattenings with the regular, arc-length and
    optimized (Ceres) hexagons. Both chains under every criterion (an
@@ -62,9 +63,9 @@ def map_metrics(tailor, a, b, out):
 
 # The two chains of Table 1: (key, major radius, map options, description).
 CHAINS = [
-    ("fat", "1.8", ["--search", "beam"],
+    ("fat", "1.8", ["--search", "beam", "--criterion", "combined", "--alpha-m", "0", "--alpha-s", "0.02"],
      "fat tori (major radius 1.8 tube radii, so each hole is 1.6 across: the chunky triple torus "
-     "of the paper's Table 1), `--search beam`"),
+     "of the paper's Table 1), beam search, length with a faint symmetry term"),
     ("slender", "3", [], "slender rings (major radius 3, the generator's default), `tailor map` defaults"),
 ]
 
@@ -215,8 +216,12 @@ def table1(tailor, tmp, prefix):
              "cycles, hence the halves (ablation below). On the fat chain the greedy chain keeps the middle",
              "torus's hole loop (5.6, shorter than a meridian, 6.3) and must then close with a 12.5 loop",
              "around a neck, two moves (the first uphill) from the two meridians; beam search finds them.",
-             "All meridians are equally long, so where they sit is a tie: the pants beside one neck can",
-             "come out smaller than the other (arc-length up to 0.13 there).", ""] + sections
+             "All meridians are equally long, so where they sit is a tie: with length alone the pants",
+             "beside one neck came out half the size of the other (arc-length up to 0.13 there). The fat",
+             "chain's runs therefore use the paper's combined criterion (eq. 1) with the minima term off",
+             "and a faint symmetry term (`--criterion combined --alpha-m 0 --alpha-s 0.02`: it changes an",
+             "edge's cost by at most 6 %), which puts the meridians on the chain's mirror plane, so the",
+             "middle torus is cut into equal halves.", ""] + sections
     with open(prefix + ".md", "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -278,6 +283,9 @@ def table1_round_model(tailor, models, tmp, prefix):
 
 
 CONFIGS = [[c] for c in ["length", "length2", "minima", "symmetry", "combined"]] + [["length", "beam"]]
+# (chain key, label, options): the configurations beyond CONFIGS.
+EXTRA_CONFIGS = [("fat", "combined, --alpha-m 0 --alpha-s 0.02",
+                  ["--criterion", "combined", "--alpha-m", "0", "--alpha-s", "0.02"])]
 
 
 def table1_by_criterion(tailor, tmp, prefix):
@@ -291,10 +299,13 @@ def table1_by_criterion(tailor, tmp, prefix):
              "|---|---|---|---|---|---|---|---|---|"]
     for key, major, _, _ in CHAINS:
         a, b = chain_pair(tailor, tmp, major)
-        for config in CONFIGS:
-            c, search = config[0], (config[1] if len(config) > 1 else "greedy")
-            out = os.path.join(tmp, f"table1_{key}_{c}_{search}")
-            wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--criterion", c, "--search", search])
+        runs = [(config[0], config[1] if len(config) > 1 else "greedy", ["--criterion", config[0]])
+                for config in CONFIGS]
+        runs += [(label, search, opts) for k, label, opts in EXTRA_CONFIGS if k == key
+                 for search in ("greedy", "beam")]
+        for i, (c, search, opts) in enumerate(runs):
+            out = os.path.join(tmp, f"table1_{key}_{i}_{search}")
+            wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--search", search] + opts)
             if err:
                 lines.append(f"| {key} | {c} | {search} | failed: {err} | | | | | {wall:.1f} |")
                 continue

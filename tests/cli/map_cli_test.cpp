@@ -291,11 +291,12 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
 // flipped triangles) until they followed A's.
 // Table 1's regime (results/map_table1.md): on fat tori with small holes
 // (the chunky triple torus of the paper) beam search finds the natural pants
-// (the end tori cut around their holes, the middle one by two meridians),
-// whose halves are short and wide, and the paper's arc-length layout is
-// inside the paper's range (0.043-0.080) on average; on the default slender
-// rings the end tori are long strips and it is not. The optimized layout is
-// below arc-length on every flattening of both.
+// (the end tori cut around their holes, the middle one by two meridians,
+// which a faint symmetry term puts on the mirror plane), whose halves are
+// short and wide, and the paper's arc-length layout is inside the paper's
+// range (0.043-0.080) on average; on the default slender rings the end tori
+// are long strips and it is not. The optimized layout is below arc-length on
+// every flattening of both.
 TEST(MapCli, FatChainArcLengthLayoutIsInThePapersRange) {
   const fs::path dir = scratch_dir("map_fat_chain");
   auto eps_of = [&](const std::string& name, const std::string& shape, const std::string& options) {
@@ -315,19 +316,23 @@ TEST(MapCli, FatChainArcLengthLayoutIsInThePapersRange) {
     for (const char* d : {"a_to_b", "b_to_a"})
       EXPECT_EQ(m[d]["metrics"]["flipped_triangles"], 0) << name << " " << d;
     EXPECT_EQ(m["half_patches"].size(), 8u) << name;
-    double arc = 0;
+    double arc = 0, worst = 0;
     int n = 0;
     for (const auto& p : m["half_patches"])
       for (const char* s : {"eps_a", "eps_b"}) {
         EXPECT_LT(p[s]["optimized"].get<double>(), p[s]["arc-length"].get<double>()) << name;
         arc += p[s]["arc-length"].get<double>(), ++n;
+        worst = std::max(worst, p[s]["arc-length"].get<double>());
       }
-    return n ? arc / n : 1.0;
+    return std::pair{n ? arc / n : 1.0, worst};
   };
-  const double fat = eps_of("fat", "--major-radius 1.8", "--search beam");
+  const auto [fat, fat_worst] = eps_of(
+      "fat", "--major-radius 1.8", "--search beam --criterion combined --alpha-m 0 --alpha-s 0.02");
   EXPECT_LT(fat, 0.08);
-  const double slender = eps_of("slender", "", "");
+  EXPECT_LT(fat_worst, 0.12);
+  const auto [slender, slender_worst] = eps_of("slender", "", "");
   EXPECT_GT(slender, 1.5 * fat);
+  EXPECT_GT(slender_worst, 2 * fat_worst);
 }
 
 TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
