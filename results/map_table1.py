@@ -70,16 +70,32 @@ CHAINS = [
 ]
 
 
-def chain_pair(tailor, tmp, major):
-    """A (~30K vertices) and B (~28K, bent 45 degrees, tapered 15 %) with this major radius."""
-    a = os.path.join(tmp, f"chain_30k_R{major}.off")
-    b = os.path.join(tmp, f"chain_28k_bent_R{major}.off")
-    for args in (["--genus", "3", "--vertices", "30000", "--out", a],
-                 ["--genus", "3", "--vertices", "28000", "--bend", "45", "--taper", "0.15", "--out", b]):
+def chain_pair(tailor, tmp, major, na=30000, nb=28000):
+    """A (na vertices) and B (nb, bent 45 degrees, tapered 15 %) with this major radius."""
+    a = os.path.join(tmp, f"chain_{na}_R{major}.off")
+    b = os.path.join(tmp, f"chain_{nb}_bent_R{major}.off")
+    for args in (["--genus", "3", "--vertices", str(na), "--out", a],
+                 ["--genus", "3", "--vertices", str(nb), "--bend", "45", "--taper", "0.15", "--out", b]):
         wall, err = run([tailor, "generate", "--major-radius", major] + args)
         if err:
             sys.exit(f"error: tailor generate: {err}")
     return a, b
+
+
+def map_row(tailor, a, b, out, options):
+    """`tailor map -q A B --out OUT OPTIONS`: (seconds, error, table cells: per layout mean
+    eps (min-max), flipped A->B / B->A, round trips %)."""
+    wall, err = run([tailor, "map", a, b, "--out", out, "-q"] + options)
+    if err:
+        return wall, err, None
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+    summary = layout_summary(m)
+    ab, ba = m["a_to_b"], m["b_to_a"]
+    cells = [f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS]
+    cells.append(f"{ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']}")
+    cells.append(f"{100 * ab['round_trip_mean']:.3f} / {100 * ba['round_trip_mean']:.3f}")
+    return wall, err, (cells, summary)
 
 
 def layout_summary(m):
@@ -163,26 +179,13 @@ def fat_chain_by_resolution(tailor, tmp, prefix):
              "| N | regular | arc-length | optimized | flipped A->B / B->A | round trip % | s |",
              "|---|---|---|---|---|---|---|"]
     for n in (6000, 10000, 20000):
-        a, b = os.path.join(tmp, f"fat_{n}.off"), os.path.join(tmp, f"fat_{n}_bent.off")
-        for args in (["--vertices", str(n), "--out", a],
-                     ["--vertices", str(n * 93 // 100), "--bend", "45", "--taper", "0.15", "--out", b]):
-            wall, err = run([tailor, "generate", "--genus", "3", "--major-radius", major] + args)
-            if err:
-                sys.exit(f"error: tailor generate: {err}")
-        out = os.path.join(tmp, f"fat_{n}_map")
-        wall, err = run([tailor, "map", a, b, "--out", out, "-q"] + extra)
+        a, b = chain_pair(tailor, tmp, major, n, n * 93 // 100)
+        wall, err, row = map_row(tailor, a, b, os.path.join(tmp, f"fat_{n}_map"), extra)
         if err:
             lines.append(f"| {n} | failed: {err} | | | | | {wall:.1f} |")
             continue
-        with open(os.path.join(out, "metrics.json")) as f:
-            m = json.load(f)
-        summary = layout_summary(m)
-        ab, ba = m["a_to_b"], m["b_to_a"]
-        lines.append(f"| {n} | " + " | ".join(
-            f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS) +
-            f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
-            f"{100 * ab['round_trip_mean']:.3f} / {100 * ba['round_trip_mean']:.3f} | {wall:.1f} |")
-        print(f"fat chain at {n}: arc-length {summary['arc-length'][0]:.3f}", file=sys.stderr)
+        lines.append(f"| {n} | " + " | ".join(row[0]) + f" | {wall:.1f} |")
+        print(f"fat chain at {n}: arc-length {row[1]['arc-length'][0]:.3f}", file=sys.stderr)
     with open(prefix + ".md", "a") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -305,19 +308,12 @@ def table1_by_criterion(tailor, tmp, prefix):
                  for search in ("greedy", "beam")]
         for i, (c, search, opts) in enumerate(runs):
             out = os.path.join(tmp, f"table1_{key}_{i}_{search}")
-            wall, err = run([tailor, "map", a, b, "--out", out, "-q", "--search", search] + opts)
+            wall, err, row = map_row(tailor, a, b, out, ["--search", search] + opts)
             if err:
                 lines.append(f"| {key} | {c} | {search} | failed: {err} | | | | | {wall:.1f} |")
                 continue
-            with open(os.path.join(out, "metrics.json")) as f:
-                m = json.load(f)
-            summary = layout_summary(m)
-            cells = [f"{fmt(summary[l][0])} ({fmt(summary[l][1])}-{fmt(summary[l][2])})" for l in LAYOUTS]
-            ab, ba = m["a_to_b"], m["b_to_a"]
-            lines.append(f"| {key} | {c} | {search} | " + " | ".join(cells) +
-                         f" | {ab['metrics']['flipped_triangles']} / {ba['metrics']['flipped_triangles']} | "
-                         f"{100 * ab['round_trip_mean']:.2f} / {100 * ba['round_trip_mean']:.2f} | {wall:.1f} |")
-            print(f"ablation: {key} chain, {c}, {search}: arc-length {summary['arc-length'][0]:.3f}",
+            lines.append(f"| {key} | {c} | {search} | " + " | ".join(row[0]) + f" | {wall:.1f} |")
+            print(f"ablation: {key} chain, {c}, {search}: arc-length {row[1]['arc-length'][0]:.3f}",
                   file=sys.stderr)
     with open(prefix + ".md", "a") as f:
         f.write("\n".join(lines) + "\n")
