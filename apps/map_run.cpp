@@ -77,6 +77,7 @@ bool second_tries_allowed(const map::CrossMapOptions& options) {
 struct Alternative {
   std::string what, flag;
   void (*set)(ConsistentCliOptions&);
+  bool traces = false;  // traces B's loops along A's (before the search: weights do not matter)
 };
 
 }  // namespace
@@ -163,7 +164,7 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   std::vector<Alternative> alternatives;
   if (c.loop_transfer == "auto" && sc.loops == "matched")
     alternatives.push_back({"B's cut loops traced along A's", "--loop-transfer always",
-                            [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }});
+                            [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }, true});
   if (c.loop_transfer == "auto" && sc.loops == "transferred")
     alternatives.push_back({"B's own cut loops, matched to A's", "--loop-transfer never",
                             [](ConsistentCliOptions& o) { o.loop_transfer = "never"; }});
@@ -175,10 +176,12 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   // genus3 (equal weights: 36 / 14 flipped) maps fold-free at 0.41 / 0.88 %.
   if (c.loop_transfer == "auto" && sc.loops == "matched" && c.weights.empty())
     alternatives.push_back({"B's cut loops traced along A's, B's cost weighted twice",
-                            "--loop-transfer always --weights 1 2", [](ConsistentCliOptions& o) {
+                            "--loop-transfer always --weights 1 2",
+                            [](ConsistentCliOptions& o) {
                               o.loop_transfer = "always";
                               o.weights = {1.0, 2.0};
-                            }});
+                            },
+                            true});
   if (alternatives.empty()) return;
   const std::string first_choice = fmt::format(
       "B's cut loops {}, {}", sc.loops,
@@ -200,8 +203,13 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
     tried.push_back(fmt::format("stopped: {}", e.what()));
   }
   int best = -1;  // -1: the first run
+  bool tracing_failed = false;
   for (int i = 0; first_files && i < static_cast<int>(alternatives.size()) && still_fails(); ++i) {
     const Alternative& alt = alternatives[i];
+    if (alt.traces && tracing_failed) {
+      tried.push_back(fmt::format("{} ({}): not tried (tracing failed above)", alt.what, alt.flag));
+      continue;
+    }
     // The best alternative so far is on disk: set it aside while this one runs.
     std::optional<ConsistentBackup> best_files;
     if (best >= 0) {
@@ -228,6 +236,9 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
       }
     } catch (const std::runtime_error& e) {
       outcome = fmt::format("failed ({})", e.what());
+      // A loop that cannot be traced fails the same with any weights.
+      if (alt.traces && std::string(e.what()).find("cannot trace") != std::string::npos)
+        tracing_failed = true;
     }
     if (best_files) {
       if (kept)
