@@ -96,8 +96,10 @@ MapAttempt map_consistent_run(const ConsistentOutputs& run, const std::string& m
 }
 
 // The middle seams cut most pants better (docs/mapping.md, step 3), but not
-// every one: on 3holes / genus3, whose pants do not correspond, the shortest
-// seams' map has round trips of 1.33 / 1.73 % against 1.93 / 1.66 %. Tried
+// every one: on 3holes / genus3, whose pants do not correspond, the run its
+// second tries keep has round trips of 0.35 / 1.04 % with the middle seams
+// and 0.41 / 0.88 % with the shortest (1.93 / 1.66 against 1.33 / 1.73 % on
+// its own loops before session 15). Tried
 // after the second tries, on the run they kept: before them, cow / horse and
 // a bent genus-8 chain kept the shortest seams (0.93 / 0.49 %, 0.26 / 0.31 %)
 // where another consistent run with the middle seams maps better (0.88 /
@@ -147,8 +149,9 @@ void retry_with_shortest_seams(const ConsistentOutputs& run, const std::string& 
 // too: with --criterion symmetry two resolutions of one genus-2 chain
 // (Chamfer 0.002) got matched meridians that pass the neck on opposite
 // sides (another isotopy class, 226 / 333 flipped, 11 % round trip);
-// traced, 0 / 0 and 0.04 / 0.03 %. 3holes / genus3 (Chamfer 0.19) keeps its
-// own: traced 36 / 14 flipped, guided 47 / 84.
+// traced, 0 / 0 and 0.04 / 0.03 %. 3holes / genus3 (Chamfer 0.19): its own
+// loops 1.79 / 1.60 %, traced 0 / 24 flipped, guided 15 / 0; traced with B
+// weighted twice 0 / 0, 0.35 / 1.04 % (kept).
 void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app,
                               const std::string& map_mesh, const map::CrossMapOptions& options,
                               ConsistentOutputs& run, std::optional<MapAttempt>& attempt,
@@ -173,7 +176,8 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
                             [](ConsistentCliOptions& o) { o.arc_guide = "always"; }});
   // Traced loops start where A's are; with B's cost counted twice the joint
   // search moves them on to where B's own geometry wants them. 3holes /
-  // genus3 (equal weights: 36 / 14 flipped) maps fold-free at 0.41 / 0.88 %.
+  // genus3 (equal weights: 0 / 24 flipped) maps fold-free at 0.35 / 1.04 %,
+  // then, with the shortest seams, 0.41 / 0.88 %.
   if (c.loop_transfer == "auto" && sc.loops == "matched" && c.weights.empty())
     alternatives.push_back({"B's cut loops traced along A's, B's cost weighted twice",
                             "--loop-transfer always --weights 1 2",
@@ -208,6 +212,7 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
     const Alternative& alt = alternatives[i];
     if (alt.traces && tracing_failed) {
       tried.push_back(fmt::format("{} ({}): not tried (tracing failed above)", alt.what, alt.flag));
+      log("map: " + tried.back());
       continue;
     }
     // The best alternative so far is on disk: set it aside while this one runs.

@@ -133,7 +133,7 @@ def table1_chain(tailor, tmp, key, major, extra, description, rows):
         return r[f"eps_{s}_{r['layout_used']}"]
 
     summary = layout_summary(m)
-    arc = [r[f"eps_{s}_arc-length"] for r in mine for s in "ab"]
+    arc = [r[f"eps_{s}_arc-length"] for r in mine for s in "ab" if r[f"eps_{s}_arc-length"] is not None]
     lines = [f"## {key.capitalize()} chain: {description}", "",
              f"`tailor map A B {' '.join(extra)}`".replace(" `", "`") + "; A / B per cell.", "",
              "| pants | half | faces A / B | regular | arc-length | optimized | used |",
@@ -142,9 +142,10 @@ def table1_chain(tailor, tmp, key, major, extra, description, rows):
         lines.append(f"| {r['pants']} | {r['half']} | {r['faces_a']} / {r['faces_b']} | "
                      + " | ".join(f"{fmt(r[f'eps_a_{l}'])} / {fmt(r[f'eps_b_{l}'])}" for l in LAYOUTS)
                      + f" | {r['layout_used']} |")
-    used_vals = [used(r, s) for r in mine for s in "ab"]
+    used_vals = [used(r, s) for r in mine for s in "ab" if used(r, s) is not None]
     better = sum(1 for r in mine for s in "ab"
-                 if r[f"eps_{s}_optimized"] is not None and r[f"eps_{s}_optimized"] < r[f"eps_{s}_arc-length"])
+                 if r[f"eps_{s}_optimized"] is not None and r[f"eps_{s}_arc-length"] is not None
+                 and r[f"eps_{s}_optimized"] < r[f"eps_{s}_arc-length"])
     lines += ["", "| layout | mean eps | min | max |", "|---|---|---|---|"]
     for l in LAYOUTS:
         if summary[l]:

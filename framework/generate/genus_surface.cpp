@@ -33,7 +33,9 @@ constexpr double kMinMajor = 1.5, kMaxMajor = 6.0;
 double spacing(double major) { return 2.0 * (major + kMinor) + kGap; }
 
 // Minimum grid: 20 x 8 cells per torus of major radius 3; slenderer rings
-// need more cells around (the cells stay near-square with 8 rows).
+// get more cells around, in proportion to their outer circumference, so the
+// minimum grid's cells stay within about 30 % of square (8 rows, 36 cells
+// around at R = 6).
 constexpr int kMinNw = 8;
 int min_nu(double major) {
   return std::max(20, 2 * static_cast<int>(std::lround(2.5 * (major + kMinor))));

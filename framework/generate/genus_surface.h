@@ -54,16 +54,19 @@ struct GeneratedSurface {
 /// well-shaped triangles (minimum angles mostly 40-45 degrees, none below
 /// about 25). Linear time; the output depends only on the options.
 ///
-/// Construction: torus i (major radius R = options.major_radius, minor radius
-/// 1, axis z) is centred at x = (i - (G-1)/2) * (2 R + 3.5) and meshed by a conformal (u, w) grid,
-/// so its cells are near-square everywhere; each quad is split into two triangles with a
-/// checkerboard diagonal. Where neighbouring tori face each other (their outer equators) a round
-/// hole of radius ~0.7 is cut: the square rings of grid vertices around the hole are warped into
-/// circles (blending back to the grid further out), and the innermost rings are lifted towards the
-/// neighbour to form a quarter-circle fillet of radius 0.3. The two mirror-
-/// image hole loops are joined by a tube of quad rings whose cross-section
-/// is a circle at mid-tube. Near holes and in tubes each quad takes the
-/// diagonal with the larger minimum angle.
+/// Construction: torus i (major radius R = options.major_radius, minor
+/// radius 1, axis z) is centred at x = (i - (G-1)/2) * (2 R + 3.5) and meshed
+/// by a conformal (u, w) grid, so its cells are near-square everywhere; each
+/// quad is split into two triangles with a checkerboard diagonal. Where
+/// neighbouring tori face each other (their outer equators) a round hole of
+/// radius ~0.7 is cut for the tube that joins them (not the torus's own
+/// central hole, of radius R - 1): the square rings of grid vertices around
+/// it are warped into circles (blending back to the grid further out), and
+/// the innermost rings are lifted towards the neighbour to form a
+/// quarter-circle fillet of radius 0.3. The two mirror-image hole loops are
+/// joined by a tube of quad rings whose cross-section is a circle at
+/// mid-tube. Near holes and in tubes each quad takes the diagonal with the
+/// larger minimum angle.
 ///
 /// Bend and taper are a smooth deformation of space applied last (the chain
 /// is straight and untapered by default): the mesh keeps its connectivity.

@@ -593,23 +593,29 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     // genus3 / 3torus round trips 1.07 / 1.08 % -> 0.78 / 0.67 %.
     auto bring_home = [&](const MapSurface& from, const MapSurface& to, InputMap& there,
                           const InputMap& back, const TriangleLocator& target,
-                          const SurfaceNormals& normals, double scale) {
+                          const SurfaceNormals& normals, double scale, double long_move) {
       std::vector<Index> faces = faces_of_points(there.on_target);
       long long_moves = 0;
-      const long moved = move_where_fold_free(
-          *from.input, preimages(*from.input, *to.input, back), there.position, faces, target,
-          normals, scale, 4.0, 3, 0.05 * mesh::mean_edge_length(*to.input), &long_moves);
+      const long moved =
+          move_where_fold_free(*from.input, preimages(*from.input, *to.input, back), there.position,
+                               faces, target, normals, scale, 4.0, 3, long_move, &long_moves);
       set_surface_points(there, faces, *to.input);
       return std::pair{moved, long_moves};
     };
-    const long few = (a.input->n_vertices() + b.input->n_vertices()) / 1000;
+    // A pass's long moves: over 0.05 of the target's mean edge.
+    const double long_on_b = 0.05 * mesh::mean_edge_length(*b.input);
+    const double long_on_a = 0.05 * mesh::mean_edge_length(*a.input);
+    const long vertices = a.input->n_vertices() + b.input->n_vertices();
     for (int pass = 0; pass < options.smoothing.consistency_passes; ++pass) {
-      const auto [there, there_long] = bring_home(a, b, map_a, map_b, on_b, normals_b, ab);
-      const auto [back, back_long] = bring_home(b, a, map_b, map_a, on_a, normals_a, 1 / ab);
+      const auto [there, there_long] =
+          bring_home(a, b, map_a, map_b, on_b, normals_b, ab, long_on_b);
+      const auto [back, back_long] =
+          bring_home(b, a, map_b, map_a, on_a, normals_a, 1 / ab, long_on_a);
       out.a_to_b.smoothing.consistency_moves += there;
       out.b_to_a.smoothing.consistency_moves += back;
-      out.a_to_b.smoothing.consistency_passes = out.b_to_a.smoothing.consistency_passes = pass + 1;
-      if (there_long + back_long <= few) break;
+      out.a_to_b.smoothing.consistency_passes_run = out.b_to_a.smoothing.consistency_passes_run =
+          pass + 1;
+      if (1000 * (there_long + back_long) < vertices) break;  // fewer than 0.1 %
     }
   }
   out.timings.push_back({"smoothing", since(t0)});

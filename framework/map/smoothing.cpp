@@ -27,7 +27,7 @@ nlohmann::json SmoothingStats::to_json() const {
           {"energy_moves", energy_moves},
           {"flipped_after", flipped_after},
           {"consistency_moves", consistency_moves},
-          {"consistency_passes", consistency_passes}};
+          {"consistency_passes_run", consistency_passes_run}};
 }
 
 std::vector<char> movable_band(const mesh::TriangleMesh& m, const std::vector<Index>& seeds,

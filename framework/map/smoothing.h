@@ -53,8 +53,8 @@ struct SmoothingStats {
   int energy_rounds = 0;
   long energy_moves = 0;
   int flipped_after = 0;
-  long consistency_moves = 0;  // images brought back home (see consistency_passes)
-  int consistency_passes = 0;  // passes run
+  long consistency_moves = 0;      // images brought back home (see consistency_passes)
+  int consistency_passes_run = 0;  // passes run (at most SmoothingOptions::consistency_passes)
   nlohmann::json to_json() const;
 };
 
@@ -76,8 +76,8 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<ch
 /// target where the other direction's map sends it back to itself) there,
 /// when that adds no flipped triangle to its one-ring and raises the
 /// one-ring's symmetric Dirichlet energy at most `max_energy_ratio` times;
-/// `sweeps` Gauss-Seidel sweeps. Boundary vertices stay. Returns the moves;
-/// `long_moves` (when not null) counts those longer than `long_move`.
+/// `sweeps` Gauss-Seidel sweeps. Boundary vertices stay. Returns the moves,
+/// and adds to `*long_moves` (when not null) those longer than `long_move`.
 long move_where_fold_free(const mesh::TriangleMesh& source,
                           const std::vector<std::optional<LocatedPoint>>& candidate,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,

@@ -285,5 +285,31 @@ TEST(ExperimentCli, ConsistentAndMapSuitesRunTuplesOfModels) {
   EXPECT_FALSE(fs::exists(dir / "bad2"));
 }
 
+// Generated models take every shape key, as lists too: here fat tori and
+// the default slender ones, and a major radius out of range is refused up
+// front with one line.
+TEST(ExperimentCli, GeneratedModelsTakeTheMajorRadius) {
+  const fs::path dir = scratch_dir("experiment_major_radius");
+  write_text(dir / "suite.json", R"({"name": "fat", "models":
+      [{"generate": {"genus": 2, "vertices": 1500, "major_radius": [1.8, 3]}}],
+      "grid": {"search": "none"}})");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("experiment " + (dir / "suite.json").string() + " --out " + out.string() +
+                         " --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = read_tsv(out / "summary.tsv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& row : rows) EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+  EXPECT_TRUE(fs::exists(out / "models" / "genus2_v1500_R1.8.ply"));
+  EXPECT_TRUE(fs::exists(out / "models" / "genus2_v1500.ply"));
+  write_text(dir / "bad.json", R"({"models":
+      [{"generate": {"genus": 2, "vertices": 1500, "major_radius": 1.2}}]})");
+  const auto bad =
+      run_cli("experiment " + (dir / "bad.json").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("major radius must be between"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 }  // namespace
 }  // namespace tailor::testing

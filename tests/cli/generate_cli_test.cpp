@@ -2,6 +2,7 @@
 // (bend, taper, major radius) and bad values, which get one line, exit 2 and
 // no file.
 #include <algorithm>
+#include <array>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -73,7 +74,7 @@ TEST(GenerateCli, BadValuesGetOneLineAndNoFile) {
                            "--genus 0", "--vertices 10", "--bend 200", "--taper 0.7"}) {
     const fs::path f = dir / "x.off";
     const auto r = run_cli(std::string("generate ") + args + " --out " + f.string());
-    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_FALSE(fs::exists(f)) << args;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << ": " << r.output;
   }

@@ -282,13 +282,6 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   EXPECT_GT(moved, 0.01) << "--seams disk cut the pants where the surface seams do";
 }
 
-// The criteria that put cycles where two positions cost about the same: the
-// minima rule prefers the concave fillets on both sides of the chain's neck,
-// and before the joint search's moves followed surface 0's, two resolutions'
-// meridians ended on opposite sides of it (29 flipped triangles, round trip
-// 7.5 % of the diagonal). Against a bent, tapered copy B's own shortest
-// seams also swapped a tube pants' halves (76 % of it on A, 21 % on B: 59
-// flipped triangles) until they followed A's.
 // Table 1's regime (results/map_table1.md): on fat tori with small holes
 // (the chunky triple torus of the paper) beam search finds the natural pants
 // (the end tori cut around their holes, the middle one by two meridians,
@@ -304,7 +297,7 @@ TEST(MapCli, FatChainArcLengthLayoutIsInThePapersRange) {
     EXPECT_EQ(
         run_cli("generate --genus 3 --vertices 6000 " + shape + " --out " + a.string()).exit_code,
         0);
-    EXPECT_EQ(run_cli("generate --genus 3 --vertices 5600 --bend 45 --taper 0.15 " + shape +
+    EXPECT_EQ(run_cli("generate --genus 3 --vertices 5580 --bend 45 --taper 0.15 " + shape +
                       " --out " + b.string())
                   .exit_code,
               0);
@@ -335,6 +328,13 @@ TEST(MapCli, FatChainArcLengthLayoutIsInThePapersRange) {
   EXPECT_GT(slender_worst, 2 * fat_worst);
 }
 
+// The criteria that put cycles where two positions cost about the same: the
+// minima rule prefers the concave fillets on both sides of the chain's neck,
+// and before the joint search's moves followed surface 0's, two resolutions'
+// meridians ended on opposite sides of it (29 flipped triangles, round trip
+// 7.5 % of the diagonal). Against a bent, tapered copy B's own shortest
+// seams also swapped a tube pants' halves (76 % of it on A, 21 % on B: 59
+// flipped triangles) until they followed A's.
 TEST(MapCli, EveryCriterionMapsTwoResolutionsFoldFree) {
   const fs::path dir = scratch_dir("map_criteria");
   const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
