@@ -61,7 +61,12 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.anchor = map::parse_curve_anchor(m.anchor);
   // auto: the middle seams, and the shortest where their map fails.
   const bool seams_fallback = m.seams == "auto";
-  options.seams = map::parse_seam_metric(seams_fallback ? "surface" : m.seams);
+  try {
+    options.seams = map::parse_seam_metric(seams_fallback ? "surface" : m.seams);
+  } catch (const InvalidInput&) {
+    throw InvalidInput(
+        fmt::format("--seams must be auto, surface, shortest or disk, not '{}'", m.seams));
+  }
   if (m.sides != "curved" && m.sides != "straight")
     throw InvalidInput(
         fmt::format("--hexagon-sides must be curved or straight, not '{}'", m.sides));

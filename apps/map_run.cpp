@@ -77,7 +77,7 @@ bool second_tries_allowed(const map::CrossMapOptions& options) {
 struct Alternative {
   std::string what, flag;
   void (*set)(ConsistentCliOptions&);
-  bool traces = false;  // traces B's loops along A's (before the search: weights do not matter)
+  bool traces = false;  // traces B's loops along A's (a TracingError does not hang on weights)
 };
 
 }  // namespace
@@ -239,11 +239,11 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
         best = i;
         kept = true;
       }
+    } catch (const consistent::TracingError& e) {
+      outcome = fmt::format("failed ({})", e.what());
+      tracing_failed = tracing_failed || alt.traces;  // fails the same with any weights
     } catch (const std::runtime_error& e) {
       outcome = fmt::format("failed ({})", e.what());
-      // A loop that cannot be traced fails the same with any weights.
-      if (alt.traces && std::string(e.what()).find("cannot trace") != std::string::npos)
-        tracing_failed = true;
     }
     if (best_files) {
       if (kept)

@@ -609,7 +609,7 @@ ConsistentResult consistent_initial_decomposition(
         guided->compute_cut_system();
       } catch (const AlgorithmError& e) {
         if (options.loop_transfer == LoopTransfer::Always)
-          throw AlgorithmError(
+          throw TracingError(
               fmt::format("surface {}: cannot trace loops along surface 0's ({}); give the loops "
                           "(--loops) or a correspondence",
                           k, e.what()));
@@ -801,7 +801,7 @@ ConsistentResult consistent_initial_decomposition(
     } catch (const InvalidInput& e) {
       throw InvalidInput(fmt::format("surface {}: {}", k, e.what()));
     } catch (const AlgorithmError& e) {
-      throw AlgorithmError(
+      throw TracingError(
           fmt::format("surface {}: cannot trace the pairing of surface 0: {}", k, e.what()));
     }
   });

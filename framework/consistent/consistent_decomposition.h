@@ -23,6 +23,7 @@
 #include "framework/consistent/handle_tearing.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/criterion.h"
+#include "framework/core/error.h"
 #include "framework/mesh/triangle_mesh.h"
 #include "framework/pd/arc_guide.h"
 #include "framework/pd/decomposition.h"
@@ -92,6 +93,14 @@ struct Correspondence {
   nlohmann::json to_json(const std::vector<std::string>& surface_names) const;
   /// Reads what to_json() wrote. \throw InvalidInput for a malformed object.
   static Correspondence from_json(const nlohmann::json& j);
+};
+
+/// Surface k's loops or pairing could not follow surface 0's (traced loops,
+/// guided pairing). It happens before the joint search, so the same run with
+/// other surface weights fails the same way.
+class TracingError : public AlgorithmError {
+ public:
+  using AlgorithmError::AlgorithmError;
 };
 
 /// When surface k's cut loops are traced along surface 0's (carried over by

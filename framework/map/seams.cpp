@@ -170,9 +170,8 @@ Index opposite_on(const mesh::TriangleMesh& m, const std::vector<Index>& loop, I
 }  // namespace
 
 SeamMetric parse_seam_metric(const std::string& name) {
-  if (name == "surface") return SeamMetric::Surface;
-  if (name == "shortest") return SeamMetric::Shortest;
-  if (name == "disk") return SeamMetric::Disk;
+  for (SeamMetric m : kAllSeamMetrics)
+    if (to_string(m) == name) return m;
   throw InvalidInput(
       fmt::format("unknown seam metric '{}' (choose surface, shortest or disk)", name));
 }

@@ -81,6 +81,8 @@ enum class SeamMetric {
   /// length (the other two free, natural boundary conditions).
   Disk,
 };
+inline constexpr std::array<SeamMetric, 3> kAllSeamMetrics = {
+    SeamMetric::Surface, SeamMetric::Shortest, SeamMetric::Disk};
 /// "surface" | "shortest" | "disk"; \throw InvalidInput
 SeamMetric parse_seam_metric(const std::string& name);
 std::string to_string(SeamMetric metric);

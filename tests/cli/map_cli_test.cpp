@@ -475,7 +475,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {g2.string(), "two meshes", 2},
       {pair + " --hexagon bogus", "unknown hexagon layout 'bogus'", 2},
       {pair + " --curve-anchor bogus", "unknown curve anchor 'bogus'", 2},
-      {pair + " --seams bogus", "unknown seam metric 'bogus'", 2},
+      {pair + " --seams bogus", "--seams must be auto, surface, shortest or disk, not 'bogus'", 2},
       {pair + " --interior bogus", "unknown flattening interior 'bogus'", 2},
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},

@@ -373,6 +373,30 @@ TEST(Consistent, GuidedCyclesStayBesideTheirPartnersOnABentCopy) {
   }
 }
 
+// Loops that cannot follow surface 0's fail with a TracingError, before the
+// joint search (so `tailor map` does not trace them again with other
+// weights): a genus-10 chain against a copy bent by 135 degrees and tapered
+// by 30 %, whose first loop finds no non-separating cycle along its guide.
+TEST(Consistent, LoopsThatCannotBeTracedThrowATracingError) {
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(generated_surface(10, 3000));
+  auto bent = generate::generate_genus_surface(
+      {.genus = 10, .target_vertices = 4500, .bend_degrees = 135, .taper = 0.3});
+  ms.push_back(mesh::TriangleMesh(std::move(bent.positions), std::move(bent.triangles)));
+  criteria::LengthCriterion length;
+  ConsistentOptions options;
+  options.loop_transfer = LoopTransfer::Always;
+  try {
+    consistent_initial_decomposition(ptrs(ms), length, options);
+    ADD_FAILURE() << "traced";
+  } catch (const TracingError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot trace loops along surface 0's"), std::string::npos)
+        << e.what();
+  }
+  // With the surface's own loops (the default) the same pair decomposes.
+  EXPECT_NO_THROW(consistent_initial_decomposition(ptrs(ms), length, {}));
+}
+
 TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
   std::vector<mesh::TriangleMesh> ms;
   ms.push_back(asymmetric_surface(3, 2500));
