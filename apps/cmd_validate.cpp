@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -154,14 +155,17 @@ int run_validate_log(const ValidateOptions& o) {
 }
 
 // The torn handles a decomposition.json records (none for most surfaces).
-// \throw nlohmann::json::exception for a malformed record.
+// \throw nlohmann::json::exception or InvalidInput for a malformed record.
 std::vector<consistent::TornCycle> torn_cycles_of(const nlohmann::json& j) {
   std::vector<consistent::TornCycle> cycles;
+  constexpr int most = std::numeric_limits<int>::max();
   if (j.contains("torn_handles"))
     for (const auto& t : j.at("torn_handles"))
-      cycles.push_back({.cycle = t.at("cycle").get<int>(),
-                        .left_boundary = t.at("left_boundary").get<int>(),
-                        .right_boundary = t.at("right_boundary").get<int>()});
+      cycles.push_back({.cycle = io::json_int(t.at("cycle"), 0, most, "a torn cycle"),
+                        .left_boundary = io::json_int(t.at("left_boundary"), 0, most,
+                                                      "a torn handle's left boundary"),
+                        .right_boundary = io::json_int(t.at("right_boundary"), 0, most,
+                                                       "a torn handle's right boundary")});
   return cycles;
 }
 
@@ -171,9 +175,19 @@ std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants
                             const pd::ValidationReport& r,
                             const std::vector<std::vector<mesh::Index>>& boundary_loops) {
   try {
-    const auto holes = j.at("hole_boundaries").get<std::vector<int>>();
-    const auto pairs = j.at("pairs").get<std::vector<std::array<int, 2>>>();
-    const auto cycles = j.at("pair_cycles").get<std::vector<int>>();
+    const std::vector<int> holes =
+        io::json_index_list(j.at("hole_boundaries"), io::kMaxIndexLimit, "hole_boundaries");
+    std::vector<std::array<int, 2>> pairs;
+    for (const auto& p : j.at("pairs")) {
+      const std::vector<int> q =
+          io::json_index_list(p, io::kMaxIndexLimit, fmt::format("pairs[{}]", pairs.size()));
+      if (q.size() != 2) return fmt::format("pair {} is not two point indices", pairs.size());
+      pairs.push_back({q[0], q[1]});
+    }
+    std::vector<int> cycles;
+    for (const auto& c : j.at("pair_cycles"))  // -1: the surface is one pants
+      cycles.push_back(io::json_int(c, -1, std::numeric_limits<int>::max(),
+                                    fmt::format("pair_cycles[{}]", cycles.size())));
     for (int h : holes) {
       if (h < 0 || h >= r.boundaries)
         return fmt::format("hole boundary {} is not a boundary of the mesh ({} boundaries)", h,
@@ -203,6 +217,8 @@ std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants
                            holes[b], cycles[q]);
     }
   } catch (const nlohmann::json::exception& e) {
+    return fmt::format("malformed surgery record ({})", e.what());
+  } catch (const InvalidInput& e) {
     return fmt::format("malformed surgery record ({})", e.what());
   }
   return {};

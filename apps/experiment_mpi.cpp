@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 
 namespace tailor::apps {
 
@@ -152,7 +153,7 @@ RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
       std::string text(static_cast<std::size_t>(count), '\0');
       MPI_Recv(text.data(), count, MPI_CHAR, st.MPI_SOURCE, kResult, MPI_COMM_WORLD,
                MPI_STATUS_IGNORE);
-      const nlohmann::json msg = nlohmann::json::parse(text);
+      const nlohmann::json msg = io::parse_json(text, "a worker's result");
       const int index = msg.value("index", -1);
       if (index >= 0)
         finished(index, {.ok = msg.value("ok", false),

@@ -22,6 +22,7 @@
 
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
+#include "framework/io/json_file.h"
 
 extern char** environ;
 
@@ -39,8 +40,7 @@ nlohmann::json finished_record(const fs::path& dir, const ExperimentJob& job) {
   const fs::path file = dir / "job.json";
   if (!fs::exists(file)) return nullptr;
   try {
-    std::ifstream in(file);
-    nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = io::read_json_file(file.string(), "job record");
     if (j.value("id", "") == job.id && j.value("model_sha256", "") == job.model_sha256 &&
         j.value("config", nlohmann::json()) == job.config)
       return j;

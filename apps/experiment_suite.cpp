@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -107,7 +108,8 @@ std::string check_value(const std::string& key, const nlohmann::json& v) {
   const KeyInfo& info = keys().at(key);
   switch (info.kind) {
     case KeyInfo::Name:
-      if (!v.is_string()) return fmt::format("'{}' values are names, got {}", key, v.dump());
+      if (!v.is_string())
+        return fmt::format("'{}' values are names, got {}", key, io::json_excerpt(v));
       if (std::find(info.names.begin(), info.names.end(), v.get<std::string>()) ==
           info.names.end()) {
         std::string all;
@@ -116,12 +118,16 @@ std::string check_value(const std::string& key, const nlohmann::json& v) {
       }
       return "";
     case KeyInfo::Integer:
-      if (!v.is_number_integer() || v.get<long long>() < 0)
-        return fmt::format("'{}' values are integers >= 0, got {}", key, v.dump());
+      // Passed on as an option that takes an int: no value beyond its range.
+      try {
+        io::json_int(v, 0, std::numeric_limits<int>::max(), fmt::format("'{}' values", key));
+      } catch (const InvalidInput& e) {
+        return e.what();
+      }
       return "";
     case KeyInfo::Number:
       if (!v.is_number() || !(v.get<double>() >= 0))
-        return fmt::format("'{}' values are numbers >= 0, got {}", key, v.dump());
+        return fmt::format("'{}' values are numbers >= 0, got {}", key, io::json_excerpt(v));
       return "";
   }
   return "";
@@ -179,7 +185,7 @@ std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
     problems.push_back(fmt::format(
         "models: {} is neither a path nor {{\"generate\": {{genus, vertices, bend, taper, "
         "major_radius}}}}",
-        entry.dump()));
+        io::json_excerpt(entry)));
     return out;
   }
   static const std::vector<std::string> known = {"genus", "vertices", "bend", "taper",
@@ -198,8 +204,8 @@ std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
     for (const auto& partial : product)
       for (const auto& x : values) {
         if (!x.is_number()) {
-          problems.push_back(
-              fmt::format("models: generate: '{}' values are numbers, got {}", k, x.dump()));
+          problems.push_back(fmt::format("models: generate: '{}' values are numbers, got {}", k,
+                                         io::json_excerpt(x)));
           continue;
         }
         nlohmann::json c = partial;
@@ -210,20 +216,28 @@ std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
   }
   for (auto& c : product) {
     generate::GenusSurfaceOptions g;
-    if (!c.contains("genus") || !c["genus"].is_number_integer() || !c.contains("vertices") ||
-        !c["vertices"].is_number_integer()) {
-      problems.push_back(
-          fmt::format("models: generate: {} needs integer 'genus' and 'vertices'", c.dump()));
+    if (!c.contains("genus") || !c.contains("vertices")) {
+      problems.push_back(fmt::format("models: generate: {} needs integer 'genus' and 'vertices'",
+                                     io::json_excerpt(c)));
       continue;
     }
-    g.genus = c["genus"].get<int>();
-    g.target_vertices = c["vertices"].get<std::int64_t>();
+    try {
+      // Exact integers in range (4294967299 is not genus 3).
+      g.genus =
+          io::json_int(c["genus"], 0, std::numeric_limits<int>::max(), "models: generate: 'genus'");
+      g.target_vertices =
+          io::json_integer(c["vertices"], 0, std::numeric_limits<std::int64_t>::max(),
+                           "models: generate: 'vertices'");
+    } catch (const InvalidInput& e) {
+      problems.push_back(e.what());
+      continue;
+    }
     g.bend_degrees = c.value("bend", 0.0);
     g.taper = c.value("taper", 0.0);
     g.major_radius = c.value("major_radius", 3.0);
     std::string why;
     if (!g.is_valid(&why)) {
-      problems.push_back(fmt::format("models: generate: {}: {}", c.dump(), why));
+      problems.push_back(fmt::format("models: generate: {}: {}", io::json_excerpt(c), why));
       continue;
     }
     out.push_back(c);
@@ -360,21 +374,31 @@ ExperimentSuite read_suite(const std::string& path) {
   if (j.contains("command")) {
     if (!j["command"].is_string() || std::find(commands().begin(), commands().end(),
                                                j["command"].get<std::string>()) == commands().end())
-      problems.push_back(
-          fmt::format("'command' is decompose, consistent or map, not {}", j["command"].dump()));
+      problems.push_back(fmt::format("'command' is decompose, consistent or map, not {}",
+                                     io::json_excerpt(j["command"])));
     else
       suite.command = j["command"].get<std::string>();
   }
   const bool multi = suite.command != "decompose";
-  suite.name = j.value("name", fs::path(path).stem().string());
-  suite.threads =
-      j.contains("threads") && j["threads"].is_number_integer() ? j["threads"].get<int>() : 1;
-  if (j.contains("threads") && (!j["threads"].is_number_integer() || suite.threads < 0))
-    problems.push_back("'threads' is an integer >= 0");
-  const int repeats =
-      j.contains("repeats") && j["repeats"].is_number_integer() ? j["repeats"].get<int>() : 1;
-  if (j.contains("repeats") && (!j["repeats"].is_number_integer() || repeats < 1 || repeats > 1000))
-    problems.push_back("'repeats' is an integer in 1..1000");
+  suite.name = fs::path(path).stem().string();
+  if (j.contains("name")) {
+    if (j["name"].is_string())
+      suite.name = j["name"].get<std::string>();
+    else
+      problems.push_back(fmt::format("'name' is a string, got {}", io::json_excerpt(j["name"])));
+  }
+  // Exact integers in range, never truncated (4294967297 is not 1).
+  auto integer_key = [&](const char* key, int lo, int hi, int fallback) {
+    if (!j.contains(key)) return fallback;
+    try {
+      return io::json_int(j[key], lo, hi, fmt::format("'{}'", key));
+    } catch (const InvalidInput& e) {
+      problems.push_back(e.what());
+      return fallback;
+    }
+  };
+  suite.threads = integer_key("threads", 0, std::numeric_limits<int>::max(), 1);
+  const int repeats = integer_key("repeats", 1, 1000, 1);
 
   // Models: for decompose, files, folders, globs and generated entries; for
   // consistent and map, tuples of files or generated entries (one each).
@@ -406,7 +430,7 @@ ExperimentSuite read_suite(const std::string& path) {
         continue;
       }
       if (!m.is_string()) {
-        problems.push_back(fmt::format("models: {} is not a path", m.dump()));
+        problems.push_back(fmt::format("models: {} is not a path", io::json_excerpt(m)));
         continue;
       }
       for (const auto& f : expand_models(base, m.get<std::string>(), problems))
@@ -417,7 +441,8 @@ ExperimentSuite read_suite(const std::string& path) {
       const std::size_t need = suite.command == "map" ? 2 : 0;
       if (!t.is_array() || t.size() < 2 || (need && t.size() != need)) {
         problems.push_back(fmt::format("models: {} is not a tuple of {} models ({} suite)",
-                                       t.dump(), need ? "2" : "2 or more", suite.command));
+                                       io::json_excerpt(t), need ? "2" : "2 or more",
+                                       suite.command));
         continue;
       }
       std::vector<JobInput> tuple;
@@ -427,10 +452,11 @@ ExperimentSuite read_suite(const std::string& path) {
           if (g.size() == 1)
             tuple.push_back(generated_input(g[0]));
           else if (!g.empty())
-            problems.push_back(fmt::format(
-                "models: {}: a tuple's generated model takes one value per key", m.dump()));
+            problems.push_back(
+                fmt::format("models: {}: a tuple's generated model takes one value per key",
+                            io::json_excerpt(m)));
         } else if (!m.is_string()) {
-          problems.push_back(fmt::format("models: {} is not a path", m.dump()));
+          problems.push_back(fmt::format("models: {} is not a path", io::json_excerpt(m)));
         } else {
           const fs::path p = fs::path(m.get<std::string>()).is_absolute()
                                  ? fs::path(m.get<std::string>())

@@ -18,6 +18,7 @@
 #include "criteria/builtin.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
+#include "framework/io/json_file.h"
 
 namespace tailor::apps {
 
@@ -28,9 +29,8 @@ namespace {
 
 nlohmann::json read_or_null(const fs::path& p) {
   try {
-    std::ifstream in(p);
-    if (!in) return nullptr;
-    return nlohmann::json::parse(in);
+    if (!fs::is_regular_file(p)) return nullptr;
+    return io::read_json_file(p.string(), "record");
   } catch (const std::exception&) {
     return nullptr;
   }

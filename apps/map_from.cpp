@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -83,13 +84,21 @@ ConsistentOutputs load_consistent_outputs(const std::string& dir) {
       const nlohmann::json& cj = corr.at("surfaces").at(k);
       if (cj.contains("to_first")) sc.to_first = similarity_from_json(cj.at("to_first"));
       sc.arc_guided = cj.value("arc_guided", false);
-      sc.resolution_splits = cj.value("resolution_splits", 0);  // a refined surface is mapped so
+      sc.resolution_splits =
+          cj.contains("resolution_splits")
+              ? io::json_int(cj.at("resolution_splits"), 0, std::numeric_limits<int>::max(),
+                             "resolution_splits")
+              : 0;  // a refined surface is mapped so
       if (file.json.contains("surgery")) {
         const nlohmann::json& s = file.json.at("surgery");
         const consistent::SurgeryPlan plan = consistent::SurgeryPlan::from_json(s.at("plan"));
         out.surgery.push_back(consistent::apply_surgery(out.meshes.back(), plan));
         sc.surgery_vertices = out.surgery.back().vertex_of_point;
-        sc.hole_boundaries = s.at("hole_boundaries").get<std::vector<int>>();
+        sc.hole_boundaries = io::json_index_list(
+            s.at("hole_boundaries"),
+            file.boundary_loops.empty() ? io::kMaxIndexLimit
+                                        : static_cast<std::int64_t>(file.boundary_loops.size()),
+            json_path + ": hole_boundaries");
         if (out.surgery.back().mesh.n_vertices() != out.decompositions.back().input_vertices)
           throw InvalidInput(fmt::format(
               "{}: re-applying the recorded surgery gives {} vertices, the decomposition was "

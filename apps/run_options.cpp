@@ -147,7 +147,7 @@ nlohmann::json criterion_options(const RunOptions& o, const CLI::App& app) {
     base = io::read_json_file(o.criterion_config, "criterion configuration");
     if (!base.is_object())
       throw InvalidInput(fmt::format("{}: criterion options must be a JSON object, got {}",
-                                     o.criterion_config, base.dump()));
+                                     o.criterion_config, io::json_excerpt(base)));
   }
   return plugin_options(o, app, criteria::CriterionRegistry::instance(), "criterion", o.criterion,
                         base);
@@ -190,7 +190,8 @@ nlohmann::json run_config(const RunOptions& o, const criteria::Criterion& criter
                           const search::SearchOptions& sopts) {
   return {{"criterion", o.criterion},
           {"criterion_options", criterion_options},
-          {"criterion_config", nlohmann::json::parse(criterion.config_json())},
+          {"criterion_config",
+           io::parse_json(criterion.config_json(), "the criterion's configuration")},
           {"search", o.search},
           {"search_options", strategy_options},
           {"max_steps", sopts.max_steps},

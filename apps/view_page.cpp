@@ -199,11 +199,10 @@ nlohmann::json cycles_json(const std::vector<Loop>& cycles, const std::vector<do
 
 // Surgery holes a decomposition.json names (boundary indices).
 std::vector<int> holes_of(const nlohmann::json& j) {
-  std::vector<int> holes;
   if (j.contains("surgery") && j.at("surgery").contains("hole_boundaries"))
-    for (const auto& h : j.at("surgery").at("hole_boundaries"))
-      if (h.is_number_integer()) holes.push_back(h.get<int>());
-  return holes;
+    return io::json_index_list(j.at("surgery").at("hole_boundaries"), io::kMaxIndexLimit,
+                               "surgery hole_boundaries");
+  return {};
 }
 
 nlohmann::json boundaries_json(const std::vector<std::vector<Index>>& loops,
@@ -269,8 +268,10 @@ void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
         holes = holes_of(j);
         if (j.contains("torn_handles"))
           for (const auto& t : j.at("torn_handles"))
-            holes.push_back(t.at("left_boundary").get<int>()),
-                holes.push_back(t.at("right_boundary").get<int>());
+            holes.push_back(io::json_index(t.at("left_boundary"), io::kMaxIndexLimit,
+                                           "a torn handle's left_boundary")),
+                holes.push_back(io::json_index(t.at("right_boundary"), io::kMaxIndexLimit,
+                                               "a torn handle's right_boundary"));
       }
     std::vector<std::array<Index, 3>> faces = c.faces, previous_faces;
     std::vector<int> last_labels;

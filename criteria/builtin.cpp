@@ -9,6 +9,7 @@
 
 #include "criteria/registry.h"
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 
 namespace tailor::criteria {
 namespace {
@@ -20,8 +21,8 @@ bool fail(std::string* why, const std::string& message) {
 
 double number(const nlohmann::json& value, const std::string& key) {
   if (!value.is_number())
-    throw InvalidInput(
-        fmt::format("criterion options: '{}' must be a number, got {}", key, value.dump()));
+    throw InvalidInput(fmt::format("criterion options: '{}' must be a number, got {}", key,
+                                   io::json_excerpt(value)));
   return value.get<double>();
 }
 
@@ -59,7 +60,8 @@ bool CriterionOptions::is_valid(std::string* why) const {
 
 CriterionOptions CriterionOptions::from_json(const nlohmann::json& j) {
   if (!j.is_object())
-    throw InvalidInput(fmt::format("criterion options must be a JSON object, got {}", j.dump()));
+    throw InvalidInput(
+        fmt::format("criterion options must be a JSON object, got {}", io::json_excerpt(j)));
   CriterionOptions o;
   for (const auto& [key, value] : j.items()) {
     if (key == "alpha_m") {
@@ -76,7 +78,7 @@ CriterionOptions CriterionOptions::from_json(const nlohmann::json& j) {
       if (!value.is_array() || value.size() != 6)
         throw InvalidInput(fmt::format(
             "criterion options: 'symmetry_plane' must be null or [px, py, pz, nx, ny, nz], got {}",
-            value.dump()));
+            io::json_excerpt(value)));
       std::array<double, 6> plane{};
       for (std::size_t i = 0; i < 6; ++i) plane[i] = number(value[i], key);
       o.symmetry_plane = plane;

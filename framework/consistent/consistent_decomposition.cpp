@@ -17,6 +17,7 @@
 #include "framework/consistent/loop_matching.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 #include "framework/mesh/edge_refinement.h"
 #include "framework/mesh/polyline.h"
 #include "framework/topology/topology.h"
@@ -267,7 +268,9 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
       for (const auto& p : j.at("pairing")) {
         if (!p.is_array() || p.size() != 2)
           throw InvalidInput("correspondence: every pairing step must be [i, j]");
-        c.pairing.push_back({p.at(0).get<int>(), p.at(1).get<int>()});
+        const std::string what = fmt::format("correspondence: pairing step {}", c.pairing.size());
+        c.pairing.push_back({io::json_index(p.at(0), io::kMaxIndexLimit, what),
+                             io::json_index(p.at(1), io::kMaxIndexLimit, what)});
       }
     if (j.contains("landmarks")) {
       if (!j.at("landmarks").is_array())
@@ -293,10 +296,12 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
       SurfaceCorrespondence s;
       if (!e.contains("cut_loops"))
         throw InvalidInput("correspondence: a surface has no \"cut_loops\"");
-      for (const auto& l : e.at("cut_loops")) s.cut_loops.push_back(l.get<std::vector<Index>>());
+      const std::string where = fmt::format("correspondence: surface {}", c.surfaces.size());
+      s.cut_loops =
+          io::json_index_lists(e.at("cut_loops"), io::kMaxIndexLimit, where + " cut_loops");
       if (e.contains("boundary_loops"))
-        for (const auto& l : e.at("boundary_loops"))
-          s.boundary_loops.push_back(l.get<std::vector<Index>>());
+        s.boundary_loops = io::json_index_lists(e.at("boundary_loops"), io::kMaxIndexLimit,
+                                                where + " boundary_loops");
       c.surfaces.push_back(std::move(s));
     }
     return c;

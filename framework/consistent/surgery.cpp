@@ -32,10 +32,10 @@ nlohmann::json point_to_json(const SurgeryPoint& p) {
 SurgeryPoint point_from_json(const nlohmann::json& p, const std::string& what) {
   SurgeryPoint sp;
   try {
-    if (p.is_number_integer()) {
-      sp.vertex = p.get<Index>();
+    if (p.is_number()) {
+      sp.vertex = io::json_index(p, io::kMaxIndexLimit, what + ": a vertex id");
     } else if (p.is_object() && p.contains("vertex")) {
-      sp.vertex = p.at("vertex").get<Index>();
+      sp.vertex = io::json_index(p.at("vertex"), io::kMaxIndexLimit, what + ": \"vertex\"");
     } else if (p.is_object() && p.contains("xyz")) {
       const auto v = p.at("xyz").get<std::vector<double>>();
       if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
@@ -102,7 +102,9 @@ SurgeryPlan SurgeryPlan::from_json(const nlohmann::json& j) {
       for (const auto& p : j.at("pairs")) {
         if (!p.is_array() || p.size() != 2)
           throw InvalidInput("surgery: a pair is [i, j] (two point indices)");
-        plan.pairs.push_back({p.at(0).get<int>(), p.at(1).get<int>()});
+        const std::string what = fmt::format("surgery: pair {}", plan.pairs.size());
+        plan.pairs.push_back({io::json_index(p.at(0), io::kMaxIndexLimit, what),
+                              io::json_index(p.at(1), io::kMaxIndexLimit, what)});
       }
   } catch (const nlohmann::json::exception& e) {
     throw InvalidInput(fmt::format("surgery: {}", e.what()));

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/io/json_file.h"
 
 namespace tailor::core {
 
@@ -49,25 +51,29 @@ std::string OptionSpec::check(const nlohmann::json& v) const {
   };
   switch (kind) {
     case Kind::Integer:
-      if (!v.is_number_integer() || !in_range(v.get<double>()))
-        return fmt::format("must be an {}, got {}", kind_text(), v.dump());
+      // integer() reads it as an int: nothing beyond int's range passes.
+      if (!v.is_number_integer() || !in_range(v.get<double>()) ||
+          v.get<double>() > std::numeric_limits<int>::max() ||
+          v.get<double>() < std::numeric_limits<int>::min())
+        return fmt::format("must be an {}, got {}", kind_text(), io::json_excerpt(v));
       return "";
     case Kind::Number:
       if (!v.is_number() || !in_range(v.get<double>()))
-        return fmt::format("must be a {}, got {}", kind_text(), v.dump());
+        return fmt::format("must be a {}, got {}", kind_text(), io::json_excerpt(v));
       return "";
     case Kind::Numbers: {
       if (v.is_null()) return "";
       bool ok = v.is_array() && static_cast<int>(v.size()) == count;
       if (ok)
         for (const auto& x : v) ok = ok && x.is_number() && std::isfinite(x.get<double>());
-      if (!ok) return fmt::format("must be null or {} finite numbers, got {}", count, v.dump());
+      if (!ok)
+        return fmt::format("must be null or {} finite numbers, got {}", count, io::json_excerpt(v));
       return "";
     }
     case Kind::Name:
       if (!v.is_string() ||
           std::find(choices.begin(), choices.end(), v.get<std::string>()) == choices.end())
-        return fmt::format("must be {}, got {}", kind_text(), v.dump());
+        return fmt::format("must be {}, got {}", kind_text(), io::json_excerpt(v));
       return "";
   }
   return "unknown kind";
@@ -123,7 +129,7 @@ PluginOptions::PluginOptions(std::string what, std::vector<OptionSpec> specs,
   if (given.is_null()) return;
   if (!given.is_object())
     throw InvalidInput(
-        fmt::format("{}: options must be a JSON object, got {}", what_, given.dump()));
+        fmt::format("{}: options must be a JSON object, got {}", what_, io::json_excerpt(given)));
   for (const auto& item : given.items()) {
     const std::string key = item.key();
     const nlohmann::json& value = item.value();

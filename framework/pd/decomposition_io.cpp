@@ -2,13 +2,14 @@
 #include "framework/pd/decomposition_io.h"
 
 #include <filesystem>
-#include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/colors.h"
+#include "framework/io/json_file.h"
 #include "framework/io/write_mesh.h"
 
 namespace tailor::pd {
@@ -20,13 +21,22 @@ nlohmann::json boundary_ref_to_json(const BoundaryRef& r) {
   return {{"boundary", r.boundary}};
 }
 
-BoundaryRef boundary_ref_from_json(const nlohmann::json& j) {
+BoundaryRef boundary_ref_from_json(const nlohmann::json& j, int n_cycles, int n_boundaries) {
+  if (!j.is_object())
+    throw InvalidInput(
+        fmt::format("a slot must be {{\"cycle\": c, \"side\": +-1}} or "
+                    "{{\"boundary\": b}}, got {}",
+                    io::json_excerpt(j)));
   BoundaryRef r;
   if (j.contains("cycle")) {
-    r.cycle = j.at("cycle").get<int>();
-    r.side = j.at("side").get<int>();
+    r.cycle = io::json_index(j.at("cycle"), n_cycles,
+                             fmt::format("a slot's cycle (of {} cycles)", n_cycles));
+    r.side =
+        io::json_int(j.contains("side") ? j.at("side") : nlohmann::json(), -1, 1, "a slot's side");
+    if (r.side == 0) throw InvalidInput("a slot's side must be 1 or -1, got 0");
   } else {
-    r.boundary = j.at("boundary").get<int>();
+    r.boundary = io::json_index(j.contains("boundary") ? j.at("boundary") : nlohmann::json(),
+                                n_boundaries, "a slot's boundary");
   }
   return r;
 }
@@ -102,25 +112,47 @@ void write_decomposition_folder(const std::string& dir, const Decomposition& dec
 }
 
 DecompositionFile read_decomposition_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ReadError(fmt::format("{}: cannot open", path));
   DecompositionFile f;
+  f.json = io::read_json_file(path, "decomposition");
   try {
-    f.json = nlohmann::json::parse(in);
+    if (!f.json.is_object()) throw InvalidInput("not a JSON object");
     const fs::path mesh_rel = f.json.at("mesh").get<std::string>();
     f.mesh_path = (fs::path(path).parent_path() / mesh_rel).string();
-    f.cycles = f.json.at("cycles").get<std::vector<std::vector<Index>>>();
+    // Every index is checked here, against the counts the file records
+    // (the mesh itself is checked by whoever loads it).
+    const std::int64_t n_vertices =
+        f.json.contains("vertices")
+            ? io::json_integer(f.json.at("vertices"), 0, io::kMaxIndexLimit, "'vertices'")
+            : io::kMaxIndexLimit;
+    f.cycles = io::json_index_lists(f.json.at("cycles"), n_vertices, "cycles");
     if (f.json.contains("boundary_loops"))
-      f.boundary_loops = f.json.at("boundary_loops").get<std::vector<std::vector<Index>>>();
-    if (f.json.contains("pants"))
+      f.boundary_loops =
+          io::json_index_lists(f.json.at("boundary_loops"), n_vertices, "boundary_loops");
+    const int n_boundaries = !f.boundary_loops.empty() ? static_cast<int>(f.boundary_loops.size())
+                             : f.json.contains("boundaries")
+                                 ? io::json_int(f.json.at("boundaries"), 0,
+                                                std::numeric_limits<int>::max(), "'boundaries'")
+                                 : std::numeric_limits<int>::max();
+    if (f.json.contains("pants")) {
+      if (!f.json.at("pants").is_array()) throw InvalidInput("'pants' must be an array");
       for (const auto& p : f.json.at("pants")) {
         Pants pants;
-        const auto& slots = p.contains("slots") ? p.at("slots") : p;
-        if (slots.size() != 3)
-          throw ReadError(fmt::format("{}: a pants does not have 3 slots", path));
-        for (int k = 0; k < 3; ++k) pants.slots[k] = boundary_ref_from_json(slots[k]);
+        const auto& slots = p.is_object() && p.contains("slots") ? p.at("slots") : p;
+        if (!slots.is_array() || slots.size() != 3)
+          throw InvalidInput(fmt::format("pants {} does not have 3 slots", f.pants.size()));
+        for (int k = 0; k < 3; ++k) {
+          try {
+            pants.slots[k] =
+                boundary_ref_from_json(slots[k], static_cast<int>(f.cycles.size()), n_boundaries);
+          } catch (const InvalidInput& e) {
+            throw InvalidInput(fmt::format("pants {} slot {}: {}", f.pants.size(), k, e.what()));
+          }
+        }
         f.pants.push_back(pants);
       }
+    }
+  } catch (const InvalidInput& e) {
+    throw ReadError(fmt::format("{}: not a valid decomposition file ({})", path, e.what()));
   } catch (const nlohmann::json::exception& e) {
     throw ReadError(fmt::format("{}: not a valid decomposition file ({})", path, e.what()));
   }

@@ -40,10 +40,14 @@ struct DecompositionFile {
   nlohmann::json json;
 };
 
-/// Reads decomposition.json. \throw ReadError when missing or malformed.
+/// Reads decomposition.json; every index (cycle and boundary vertices, slots)
+/// is an exact integer within the counts the file records.
+/// \throw ReadError when missing, malformed or out of range.
 DecompositionFile read_decomposition_json(const std::string& path);
 
-BoundaryRef boundary_ref_from_json(const nlohmann::json& j);
+/// A pants slot: {"cycle": c, "side": +-1} with c < n_cycles, or {"boundary": b}
+/// with b < n_boundaries. \throw InvalidInput (exact integers, in range).
+BoundaryRef boundary_ref_from_json(const nlohmann::json& j, int n_cycles, int n_boundaries);
 nlohmann::json boundary_ref_to_json(const BoundaryRef& r);
 
 }  // namespace tailor::pd
