@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "apps/map_file_checks.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_file.h"
@@ -56,9 +57,9 @@ int run_morph(const MorphOptions& o) {
   const std::string to_input = json_string(metrics["surfaces"][to]["input"], "the input");
   const std::string from_name = json_string(metrics["surfaces"][from]["name"], "the name");
   const std::string to_name = json_string(metrics["surfaces"][to]["name"], "the name");
-  const io::H5Reader h5((dir / json_string(metrics["files"]["map"], "the map file")).string());
-  std::size_t rows = 0, cols = 0;
-  const std::vector<double> image = h5.read_f64(from + "_to_" + to + "/position", &rows, &cols);
+  const std::string map_path =
+      (dir / json_string(metrics["files"]["map"], "the map file")).string();
+  const io::H5Reader h5(map_path);
   // The mapped meshes: the inputs, or their refinements (older maps name
   // only the inputs).
   auto mesh_path = [&](const std::string& side) {
@@ -69,11 +70,10 @@ int run_morph(const MorphOptions& o) {
   const std::string from_mesh = mesh_path(from), to_mesh = mesh_path(to);
   const mesh::TriangleMesh source = mesh::load_mesh(from_mesh);
   const mesh::TriangleMesh target = mesh::load_mesh(to_mesh);
-  if (cols != 3 || rows != static_cast<std::size_t>(source.n_vertices()))
-    throw InvalidInput(
-        fmt::format("{}: {} image positions for {} vertices of {} (the mesh changed "
-                    "since the map was made?)",
-                    o.dir, rows, source.n_vertices(), from_mesh));
+  // Every row and face index checked against the meshes before any is used.
+  const std::vector<double> image = read_map_direction(h5, map_path, from + "_to_" + to,
+                                                       source.n_vertices(), target.n_faces(), false)
+                                        .position;
   fs::create_directories(o.out);
   for (int f = 0; f < o.frames; ++f) {
     const double t = static_cast<double>(f) / (o.frames - 1);
@@ -110,13 +110,10 @@ int run_morph(const MorphOptions& o) {
         "texture transfer\n",
         from_input, soup.points.size(), source.n_vertices());
   } else {
-    std::size_t brows = 0, bcols = 0, frows = 0, fcols = 0;
-    const std::vector<std::int32_t> face =
-        h5.read_i32(to + "_to_" + from + "/face", &frows, &fcols);
-    const std::vector<double> bary =
-        h5.read_f64(to + "_to_" + from + "/barycentric", &brows, &bcols);
-    if (frows != static_cast<std::size_t>(target.n_vertices()) || brows != frows || bcols != 3)
-      throw InvalidInput(fmt::format("{}: the reverse map does not fit {}", o.dir, to_input));
+    const MapDirection reverse =
+        read_map_direction(h5, map_path, to + "_to_" + from, target.n_vertices(), source.n_faces());
+    const std::vector<std::int32_t>& face = reverse.face;
+    const std::vector<double>& bary = reverse.barycentric;
     io::PlyVertexAttributes attrs;
     attrs.names = soup.vertex_property_names;
     // On a refined source the input's vertices come first; the others lie on
@@ -138,7 +135,7 @@ int run_morph(const MorphOptions& o) {
       std::vector<double> carried(target.n_vertices(), 0);
       for (Index w = 0; w < target.n_vertices(); ++w) {
         const std::int32_t f = face[w];
-        if (f < 0 || f >= source.n_faces()) continue;
+        if (f < 0) continue;  // unmapped (read_map_direction checked the range)
         const auto& tri = source.triangle(f);
         for (int i = 0; i < 3; ++i) carried[w] += bary[3 * w + i] * values[tri[i]];
       }

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/map_file_checks.h"
 #include "apps/map_from.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
@@ -399,7 +400,10 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
         fmt::format("{}: not a map's metrics.json", (dir / "metrics.json").string()));
   if (sources.size() != 2)
     throw InvalidInput(fmt::format("{}: a map folder has two surfaces", dir.string()));
-  const io::H5Reader h5((dir / metrics.at("files").at("map").get<std::string>()).string());
+  if (std::string why; !metrics_are_numeric(metrics, &why))
+    throw ReadError(fmt::format("{}: {}", (dir / "metrics.json").string(), why));
+  const std::string map_path = (dir / metrics.at("files").at("map").get<std::string>()).string();
+  const io::H5Reader h5(map_path);
   const std::array<std::string, 2> side = {"a", "b"};
   std::array<mesh::TriangleMesh, 2> meshes;
   for (int k = 0; k < 2; ++k) {
@@ -424,14 +428,11 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
   for (int k = 0; k < 2; ++k) {
     const int o = 1 - k;
     const std::string group = side[k] + "_to_" + side[o];
-    std::size_t rows = 0, cols = 0;
-    const std::vector<double> pos = h5.read_f64(group + "/position", &rows, &cols);
-    const std::vector<std::int32_t> face = h5.read_i32(group + "/face", &rows, &cols);
-    if (pos.size() != 3 * static_cast<std::size_t>(meshes[k].n_vertices()) ||
-        face.size() != static_cast<std::size_t>(meshes[k].n_vertices()))
-      throw InvalidInput(
-          fmt::format("{}: the map has {} images for {} vertices (the inputs changed?)",
-                      dir.string(), face.size(), meshes[k].n_vertices()));
+    // Rows and face indices checked against the meshes before any is used.
+    const MapDirection d =
+        read_map_direction(h5, map_path, group, meshes[k].n_vertices(), meshes[o].n_faces(), false);
+    const std::vector<double>& pos = d.position;
+    const std::vector<std::int32_t>& face = d.face;
     std::vector<Eigen::Vector3d> image(meshes[k].n_vertices()), morph(meshes[k].n_vertices());
     for (Index v = 0; v < meshes[k].n_vertices(); ++v) {
       image[v] = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};

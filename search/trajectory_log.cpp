@@ -853,10 +853,15 @@ TrajectoryContents read_trajectory_mesh(const std::string& path, int surface) {
                                                  H5T_INTEGER, {}, nullptr);
       if (bo.empty() || bo.front() != 0 || bo.back() != static_cast<std::int64_t>(bv.size()))
         throw Failure("/mesh/boundary_offsets do not span /mesh/boundary_vertices");
-      for (std::size_t i = 0; i + 1 < bo.size(); ++i) {
-        if (bo[i + 1] < bo[i]) throw Failure("/mesh/boundary_offsets decrease");
+      for (std::size_t i = 0; i + 1 < bo.size(); ++i)
+        if (bo[i + 1] < bo[i] || bo[i + 1] > static_cast<std::int64_t>(bv.size()))
+          throw Failure("/mesh/boundary_offsets decrease or run past /mesh/boundary_vertices");
+      for (std::size_t i = 0; i < bv.size(); ++i)
+        if (bv[i] < 0 || bv[i] >= n)
+          throw Failure(
+              fmt::format("/mesh/boundary_vertices: entry {} is vertex {} of {}", i, bv[i], n));
+      for (std::size_t i = 0; i + 1 < bo.size(); ++i)
         c.boundary_loops.emplace_back(bv.begin() + bo[i], bv.begin() + bo[i + 1]);
-      }
     }
     c.n_steps = count_steps(file);
     c.config_json = read_attr_string(file, "config");
@@ -915,7 +920,9 @@ LoggedStep read_trajectory_step(const std::string& path, int step, int surface) 
         if (!dims.empty()) n_vertices = static_cast<long long>(dims[0]);
       }
       for (std::size_t c = 0; c < k; ++c) {
-        if (offsets[c + 1] < offsets[c]) throw Failure("cycle_offsets decrease");
+        if (offsets[c + 1] < offsets[c] ||
+            offsets[c + 1] > static_cast<std::int64_t>(vertices.size()))
+          throw Failure("cycle_offsets decrease or run past cycle_vertices");
         std::vector<int> cycle(vertices.begin() + offsets[c], vertices.begin() + offsets[c + 1]);
         for (int v : cycle)
           if (v < 0 || (n_vertices >= 0 && v >= n_vertices))
@@ -923,13 +930,16 @@ LoggedStep read_trajectory_step(const std::string& path, int step, int surface) 
                                       v, n_vertices));
         s.cycles.push_back(std::move(cycle));
       }
+      // Slots name a cycle of this step with a side, or a boundary (checked
+      // against the mesh by whoever validates the state).
       s.pants.resize(slots.size() / 9);
       for (std::size_t p = 0; p < s.pants.size(); ++p)
         for (int j = 0; j < 3; ++j) {
           const SlotRecord r{.cycle = slots[9 * p + 3 * j],
                              .side = slots[9 * p + 3 * j + 1],
                              .boundary = slots[9 * p + 3 * j + 2]};
-          if ((r.cycle >= 0) == (r.boundary >= 0) || r.cycle >= static_cast<int>(k))
+          if ((r.cycle >= 0) == (r.boundary >= 0) || r.cycle >= static_cast<int>(k) ||
+              (r.cycle >= 0 && r.side != 1 && r.side != -1))
             throw Failure(fmt::format("pants {} slot {} is (cycle {}, side {}, boundary {})", p, j,
                                       r.cycle, r.side, r.boundary));
           s.pants[p][j] = r;

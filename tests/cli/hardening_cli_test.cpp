@@ -18,12 +18,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/map_file_checks.h"
+#include "framework/io/hdf5_file.h"
 #include "test_support.h"
 
 namespace tailor::testing {
 namespace {
 
 namespace fs = std::filesystem;
+using apps::map_face_problem;
+using apps::metrics_are_numeric;
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -39,6 +43,121 @@ void expect_refusal(const CommandResult& r, const std::string& fragment, int exi
     EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << r.exit_code << ": " << r.output;
   EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
   EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
+}
+
+// A copy of the map file `src` at `dst` with one direction's face indices
+// changed by `edit` (the readers check only the datasets and root attributes).
+void copy_map_with(const fs::path& src, const fs::path& dst, const std::string& group,
+                   const std::function<void(std::vector<std::int32_t>&)>& edit) {
+  std::vector<std::int32_t> face[2];
+  std::vector<double> bary[2], position[2];
+  std::map<std::string, std::string> strings;
+  std::map<std::string, std::int64_t> ints;
+  const char* groups[2] = {"a_to_b", "b_to_a"};
+  {
+    const io::H5Reader in(src.string());
+    for (const char* a : {"schema", "input_a", "input_b", "mesh_a", "mesh_b", "metrics_json"})
+      strings[a] = in.attr_string("/", a);
+    for (const char* a : {"schema_version", "vertices_a", "vertices_b", "faces_a", "faces_b"})
+      ints[a] = in.attr_i64("/", a);
+    for (int k = 0; k < 2; ++k) {
+      std::size_t rows = 0, cols = 0;
+      face[k] = in.read_i32(std::string(groups[k]) + "/face", &rows, &cols);
+      bary[k] = in.read_f64(std::string(groups[k]) + "/barycentric", &rows, &cols);
+      position[k] = in.read_f64(std::string(groups[k]) + "/position", &rows, &cols);
+    }
+  }
+  io::H5Writer out(dst.string());
+  for (const auto& [name, value] : strings) out.attr("/", name, value);
+  for (const auto& [name, value] : ints) out.attr("/", name, value);
+  for (int k = 0; k < 2; ++k) {
+    if (group == groups[k]) edit(face[k]);
+    out.group(groups[k]);
+    out.write(std::string(groups[k]) + "/face", face[k]);
+    out.write(std::string(groups[k]) + "/barycentric", bary[k], 3);
+    out.write(std::string(groups[k]) + "/position", position[k], 3);
+  }
+  out.commit();
+}
+
+class HardeningMap : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = scratch_dir("hardening_map");
+    const fs::path a = generated_surface_file(dir_, 2, 1500);
+    const fs::path b = bent_surface_file(dir_, 2, 2000, 30, 0.1);
+    const auto r =
+        run_cli("map -q " + a.string() + " " + b.string() + " --out " + (dir_ / "m").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  // A copy of the map folder; returns it and the path of its map file.
+  static std::pair<fs::path, fs::path> copy_folder(const std::string& name) {
+    const fs::path copy = dir_ / name;
+    fs::remove_all(copy);
+    fs::copy(dir_ / "m", copy, fs::copy_options::recursive);
+    const nlohmann::json metrics = read_json(copy / "metrics.json");
+    return {copy, copy / metrics["files"]["map"].get<std::string>()};
+  }
+  static fs::path dir_;
+};
+fs::path HardeningMap::dir_;
+
+TEST_F(HardeningMap, FaceIndicesOffTheMeshAreRefusedByEveryReader) {
+  const fs::path original = dir_ / "m" / read_json(dir_ / "m" / "metrics.json")["files"]["map"];
+  struct Case {
+    std::string name, group, fragment;
+    std::function<void(std::vector<std::int32_t>&)> edit;
+  };
+  const std::vector<Case> cases = {
+      {"far", "a_to_b", "has face 1000000", [](auto& f) { f[0] = 1000000; }},
+      {"negative", "a_to_b", "has face -7", [](auto& f) { f[3] = -7; }},
+      {"short", "a_to_b", "values for", [](auto& f) { f.pop_back(); }},
+      {"reverse", "b_to_a", "has face 2147483647",
+       [](auto& f) { f.back() = std::numeric_limits<std::int32_t>::max(); }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto [folder, map_file] = copy_folder("tampered_" + c.name);
+    copy_map_with(original, map_file, c.group, c.edit);
+    const auto view = run_cli("view " + folder.string());
+    expect_refusal(view, c.fragment, 1);
+    EXPECT_NE(view.output.find(c.group + "/face"), std::string::npos) << view.output;
+    EXPECT_FALSE(fs::exists(folder / "view.html"));
+    const std::string direction = c.group == "a_to_b" ? "a-to-b" : "b-to-a";
+    expect_refusal(run_cli(fmt::format("morph {} --frames 2 --direction {} --out {}",
+                                       folder.string(), direction, (folder / "frames").string())),
+                   c.fragment, 1);
+    const auto validate = run_cli("validate " + folder.string());
+    EXPECT_EQ(validate.exit_code, 1) << validate.output;
+    EXPECT_NE(validate.output.find("invalid: "), std::string::npos) << validate.output;
+  }
+  // The untouched copy still works (-1, unmapped, is allowed by the check).
+  const auto [folder, map_file] = copy_folder("untouched");
+  copy_map_with(original, map_file, "a_to_b", [](auto&) {});
+  EXPECT_EQ(run_cli("view -q " + folder.string()).exit_code, 0);
+  EXPECT_EQ(map_face_problem({-1, 0, 4}, 5), "");
+  EXPECT_EQ(map_face_problem({0, 5}, 5), "vertex 1 has face 5, outside -1..4");
+}
+
+TEST_F(HardeningMap, MetricsThatAreNotNumbersAreRefused) {
+  const auto [folder, map_file] = copy_folder("markup_metrics");
+  nlohmann::json metrics = read_json(folder / "metrics.json");
+  std::string why;
+  EXPECT_TRUE(metrics_are_numeric(metrics, &why)) << why;
+  metrics["a_to_b"]["metrics"]["flipped_triangles"] = "<img src=x onerror=alert(3)>";
+  EXPECT_FALSE(metrics_are_numeric(metrics, &why));
+  EXPECT_NE(why.find("'a_to_b.metrics.flipped_triangles' is not a number"), std::string::npos)
+      << why;
+  write_text(folder / "metrics.json", metrics.dump(1));
+  expect_refusal(run_cli("view " + folder.string()), "flipped_triangles", 1);
+  EXPECT_FALSE(fs::exists(folder / "view.html"));
+  nlohmann::json other = read_json(dir_ / "m" / "metrics.json");
+  other["b_to_a"]["round_trip_mean"] = {{"x", "y"}};
+  EXPECT_FALSE(metrics_are_numeric(other, &why));
+  EXPECT_NE(why.find("b_to_a.round_trip_mean.x"), std::string::npos) << why;
+  other = read_json(dir_ / "m" / "metrics.json");
+  other.erase("b_to_a");
+  EXPECT_FALSE(metrics_are_numeric(other, &why));
 }
 
 TEST(HardeningCli, DeeplyNestedJsonIsOneLineEverywhere) {

@@ -386,6 +386,31 @@ TEST(TrajectoryLog, ReaderErrors) {
   expect_read_error([&] { read_trajectory_step(no_mesh, 0); }, {"no steps"});
 }
 
+// Indices read back are range-checked at read time (issue 31): a boundary
+// loop through a vertex the mesh lacks, a cycle slot without a side of +-1.
+TEST(TrajectoryLog, ReaderRefusesIndicesOutOfRange) {
+  const fs::path dir = scratch_dir("indices");
+  const std::string loops = (dir / "loops.h5").string();
+  {
+    TrajectoryLog log(loops, run_info());
+    log.write_mesh(positions(), faces());
+    log.write_boundary_loops(0, {{0, 2, 4}, {1, 99}});
+    log.append_step(step(0, 0));
+  }
+  expect_read_error([&] { read_trajectory_mesh(loops); },
+                    {loops, "/mesh/boundary_vertices", "vertex 99 of 6"});
+  const std::string sides = (dir / "sides.h5").string();
+  {
+    TrajectoryLog log(sides, run_info());
+    log.write_mesh(positions(), faces());
+    StepRecord bad = step(0, 0);
+    bad.pants[1][2].side = 2;
+    log.append_step(bad);
+  }
+  expect_read_error([&] { read_trajectory_step(sides, 0); },
+                    {sides, "pants 1 slot 2 is (cycle 2, side 2, boundary -1)"});
+}
+
 TEST(TrajectoryLog, WriterErrorsNameTheProblemAndKeepTheLogUsable) {
   const fs::path dir = scratch_dir("writer");
   const std::string bad = (dir / "no" / "such" / "dir" / "run.h5").string();
