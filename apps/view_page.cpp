@@ -501,6 +501,28 @@ std::string script_safe(std::string s) {
   return s;
 }
 
+// The page's data as JSON that cannot change the page's structure: every
+// '<', '>' and '&' (they occur only inside strings) is written as a \u
+// escape, so no input text (a file name with "</script>" or "<!--<script>")
+// can end or alter the <script> element that holds it; invalid UTF-8 in a
+// name is replaced, not fatal.
+std::string embeddable_json(const nlohmann::json& data) {
+  const std::string text = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (c == '<')
+      out += "\\u003c";
+    else if (c == '>')
+      out += "\\u003e";
+    else if (c == '&')
+      out += "\\u0026";
+    else
+      out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
@@ -599,7 +621,7 @@ std::string viewer_dir() {
 std::string view_page_html(const nlohmann::json& data) {
   const std::string dir = viewer_dir();
   std::string page = read_text((fs::path(dir) / "page.html").string());
-  replace_once(page, "/*TAILOR_DATA*/", script_safe(data.dump()));
+  replace_once(page, "/*TAILOR_DATA*/", embeddable_json(data));
   replace_once(page, "/*TAILOR_VIEWER*/",
                script_safe(read_text((fs::path(dir) / "viewer.bundle.js").string())));
   return page;

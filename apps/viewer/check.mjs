@@ -1,7 +1,8 @@
 // Browser checks of a Tailor viewer page (used by the tests): opens PAGE.html
 // in headless chromium and prints one JSON object: console errors, load time,
-// the number of pants, how many pants colours an unlit screenshot shows, and
-// for every search step the cycles the page draws after moving the slider.
+// the title, elements that are not the page's own (markup from the data), the
+// number of pants, how many pants colours an unlit screenshot shows, and for
+// every search step the cycles the page draws after moving the slider.
 //   node check.mjs PAGE.html [CHROMIUM]
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
@@ -23,6 +24,12 @@ try {
   result.load_seconds = (Date.now() - t0) / 1000;
   result.page_timings = await page.evaluate(() => window.tailorViewer.timings);
   result.kind = await page.evaluate(() => window.tailorViewer.kind);
+  result.title = await page.evaluate(() => document.getElementById('title').textContent);
+  // Text from the data never becomes markup: the page's own two scripts and
+  // hexagon picture are its only active or embedded elements.
+  result.foreign_elements = await page.evaluate(() =>
+    document.querySelectorAll('img:not(#hexagons), iframe, object, embed, svg image').length +
+    document.scripts.length - 2);
   result.pants = await page.evaluate(() => window.tailorViewer.pantsCount);
   result.steps = await page.evaluate(() => window.tailorViewer.steps);
   // Colours: unlit, from the front and the back; a pants colour counts when

@@ -45,6 +45,8 @@ void expect_refusal(const CommandResult& r, const std::string& fragment, int exi
   EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
 }
 
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
 // A copy of the map file `src` at `dst` with one direction's face indices
 // changed by `edit` (the readers check only the datasets and root attributes).
 void copy_map_with(const fs::path& src, const fs::path& dst, const std::string& group,
@@ -158,6 +160,41 @@ TEST_F(HardeningMap, MetricsThatAreNotNumbersAreRefused) {
   other = read_json(dir_ / "m" / "metrics.json");
   other.erase("b_to_a");
   EXPECT_FALSE(metrics_are_numeric(other, &why));
+}
+
+bool browser_available() {
+  const fs::path viewer = fs::path(TAILOR_BUILD_DIR) / "viewer";
+  return fs::exists("/usr/bin/chromium") && fs::exists(viewer / "check.mjs") &&
+         run_shell("node --version").exit_code == 0;
+}
+
+TEST(HardeningCli, TextFromFilesCannotChangeTheViewerPage) {
+  const fs::path dir = scratch_dir("hardening_page");
+  const fs::path plain = generated_surface_file(dir, 2, 1500);
+  const std::string name = "x<img src=x onerror=window.pwned=1>y<!--<script>z";
+  const fs::path model = dir / (name + ".off");
+  fs::copy_file(plain, model);
+  ASSERT_EQ(run_cli("decompose -q " + quoted(model) + " --out " + (dir / "d").string()).exit_code,
+            0);
+  // A consistent-style surface name cannot hold '/', a decomposition's
+  // recorded input can: "</script>" there must not end the data either.
+  ASSERT_EQ(run_cli("view -q " + (dir / "d").string()).exit_code, 0);
+  std::ifstream in(dir / "d" / "view.html");
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(page.find("<img src=x"), std::string::npos);
+  EXPECT_EQ(page.find("<!--<script>"), std::string::npos);
+  EXPECT_NE(page.find("x\\u003cimg src=x onerror=window.pwned=1\\u003ey\\u003c!--\\u003cscript"),
+            std::string::npos);
+  if (!browser_available()) GTEST_SKIP() << "chromium or the built viewer is missing";
+  const auto r = run_shell(
+      fmt::format("node {} {}", (fs::path(TAILOR_BUILD_DIR) / "viewer" / "check.mjs").string(),
+                  (dir / "d" / "view.html").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json c = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_TRUE(c["errors"].empty()) << c["errors"].dump();
+  EXPECT_EQ(c["pants"], 2) << "the page initialised";
+  EXPECT_NE(c["title"].get<std::string>().find(name), std::string::npos) << "shown as text";
+  EXPECT_EQ(c["foreign_elements"], 0) << "no markup from the name";
 }
 
 TEST(HardeningCli, DeeplyNestedJsonIsOneLineEverywhere) {

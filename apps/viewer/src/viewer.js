@@ -558,9 +558,13 @@ function drawCandidates() {
   const table = document.getElementById('candidates');
   if (!table || !steps) return;
   const rows = (data.search.candidates || []).filter((c) => c.step === api.step);
-  table.innerHTML = '<tr><th>cycle</th><th>move</th><th>alt</th><th>cost</th><th>outcome</th></tr>' +
-    rows.map((c) => `<tr class="${c.outcome}"><td>${c.cycle}</td><td>${c.move}</td><td>${c.alternative}</td>` +
-      `<td>${Number.isFinite(c.cost) ? c.cost.toPrecision(6) : 'failed'}</td><td>${c.outcome}</td></tr>`).join('');
+  table.replaceChildren(tableRow('th', ['cycle', 'move', 'alt', 'cost', 'outcome']),
+    ...rows.map((c) => {
+      const tr = tableRow('td', [c.cycle, c.move, c.alternative,
+        Number.isFinite(c.cost) ? c.cost.toPrecision(6) : 'failed', c.outcome]);
+      tr.className = String(c.outcome);
+      return tr;
+    }));
   const note = document.getElementById('candidates-note');
   if (note) note.textContent = rows.length ? `${rows.length} candidates evaluated from step ${api.step}` :
     `no candidates were evaluated from step ${api.step}`;
@@ -568,18 +572,41 @@ function drawCandidates() {
 
 // ---- legend and controls ----
 
+// Text from the page's data (names, metrics read from output files) only
+// ever enters the DOM as text (textContent), never as markup.
+function element(tag, text, className) {
+  const el = document.createElement(tag);
+  if (text !== undefined) el.textContent = String(text);
+  if (className) el.className = className;
+  return el;
+}
+
+function tableRow(cellTag, cells) {
+  const tr = document.createElement('tr');
+  for (const c of cells) tr.appendChild(element(cellTag, c));
+  return tr;
+}
+
 function drawLegend() {
   const legend = document.getElementById('legend');
-  const n = data.graph ? data.graph.nodes : palette.length;
-  let html = '';
-  for (let p = 0; p < Math.min(n, 64); ++p)
-    html += `<span class="swatch" style="background:#${pantsColour(p).getHexString()}"></span>${p} `;
-  if (n > 64) html += `… (${n} pants)`;
-  html += '<div class="keys"><span class="key cycle"></span>cycle <span class="key moved"></span>moved cycle ' +
-    '<span class="key boundary"></span>boundary <span class="key hole"></span>surgery hole</div>';
-  if (data.map)
-    html += '<div class="keys">distortion σ1/σ2: <span class="ramp"></span> 1 … 2+ (grey: unmapped)</div>';
-  legend.innerHTML = html;
+  const n = Number(data.graph ? data.graph.nodes : palette.length) || 0;
+  const parts = [];
+  for (let p = 0; p < Math.min(n, 64); ++p) {
+    const swatch = element('span', undefined, 'swatch');
+    swatch.style.background = `#${pantsColour(p).getHexString()}`;
+    parts.push(swatch, document.createTextNode(`${p} `));
+  }
+  if (n > 64) parts.push(document.createTextNode(`… (${n} pants)`));
+  const keys = element('div', undefined, 'keys');
+  for (const [kind, label] of [['cycle', 'cycle '], ['moved', 'moved cycle '], ['boundary', 'boundary '], ['hole', 'surgery hole']])
+    keys.append(element('span', undefined, `key ${kind}`), label);
+  parts.push(keys);
+  if (data.map) {
+    const ramp = element('div', undefined, 'keys');
+    ramp.append('distortion σ1/σ2: ', element('span', undefined, 'ramp'), ' 1 … 2+ (grey: unmapped)');
+    parts.push(ramp);
+  }
+  legend.replaceChildren(...parts);
 }
 
 function setup() {
@@ -619,13 +646,17 @@ function setup() {
     mapPanel.style.display = 'block';
     const m = data.map;
     const fmt = (x) => (x === undefined || x === null ? '–' : Number(x).toPrecision(4));
-    document.getElementById('map-metrics').innerHTML = ['a_to_b', 'b_to_a'].map((d) =>
-      `<tr><td>${d.replace('_to_', ' → ')}</td><td>${m[d].metrics.flipped_triangles}</td>` +
-      `<td>${fmt(m[d].metrics.symmetric_dirichlet)}</td><td>${fmt(m[d].metrics.conformal_p95)}</td>` +
-      `<td>${fmt(100 * m[d].round_trip_mean)} %</td></tr>`).join('');
+    document.getElementById('map-metrics').replaceChildren(...['a_to_b', 'b_to_a'].map((d) =>
+      tableRow('td', [d.replace('_to_', ' → '), m[d].metrics.flipped_triangles,
+        fmt(m[d].metrics.symmetric_dirichlet), fmt(m[d].metrics.conformal_p95),
+        `${fmt(100 * m[d].round_trip_mean)} %`])));
     const pick = document.getElementById('hexagon-pants');
     const img = document.getElementById('hexagons');
-    pick.innerHTML = m.flattening.map((f) => `<option value="${f.pants}">pants ${f.pants}</option>`).join('');
+    pick.replaceChildren(...m.flattening.map((f) => {
+      const option = element('option', `pants ${f.pants}`);
+      option.value = String(f.pants);
+      return option;
+    }));
     const show = () => {
       const f = m.flattening.find((x) => String(x.pants) === pick.value);
       img.src = f ? `data:image/png;base64,${f.png}` : '';
