@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "apps/page_render.h"
+#include "apps/summary_text.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 
@@ -38,7 +39,8 @@ std::vector<std::map<std::string, std::string>> read_summary_rows(const fs::path
   while (std::getline(in, line)) {
     const std::vector<std::string> cells = split(line);
     std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i)
+      row[header[i]] = tsv_unescape(cells[i]);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -117,9 +119,10 @@ int add_summary_pictures(const std::string& dir, int models, bool quiet) {
           warn(fmt::format("no picture of job {} ({})", row.at("id"), e.what()));
       }
     }
-    md << fmt::format("| {} | {} | {} | {} | {} | {} |\n", model, row.at("id"),
-                      row.count("criterion") ? row.at("criterion") : "",
-                      row.count("search") ? row.at("search") : "", cells[0], cells[1]);
+    md << fmt::format(
+        "| {} | {} | {} | {} | {} | {} |\n", markdown_cell(model), markdown_cell(row.at("id")),
+        markdown_cell(row.count("criterion") ? row.at("criterion") : ""),
+        markdown_cell(row.count("search") ? row.at("search") : ""), cells[0], cells[1]);
     ++shown;
   }
   const fs::path summary = root / "summary.md";

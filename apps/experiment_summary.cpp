@@ -15,6 +15,7 @@
 
 #include "apps/cross_evaluation.h"
 #include "apps/experiment_suite.h"
+#include "apps/summary_text.h"
 #include "criteria/builtin.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
@@ -256,7 +257,8 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
   SummaryCounts counts;
   for (std::size_t i = 0; i < columns.size(); ++i) tsv << (i ? "\t" : "") << columns[i];
   tsv << "\n";
-  md << fmt::format("# Experiment summary: {}\n\n", fs::path(dir).filename().string());
+  md << fmt::format("# Experiment summary: {}\n\n",
+                    markdown_cell(fs::path(dir).filename().string()));
   md << "|";
   for (const auto& c : columns) md << " " << c << " |";
   md << "\n|";
@@ -268,8 +270,8 @@ SummaryCounts write_experiment_summary(const std::string& dir) {
     md << "|";
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string v = r.contains(columns[i]) ? cell(r[columns[i]]) : "";
-      tsv << (i ? "\t" : "") << v;
-      md << " " << v << " |";
+      tsv << (i ? "\t" : "") << tsv_escape(v);
+      md << " " << markdown_cell(v) << " |";
     }
     tsv << "\n";
     md << "\n";

@@ -4,7 +4,9 @@
 // initial and final cost, reduction, accepted steps, evaluated moves,
 // every built-in criterion's cost of the final decomposition (the
 // cross-evaluation: how optimizing X changes Y), the spread of its pants'
-// areas, per-phase seconds, peak RSS, error) and DIR/summary.md.
+// areas, per-phase seconds, peak RSS, error) and DIR/summary.md. Every cell
+// is escaped (apps/summary_text.h: model names and errors are arbitrary
+// text), so a name with a tab, a newline, '|' or HTML never breaks a table.
 #pragma once
 
 #include <string>

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/map_file_checks.h"
+#include "apps/summary_text.h"
 #include "framework/io/hdf5_file.h"
 #include "test_support.h"
 
@@ -27,7 +28,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using apps::map_face_problem;
+using apps::markdown_cell;
 using apps::metrics_are_numeric;
+using apps::tsv_escape;
+using apps::tsv_unescape;
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -294,6 +298,44 @@ TEST(HardeningCli, JsonNumbersAreNeverTruncated) {
     EXPECT_EQ(v.exit_code, 1) << v.output;
     EXPECT_NE(v.output.find("cycles[0][0] must be an integer"), std::string::npos) << v.output;
     expect_refusal(run_cli("view " + copy.string()), "cycles[0][0] must be an integer", 1);
+  }
+}
+
+TEST(HardeningCli, SummaryEscapesModelNames) {
+  EXPECT_EQ(tsv_unescape(tsv_escape("a\tb\nc\\t\rd")), "a\tb\nc\\t\rd");
+  EXPECT_EQ(tsv_escape("a\tb\nc\\"), "a\\tb\\nc\\\\");
+  EXPECT_EQ(markdown_cell("a|b<i>&\tc\nd"), "a\\|b&lt;i&gt;&amp; c d");
+  const fs::path dir = scratch_dir("hardening_summary");
+  const fs::path plain = generated_surface_file(dir, 2, 1500);
+  const std::string name = "a|b<i>c\td\ne";
+  fs::create_directories(dir / "models");
+  fs::copy_file(plain, dir / "models" / (name + ".off"));
+  write_text(dir / "suite.json",
+             R"({"models": ["models"], "grid": {"search": ["none"]}, "threads": 1})");
+  const fs::path out = dir / "out";
+  const auto r = run_cli("experiment -q " + (dir / "suite.json").string() + " --out " +
+                         out.string() + " --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream tsv(out / "summary.tsv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(tsv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u) << "a header and one row";
+  EXPECT_EQ(count(lines[0], "\t"), count(lines[1], "\t"));
+  const auto rows = read_tsv(out / "summary.tsv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(tsv_unescape(rows[0].at("model")), name + ".off");
+  std::ifstream md_in(out / "summary.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(md.find("<i>"), std::string::npos) << md;
+  EXPECT_NE(md.find("a\\|b&lt;i&gt;c d e.off"), std::string::npos) << md;
+  // Every table line has as many unescaped '|' as the header.
+  std::istringstream md_lines(md);
+  int header_bars = -1;
+  for (std::string line; std::getline(md_lines, line);) {
+    if (line.empty() || line[0] != '|') continue;
+    const int bars = count(line, "|") - count(line, "\\|");
+    if (header_bars < 0) header_bars = bars;
+    EXPECT_EQ(bars, header_bars) << line;
   }
 }
 
