@@ -41,15 +41,16 @@ std::string json_string(const nlohmann::json& j, const std::string& what) {
   return j.get<std::string>();
 }
 
-int run_morph(const MorphOptions& o) {
+int run_morph_checked(const MorphOptions& o) {
   if (o.frames < 2 || o.frames > 10000)
     throw InvalidInput(fmt::format("--frames must be in 2..10000, not {}", o.frames));
   const bool forward = o.direction == "a-to-b";
   if (!forward && o.direction != "b-to-a")
     throw InvalidInput(fmt::format("--direction must be a-to-b or b-to-a, not '{}'", o.direction));
   const fs::path dir(o.dir);
-  const nlohmann::json metrics = io::read_json_file((dir / "metrics.json").string(),
-                                                    "map metrics (is this a `tailor map` folder?)");
+  // Not const: a missing key reads as null (and is refused below), never out of range.
+  nlohmann::json metrics = io::read_json_file((dir / "metrics.json").string(),
+                                              "map metrics (is this a `tailor map` folder?)");
   if (metrics.value("schema", "") != "tailor-map")
     throw ReadError(fmt::format("{}: not a map's metrics.json", (dir / "metrics.json").string()));
   const std::string from = forward ? "a" : "b", to = forward ? "b" : "a";
@@ -97,8 +98,12 @@ int run_morph(const MorphOptions& o) {
                             {"target", to_input},
                             {"textured", nullptr}};
   const mesh::PolygonSoup soup = io::read_mesh(from_input);
-  const std::size_t input_vertices = metrics["surfaces"][from].value(
-      "input_vertices", static_cast<std::size_t>(source.n_vertices()));
+  const nlohmann::json& recorded_input = metrics["surfaces"][from]["input_vertices"];
+  const std::size_t input_vertices =
+      recorded_input.is_null()
+          ? static_cast<std::size_t>(source.n_vertices())
+          : static_cast<std::size_t>(io::json_integer(recorded_input, 0, io::kMaxIndexLimit,
+                                                      "metrics.json: input_vertices"));
   if (soup.vertex_property_names.empty()) {
     if (!o.quiet)
       std::cerr << fmt::format("morph: {} has no per-vertex colours or UVs: no texture transfer\n",
@@ -154,6 +159,14 @@ int run_morph(const MorphOptions& o) {
   }
   io::write_text_atomically((fs::path(o.out) / "morph.json").string(), summary.dump(1) + "\n");
   return 0;
+}
+
+int run_morph(const MorphOptions& o) {
+  try {
+    return run_morph_checked(o);
+  } catch (const nlohmann::json::exception& e) {
+    throw ReadError(fmt::format("{}: malformed map metrics ({})", o.dir, e.what()));
+  }
 }
 
 }  // namespace

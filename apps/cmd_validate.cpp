@@ -299,6 +299,10 @@ int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::pat
   try {
     const nlohmann::json m = io::read_json_file((dir / "metrics.json").string(), "map metrics");
     map_file = (dir / m.at("files").at("map").get<std::string>()).string();
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << fmt::format("invalid: {}: malformed ({})\n", (dir / "metrics.json").string(),
+                             e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "invalid: " << e.what() << "\n";
     return 1;

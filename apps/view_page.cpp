@@ -523,9 +523,7 @@ std::string embeddable_json(const nlohmann::json& data) {
   return out;
 }
 
-}  // namespace
-
-nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
+nlohmann::json view_data_of(const std::string& input, const ViewOptions& options) {
   const fs::path in(input);
   nlohmann::json data;
   data["schema"] = "tailor-view";
@@ -605,6 +603,17 @@ nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
   data["title"] =
       fmt::format("{} of {}: {} pants", data["kind"].get<std::string>(), names, n_pants);
   return data;
+}
+
+}  // namespace
+
+nlohmann::json view_data(const std::string& input, const ViewOptions& options) {
+  try {
+    return view_data_of(input, options);
+  } catch (const nlohmann::json::exception& e) {
+    // A record with a key missing or of the wrong type (a tampered output).
+    throw ReadError(fmt::format("{}: malformed Tailor output ({})", input, e.what()));
+  }
 }
 
 std::string viewer_dir() {

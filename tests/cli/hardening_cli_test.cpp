@@ -166,6 +166,28 @@ TEST_F(HardeningMap, MetricsThatAreNotNumbersAreRefused) {
   EXPECT_FALSE(metrics_are_numeric(other, &why));
 }
 
+// Records with a key missing or of the wrong type (morph used to abort on a
+// missing name, view and morph to exit 3 on "files": 5).
+TEST_F(HardeningMap, MalformedMetricsAreOneLine) {
+  const std::vector<std::pair<std::string, std::function<void(nlohmann::json&)>>> edits = {
+      {"the name is missing", [](auto& m) { m["surfaces"]["a"].erase("name"); }},
+      {"malformed", [](auto& m) { m["files"] = 5; }},
+      {"input_vertices must be an integer",
+       [](auto& m) { m["surfaces"]["a"]["input_vertices"] = 5.7; }}};
+  int k = 0;
+  for (const auto& [fragment, edit] : edits) {
+    SCOPED_TRACE(fragment);
+    const auto [folder, map_file] = copy_folder(fmt::format("malformed_{}", k++));
+    nlohmann::json metrics = read_json(folder / "metrics.json");
+    edit(metrics);
+    write_text(folder / "metrics.json", metrics.dump(1));
+    const auto r = run_cli(
+        fmt::format("morph {} --frames 2 --out {}", folder.string(), (folder / "frames").string()));
+    expect_refusal(r, fragment);
+    if (fragment == "malformed") expect_refusal(run_cli("view " + folder.string()), fragment, 1);
+  }
+}
+
 bool browser_available() {
   const fs::path viewer = fs::path(TAILOR_BUILD_DIR) / "viewer";
   return fs::exists("/usr/bin/chromium") && fs::exists(viewer / "check.mjs") &&
