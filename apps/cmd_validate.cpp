@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "apps/map_file_checks.h"
 #include "apps/validate_map.h"
 #include "framework/consistent/handle_tearing.h"
 #include "framework/core/error.h"
@@ -298,6 +299,11 @@ int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::pat
   std::string map_file;
   try {
     const nlohmann::json m = io::read_json_file((dir / "metrics.json").string(), "map metrics");
+    // What the viewer and the summary show must be numbers, never text.
+    if (std::string why; !metrics_are_numeric(m, &why)) {
+      std::cerr << fmt::format("invalid: {}: {}\n", (dir / "metrics.json").string(), why);
+      return 1;
+    }
     map_file = (dir / m.at("files").at("map").get<std::string>()).string();
   } catch (const nlohmann::json::exception& e) {
     std::cerr << fmt::format("invalid: {}: malformed ({})\n", (dir / "metrics.json").string(),

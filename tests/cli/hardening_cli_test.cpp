@@ -157,6 +157,12 @@ TEST_F(HardeningMap, MetricsThatAreNotNumbersAreRefused) {
   write_text(folder / "metrics.json", metrics.dump(1));
   expect_refusal(run_cli("view " + folder.string()), "flipped_triangles", 1);
   EXPECT_FALSE(fs::exists(folder / "view.html"));
+  const auto v = run_cli("validate " + folder.string());
+  EXPECT_EQ(v.exit_code, 1) << v.output;
+  EXPECT_NE(v.output.find("invalid: " + (folder / "metrics.json").string() +
+                          ": 'a_to_b.metrics.flipped_triangles' is not a number"),
+            std::string::npos)
+      << v.output;
   nlohmann::json other = read_json(dir_ / "m" / "metrics.json");
   other["b_to_a"]["round_trip_mean"] = {{"x", "y"}};
   EXPECT_FALSE(metrics_are_numeric(other, &why));
