@@ -41,6 +41,7 @@ struct MapCliOptions {
   int untangle_rounds = map::SmoothingOptions{}.untangle_rounds;
   std::string map_mesh = "auto";
   int optimizer_iterations = 50;
+  int composed_iterations = map::ComposedOptions{}.max_iterations;
 };
 
 int run_map(const MapCliOptions& m, const CLI::App& app) {
@@ -75,6 +76,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.smoothing.band = m.smooth_band;
   options.smoothing.untangle_rounds = m.untangle_rounds;
   options.optimizer.max_iterations = m.optimizer_iterations;
+  options.composed.max_iterations = m.composed_iterations;
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(why);
   auto log = [&](const std::string& s) {
@@ -208,6 +210,11 @@ Runner add_map_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--hexagon-iterations", o->optimizer_iterations,
                   "Most Ceres iterations per hexagon pair (optimized layout)")
+      ->capture_default_str();
+  sub->add_option("--composed-iterations", o->composed_iterations,
+                  "Most iterations per half-patch of the composed map's refinement: A's "
+                  "flattening moved, with a step that never reaches a fold, to lower the "
+                  "symmetric Dirichlet energy of the map onto B (0 = off)")
       ->capture_default_str();
   return [o, sub] { return run_map(*o, *sub); };
 }

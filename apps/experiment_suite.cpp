@@ -85,6 +85,7 @@ const std::map<std::string, KeyInfo>& keys() {
         {"interior",
          {"--interior", KeyInfo::Name, {"auto", "harmonic", "symmetric-dirichlet"}, true}},
         {"hexagon_iterations", {"--hexagon-iterations", KeyInfo::Integer, {}, true}},
+        {"composed_iterations", {"--composed-iterations", KeyInfo::Integer, {}, true}},
         {"curve_anchor", {"--curve-anchor", KeyInfo::Name, {"alignment", "seams"}, true}},
         {"seams", {"--seams", KeyInfo::Name, {"auto", "surface", "shortest", "disk"}, true}},
         {"smooth_iterations", {"--smooth-iterations", KeyInfo::Integer, {}, true}},

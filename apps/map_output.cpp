@@ -52,6 +52,34 @@ void write_direction(io::H5Writer& h5, const std::string& group, const map::Dire
   h5.attr(g, "round_trip_max", d.round_trip_max);
 }
 
+// Per half-patch both flattenings on the common domain (uv, triangles,
+// boundary loop) and the domain_overlap computed from them, so that
+// `tailor validate` recomputes the certificate from the file.
+void write_half_patches(io::H5Writer& h5, const std::vector<map::HalfPatchReport>& patches) {
+  h5.group("half_patches");
+  h5.attr("/half_patches", "count", static_cast<std::int64_t>(patches.size()));
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    const map::HalfPatchReport& r = patches[i];
+    const std::string g = fmt::format("half_patches/{:03d}", i);
+    h5.group(g);
+    for (const auto& [side, uv, tris, loop] :
+         {std::tuple{"a", &r.uv_a, &r.triangles_a, &r.boundary_a},
+          std::tuple{"b", &r.uv_b, &r.triangles_b, &r.boundary_b}}) {
+      std::vector<double> xy;
+      for (const auto& q : *uv) xy.push_back(q.x()), xy.push_back(q.y());
+      std::vector<std::int32_t> t;
+      for (const auto& f : *tris) t.insert(t.end(), f.begin(), f.end());
+      h5.write(g + "/uv_" + side, xy, 2);
+      h5.write(g + "/triangles_" + side, t, 3);
+      h5.write(g + "/boundary_" + side, std::vector<std::int32_t>(loop->begin(), loop->end()));
+    }
+    h5.attr("/" + g, "pants", static_cast<std::int64_t>(r.pants));
+    h5.attr("/" + g, "half", static_cast<std::int64_t>(r.half));
+    h5.attr("/" + g, "domain_overlap", r.domain_overlap);
+    h5.attr("/" + g, "common_boundary", r.common_boundary);
+  }
+}
+
 // One picture per pants: its two hexagons (rows) flattened from A and from
 // B (columns) on their common planar hexagon, triangles coloured by their
 // angle distortion (0 dark blue .. >= 0.5 yellow, the ramp at the bottom).
@@ -127,7 +155,8 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                         {"smooth_iterations", options.smoothing.iterations},
                         {"smooth_band", options.smoothing.band},
                         {"untangle_rounds", options.smoothing.untangle_rounds},
-                        {"hexagon_iterations", options.optimizer.max_iterations}};
+                        {"hexagon_iterations", options.optimizer.max_iterations},
+                        {"composed_iterations", options.composed.max_iterations}};
   metrics["seconds"] = seconds;
   metrics["files"] = {{"map", names.map_file},
                       {"a_on_b", names.a_on_b},
@@ -136,7 +165,8 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
 
   io::H5Writer h5((out / names.map_file).string());
   h5.attr("/", "schema", std::string("tailor-map"));
-  h5.attr("/", "schema_version", std::int64_t{1});
+  // Version 2: the half-patches' flattenings (the bijectivity certificate).
+  h5.attr("/", "schema_version", std::int64_t{2});
   h5.attr("/", "input_a", fs::absolute(surfaces[0].input).string());
   h5.attr("/", "input_b", fs::absolute(surfaces[1].input).string());
   h5.attr("/", "mesh_a", mesh_path[0]);
@@ -148,6 +178,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
   h5.attr("/", "metrics_json", metrics.dump());
   write_direction(h5, "a_to_b", result.a_to_b);
   write_direction(h5, "b_to_a", result.b_to_a);
+  write_half_patches(h5, result.half_patches);
   h5.commit();
   io::write_ply((out / names.a_on_b).string(), result.a_to_b.position, a.triangles());
   io::write_ply((out / names.b_on_a).string(), result.b_to_a.position, b.triangles());

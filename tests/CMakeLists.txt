@@ -9,6 +9,9 @@ add_executable(tailor_tests ${TAILOR_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/t
 target_link_libraries(tailor_tests PRIVATE tailor_core GTest::gtest GTest::gtest_main PNG::PNG
                                            CLI11::CLI11)
 target_include_directories(tailor_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests that tamper with output .h5 files use the HDF5 C API directly.
+target_include_directories(tailor_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(tailor_tests PRIVATE ${HDF5_C_LIBRARIES})
 # Tests that run the CLI find it here; shared models are found relative to the source tree.
 target_compile_definitions(tailor_tests PRIVATE
   TAILOR_CLI="$<TARGET_FILE:tailor>"

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/map/common_boundary.h"
 #include "framework/map/curve_map.h"
 #include "framework/map/edge_insertion.h"
 #include "framework/map/harmonic.h"
@@ -43,6 +44,7 @@ bool CrossMapOptions::is_valid(std::string* why) const {
   if (smoothing.untangle_rounds < 0 || smoothing.untangle_rounds > 10000)
     return fail(
         fmt::format("--untangle-rounds must be in 0..10000, not {}", smoothing.untangle_rounds));
+  if (!composed.is_valid(why)) return false;
   if (smoothing.untangle_iterations < 0 || smoothing.untangle_iterations > 100000)
     return fail("untangling iterations must be in 0..100000");
   return true;
@@ -507,8 +509,41 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       HalfPatchReport& report = out.half_patches[2 * p + j];
       report.pants = p;
       report.half = j;
-      flatten_half_patch(ha[j], hex_b[p][j], options.layout, options.optimizer, options.interior,
-                         report);
+      flatten_half_patch(ha[j], hex_b[p][j], options.layout, options.optimizer, report);
+      // One boundary polygon for both (the layouts' eps above are the meshes'
+      // own). Where the shared points fold the chosen layout, the hexagons
+      // stay as they were: a fallback layout distorts the map far more than
+      // the curved sides' chord gap (reported as domain_mismatch).
+      bool straight_sides = true;
+      for (int k = 0; k < 6; ++k)
+        straight_sides =
+            straight_sides &&
+            (report.controls[k] - 0.5 * (report.corners[k] + report.corners[(k + 1) % 6])).norm() <=
+                1e-12 * (1 + report.corners[k].norm());
+      if (straight_sides) {
+        report.common_boundary = "straight";
+      } else {
+        HexagonPatch shared_a = ha[j], shared_b = hex_b[p][j];
+        HalfPatchReport shared = report;
+        if (share_boundary_points(shared_a, shared_b) > 0 &&
+            reflatten_half_patch(shared_a, shared_b, shared)) {
+          ha[j] = std::move(shared_a);
+          hex_b[p][j] = std::move(shared_b);
+          report = std::move(shared);
+          report.common_boundary = "shared";
+        } else {
+          // The same corners with straight sides: both polygons are then the
+          // hexagon itself, whatever points lie on its sides.
+          HalfPatchReport straight = report;
+          straight.controls = straight_shape(straight.corners).controls;
+          if (is_simple_ccw(HexagonShape{straight.corners, straight.controls}) &&
+              reflatten_half_patch(ha[j], hex_b[p][j], straight)) {
+            straight.note = "straight sides: shared boundary points fold the curved ones";
+            straight.common_boundary = "straight";
+            report = std::move(straight);
+          }
+        }
+      }
     }
     std::lock_guard lock(progress_mutex);
     ++done;
@@ -521,14 +556,22 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   double squeeze = 1;
   for (const HalfPatchReport& r : out.half_patches)
     squeeze = std::min({squeeze, r.squeeze_a, r.squeeze_b});
-  const bool refine = options.interior == FlatteningInterior::Auto && squeeze < kAutoSqueeze;
-  if (refine)
+  const bool refine = options.interior == FlatteningInterior::SymmetricDirichlet ||
+                      (options.interior == FlatteningInterior::Auto && squeeze < kAutoSqueeze);
+  if (refine && options.interior == FlatteningInterior::Auto)
     progress(fmt::format("map: a flattening squeezes to {:.0e}: refining interiors", squeeze));
+  const double composed_scale =
+      std::sqrt(surface_area(sa.mesh.positions(), sa.mesh.triangles()) /
+                std::max(surface_area(sb.mesh.positions(), sb.mesh.triangles()), 1e-300));
   tbb::parallel_for(0, n_pants, [&](int p) {
     for (int j = 0; j < 2; ++j) {
       HalfPatchReport& report = out.half_patches[2 * p + j];
       const HexagonPatch &ha = hex_a[p][j], &hb = hex_b[p][j];
       if (refine) refine_half_patch(ha, hb, report);
+      if (options.composed.max_iterations > 0)
+        report.composed = refine_composed(ha.mesh, report.uv_a, hb.mesh, report.uv_b,
+                                          composed_scale, options.composed);
+      certify_half_patch(ha, hb, report);
       compose_on_hexagon(ha, report.uv_a, hb, report.uv_b, sa.mesh.n_vertices(), sa.curve_of,
                          image_a);
       compose_on_hexagon(hb, report.uv_b, ha, report.uv_a,
@@ -687,6 +730,11 @@ nlohmann::json CrossMap::to_json() const {
                                   {"eps_b", finite_or_null(r.interior_eps_b)}};
     nlohmann::json corners = nlohmann::json::array();
     for (const auto& c : r.corners) corners.push_back({c.x(), c.y()});
+    if (!r.composed.termination.empty()) p["composed"] = r.composed.to_json();
+    p["domain_overlap"] = r.domain_overlap;
+    p["common_boundary"] = r.common_boundary;
+    p["certificate_a"] = r.certificate_a.to_json();
+    p["certificate_b"] = r.certificate_b.to_json();
     p["corners"] = corners;
     nlohmann::json controls = nlohmann::json::array();
     for (const auto& q : r.controls) controls.push_back({q.x(), q.y()});
@@ -696,6 +744,9 @@ nlohmann::json CrossMap::to_json() const {
     patches.push_back(p);
   }
   j["half_patches"] = patches;
+  double overlap = 0;
+  for (const HalfPatchReport& r : half_patches) overlap = std::max(overlap, r.domain_overlap);
+  j["domain_overlap"] = overlap;
   nlohmann::json curves = nlohmann::json::array();
   for (std::size_t k = 0; k < curve_anchors.size(); ++k)
     curves.push_back({{"anchors", curve_anchors[k]},

@@ -15,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "framework/consistent/alignment.h"
+#include "framework/map/composed_refinement.h"
 #include "framework/map/half_patch.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
@@ -67,6 +68,9 @@ struct CrossMapOptions {
   /// sets it where that stage guided surface B.
   bool guide_seams = false;
   CornerOptimizerOptions optimizer;
+  /// The composed map's distortion lowered inside the bijections
+  /// (composed_refinement.h); max_iterations 0 = off.
+  ComposedOptions composed;
   SmoothingOptions smoothing;
   std::function<void(const std::string&)> progress;  // may be empty
   bool is_valid(std::string* why) const;

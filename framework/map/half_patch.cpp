@@ -1,6 +1,7 @@
 // Flattening and composing one half-patch (see half_patch.h).
 #include "framework/map/half_patch.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -34,8 +35,7 @@ Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) 
 }  // namespace
 
 void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonLayout layout,
-                        const CornerOptimizerOptions& optimizer, FlatteningInterior interior,
-                        HalfPatchReport& report) {
+                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report) {
   HexagonFlattening fa{&ha}, fb{&hb};
   const HexagonShape regular = straight_shape(regular_corners());
   const HexagonShape arc = straight_shape(arc_length_corners(ha.side_lengths(), hb.side_lengths()));
@@ -133,7 +133,37 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
         "pants {} half {}: the flattening folds ({} and {} triangles) even with mean value "
         "weights",
         report.pants, report.half, flips_a, flips_b));
-  if (interior == FlatteningInterior::SymmetricDirichlet) refine_half_patch(ha, hb, report);
+}
+
+bool reflatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatchReport& report) {
+  HexagonShape shape{report.corners, report.controls};
+  // A side that bows inwards is made straight: a point shared onto it lies
+  // inside the chord of the two mesh vertices around it and can poke past
+  // the first inner vertex (a fold); on a straight or outward side it cannot.
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector2d c0 = shape.corners[k], c1 = shape.corners[(k + 1) % 6];
+    const Eigen::Vector2d d = c1 - c0, outward(d.y(), -d.x());
+    if ((shape.controls[k] - 0.5 * (c0 + c1)).dot(outward) < 0) shape.controls[k] = 0.5 * (c0 + c1);
+  }
+  auto attempt = [&](HarmonicWeights w) {
+    report.uv_a = flatten(harmonic_basis(ha, w), shape);
+    report.uv_b = flatten(harmonic_basis(hb, w), shape);
+    report.weights_a = report.weights_b = w;
+    return count_flips(ha.mesh, report.uv_a) == 0 && count_flips(hb.mesh, report.uv_b) == 0;
+  };
+  const bool ok = attempt(report.weights_a) || (report.weights_a != HarmonicWeights::MeanValue &&
+                                                attempt(HarmonicWeights::MeanValue));
+  if (!ok) return false;
+  report.controls = shape.controls;
+  report.triangles_a = ha.mesh.triangles();
+  report.triangles_b = hb.mesh.triangles();
+  report.faces_a = ha.mesh.n_faces();
+  report.faces_b = hb.mesh.n_faces();
+  report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
+  report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
+  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
+  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+  return true;
 }
 
 void refine_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatchReport& report) {
@@ -144,6 +174,26 @@ void refine_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatch
   report.interior_eps_b = angle_distortion(hb.mesh, report.uv_b);
   report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
   report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+}
+
+std::vector<Index> boundary_loop(const HexagonPatch& hex) {
+  std::vector<Index> loop;
+  for (const auto& side : hex.sides) loop.insert(loop.end(), side.begin(), side.end() - 1);
+  return loop;
+}
+
+double domain_overlap(const EmbeddingCertificate& a, const EmbeddingCertificate& b) {
+  const double ea = a.enclosed_area, eb = b.enclosed_area;
+  const double mismatch = ea > 0 && eb > 0 ? std::abs(ea - eb) / std::max(ea, eb) : 1.0;
+  return std::max({a.overlap, b.overlap, mismatch});
+}
+
+void certify_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatchReport& report) {
+  report.boundary_a = boundary_loop(ha);
+  report.boundary_b = boundary_loop(hb);
+  report.certificate_a = certify_embedding(ha.mesh, report.uv_a, report.boundary_a);
+  report.certificate_b = certify_embedding(hb.mesh, report.uv_b, report.boundary_b);
+  report.domain_overlap = domain_overlap(report.certificate_a, report.certificate_b);
 }
 
 void compose_on_hexagon(const HexagonPatch& from, const std::vector<Eigen::Vector2d>& uv_from,

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "framework/map/composed_refinement.h"
+#include "framework/map/embedding_certificate.h"
 #include "framework/map/harmonic.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
@@ -44,20 +46,54 @@ struct HalfPatchReport {
   FlatteningInterior interior = FlatteningInterior::Harmonic;
   InteriorRefinement interior_a, interior_b;
   double interior_eps_a = 0, interior_eps_b = 0;
+  /// A's flattening moved to lower the composed map's distortion
+  /// (refine_composed(); empty termination when it did not run).
+  ComposedRefinement composed;
+  /// The final flattenings' embedding certificates, and the half-patch's
+  /// domain_overlap: the largest of their overlaps and of the relative
+  /// difference of the areas their boundaries enclose (0 when both are
+  /// embeddings of one domain, so that their composition is a bijection).
+  EmbeddingCertificate certificate_a, certificate_b;
+  double domain_overlap = 1;
+  /// How the two flattenings got one boundary polygon: "shared" (each has the
+  /// other's side points), "straight" (straight sides: the hexagon itself),
+  /// or "own" (curved sides through each one's own points: the domains differ
+  /// by the chord gap, domain_overlap > 0).
+  std::string common_boundary = "own";
+  /// Both hexagons' boundary loops (indices into uv_a / uv_b).
+  std::vector<Index> boundary_a, boundary_b;
 };
 
 /// Flattens both hexagons (corresponding corner for corner) onto one planar
-/// hexagon by `layout`, the interiors by `interior` (auto: harmonic here; the
-/// caller decides for the whole map and calls refine_half_patch()), filling
-/// `report` (pants and half are the caller's).
+/// hexagon by `layout`, the interiors harmonic (the caller refines them with
+/// refine_half_patch() where it chooses), filling `report` (pants and half
+/// are the caller's).
 /// \throw AlgorithmError when no fold-free flattening exists.
 void flatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HexagonLayout layout,
-                        const CornerOptimizerOptions& optimizer, FlatteningInterior interior,
-                        HalfPatchReport& report);
+                        const CornerOptimizerOptions& optimizer, HalfPatchReport& report);
+
+/// After share_boundary_points() changed both hexagons: both flattened again
+/// onto the report's shape (sides that bow inwards made straight) with its
+/// weights, else mean value weights, and the report's per-triangle data
+/// refreshed; its eps entries stay those of the surfaces' own meshes.
+/// Returns false (the report partly overwritten) when both fold.
+bool reflatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
 
 /// Refines both harmonic flattenings of a report (refine_interior(), fold-free
 /// as they are) and records it.
 void refine_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
+
+/// The hexagon's boundary loop, counter-clockwise from corner 0.
+std::vector<Index> boundary_loop(const HexagonPatch& hex);
+
+/// Fills report.certificate_a / _b, boundary_a / _b and domain_overlap from
+/// uv_a / uv_b.
+void certify_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
+
+/// The domain_overlap of two flattenings of one domain (see HalfPatchReport):
+/// the largest of their embedding certificates' overlaps and of the relative
+/// difference of the areas their boundaries enclose.
+double domain_overlap(const EmbeddingCertificate& a, const EmbeddingCertificate& b);
 
 /// Composes on the common hexagon: every vertex of `from` with a decomposition
 /// vertex d < limit that `skip` does not exclude is located in `to`'s

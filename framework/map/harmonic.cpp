@@ -98,7 +98,12 @@ HexagonBasis harmonic_basis(const HexagonPatch& hex, HarmonicWeights weights) {
     double acc = 0;
     for (std::size_t i = 0; i + 1 < side.size();
          ++i) {  // the side's last vertex is the next corner
-      const double s = lengths[k] > 0 ? acc / lengths[k] : 0;
+      // The fraction the caller fixed (B's boundary arcs follow the curve
+      // maps; common_boundary.h gives both hexagons one polygon), else arc length.
+      const Index v = side[i];
+      const bool given = i > 0 && v < static_cast<Index>(hex.side_fraction.size()) &&
+                         std::isfinite(hex.side_fraction[v]);
+      const double s = given ? hex.side_fraction[v] : lengths[k] > 0 ? acc / lengths[k] : 0;
       P(side[i], k) = (1 - s) * (1 - s);
       P(side[i], 6 + k) = 2 * s * (1 - s);
       P(side[i], (k + 1) % 6) = s * s;

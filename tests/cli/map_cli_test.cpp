@@ -646,17 +646,13 @@ TEST(MapCli, SharedSameGenusPairsMapFoldFree) {
       EXPECT_LT(m[d]["round_trip_mean"].get<double>(), p.round_trip_below);
     }
     if (std::string(p.a) == "3holes") {
-      // Its own loops map at 1.79 / 1.60 %, traced loops with 24 flips:
-      // traced loops with B's cost weighted twice map at 0.35 / 1.04 % with
-      // the middle seams, and --seams auto then keeps the shortest seams
-      // (0.41 / 0.88 %).
-      ASSERT_EQ(m["notes"].size(), 2u) << m["notes"];
+      // Its own loops map above 1 %: the second tries keep traced loops with
+      // B's cost weighted twice (0.35 / 0.96 % with the composed refinement;
+      // before it, --seams auto also had to switch to the shortest seams).
+      ASSERT_GE(m["notes"].size(), 1u) << m["notes"];
       EXPECT_NE(m["notes"][0].get<std::string>().find("kept: B's cut loops traced along A's, "
                                                       "B's cost weighted twice"),
                 std::string::npos)
-          << m["notes"];
-      EXPECT_EQ(m["options"]["seams"], "shortest");
-      EXPECT_NE(m["notes"][1].get<std::string>().find("kept: shortest seams"), std::string::npos)
           << m["notes"];
     }
   }
