@@ -4,6 +4,8 @@
 #include <system_error>
 #include <utility>
 
+#include "framework/io/atomic_file.h"
+
 namespace tailor::apps {
 
 namespace fs = std::filesystem;
@@ -29,11 +31,14 @@ ConsistentBackup::ConsistentBackup(const ConsistentCliOptions& c, const Consiste
       if (!fs::exists(p)) continue;
       fs::remove_all(aside(p));
       // Files are copied (the output folder keeps its consistent.json, so
-      // the next run recognizes it as a tailor folder), folders renamed.
-      if (fs::is_directory(p))
+      // the next run recognizes it as a tailor folder), folders renamed; a
+      // symbolic link is kept as a link (its target is never written).
+      if (fs::is_symlink(p))
+        fs::copy_symlink(p, aside(p));
+      else if (fs::is_directory(p))
         fs::rename(p, aside(p));
       else
-        fs::copy_file(p, aside(p));
+        io::copy_file_atomically(p.string(), aside(p).string());
       moved_.push_back(p);
     }
   } catch (...) {

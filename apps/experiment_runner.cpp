@@ -142,7 +142,9 @@ pid_t start_job(const ExperimentSuite& suite, const ExperimentJob& job, const st
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   const std::string log = (partial / "stderr.log").string();
-  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW,
+                                   0644);  // in the fresh .partial folder
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   // The child gets the default SIGINT/SIGTERM dispositions back.
   posix_spawnattr_t attr;

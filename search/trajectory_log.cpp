@@ -18,6 +18,7 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_errors.h"
 
 namespace tailor::search {
@@ -594,7 +595,12 @@ TrajectoryLog::TrajectoryLog(const std::string& path, const std::vector<RunInfo>
   m.writing("cannot create the trajectory log", [&] {
     if (surfaces.empty()) throw Failure("a log needs at least one surface");
     Hid fapl = unlocked_access();
-    m.file = own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
+    // Created under a fresh name in a private folder (H5F_ACC_EXCL: never an
+    // existing file or a planted link), renamed over `path` once its header is
+    // written: a link at `path` is replaced, never written through. The log
+    // then grows in place, so a killed run keeps its history.
+    io::TempFolder folder(path);
+    m.file = own(H5Fcreate(folder.file().c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), H5Fclose,
                  "cannot create the HDF5 file");
     const RunInfo& first = surfaces.front();
     attr_string(m.file, "schema", kSchema);
@@ -635,6 +641,7 @@ TrajectoryLog::TrajectoryLog(const std::string& path, const std::vector<RunInfo>
     m.candidate_mem_type = candidate_type(false);
     m.candidates = growable_rows(m.file, "candidates", file_type, 1, 1);
     m.flush();
+    folder.commit();
   });
 }
 

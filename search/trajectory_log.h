@@ -1,6 +1,8 @@
 // The trajectory log of a decomposition search: an HDF5 file holding the final
 // mesh, every accepted state (cycles, costs, pants) and every evaluated
 // candidate, flushed after each step so that a killed run keeps its history.
+// The file is created under a fresh name and renamed over the log's path once
+// its header is written (a link at the path is replaced, never written through).
 // A joint search of several surfaces (consistent decomposition) writes one
 // file with a group per surface and shared steps and candidates.
 // The schema is documented in docs/trajectory-log.md. This header is free of

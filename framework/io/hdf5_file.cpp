@@ -1,8 +1,6 @@
 // HDF5 C API behind hdf5_file.h.
 #include "framework/io/hdf5_file.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
@@ -12,6 +10,7 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_errors.h"
 
 namespace tailor::io {
@@ -74,26 +73,24 @@ void write_dataset(hid_t file, const std::string& name, hid_t file_type, hid_t m
 }  // namespace
 
 struct H5Writer::Impl {
-  std::string path, tmp;
+  std::string path;
+  TempFolder folder;  // destroyed after the file is closed
   Id file;
-  bool committed = false;
-  Impl(std::string p, std::string t, hid_t f)
-      : path(std::move(p)), tmp(std::move(t)), file(f, H5Fclose, "cannot create " + tmp) {}
+  explicit Impl(const std::string& p)
+      : path(p),
+        folder(p),
+        // H5F_ACC_EXCL: created here (O_EXCL), in a folder only this run can write to.
+        file(H5Fcreate(folder.file().c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+             "cannot create " + p) {}
 };
 
 H5Writer::H5Writer(const std::string& path) {
   Quiet quiet;
-  const std::string tmp = fmt::format("{}.tmp.{}", path, getpid());
-  impl_ = std::make_unique<Impl>(path, tmp,
-                                 H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  impl_ = std::make_unique<Impl>(path);
 }
 
 H5Writer::~H5Writer() {
-  if (impl_ && !impl_->committed) {
-    impl_->file.close();
-    std::error_code ec;
-    std::filesystem::remove(impl_->tmp, ec);
-  }
+  if (impl_) impl_->file.close();
 }
 
 void H5Writer::group(const std::string& name) {
@@ -144,10 +141,9 @@ void H5Writer::attr(const std::string& object, const std::string& name, const st
 }
 
 void H5Writer::commit() {
-  check(H5Fflush(impl_->file, H5F_SCOPE_GLOBAL), "flushing " + impl_->tmp);
+  check(H5Fflush(impl_->file, H5F_SCOPE_GLOBAL), "flushing " + impl_->path);
   impl_->file.close();
-  std::filesystem::rename(impl_->tmp, impl_->path);
-  impl_->committed = true;
+  impl_->folder.commit();
 }
 
 struct H5Reader::Impl {

@@ -1,9 +1,11 @@
 // A small typed layer over the HDF5 C API for write-once result files (the
 // cross-surface map): groups, 1-D/2-D datasets of doubles and 32-bit ints
 // (large ones chunked and deflated), scalar attributes. The writer creates
-// "<path>.tmp.<pid>" and renames it over <path> in commit(), so a failed run
-// never leaves a half-written file. Errors are std::runtime_error with the
-// innermost HDF5 message.
+// its file in a fresh private folder "<path>.tmp.XXXXXX" (see TempFolder in
+// atomic_file.h: never an existing file or a planted link) and renames it
+// over <path> in commit() (a link at <path> is replaced, not written
+// through), so a failed run never leaves a half-written file. Errors are
+// std::runtime_error with the innermost HDF5 message.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +18,7 @@ namespace tailor::io {
 class H5Writer {
  public:
   explicit H5Writer(const std::string& path);
-  ~H5Writer();  // removes the temporary file unless committed
+  ~H5Writer();  // removes the temporary folder and file unless committed
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
 
