@@ -84,7 +84,12 @@ class Problem {
  public:
   Problem(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
           const std::vector<Eigen::Vector2d>& uv_b, double scale)
-      : a_(a), b_(b), scale_(scale), source_(source_triangles(a)), locator_(uv_b, b.triangles()) {
+      : a_(a),
+        b_(b),
+        uv_b_(uv_b),
+        scale_(scale),
+        source_(source_triangles(a)),
+        locator_(uv_b, b.triangles()) {
     for (const SourceTriangle& s : source_) total_area_ += s.area;
     derivative_.resize(b.n_faces());
     for (Index f = 0; f < b.n_faces(); ++f) {
@@ -101,11 +106,41 @@ class Problem {
     }
   }
 
-  // Every A vertex's point on B.
+  // The face of B's flattening that holds `p`, walking from `start` across
+  // the edge each step leaves (B's flattening is fold-free, so the walk
+  // heads straight for p); the tree's closest point where the walk leaves
+  // the domain or takes too long. Images move little between evaluations,
+  // so the walk is a few steps from the face found last time.
+  SurfacePoint locate(const Eigen::Vector2d& p, Index start) const {
+    Index f = start;
+    for (int step = 0; f != mesh::kInvalid && step < 64; ++step) {
+      const Tri& t = b_.triangle(f);
+      const Eigen::Vector2d &q0 = uv_b_[t[0]], &q1 = uv_b_[t[1]], &q2 = uv_b_[t[2]];
+      const double area = cross2(q1 - q0, q2 - q0);
+      if (!(area > 0)) break;
+      const Eigen::Vector3d bary(cross2(q1 - p, q2 - p) / area, cross2(q2 - p, q0 - p) / area,
+                                 cross2(q0 - p, q1 - p) / area);
+      int worst = 0;
+      for (int i = 1; i < 3; ++i)
+        if (bary[i] < bary[worst]) worst = i;
+      if (bary[worst] >= -1e-12) return {f, bary.cwiseMax(0.0) / bary.cwiseMax(0.0).sum()};
+      // Leave across the edge opposite corner `worst`: halfedge (worst + 1) % 3.
+      const Index h = b_.opposite(3 * f + (worst + 1) % 3);
+      f = h == mesh::kInvalid ? mesh::kInvalid : mesh::TriangleMesh::face(h);
+    }
+    return locator_.closest(p).at;
+  }
+
+  // Every A vertex's point on B (the faces found are kept as the next start).
   std::vector<OnTarget> images(const std::vector<Eigen::Vector2d>& uv) const {
     std::vector<OnTarget> out(uv.size());
+    if (last_face_.size() != uv.size()) {
+      last_face_.resize(uv.size());
+      for (std::size_t v = 0; v < uv.size(); ++v) last_face_[v] = locator_.closest(uv[v]).at.face;
+    }
     for (std::size_t v = 0; v < uv.size(); ++v) {
-      const SurfacePoint p = locator_.closest(uv[v]).at;
+      const SurfacePoint p = locate(uv[v], last_face_[v]);
+      last_face_[v] = p.face;
       const Tri& s = b_.triangle(p.face);
       out[v].point = scale_ * (p.bary[0] * b_.position(s[0]) + p.bary[1] * b_.position(s[1]) +
                                p.bary[2] * b_.position(s[2]));
@@ -181,35 +216,46 @@ class Problem {
       const Eigen::Matrix<double, 3, 2> base = (J - R) * W;
       std::array<Eigen::Vector2d, 3> gw;
       for (int i = 0; i < 3; ++i) gw[i] = W.transpose() * st.g[i];
+      std::array<Index, 6> var;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 2; ++k) {
+          const Index id = free_id[t[i]];
+          var[2 * i + k] = id < 0 ? -1 : 2 * id + k;
+        }
+      // The triangle's 6 x 6 block of the normal equations and its right side.
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 2; ++c) {
-          std::array<double, 6> coef;
-          std::array<Index, 6> var;
-          const double goal = -base(r, c);
+          Eigen::Matrix<double, 6, 1> coef;
           for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 2; ++k) {
-              const Index id = free_id[t[i]];
-              coef[2 * i + k] = on[t[i]].derivative(r, k) * gw[i](c);
-              var[2 * i + k] = id < 0 ? -1 : 2 * id + k;
-            }
-          for (int x = 0; x < 6; ++x) {
-            if (var[x] < 0) continue;
-            rhs(var[x]) += weight * coef[x] * goal;
-            for (int y = 0; y < 6; ++y)
-              if (var[y] >= 0) triplets.emplace_back(var[x], var[y], weight * coef[x] * coef[y]);
-          }
+            for (int k = 0; k < 2; ++k) coef(2 * i + k) = on[t[i]].derivative(r, k) * gw[i](c);
+          H.noalias() += coef * coef.transpose();
+          g -= base(r, c) * coef;
         }
+      for (int x = 0; x < 6; ++x) {
+        if (var[x] < 0) continue;
+        rhs(var[x]) += weight * g(x);
+        for (int y = 0; y < 6; ++y)
+          if (var[y] >= 0) triplets.emplace_back(var[x], var[y], weight * H(x, y));
+      }
     }
     // A small Tikhonov term keeps the system definite where a vertex's
     // derivative vanishes (it lies on a collapsed triangle of B).
     for (Index i = 0; i < 2 * n_free; ++i) triplets.emplace_back(i, i, 1e-12 * total_area_);
     Eigen::SparseMatrix<double> N(2 * n_free, 2 * n_free);
     N.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
+    // The pattern is the same every step (explicit zeros are kept): its
+    // ordering and symbolic factorization are computed once.
+    if (!analyzed_) {
+      solver_.analyzePattern(N);
+      analyzed_ = true;
+    }
+    solver_.factorize(N);
     std::vector<Eigen::Vector2d> out = uv;
-    if (solver.info() != Eigen::Success) return out;
-    const Eigen::VectorXd x = solver.solve(rhs);
-    if (solver.info() != Eigen::Success || !x.allFinite()) return out;
+    if (solver_.info() != Eigen::Success) return out;
+    const Eigen::VectorXd x = solver_.solve(rhs);
+    if (solver_.info() != Eigen::Success || !x.allFinite()) return out;
     for (std::size_t v = 0; v < uv.size(); ++v)
       if (free_id[v] >= 0)
         out[v] = uv[v] + Eigen::Vector2d(x(2 * free_id[v]), x(2 * free_id[v] + 1));
@@ -219,7 +265,11 @@ class Problem {
  private:
   const mesh::TriangleMesh& a_;
   const mesh::TriangleMesh& b_;
+  const std::vector<Eigen::Vector2d>& uv_b_;
   double scale_ = 1;
+  mutable std::vector<Index> last_face_;  // per A vertex: its face of B last found
+  mutable Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  mutable bool analyzed_ = false;
   std::vector<SourceTriangle> source_;
   std::vector<Eigen::Matrix<double, 3, 2>> derivative_;  // per B face
   TriangleLocator locator_;
