@@ -30,11 +30,9 @@ bool ComposedOptions::is_valid(std::string* why) const {
 }
 
 nlohmann::json ComposedRefinement::to_json() const {
-  return {{"iterations", iterations},
-          {"initial_energy", initial_energy},
-          {"final_energy", final_energy},
-          {"seconds", seconds},
-          {"termination", termination}};
+  return {{"iterations", iterations},     {"initial_energy", initial_energy},
+          {"final_energy", final_energy}, {"seconds", seconds},
+          {"termination", termination},   {"coverage", coverage}};
 }
 
 namespace {
@@ -179,6 +177,24 @@ class Problem {
       measure += w;
     }
     return measure > 0 ? e / measure : 0;
+  }
+
+  // The summed area of A's chord images over B's area (both scaled): 1 for
+  // a bijection of the half-patches up to the chord error, above 1 where the
+  // images fold over or wrap (a zero flip count does not show that).
+  double image_coverage(const std::vector<Eigen::Vector2d>& uv) const {
+    const std::vector<OnTarget> on = images(uv);
+    double image = 0;
+    for (const Tri& t : a_.triangles())
+      image +=
+          0.5 * (on[t[1]].point - on[t[0]].point).cross(on[t[2]].point - on[t[0]].point).norm();
+    double target = 0;
+    for (const Tri& t : b_.triangles())
+      target += 0.5 * scale_ * scale_ *
+                (b_.position(t[1]) - b_.position(t[0]))
+                    .cross(b_.position(t[2]) - b_.position(t[0]))
+                    .norm();
+    return target > 0 ? image / target : 0;
   }
 
   // One SLIM proposal (Rabinovich et al. 2017) for the chord map: closest
@@ -332,6 +348,7 @@ ComposedRefinement refine_composed(const mesh::TriangleMesh& mesh_a,
   auto finish = [&](std::string why) {
     out.termination = std::move(why);
     out.final_energy = energy;
+    out.coverage = problem.image_coverage(uv_a);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };

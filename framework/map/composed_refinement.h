@@ -7,14 +7,13 @@
 // vertex goes to the point of B at its domain position, and each A triangle
 // to the chord triangle of its corners' images (the energy the map's metrics
 // report), weighted by A's area and by the image's, so that both A -> B and
-// its inverse B -> A (the same density) count. The minimizer is SLIM (Rabinovich et al. 2017: per triangle the
-// closest rotation and weights, then a global sparse least-squares step, here
-// with each vertex's image linearized along the domain through the B
-// triangle it lies in) with the flip-preventing line search of Smith &
-// Schaefer 2015: a step never reaches the first root of any A triangle's
-// signed area in the domain, then backtracks until the energy falls. A's
-// flattening therefore stays an embedding of the domain at every step, and
-// the composed map a bijection, whatever the two shapes are.
+// its inverse B -> A (the same density) count. The minimizer is SLIM (Rabinovich et al. 2017: per
+// triangle the closest rotation and weights, then a global sparse least-squares step, here with
+// each vertex's image linearized along the domain through the B triangle it lies in) with the
+// flip-preventing line search of Smith & Schaefer 2015: a step never reaches the first root of any
+// A triangle's signed area in the domain, then backtracks until the energy falls. A's flattening
+// therefore stays an embedding of the domain at every step, and the composed map a bijection,
+// whatever the two shapes are.
 #pragma once
 
 #include <string>
@@ -42,6 +41,10 @@ struct ComposedRefinement {
   double initial_energy = 0, final_energy = 0;
   double seconds = 0;
   std::string termination;  // "converged", "iteration limit", "no descent", "not run: ..."
+  /// At the end: the summed area of A's chord images over B's half-patch's
+  /// area (both scaled): 1 for a bijection up to the chord error, above 1
+  /// where images fold over or wrap around a tube.
+  double coverage = 0;
   nlohmann::json to_json() const;
 };
 

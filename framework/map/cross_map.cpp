@@ -580,6 +580,15 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   });
   out.timings.push_back({"flatten_compose", since(t0)});
   for (const HalfPatchReport& r : out.half_patches) {
+    // Where a half-patch's images cover B's half-patch far more than once,
+    // they fold over or wrap: name it with its curves.
+    if (!r.composed.termination.empty() &&
+        (r.composed.coverage > 1.25 || r.composed.coverage < 0.8))
+      out.warnings.push_back(fmt::format(
+          "pants {} half {} (curves {}, {}, {}): A's images cover {:.2f} times B's half-patch (1 "
+          "for a bijection): its two halves are shaped very differently (composed energy {:.3g})",
+          r.pants, r.half, pants_a[r.pants].curve[0], pants_a[r.pants].curve[1],
+          pants_a[r.pants].curve[2], r.composed.coverage, r.composed.final_energy));
     const double squeeze = std::min(r.squeeze_a, r.squeeze_b);
     if (r.interior == FlatteningInterior::Harmonic && squeeze < kAutoSqueeze)
       out.warnings.push_back(fmt::format(

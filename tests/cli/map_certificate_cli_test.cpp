@@ -98,6 +98,8 @@ TEST(MapCertificate, EveryHalfPatchEmbedsOneDomainAndValidateRecomputesIt) {
     ASSERT_TRUE(h.contains("composed"));
     EXPECT_LE(h["composed"]["final_energy"].get<double>(),
               h["composed"]["initial_energy"].get<double>());
+    // Alike shapes: the images cover B's half-patch once (up to the chords).
+    EXPECT_NEAR(h["composed"]["coverage"].get<double>(), 1, 0.05);
   }
   EXPECT_DOUBLE_EQ(m["domain_overlap"].get<double>(), worst);
   const CommandResult ok = run_cli("validate " + map_file(out).string());

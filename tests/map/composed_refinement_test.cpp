@@ -173,6 +173,7 @@ TEST(ComposedRefinement, AnIsometricPairIsLeftAtTheMinimumAndAFoldedStartAlone) 
   const ComposedRefinement r = refine_composed(a.mesh, uv_a, b.mesh, b.uv, 1.0);
   EXPECT_NEAR(r.initial_energy, 4, 1e-9);
   EXPECT_NEAR(r.final_energy, 4, 1e-9);
+  EXPECT_NEAR(r.coverage, 1, 1e-9);  // the images tile B's square once
   std::vector<Eigen::Vector2d> folded = a.uv;
   std::swap(folded[4 * 9 + 4], folded[4 * 9 + 5]);
   const std::vector<Eigen::Vector2d> folded_start = folded;
