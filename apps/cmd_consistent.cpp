@@ -108,6 +108,33 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   const int auto_points = consistent::parse_auto_surgery(o.surgery_file);
   if (!o.surgery_file.empty() && auto_points == 0)
     copt.surgery = consistent::read_surgery_file(o.surgery_file, n);
+  // --landmarks: surgery points after the plan's own (per surface, in order),
+  // and, without a correspondence file, the alignment's landmarks.
+  std::vector<std::vector<consistent::SurgeryPoint>> landmarks;
+  if (!c.landmarks_file.empty()) {
+    const consistent::Correspondence given = read_correspondence(c.landmarks_file);
+    if (!given.surfaces.empty() || given.landmarks.empty())
+      throw InvalidInput(
+          fmt::format("--landmarks: {} must hold \"landmarks\" only (loops go in --correspondence)",
+                      c.landmarks_file));
+    if (static_cast<int>(given.landmarks.size()) != n)
+      throw InvalidInput(fmt::format("--landmarks: {} has landmarks for {} surfaces, not {}",
+                                     c.landmarks_file, given.landmarks.size(), n));
+    landmarks = given.landmarks;
+    if (!copt.correspondence) {
+      consistent::Correspondence align;
+      align.landmarks = landmarks;
+      copt.correspondence = align;
+    }
+  }
+  auto add_landmark_points = [&] {
+    if (landmarks.empty()) return;
+    if (copt.surgery.empty()) copt.surgery.assign(n, {});
+    for (int k = 0; k < n; ++k)
+      copt.surgery[k].points.insert(copt.surgery[k].points.end(), landmarks[k].begin(),
+                                    landmarks[k].end());
+  };
+  if (auto_points == 0) add_landmark_points();
   if (!copt.is_valid(&why)) throw InvalidInput(why);
 
   core::Profile profile(o.profile);  // the whole joint run
@@ -135,6 +162,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     std::vector<const mesh::TriangleMesh*> all;
     for (const auto& m : meshes) all.push_back(&m);
     copt.surgery = consistent::extremity_surgery_plans(all, auto_points, copt.alignment);
+    add_landmark_points();
     if (!copt.is_valid(&why)) throw InvalidInput(why);
     log(fmt::format("surgery: {} points at the surfaces' extremities", auto_points));
   }
@@ -193,6 +221,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   config["surfaces"] = c.inputs;
   config["weights"] = c.weights;
   config["correspondence"] = c.correspondence_file;
+  config["landmarks"] = c.landmarks_file;
   config["loops"] = c.loops_files;
   config["correspondence_mode"] = init.correspondence.mode;
   config["loop_transfer"] = c.loop_transfer;
@@ -405,6 +434,12 @@ void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
   sub->add_option("--correspondence", o.correspondence_file,
                   "correspondence.json of an earlier run (or hand-written): loops, their order "
                   "and direction, and the pairing sequence; overrides automatic matching");
+  sub->add_option("--landmarks", o.landmarks_file,
+                  "Corresponding landmarks, {\"landmarks\": [[A's vertex ids or {\"xyz\": "
+                  "[x, y, z]}], [B's ...]]} (a correspondence file's format): each is punched as "
+                  "a surgery hole, holes correspond in order, so a map sends every landmark "
+                  "exactly onto its partner; they also align the surfaces. Added after the "
+                  "points of --surgery (a file or auto:N)");
   sub->add_option("--loops", o.loops_files,
                   "One loops file per surface, in the surfaces' order, listing corresponding "
                   "cut loops in the same order (directions are matched after alignment)")

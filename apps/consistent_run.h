@@ -19,6 +19,8 @@ struct ConsistentCliOptions {
   std::vector<std::string> inputs;
   std::string out;
   std::string correspondence_file;
+  /// Corresponding landmarks, punched as surgery holes (mapped exactly).
+  std::string landmarks_file;
   std::vector<std::string> loops_files;
   std::vector<double> weights;
   std::string loop_transfer = "auto";

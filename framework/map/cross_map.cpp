@@ -8,6 +8,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -624,10 +625,13 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
     }
     std::vector<char> fixed(input.n_vertices(), 0);
     for (Index v = 0; v < input.n_vertices(); ++v) fixed[v] = input.is_boundary_vertex(v);
+    // Surgery centres (landmarks among them) stay on their partners.
+    for (Index c : from.hole_centre)
+      if (c != mesh::kInvalid) fixed[c] = 1;
     const std::vector<char> movable = movable_band(input, seeds, fixed, options.smoothing.band);
     std::vector<Index> faces = faces_of_points(m.on_target);
     SmoothingStats stats = smooth_map(input, movable, m.position, faces, target, normals,
-                                      target_edge, target_scale, options.smoothing);
+                                      target_edge, target_scale, options.smoothing, &fixed);
     set_surface_points(m, faces, target_mesh);
     return stats;
   };
@@ -648,9 +652,12 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
                           const SurfaceNormals& normals, double scale, double long_move) {
       std::vector<Index> faces = faces_of_points(there.on_target);
       long long_moves = 0;
+      std::vector<std::optional<LocatedPoint>> home = preimages(*from.input, *to.input, back);
+      for (Index c : from.hole_centre)
+        if (c != mesh::kInvalid) home[c].reset();  // a centre stays on its partner
       const long moved =
-          move_where_fold_free(*from.input, preimages(*from.input, *to.input, back), there.position,
-                               faces, target, normals, scale, 4.0, 3, long_move, &long_moves);
+          move_where_fold_free(*from.input, std::move(home), there.position, faces, target, normals,
+                               scale, 4.0, 3, long_move, &long_moves);
       set_surface_points(there, faces, *to.input);
       return std::pair{moved, long_moves};
     };
@@ -690,6 +697,22 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   out.b_to_a.position = std::move(map_b.position);
   out.b_to_a.on_target = std::move(map_b.on_target);
   out.b_to_a.onto_boundary = map_b.onto_boundary;
+  // Every surgery centre with a partner (the landmarks among them) lands
+  // exactly on it: the largest distance, over the target's diagonal.
+  auto centre_error = [](const MapSurface& from, const MapSurface& to, const DirectionalMap& d) {
+    double worst = 0;
+    int count = 0;
+    const double diag = mesh::bounding_box_diagonal(*to.input);
+    for (std::size_t j = 0; j < from.hole_centre.size() && j < to.hole_centre.size(); ++j) {
+      const Index c = from.hole_centre[j], partner = to.hole_centre[j];
+      if (c == mesh::kInvalid || partner == mesh::kInvalid) continue;
+      worst = std::max(worst, (d.position[c] - to.input->position(partner)).norm() / diag);
+      ++count;
+    }
+    return std::pair{count, worst};
+  };
+  std::tie(out.a_to_b.centres, out.a_to_b.centre_error) = centre_error(a, b, out.a_to_b);
+  std::tie(out.b_to_a.centres, out.b_to_a.centre_error) = centre_error(b, a, out.b_to_a);
   round_trip(out.a_to_b, out.b_to_a, *a.input, *b.input, on_a);
   round_trip(out.b_to_a, out.a_to_b, *b.input, *a.input, on_b);
   out.timings.push_back({"metrics", since(t0)});
@@ -699,10 +722,14 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
 nlohmann::json CrossMap::to_json() const {
   nlohmann::json j;
   auto direction = [](const DirectionalMap& d) {
-    return nlohmann::json{
-        {"metrics", d.metrics.to_json()},     {"before_smoothing", d.before_smoothing.to_json()},
-        {"smoothing", d.smoothing.to_json()}, {"round_trip_mean", d.round_trip_mean},
-        {"round_trip_max", d.round_trip_max}, {"centres_onto_boundary", d.onto_boundary}};
+    return nlohmann::json{{"metrics", d.metrics.to_json()},
+                          {"before_smoothing", d.before_smoothing.to_json()},
+                          {"smoothing", d.smoothing.to_json()},
+                          {"round_trip_mean", d.round_trip_mean},
+                          {"round_trip_max", d.round_trip_max},
+                          {"centres_onto_boundary", d.onto_boundary},
+                          {"centres", d.centres},
+                          {"centre_error", d.centre_error}};
   };
   j["a_to_b"] = direction(a_to_b);
   j["b_to_a"] = direction(b_to_a);

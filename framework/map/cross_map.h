@@ -86,6 +86,11 @@ struct DirectionalMap {
   /// distance to itself over the source's bounding-box diagonal.
   double round_trip_mean = 0, round_trip_max = 0;
   int onto_boundary = 0;  // surgery centres mapped onto a real boundary of the target
+  /// Surgery centres (landmarks among them) whose partner is a centre too,
+  /// and the largest distance of one's image from its partner over the
+  /// target's diagonal (0: they map exactly).
+  int centres = 0;
+  double centre_error = 0;
 };
 
 struct CrossMap {

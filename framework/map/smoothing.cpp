@@ -384,7 +384,7 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_mean_edge, double target_scale,
-                          const SmoothingOptions& options) {
+                          const SmoothingOptions& options, const std::vector<char>* pinned) {
   SmoothingStats stats;
   Smoother s{m, image, image_face, target, target_normals, target_scale, {}, {}};
   s.prepare();
@@ -393,7 +393,8 @@ SmoothingStats smooth_map(const mesh::TriangleMesh& m, const std::vector<char>& 
     if (movable[v] && s.mapped(v)) candidates.push_back(v);
   stats.candidates = static_cast<int>(candidates.size());
   std::vector<char> fixed(m.n_vertices(), 0);
-  for (Index v = 0; v < m.n_vertices(); ++v) fixed[v] = m.is_boundary_vertex(v) || !s.mapped(v);
+  for (Index v = 0; v < m.n_vertices(); ++v)
+    fixed[v] = m.is_boundary_vertex(v) || !s.mapped(v) || (pinned && (*pinned)[v]);
 
   // Relaxation across the cycles.
   for (int sweep = 0; sweep < options.iterations; ++sweep) {

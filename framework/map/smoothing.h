@@ -66,11 +66,14 @@ struct SmoothingStats {
 ///        normals (the flip test of map_metrics())
 /// \param target_scale sqrt(source area / target area): distortion is measured
 ///        with the target scaled to the source's size
+/// \param pinned (optional) vertices that never move, the untangling's either
+///        (surgery centres and landmarks, which sit on their partners)
 SmoothingStats smooth_map(const mesh::TriangleMesh& source, const std::vector<char>& movable,
                           std::vector<Eigen::Vector3d>& image, std::vector<Index>& image_face,
                           const TriangleLocator& target, const SurfaceNormals& target_normals,
                           double target_mean_edge, double target_scale,
-                          const SmoothingOptions& options);
+                          const SmoothingOptions& options,
+                          const std::vector<char>* pinned = nullptr);
 
 /// Moves the image of every vertex that has a candidate (the point of the
 /// target where the other direction's map sends it back to itself) there,

@@ -1,0 +1,83 @@
+// `tailor map --landmarks FILE`: corresponding landmarks are punched as
+// surgery holes, so the map sends every landmark exactly onto its partner
+// (metrics.json `centres` / `centre_error`), both ways, with the smoothing
+// and the untangling never moving them; a landmarks file that holds loops,
+// nothing, or lists for another number of surfaces is one line, exit 2.
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/mesh/mesh_check.h"
+#include "test_support.h"
+
+namespace tailor::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(MapLandmarks, EveryLandmarkMapsExactlyOntoItsPartnerBothWays) {
+  const fs::path dir = scratch_dir("map_landmarks");
+  // Two resolutions of one genus-2 chain: the same positions name
+  // corresponding points (snapped to each mesh's nearest vertex).
+  const fs::path a = generated_surface_file(dir, 2, 2500);
+  const fs::path b = generated_surface_file(dir, 2, 3500);
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
+  nlohmann::json pa = nlohmann::json::array(), pb = nlohmann::json::array();
+  for (mesh::Index v : {mesh::Index{10}, mesh::Index{700}, mesh::Index{1400}, mesh::Index{2100}}) {
+    const Eigen::Vector3d x = ma.position(v);
+    pa.push_back(v);                                 // a vertex id of A ...
+    pb.push_back({{"xyz", {x.x(), x.y(), x.z()}}});  // ... and a position on B
+  }
+  const fs::path landmarks = dir / "landmarks.json";
+  write_text(landmarks, nlohmann::json{{"landmarks", {pa, pb}}}.dump());
+  const fs::path out = dir / "out";
+  const CommandResult r = run_cli(fmt::format("map {} {} --landmarks {} --out {} -q", a.string(),
+                                              b.string(), landmarks.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    SCOPED_TRACE(d);
+    EXPECT_EQ(m[d]["centres"].get<int>(), 4);
+    EXPECT_EQ(m[d]["centre_error"].get<double>(), 0.0);
+    EXPECT_EQ(m[d]["metrics"]["flipped_triangles"].get<int>(), 0);
+    EXPECT_EQ(m[d]["metrics"]["unmapped_vertices"].get<int>(), 0);
+  }
+  // Four holes on a genus-2 surface: 2 g + b - 2 = 6 pants.
+  EXPECT_EQ(m["half_patches"].size(), 12u);
+  const CommandResult v = run_cli("validate " + out.string());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+}
+
+TEST(MapLandmarks, ALandmarksFileWithoutLandmarksOrForOtherSurfacesIsOneLine) {
+  const fs::path dir = scratch_dir("map_landmarks_bad");
+  const fs::path a = generated_surface_file(dir, 1, 1500);
+  const fs::path b = generated_surface_file(dir, 1, 2000);
+  struct Case {
+    std::string text, expect;
+  };
+  for (const Case& c :
+       {Case{R"({"landmarks": [[1, 2, 3]]})", "landmarks for 1 surfaces, not 2"},
+        Case{R"({"surfaces": [{"cut_loops": [[0, 1, 2]]}, {"cut_loops": [[0, 1, 2]]}]})",
+             "must hold \"landmarks\" only"},
+        Case{"{}", ""}}) {
+    SCOPED_TRACE(c.text);
+    const fs::path file = dir / "landmarks.json";
+    write_text(file, c.text);
+    const fs::path out = dir / "out";
+    const CommandResult r = run_cli(fmt::format("map {} {} --landmarks {} --out {} -q", a.string(),
+                                                b.string(), file.string(), out.string()));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    if (!c.expect.empty()) {
+      EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+    }
+    EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  }
+}
+
+}  // namespace
+}  // namespace tailor::testing
