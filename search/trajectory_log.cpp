@@ -37,6 +37,8 @@ constexpr const char* kBuiltVersion = "0.1.0";
 constexpr hsize_t kCompressMinElements = 1024;
 constexpr hsize_t kChunkElements = 1 << 16;
 constexpr hsize_t kCandidateChunkRows = 1024;
+// The longest fixed-size string attribute a reader accepts (64 MiB).
+constexpr std::size_t kMaxAttributeString = std::size_t{64} << 20;
 
 // Raised by the helpers below; the public functions add the path and translate it.
 struct Failure : std::runtime_error {
@@ -307,7 +309,13 @@ std::vector<T> read_dataset(hid_t loc, const std::string& name, hid_t mem_type, 
     shape_ok = trailing[i] == 0 || dims[i + 1] == trailing[i];
   if (!shape_ok) throw Failure(fmt::format("dataset '{}' has shape {}", name, shape_text(dims)));
   hsize_t n = 1;
-  for (hsize_t d : dims) n *= d;
+  for (hsize_t d : dims) {
+    if (d != 0 && n > io::kMaxDatasetBytes / d)
+      throw Failure(fmt::format("dataset '{}' has an absurd shape {}", name, shape_text(dims)));
+    n *= d;
+  }
+  if (const std::string problem = io::dataset_size_problem(ds, n, sizeof(T)); !problem.empty())
+    throw Failure(fmt::format("dataset '{}' {}", name, problem));
   std::vector<T> out(n);
   if (n > 0)
     ok(H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
@@ -341,6 +349,9 @@ std::string read_attr_string(hid_t loc, const std::string& name) {
     return s;
   }
   const std::size_t size = H5Tget_size(ftype);
+  if (size > kMaxAttributeString)
+    throw Failure(fmt::format("attribute '{}' declares a string of {} bytes (the limit is {})",
+                              name, size, kMaxAttributeString));
   Hid mtype = own(H5Tcopy(ftype), H5Tclose, "cannot make a string type");
   std::string buf(size, '\0');
   if (size > 0)
@@ -993,6 +1004,9 @@ std::vector<CandidateRecord> read_trajectory_candidates(const std::string& path)
     const auto dims = dims_of(ds, "candidates");
     if (dims.size() != 1) throw Failure(fmt::format("/candidates has shape {}", shape_text(dims)));
     Hid mtype = candidate_type(false);
+    if (const std::string problem = io::dataset_size_problem(ds, dims[0], sizeof(CandidateRow));
+        !problem.empty())
+      throw Failure("/candidates " + problem);
     std::vector<CandidateRow> rows(dims[0]);
     if (!rows.empty())
       ok(H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "cannot read /candidates");

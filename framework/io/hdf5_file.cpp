@@ -188,6 +188,11 @@ std::vector<T> read_any(hid_t file, const std::string& path, const std::string& 
     if (rank < 1 || rank > 2) throw std::runtime_error(name + " is not 1-D or 2-D");
     H5Sget_simple_extent_dims(space, dims, nullptr);
     if (rank == 1) dims[1] = 1;
+    if (dims[1] != 0 && dims[0] > kMaxDatasetBytes / dims[1])
+      throw std::runtime_error(fmt::format("{} has an absurd shape", name));
+    if (const std::string problem = dataset_size_problem(ds, dims[0] * dims[1], sizeof(T));
+        !problem.empty())
+      throw std::runtime_error(name + " " + problem);
     std::vector<T> data(dims[0] * dims[1]);
     if (!data.empty())
       check(H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "reading " + name);
@@ -255,6 +260,31 @@ herr_t innermost_error(unsigned n, const H5E_error2_t* err, void* data) {
   return 0;
 }
 }  // namespace
+
+std::string dataset_size_problem(hid_t ds, std::uint64_t elements, std::size_t element_bytes) {
+  if (elements == 0) return "";
+  const std::uint64_t limit_elements = kMaxDatasetBytes / std::max<std::size_t>(element_bytes, 1);
+  if (elements > limit_elements)
+    return fmt::format(
+        "declares {} values ({:.1f} GiB), more than the limit of {} GiB for one "
+        "dataset",
+        elements, static_cast<double>(elements) * element_bytes / (1 << 30),
+        kMaxDatasetBytes >> 30);
+  // Deflate's best ratio is 1032:1; allow a little more plus a fixed slack.
+  const std::uint64_t stored = H5Dget_storage_size(ds);
+  std::uint64_t file_bytes = element_bytes;  // the size of one value as stored
+  if (const hid_t type = H5Dget_type(ds); type >= 0) {
+    file_bytes = std::max<std::size_t>(H5Tget_size(type), 1);
+    H5Tclose(type);
+  }
+  const std::uint64_t logical = elements * file_bytes;
+  if (logical > 1100 * stored + (std::uint64_t{1} << 20))
+    return fmt::format(
+        "declares {} values but stores only {} bytes (more than any compression "
+        "holds: the file is damaged)",
+        elements, stored);
+  return "";
+}
 
 std::string hdf5_message() {
   std::string msg;

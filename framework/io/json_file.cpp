@@ -1,10 +1,14 @@
 // JSON input (see json_file.h).
 #include "framework/io/json_file.h"
 
-#include <filesystem>
-#include <fstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <limits>
-#include <sstream>
+#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -93,23 +97,67 @@ nlohmann::json parse_json(std::string_view text, const std::string& where) {
   if (too_deep(text))
     throw ReadError(fmt::format("{}: JSON nested deeper than {} levels (the limit of JSON input)",
                                 where, kMaxJsonDepth));
+  // The keys seen in each open object, innermost last: a key given twice is
+  // refused (nlohmann would keep the last one silently).
+  std::vector<std::unordered_set<std::string>> keys;
+  const auto refuse_duplicates = [&](int /*depth*/, nlohmann::json::parse_event_t event,
+                                     nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!keys.empty()) keys.pop_back();
+    } else if (event == Event::key && !keys.empty()) {
+      const std::string& key = parsed.get_ref<const std::string&>();
+      if (!keys.back().insert(key).second)
+        throw ReadError(fmt::format("{}: key {} appears twice in one object (which one is meant?)",
+                                    where, json_excerpt(parsed, 60)));
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, refuse_duplicates);
   } catch (const nlohmann::json::exception& e) {
     throw ReadError(fmt::format("{}: not valid JSON ({})", where, short_message(e.what())));
   }
 }
 
+std::string read_text_file(const std::string& path, const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ReadError(fmt::format("{}: cannot open the {}", path, what));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw ReadError(fmt::format("{}: cannot open the {}", path, what));
+  if (S_ISDIR(st.st_mode)) throw ReadError(fmt::format("{}: is a folder, not the {}", path, what));
+  const auto too_large = [&] {
+    return ReadError(fmt::format("{}: the {} is larger than {} MiB (the limit of a text input)",
+                                 path, what, kMaxJsonFileBytes >> 20));
+  };
+  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > kMaxJsonFileBytes)
+    throw too_large();
+  // Read to the end (a pipe or device too), never more than the limit.
+  std::string text;
+  if (S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size));
+  std::vector<char> chunk(std::size_t{1} << 16);
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ReadError(fmt::format("{}: cannot read the {}", path, what));
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > kMaxJsonFileBytes) throw too_large();
+    // Text never holds a zero byte: /dev/zero or a binary file is refused at once.
+    if (std::memchr(chunk.data(), '\0', static_cast<std::size_t>(n)))
+      throw ReadError(fmt::format("{}: the {} is not text (it holds zero bytes)", path, what));
+    text.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
 nlohmann::json read_json_file(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ReadError(fmt::format("{}: is a folder, not the {}", path, what));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReadError(fmt::format("{}: cannot open the {}", path, what));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ReadError(fmt::format("{}: cannot read the {}", path, what));
-  return parse_json(text.str(), path);
+  return parse_json(read_text_file(path, what), path);
 }
 
 std::string json_excerpt(const nlohmann::json& v, std::size_t max_chars) {

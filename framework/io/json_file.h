@@ -3,7 +3,8 @@
 // and the checked reads every JSON reader uses: nesting at most
 // kMaxJsonDepth levels (checked before parsing, so no input can exhaust the
 // stack), integers and indices of exact type and range (5.7 or 4294967296 are
-// refused, never truncated), and bounded excerpts of values for messages.
+// refused, never truncated), no key twice in one object, files of at most
+// kMaxJsonFileBytes, and bounded excerpts of values for messages.
 #pragma once
 
 #include <cstdint>
@@ -18,12 +19,22 @@ namespace tailor::io {
 /// The deepest nesting of arrays and objects a JSON input may have.
 inline constexpr int kMaxJsonDepth = 256;
 
+/// The largest JSON or other text input read (256 MiB; a device or pipe is
+/// read up to it).
+inline constexpr std::uint64_t kMaxJsonFileBytes = std::uint64_t{256} << 20;
+
 /// Parses JSON text; `where` names it in messages (a path, "job.json").
-/// \throw ReadError "<where>: not valid JSON (...)" or "<where>: JSON nested deeper than ...".
+/// \throw ReadError "<where>: not valid JSON (...)", "<where>: JSON nested deeper than ..." or
+/// "<where>: key "k" appears twice in one object ...".
 nlohmann::json parse_json(std::string_view text, const std::string& where);
 
-/// \throw ReadError "<path>: cannot open the <what>", "<path>: is a folder, not the <what>" or
-/// the errors of parse_json.
+/// A whole text input (JSON, a loops file): a regular file, pipe or device of
+/// at most kMaxJsonFileBytes without zero bytes (/dev/zero is refused at once).
+/// \throw ReadError "<path>: cannot open the <what>", "<path>: is a folder, not the <what>",
+/// "<path>: the <what> is larger than 256 MiB ..." or "... is not text (it holds zero bytes)".
+std::string read_text_file(const std::string& path, const std::string& what);
+
+/// read_text_file, then parse_json. \throw ReadError.
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
 
 /// v's JSON text cut to about `max_chars` ("..." where cut), for messages: a

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -26,6 +27,7 @@ void fail(const std::string& path, const std::string& problem) {
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kMapThreshold = std::size_t{4} << 20;  // smaller files use a string
+constexpr std::size_t kZeroHead = 4096;  // a file starting with this many zero bytes is refused
 }  // namespace
 
 void advise_huge_pages(const void* data, std::size_t bytes) {
@@ -87,8 +89,25 @@ FileBuffer load_file(const std::string& path) {
     return done;
   };
 
+  // The first read from the file: `want` bytes into dst, the first kZeroHead
+  // of them checked before the rest, so a device like /dev/zero or a wiped
+  // or sparse file is refused at once instead of after loading gigabytes.
+  auto read_checked = [&](char* dst, std::size_t want) {
+    const std::size_t head_want = std::min(want, kZeroHead);
+    const std::size_t head = read_into(dst, head_want);
+    if (head == kZeroHead && std::all_of(dst, dst + head, [](char c) { return c == '\0'; }))
+      fail(path, fmt::format("starts with {} zero bytes: not a mesh file (a device such as "
+                             "/dev/zero, or a wiped or sparse file?)",
+                             head));
+    if (head < head_want) return head;
+    return head + read_into(dst + head, want - head);
+  };
+
   FileBuffer buffer;
   const auto size = static_cast<std::size_t>(st.st_size);
+  if (S_ISREG(st.st_mode) && size > kMaxMeshFileBytes)
+    fail(path, fmt::format("is {:.1f} GiB, more than the limit of {} GiB for a mesh file",
+                           static_cast<double>(size) / (1 << 30), kMaxMeshFileBytes >> 30));
   if (S_ISREG(st.st_mode) && size >= kMapThreshold) {
     const std::size_t mapped = (size + kHugePage - 1) & ~(kHugePage - 1);
     void* p = ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -96,18 +115,25 @@ FileBuffer load_file(const std::string& path) {
       buffer.mapped_ = static_cast<char*>(p);
       buffer.mapped_size_ = mapped;
       advise_huge_pages(p, mapped);
-      buffer.size_ = read_into(buffer.mapped_, size);
+      buffer.size_ = read_checked(buffer.mapped_, size);
       return buffer;
     }
   }
   if (S_ISREG(st.st_mode)) {
     // One allocation of the exact size, then read it all.
     buffer.small_.resize(size);
-    buffer.small_.resize(read_into(buffer.small_.data(), size));
+    buffer.small_.resize(read_checked(buffer.small_.data(), size));
   } else {
-    // A pipe or device: read in chunks until the end.
-    char chunk[1 << 16];
-    for (std::size_t n; (n = read_into(chunk, sizeof chunk)) > 0;) buffer.small_.append(chunk, n);
+    // A pipe or device: read in chunks until the end, at most kMaxStreamBytes.
+    std::vector<char> chunk(std::size_t{1} << 16);
+    for (std::size_t n = read_checked(chunk.data(), chunk.size()); n > 0;
+         n = read_into(chunk.data(), chunk.size())) {
+      if (buffer.small_.size() + n > kMaxStreamBytes)
+        fail(path, fmt::format("gives more than {} GiB (the limit for a mesh read from a device "
+                               "or pipe; a regular file may have up to {} GiB)",
+                               kMaxStreamBytes >> 30, kMaxMeshFileBytes >> 30));
+      buffer.small_.append(chunk.data(), n);
+    }
   }
   return buffer;
 }

@@ -39,8 +39,16 @@ class FileBuffer {
   std::size_t size_ = 0;         // bytes of file data in the mapping
 };
 
-/// The whole file. Throws ReadError when it is missing, a directory or
-/// unreadable. An empty file gives an empty view.
+/// The largest mesh file read (a regular file; checked from its size before
+/// reading), and the most read from a device or pipe.
+inline constexpr std::size_t kMaxMeshFileBytes = std::size_t{16} << 30;
+inline constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
+
+/// The whole file. Throws ReadError when it is missing, a directory,
+/// unreadable, larger than kMaxMeshFileBytes (a device or pipe: giving more
+/// than kMaxStreamBytes), or starts with 4096 zero bytes (/dev/zero, a wiped
+/// or sparse file: refused before the rest is read). An empty file gives an
+/// empty view.
 FileBuffer load_file(const std::string& path);
 
 /// Advises the kernel to back [data, data + bytes) with transparent huge
