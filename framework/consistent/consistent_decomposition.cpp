@@ -273,8 +273,10 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
                              io::json_index(p.at(1), io::kMaxIndexLimit, what)});
       }
     if (j.contains("landmarks")) {
-      if (!j.at("landmarks").is_array())
-        throw InvalidInput("correspondence: \"landmarks\" must be one array of points per surface");
+      if (!j.at("landmarks").is_array() || j.at("landmarks").empty())
+        throw InvalidInput(
+            "correspondence: \"landmarks\" must be one array of points per surface (given "
+            "empty, it holds nothing)");
       for (const auto& per_surface : j.at("landmarks")) {
         std::vector<SurgeryPoint> pts;
         for (const auto& p : per_surface)
@@ -292,6 +294,10 @@ Correspondence Correspondence::from_json(const nlohmann::json& j) {
       throw InvalidInput("correspondence: no \"surfaces\" array and no \"landmarks\"");
     if (j.contains("surfaces") && !j.at("surfaces").is_array())
       throw InvalidInput("correspondence: \"surfaces\" must be an array");
+    if (j.contains("surfaces") && j.at("surfaces").empty() && c.landmarks.empty())
+      throw InvalidInput(
+          "correspondence: \"surfaces\" is empty and there are no landmarks: it "
+          "gives nothing");
     for (const auto& e : j.contains("surfaces") ? j.at("surfaces") : nlohmann::json::array()) {
       SurfaceCorrespondence s;
       if (!e.contains("cut_loops"))
@@ -480,13 +486,21 @@ ConsistentResult consistent_initial_decomposition(
     points_correspond = points_correspond && effective_holes(k) == effective_holes(0) &&
                         effective_pairs(k) == effective_pairs(0);
   const int n_points = options.surgery.empty() || !points_correspond ? 0 : effective_holes(0);
-  if (!points_correspond)
-    for (int k = 0; k < n; ++k)
-      if (!options.surgery[k].pairs.empty())
-        throw InvalidInput(
-            fmt::format("surface {} has {} surgery points, surface 0 has {}: surgery pairs need "
-                        "corresponding points (the same number, the same pairs) on every surface",
-                        k, options.surgery[k].points.size(), options.surgery[0].points.size()));
+  if (!points_correspond) {
+    bool any_pairs = false;
+    for (int k = 0; k < n; ++k) any_pairs = any_pairs || !options.surgery[k].pairs.empty();
+    // Name the first surface whose plan differs from surface 0's (never 0 itself).
+    int k = 1;
+    while (k + 1 < n && effective_holes(k) == effective_holes(0) &&
+           effective_pairs(k) == effective_pairs(0))
+      ++k;
+    if (any_pairs)
+      throw InvalidInput(fmt::format(
+          "surface {} has {} surgery points and {} pairs, surface 0 has {} and {}: surgery pairs "
+          "need corresponding points (the same number, the same pairs) on every surface",
+          k, options.surgery[k].points.size(), options.surgery[k].pairs.size(),
+          options.surgery[0].points.size(), options.surgery[0].pairs.size()));
+  }
 
   // Same topology on every surface.
   for (int k = 0; k < n; ++k)
@@ -525,9 +539,10 @@ ConsistentResult consistent_initial_decomposition(
   std::vector<std::unique_ptr<pd::InitialDecomposer>> dec(n);
   tbb::parallel_for(0, n, [&](int k) {
     pd::InitialDecompositionOptions o = options.initial;
-    if (given)
+    if (given) {
       o.given_loops = given->surfaces[k].cut_loops;
-    else if (loops_given)
+      o.loops_given = true;  // "cut_loops": [] on a surface of genus > 0 is refused
+    } else if (loops_given)
       o.given_loops = options.given_loops[k];
     if (k > 0) o.progress = nullptr;  // surface 0 speaks for all
     dec[k] = std::make_unique<pd::InitialDecomposer>(*work[k], criterion, o);

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -22,6 +21,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/profile.h"
+#include "framework/io/json_file.h"
 #include "framework/mesh/polyline.h"
 #include "framework/pd/dijkstra.h"
 #include "framework/pd/wall_paths.h"
@@ -722,8 +722,8 @@ void apply_given_cut_system(LayeredMesh& lm, int genus, int boundaries,
 }
 
 std::vector<std::vector<Index>> read_loops_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ReadError(fmt::format("{}: cannot open loops file", path));
+  // Bounded, and a folder or a device such as /dev/zero is one line.
+  std::istringstream in(io::read_text_file(path, "loops file"));
   std::vector<std::vector<Index>> loops;
   std::string line;
   int line_no = 0;
@@ -745,6 +745,10 @@ std::vector<std::vector<Index>> read_loops_file(const std::string& path) {
     }
     if (!loop.empty()) loops.push_back(std::move(loop));
   }
+  // Given loops that hold nothing are not "no loops given".
+  if (loops.empty())
+    throw ReadError(
+        fmt::format("{}: the loops file lists no loops (one loop per line: vertex ids)", path));
   return loops;
 }
 

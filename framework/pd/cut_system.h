@@ -62,7 +62,8 @@ void apply_given_cut_system(LayeredMesh& mesh, int genus, int boundaries,
                             const std::vector<std::vector<Index>>& loops);
 
 /// Reads loops from a text file: one loop per line, vertex ids separated by
-/// spaces or commas ('#' starts a comment). \throw ReadError.
+/// spaces or commas ('#' starts a comment). \throw ReadError, also when the
+/// file lists no loop (empty, comments only, a folder, /dev/zero).
 std::vector<std::vector<Index>> read_loops_file(const std::string& path);
 
 /// Splits every interior edge of the top level joining two boundary vertices.

@@ -213,7 +213,11 @@ const std::vector<std::vector<Index>>& InitialDecomposer::compute_cut_system() {
     throw std::logic_error("InitialDecomposer: the cut system is computed once, first");
   const auto t0 = Clock::now();
   const InitialDecompositionOptions& options = m.options;
-  if (!options.given_loops.empty() || m.type.genus == 0) {
+  if (options.loops_given || !options.given_loops.empty() || m.type.genus == 0) {
+    if (m.type.genus > 0 && options.given_loops.empty())
+      throw InvalidInput(fmt::format(
+          "the cut loops are given, but there are none (the surface has genus {} and needs {})",
+          m.type.genus, m.type.genus));
     if (m.type.genus > 0) {
       apply_given_cut_system(m.lm, m.type.genus, m.type.boundaries, options.given_loops);
       for (const auto& c : options.given_loops) m.ident.add_cycle(c);

@@ -34,6 +34,9 @@ struct InitialDecompositionOptions {
   CutSystemOptions cut_system;  // tree-cotree roots
   /// Cut system given by the user (base vertex ids); empty = compute it.
   std::vector<std::vector<Index>> given_loops;
+  /// given_loops is the cut system even when empty (a correspondence's
+  /// loops): right for genus 0, refused on a surface of genus > 0.
+  bool loops_given = false;
   /// Progress messages (one line each); may be empty.
   std::function<void(const std::string&)> progress;
   /// Called with every sliced region handed to the kernel (for tests that
