@@ -81,8 +81,9 @@ struct OnTarget {
 class Problem {
  public:
   Problem(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b,
-          const std::vector<Eigen::Vector2d>& uv_b, double scale)
-      : a_(a),
+          const std::vector<Eigen::Vector2d>& uv_b, double scale, bool symmetric)
+      : symmetric_(symmetric),
+        a_(a),
         b_(b),
         uv_b_(uv_b),
         scale_(scale),
@@ -172,7 +173,7 @@ class Problem {
       // Both directions: A's area weighs A -> B, the image's area (A's times
       // the area ratio sqrt(det)) weighs the inverse B -> A, whose symmetric
       // Dirichlet density is the same.
-      const double w = 0.5 * source_[f].area * (1 + std::sqrt(det));
+      const double w = symmetric_ ? 0.5 * source_[f].area * (1 + std::sqrt(det)) : source_[f].area;
       e += w * (trace + trace / det);
       measure += w;
     }
@@ -214,7 +215,9 @@ class Problem {
       const Eigen::Matrix<double, 3, 2> J = jacobian(f, on);
       // The symmetric weight of energy(), frozen for this step.
       const double weight =
-          0.5 * st.area * (1 + std::sqrt(std::max((J.transpose() * J).determinant(), 0.0)));
+          symmetric_
+              ? 0.5 * st.area * (1 + std::sqrt(std::max((J.transpose() * J).determinant(), 0.0)))
+              : st.area;
       const Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(
           J, Eigen::ComputeFullU | Eigen::ComputeFullV);
       const Eigen::Matrix<double, 3, 2> U = svd.matrixU().leftCols<2>();
@@ -279,6 +282,7 @@ class Problem {
   }
 
  private:
+  bool symmetric_ = true;
   const mesh::TriangleMesh& a_;
   const mesh::TriangleMesh& b_;
   const std::vector<Eigen::Vector2d>& uv_b_;
@@ -332,7 +336,7 @@ double composed_symmetric_dirichlet(const mesh::TriangleMesh& mesh_a,
                                     const std::vector<Eigen::Vector2d>& uv_a,
                                     const mesh::TriangleMesh& mesh_b,
                                     const std::vector<Eigen::Vector2d>& uv_b, double scale) {
-  return Problem(mesh_a, mesh_b, uv_b, scale).energy(uv_a);
+  return Problem(mesh_a, mesh_b, uv_b, scale, true).energy(uv_a);
 }
 
 ComposedRefinement refine_composed(const mesh::TriangleMesh& mesh_a,
@@ -342,7 +346,7 @@ ComposedRefinement refine_composed(const mesh::TriangleMesh& mesh_a,
                                    const ComposedOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   ComposedRefinement out;
-  const Problem problem(mesh_a, mesh_b, uv_b, scale);
+  const Problem problem(mesh_a, mesh_b, uv_b, scale, options.symmetric);
   double energy = problem.energy(uv_a);
   out.initial_energy = out.final_energy = energy;
   auto finish = [&](std::string why) {

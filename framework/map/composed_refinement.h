@@ -30,6 +30,9 @@ struct ComposedOptions {
   int max_iterations = 30;
   /// Stop when an iteration lowers the energy by less than this fraction.
   double relative_tolerance = 1e-3;
+  /// Weigh each triangle by the mean of its area and its image's (both
+  /// directions count); false: by its area alone (A -> B only).
+  bool symmetric = true;
   bool is_valid(std::string* why) const;
 };
 

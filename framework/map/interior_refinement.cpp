@@ -6,13 +6,12 @@
 #include <cmath>
 #include <limits>
 
-#include <ceres/ceres.h>
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
-#include "framework/map/ceres_run.h"
+#include "framework/map/composed_refinement.h"
 #include "framework/map/map_metrics.h"
 
 namespace tailor::map {
@@ -80,37 +79,6 @@ double uv_area(const mesh::TriangleMesh& m, const std::vector<Eigen::Vector2d>& 
   return s;
 }
 
-// The squares of one triangle's energy: sqrt(A) times the entries of J and of
-// J^-1 = adj(J) / det J; infeasible at a fold.
-struct SymmetricDirichletResidual {
-  RestTriangle rest;
-  template <class T>
-  bool operator()(const T* p0, const T* p1, const T* p2, T* r) const {
-    const T a0 = p1[0] - p0[0], a1 = p2[0] - p0[0], b0 = p1[1] - p0[1], b1 = p2[1] - p0[1];
-    const Eigen::Matrix2d& q = rest.inverse;
-    // J = [p1 - p0, p2 - p0] * rest^-1
-    const T j00 = a0 * q(0, 0) + a1 * q(1, 0), j01 = a0 * q(0, 1) + a1 * q(1, 1);
-    const T j10 = b0 * q(0, 0) + b1 * q(1, 0), j11 = b0 * q(0, 1) + b1 * q(1, 1);
-    const T det = j00 * j11 - j01 * j10;
-    if (!(det > T(0))) return false;
-    const double w = std::sqrt(rest.area);
-    r[0] = w * j00, r[1] = w * j01, r[2] = w * j10, r[3] = w * j11;
-    const T s = T(w) / det;
-    r[4] = s * j11, r[5] = -s * j01, r[6] = -s * j10, r[7] = s * j00;
-    return true;
-  }
-};
-
-// A triangle of no area on the surface (no energy): only kept from folding.
-struct FoldGuard {
-  template <class T>
-  bool operator()(const T* p0, const T* p1, const T* p2, T* r) const {
-    const T det = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
-    r[0] = T(0);
-    return det > T(0);
-  }
-};
-
 bool folds(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   return !(signed_area(a, b, c) > 0);
 }
@@ -130,13 +98,15 @@ double mean_energy(const std::vector<RestTriangle>& rest, const mesh::TriangleMe
       if (folds(uv[t[0]], uv[t[1]], uv[t[2]])) return std::numeric_limits<double>::infinity();
       continue;
     }
-    double r[8];
-    const SymmetricDirichletResidual cost{rest[f]};
-    if (!cost(uv[t[0]].data(), uv[t[1]].data(), uv[t[2]].data(), r))
-      return std::numeric_limits<double>::infinity();
-    double e = 0;
-    for (double x : r) e += x * x;
-    sum += e;
+    // J = [p1 - p0, p2 - p0] * rest^-1; energy A (|J|^2 + |J^-1|^2), |J^-1|^2 = |J|^2 / det^2.
+    Eigen::Matrix2d E;
+    E.col(0) = uv[t[1]] - uv[t[0]];
+    E.col(1) = uv[t[2]] - uv[t[0]];
+    const Eigen::Matrix2d J = E * rest[f].inverse;
+    const double det = J.determinant();
+    if (!(det > 0)) return std::numeric_limits<double>::infinity();
+    const double frob = J.squaredNorm();
+    sum += rest[f].area * (frob + frob / (det * det));
     area += rest[f].area;
   }
   return area > 0 ? sum / area : 0;
@@ -160,38 +130,22 @@ InteriorRefinement refine_interior(const mesh::TriangleMesh& m, std::vector<Eige
     out.termination = "not run: the start folds";
     return out;
   }
+  // The flattening's own energy is the composed map's onto the plane: the
+  // start's flattening as a flat mesh, whose points are their own (u, v)
+  // (scaled to the surface's area). SLIM with the fold-free line search
+  // (composed_refinement.h), which stays an embedding at every step.
+  std::vector<Eigen::Vector3d> flat(uv.size());
+  for (std::size_t v = 0; v < uv.size(); ++v) flat[v] = Eigen::Vector3d(uv[v].x(), uv[v].y(), 0);
+  const mesh::TriangleMesh plane(std::move(flat), m.triangles(), m.opposite_table());
+  const std::vector<Eigen::Vector2d> start = uv;
+  ComposedOptions composed;
+  composed.max_iterations = options.max_iterations;
+  composed.relative_tolerance = options.function_tolerance;
+  composed.symmetric = false;
   std::vector<Eigen::Vector2d> x = uv;
-  ceres::Problem::Options problem_options;
-  ceres::Problem problem(problem_options);
-  for (mesh::Index f = 0; f < m.n_faces(); ++f) {
-    const auto& t = m.triangle(f);
-    if (!(rest[f].area > 0)) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<FoldGuard, 1, 2, 2, 2>(new FoldGuard), nullptr,
-          x[t[0]].data(), x[t[1]].data(), x[t[2]].data());
-      continue;
-    }
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<SymmetricDirichletResidual, 8, 2, 2, 2>(
-            new SymmetricDirichletResidual{rest[f]}),
-        nullptr, x[t[0]].data(), x[t[1]].data(), x[t[2]].data());
-  }
-  int free = 0;
-  for (mesh::Index v = 0; v < m.n_vertices(); ++v) {
-    if (!problem.HasParameterBlock(x[v].data())) continue;
-    if (m.is_boundary_vertex(v))
-      problem.SetParameterBlockConstant(x[v].data());
-    else
-      ++free;
-  }
-  if (free == 0) {
-    out.termination = "not run: no interior vertex";
-    return out;
-  }
-  const CeresRun run = solve_quietly(problem, ceres::SPARSE_NORMAL_CHOLESKY, options.max_iterations,
-                                     options.function_tolerance);
-  out.iterations = run.iterations;
-  out.termination = run.termination;
+  const ComposedRefinement r = refine_composed(m, x, plane, start, 1 / scale_to(m, uv), composed);
+  out.iterations = r.iterations;
+  out.termination = r.termination;
   const double energy = mean_energy(rest, m, x);
   if (energy < out.initial_energy) {  // finite, hence fold-free
     uv = std::move(x);

@@ -6,10 +6,12 @@
 // (flipped triangles, round trips of several percent). This moves the
 // interior vertices of a fold-free flattening to lower its symmetric
 // Dirichlet energy sum_t A_t (|J_t|^2 + |J_t^-1|^2) (the surface scaled to
-// the flattening's area), with Ceres (Levenberg-Marquardt on the energy as
-// squares: the entries of J and of J^-1, times sqrt(A_t)). The energy is
-// infinite at a fold, so an evaluation with a folded triangle fails and
-// Ceres rejects the step: the result is fold-free whenever the start is.
+// the flattening's area) by SLIM with the fold-free line search of Smith &
+// Schaefer (composed_refinement.h: the composed map onto the plane): the
+// energy is infinite at a fold and no step reaches one, so the result is an
+// embedding whenever the start is. (It was Ceres' Levenberg-Marquardt on the
+// energy as squares: 12 s on a 13K-triangle half-patch of human_man / cow,
+// stopped by the function tolerance far above the minimum on squeezed legs.)
 #pragma once
 
 #include <array>
