@@ -125,3 +125,38 @@ TEST(MapCertificate, EveryHalfPatchEmbedsOneDomainAndValidateRecomputesIt) {
 
 }  // namespace
 }  // namespace tailor::testing
+
+namespace tailor::testing {
+namespace {
+
+TEST(MapCertificate, ComposedRefinementOffAndBadIterationCounts) {
+  const fs::path dir = scratch_dir("map_composed_option");
+  const fs::path a = generated_surface_file(dir, 1, 1200);
+  const fs::path b = generated_surface_file(dir, 1, 1600);
+  // Off: no refinement record, the certificate still in place.
+  const fs::path out = dir / "off";
+  const CommandResult r =
+      run_cli(fmt::format("map {} {} --surgery auto:1 --composed-iterations 0 --out {} -q",
+                          a.string(), b.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_EQ(m["options"]["composed_iterations"].get<int>(), 0);
+  for (const auto& h : m["half_patches"]) {
+    EXPECT_FALSE(h.contains("composed"));
+    EXPECT_TRUE(h.contains("domain_overlap"));
+  }
+  EXPECT_EQ(run_cli("validate " + out.string()).exit_code, 0);
+  for (const char* bad : {"-1", "10001"}) {
+    const fs::path o = dir / (std::string("bad") + bad);
+    const CommandResult e =
+        run_cli(fmt::format("map {} {} --surgery auto:1 --composed-iterations {} --out {} -q",
+                            a.string(), b.string(), bad, o.string()));
+    EXPECT_EQ(e.exit_code, 2) << e.output;
+    EXPECT_NE(e.output.find("composed-map iterations must be in 0..10000"), std::string::npos)
+        << e.output;
+    EXPECT_FALSE(fs::exists(o / "metrics.json"));
+  }
+}
+
+}  // namespace
+}  // namespace tailor::testing
