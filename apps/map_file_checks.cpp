@@ -1,6 +1,8 @@
 // Checked reading of a map's files (see map_file_checks.h).
 #include "apps/map_file_checks.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
@@ -38,7 +40,22 @@ MapDirection read_map_direction(const io::H5Reader& h5, const std::string& path,
   };
   if (with_barycentric) d.barycentric = read_xyz("barycentric");
   d.position = read_xyz("position");
+  if (const std::string p = map_value_problem(d.position, {}); !p.empty())
+    throw fail("position", p);
+  if (const std::string p = map_value_problem(d.barycentric, d.face); !p.empty())
+    throw fail("barycentric", p);
   return d;
+}
+
+std::string map_value_problem(const std::vector<double>& xyz,
+                              const std::vector<std::int32_t>& face) {
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    const std::size_t v = i / 3;
+    if (!face.empty() && (v >= face.size() || face[v] < 0)) continue;  // unmapped
+    if (!std::isfinite(xyz[i]))
+      return fmt::format("vertex {} has the value {} (a map holds finite numbers)", v, xyz[i]);
+  }
+  return "";
 }
 
 namespace {

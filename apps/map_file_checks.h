@@ -1,9 +1,9 @@
 // Checked reading of a cross-surface map's files (the .h5 and metrics.json
 // that `tailor map` writes) for its readers (view, morph, validate): every
 // dataset has one row per source vertex, every face index lies on the target
-// mesh (or is -1: unmapped), and the metrics are numbers, so a tampered or
-// stale file is refused with one line instead of being indexed out of range
-// or shown as markup.
+// mesh (or is -1: unmapped), every coordinate is finite, and the metrics are
+// numbers, so a tampered or stale file is refused with one line instead of
+// being indexed out of range, drawn from NaN or shown as markup.
 #pragma once
 
 #include <cstdint>
@@ -28,10 +28,18 @@ struct MapDirection {
 /// bad one ("vertex 17 has face 123456, outside -1..5311").
 std::string map_face_problem(const std::vector<std::int32_t>& face, std::int64_t target_faces);
 
+/// "" when every value of `xyz` (3 per vertex) is finite, else the first
+/// that is not ("vertex 4 has the value nan ..."). With `face` given, the
+/// values of unmapped vertices (face -1) are not checked.
+std::string map_value_problem(const std::vector<double>& xyz,
+                              const std::vector<std::int32_t>& face);
+
 /// Reads `group` of the map file at `path`, checked against the meshes:
 /// source_vertices rows in each dataset (3 columns for barycentric and
-/// position) and face indices as map_face_problem. With `with_barycentric`
-/// false that dataset is not read (nor checked).
+/// position), face indices as map_face_problem, and finite positions (of
+/// every vertex) and barycentric coordinates (of mapped vertices): NaN or inf
+/// is refused. With `with_barycentric` false that dataset is not read (nor
+/// checked).
 /// \throw ReadError "<path>: <group>/...: <problem> (the meshes changed since the map was made?)".
 MapDirection read_map_direction(const io::H5Reader& h5, const std::string& path,
                                 const std::string& group, std::int64_t source_vertices,

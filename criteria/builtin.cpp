@@ -52,8 +52,14 @@ bool CriterionOptions::is_valid(std::string* why) const {
     for (double x : *symmetry_plane)
       if (!std::isfinite(x)) return fail(why, "symmetry_plane must hold 6 finite numbers");
     const auto& s = *symmetry_plane;
-    if (!(Eigen::Vector3d(s[3], s[4], s[5]).norm() > 0))
-      return fail(why, "symmetry_plane normal (elements 4-6) must not be zero");
+    // stableNorm: (1e308, 1e308, 0) or (1e-320, 0, 0) neither overflow nor
+    // underflow; the unit normal the criterion uses must come out finite.
+    const Eigen::Vector3d normal(s[3], s[4], s[5]);
+    const Eigen::Vector3d unit = normal.stableNormalized();
+    if (!(normal.stableNorm() > 0) || !unit.allFinite() || std::abs(unit.norm() - 1) > 1e-9)
+      return fail(why,
+                  "symmetry_plane normal (elements 4-6) must not be zero and must have a "
+                  "finite direction");
   }
   return true;
 }

@@ -253,7 +253,8 @@ SymmetryPlaneChoice::SymmetryPlaneChoice(const std::optional<std::array<double, 
   const auto& g = *given;
   SymmetryPlane plane;
   plane.point = Eigen::Vector3d(g[0], g[1], g[2]);
-  plane.normal = Eigen::Vector3d(g[3], g[4], g[5]).normalized();
+  // stableNormalized: no overflow for huge components (checked by CriterionOptions::is_valid).
+  plane.normal = Eigen::Vector3d(g[3], g[4], g[5]).stableNormalized();
   given_ = plane;
 }
 

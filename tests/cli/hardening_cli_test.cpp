@@ -14,8 +14,11 @@
 #include <map>
 #include <sstream>
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include "apps/map_file_checks.h"
@@ -143,6 +146,54 @@ TEST_F(HardeningMap, FaceIndicesOffTheMeshAreRefusedByEveryReader) {
   EXPECT_EQ(run_cli("view -q " + folder.string()).exit_code, 0);
   EXPECT_EQ(map_face_problem({-1, 0, 4}, 5), "");
   EXPECT_EQ(map_face_problem({0, 5}, 5), "vertex 1 has face 5, outside -1..4");
+}
+
+// Overwrites value `index` of the double dataset `name` of an HDF5 file in place.
+void poke_value(const fs::path& file, const std::string& name, std::size_t index, double value) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  const hid_t space = H5Dget_space(ds);
+  std::vector<double> data(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  ASSERT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+  ASSERT_LT(index, data.size());
+  data[index] = value;
+  ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), 0);
+  H5Sclose(space);
+  H5Dclose(ds);
+  H5Fclose(f);
+}
+
+// Issue 31 item 10: NaN maps were accepted by view and morph. (Barycentric
+// coordinates, read by morph's texture transfer only, are checked the same
+// way: map_value_problem below.)
+TEST_F(HardeningMap, NonFiniteMapValuesAreRefusedByViewAndMorph) {
+  struct Case {
+    std::string name, dataset, direction, fragment;
+    std::size_t index;
+    double value;
+  };
+  const std::vector<Case> cases = {
+      {"nan_position", "a_to_b/position", "a-to-b", "a_to_b/position: vertex 2 has the value nan",
+       7, std::numeric_limits<double>::quiet_NaN()},
+      {"inf_position", "b_to_a/position", "b-to-a", "b_to_a/position: vertex 0 has the value inf",
+       0, std::numeric_limits<double>::infinity()},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto [folder, map_file] = copy_folder("nonfinite_" + c.name);
+    poke_value(map_file, c.dataset, c.index, c.value);
+    expect_refusal(run_cli("view " + folder.string()), c.fragment, 1);
+    expect_refusal(run_cli(fmt::format("morph {} --frames 2 --direction {} --out {}",
+                                       folder.string(), c.direction, (folder / "frames").string())),
+                   c.fragment, 1);
+    EXPECT_FALSE(fs::exists(folder / "frames"));
+  }
+  EXPECT_EQ(apps::map_value_problem({0, 1, 2, std::nan(""), 0, 0}, {-1, 3}),
+            "vertex 1 has the value nan (a map holds finite numbers)");
+  EXPECT_EQ(apps::map_value_problem({std::nan(""), 1, 2, 0, 0, 0}, {-1, 3}), "")
+      << "an unmapped vertex's barycentric coordinates are not used";
 }
 
 TEST_F(HardeningMap, MetricsThatAreNotNumbersAreRefused) {

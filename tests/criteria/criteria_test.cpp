@@ -188,6 +188,26 @@ TEST(Criteria, MinimaFieldOfConstantCurvatureIsUniform) {
   EXPECT_TRUE(minima_field({}, 0.05).r.empty());
 }
 
+// Issue 31: a normal whose plain norm overflows (1e308, 1e308, 0) or
+// underflows (1e-320, 0, 0) normalised to zero (every distance 0) or was refused;
+// it is normalised without overflow (a zero normal stays refused, above).
+TEST(Criteria, SymmetryPlaneNormalsOfExtremeSizeKeepTheirDirection) {
+  const TriangleMesh m = testing::generated_surface(3, 3000);
+  const Eigen::Vector3d c = bbox_center(m);
+  const SymmetryCriterion plain(
+      {.symmetry_plane = std::array<double, 6>{c.x(), c.y(), c.z(), 1, 1, 0}});
+  for (const auto& normal :
+       {std::array<double, 3>{1e308, 1e308, 0}, std::array<double, 3>{-1e308, -1e308, 0},
+        std::array<double, 3>{1e-320, 1e-320, 0}}) {
+    const CriterionOptions o{.symmetry_plane = std::array<double, 6>{c.x(), c.y(), c.z(), normal[0],
+                                                                     normal[1], normal[2]}};
+    std::string why;
+    ASSERT_TRUE(o.is_valid(&why)) << why;
+    const VertexFields f = SymmetryCriterion(o).vertex_fields(m), g = plain.vertex_fields(m);
+    for (Index v = 0; v < m.n_vertices(); v += 97) EXPECT_NEAR(f[v][0], g[v][0], 1e-12) << v;
+  }
+}
+
 TEST(Criteria, SymmetryFieldZeroOnPlaneOneFarAway) {
   const TriangleMesh m = testing::generated_surface(3, 3000);
   const Eigen::Vector3d c = bbox_center(m);
