@@ -56,7 +56,7 @@ bool CriterionOptions::is_valid(std::string* why) const {
     // underflow; the unit normal the criterion uses must come out finite.
     const Eigen::Vector3d normal(s[3], s[4], s[5]);
     const Eigen::Vector3d unit = normal.stableNormalized();
-    if (!(normal.stableNorm() > 0) || !unit.allFinite() || std::abs(unit.norm() - 1) > 1e-9)
+    if (!(normal.stableNorm() > 0) || !unit.allFinite() || !(unit.norm() > 0.5))
       return fail(why,
                   "symmetry_plane normal (elements 4-6) must not be zero and must have a "
                   "finite direction");

@@ -254,7 +254,8 @@ SymmetryPlaneChoice::SymmetryPlaneChoice(const std::optional<std::array<double, 
   SymmetryPlane plane;
   plane.point = Eigen::Vector3d(g[0], g[1], g[2]);
   // stableNormalized: no overflow for huge components (checked by CriterionOptions::is_valid).
-  plane.normal = Eigen::Vector3d(g[3], g[4], g[5]).stableNormalized();
+  // (then normalized again: denormal components keep few bits, the first pass is only ~unit).
+  plane.normal = Eigen::Vector3d(g[3], g[4], g[5]).stableNormalized().normalized();
   given_ = plane;
 }
 
