@@ -136,7 +136,8 @@ int run_experiment(const ExperimentOptions& o) {
                     suite.name, suite.jobs.size()));
     return 0;
   }
-  const RunnerOptions ropts{.parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log};
+  const RunnerOptions ropts{
+      .parallel = o.jobs, .retry_failed = o.retry_failed, .progress = log, .shard = o.shard};
   RunnerResult r;
   if (mpi && mpi->size() > 1) {
     if (o.jobs > 1)

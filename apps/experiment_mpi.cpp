@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <deque>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -82,8 +83,9 @@ RunnerResult run_suite_mpi(ExperimentSuite& suite, const std::string& dir,
   // whether it could (so a bad DIR ends every rank, not just rank 0).
   int prepared = 1;
   std::string why;
+  std::optional<FolderLock> lock;  // rank 0 holds it for the whole run
   if (mpi.rank() == 0) try {
-      prepare_run_folder(suite, dir);
+      lock.emplace(prepare_run_folder(suite, dir, options.shard));
     } catch (const std::exception& e) {
       prepared = 0;
       why = e.what();

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -86,7 +88,92 @@ class StopSignals {
 
 }  // namespace
 
-void prepare_run_folder(ExperimentSuite& suite, const std::string& dir) {
+namespace {
+
+// Opens (creating) a lock file of DIR without following a link there.
+int open_lock_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InvalidInput(
+        fmt::format("cannot open the lock file {}: {}", path.string(), std::strerror(errno)));
+  return fd;
+}
+
+// The pid a lock file records ("" when none).
+std::string recorded_pid(const fs::path& path) {
+  std::ifstream in(path);
+  long long pid = 0;
+  return in >> pid && pid > 0 ? std::to_string(pid) : std::string();
+}
+
+// Records this process's pid in a lock file it holds exclusively.
+void record_pid(int fd) {
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+    // The pid is for messages only; the lock holds without it.
+  }
+}
+
+// The pids recorded by the shard lock files of DIR, for a message.
+std::string shard_pids(const fs::path& dir) {
+  std::string pids;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(".lock.shard-", 0) == 0)
+      if (const std::string pid = recorded_pid(e.path()); !pid.empty())
+        pids += (pids.empty() ? "" : ", ") + pid;
+  return pids;
+}
+
+}  // namespace
+
+FolderLock::FolderLock(const std::string& dir, const std::string& shard) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InvalidInput(fmt::format("cannot create {}: {}", dir, ec.message()));
+  const fs::path whole_path = fs::path(dir) / ".lock";
+  whole_ = open_lock_file(whole_path);
+  auto busy = [&](const std::string& pid) {
+    const int fd = std::exchange(whole_, -1);
+    ::close(fd);
+    return InvalidInput(fmt::format(
+        "{}: another `tailor experiment` ({}) is running into this folder; wait for it to end "
+        "or stop it (a lock on {} held by a live process)",
+        dir, pid.empty() ? std::string("pid unknown") : "pid " + pid, whole_path.string()));
+  };
+  if (shard.empty()) {
+    if (::flock(whole_, LOCK_EX | LOCK_NB) != 0) {
+      std::string pid = recorded_pid(whole_path);
+      if (pid.empty()) pid = shard_pids(dir);
+      throw busy(pid);
+    }
+    record_pid(whole_);
+    return;
+  }
+  if (::flock(whole_, LOCK_SH | LOCK_NB) != 0) throw busy(recorded_pid(whole_path));
+  std::string name = shard;  // "K/N" -> "K-of-N"
+  if (const auto slash = name.find('/'); slash != std::string::npos)
+    name.replace(slash, 1, "-of-");
+  const fs::path shard_path = fs::path(dir) / (".lock.shard-" + name);
+  shard_ = open_lock_file(shard_path);
+  if (::flock(shard_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(std::exchange(shard_, -1));
+    throw busy(recorded_pid(shard_path));
+  }
+  record_pid(shard_);
+}
+
+FolderLock::FolderLock(FolderLock&& other) noexcept
+    : whole_(std::exchange(other.whole_, -1)), shard_(std::exchange(other.shard_, -1)) {}
+
+FolderLock::~FolderLock() {
+  if (shard_ >= 0) ::close(shard_);
+  if (whole_ >= 0) ::close(whole_);
+}
+
+FolderLock prepare_run_folder(ExperimentSuite& suite, const std::string& dir,
+                              const std::string& shard) {
+  FolderLock lock(dir, shard);
   const fs::path root(dir), jobs_dir = root / "jobs";
   std::error_code ec;
   fs::create_directories(jobs_dir, ec);
@@ -95,6 +182,7 @@ void prepare_run_folder(ExperimentSuite& suite, const std::string& dir) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   io::write_text_atomically((root / "suite.json").string(), text);
   prepare_models(suite, dir);
+  return lock;
 }
 
 void sort_largest_first(std::vector<const ExperimentJob*>& jobs) {
@@ -232,7 +320,7 @@ RunnerResult run_suite(ExperimentSuite& suite, const std::string& dir,
   auto say = [&](const std::string& s) {
     if (options.progress) options.progress(s);
   };
-  prepare_run_folder(suite, dir);
+  const FolderLock lock = prepare_run_folder(suite, dir, options.shard);
   RunnerResult result;
   const std::vector<const ExperimentJob*> todo =
       pending_jobs(suite, dir, options.retry_failed, &result);

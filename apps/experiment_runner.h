@@ -21,6 +21,28 @@ struct RunnerOptions {
   int parallel = 1;                                  // jobs at a time
   bool retry_failed = false;                         // run recorded failures again
   std::function<void(const std::string&)> progress;  // one line per event; may be empty
+  /// "K/N" for `--shard K/N` (shards share DIR, see FolderLock), else "".
+  std::string shard;
+};
+
+/// The lock a runner holds on its output folder for the whole run, so two
+/// runners never run the same jobs: flock(2) on DIR/.lock, exclusive for a
+/// whole suite, shared for a shard, which also holds DIR/.lock.shard-K-of-N
+/// exclusively (different shards may share DIR, the same shard twice may
+/// not). Released by the kernel when the process ends, even when killed; the
+/// files (holding the holder's pid) stay. Under MPI only rank 0 holds it.
+class FolderLock {
+ public:
+  /// \throw InvalidInput "DIR: another `tailor experiment` (pid P) is running into this
+  /// folder ..." when it is held.
+  FolderLock(const std::string& dir, const std::string& shard);
+  FolderLock(FolderLock&& other) noexcept;
+  FolderLock& operator=(FolderLock&&) = delete;
+  FolderLock(const FolderLock&) = delete;
+  ~FolderLock();
+
+ private:
+  int whole_ = -1, shard_ = -1;
 };
 
 struct RunnerResult {
@@ -32,9 +54,11 @@ struct RunnerResult {
   double pending_estimate = 0, finished_estimate = 0;
 };
 
-/// Creates DIR/jobs, writes DIR/suite.json (the suite as run) and the
-/// generated models. \throw InvalidInput when DIR cannot be used.
-void prepare_run_folder(ExperimentSuite& suite, const std::string& dir);
+/// Locks DIR (FolderLock), creates DIR/jobs, writes DIR/suite.json (the
+/// suite as run) and the generated models; the lock is held until the result
+/// is destroyed. \throw InvalidInput when DIR cannot be used or is locked.
+FolderLock prepare_run_folder(ExperimentSuite& suite, const std::string& dir,
+                              const std::string& shard);
 
 /// The jobs still to run, largest cost estimate first (ties by id); counts
 /// the total, the skipped ones and the recorded failures among them into
