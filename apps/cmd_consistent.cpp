@@ -162,6 +162,35 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
     std::vector<const mesh::TriangleMesh*> all;
     for (const auto& m : meshes) all.push_back(&m);
     copt.surgery = consistent::extremity_surgery_plans(all, auto_points, copt.alignment);
+    // An automatic point near a landmark (within 4 mean edges, on any
+    // surface) is left out on every surface: the landmark's hole already
+    // opens that extremity, and two holes there would touch.
+    if (!landmarks.empty()) {
+      std::vector<char> drop(copt.surgery[0].points.size(), 0);
+      for (int k = 0; k < n; ++k) {
+        const double near = 4 * mesh::mean_edge_length(meshes[k]);
+        for (std::size_t i = 0; i < drop.size(); ++i) {
+          const Eigen::Vector3d x = meshes[k].position(consistent::snap_point(
+              meshes[k], copt.surgery[k].points[i], fmt::format("surgery point {}", i)));
+          for (std::size_t l = 0; l < landmarks[k].size(); ++l)
+            if ((meshes[k].position(consistent::snap_point(meshes[k], landmarks[k][l],
+                                                           fmt::format("landmark {}", l))) -
+                 x)
+                    .norm() < near)
+              drop[i] = 1;
+        }
+      }
+      for (int k = 0; k < n; ++k) {
+        std::vector<consistent::SurgeryPoint> kept;
+        for (std::size_t i = 0; i < drop.size(); ++i)
+          if (!drop[i]) kept.push_back(copt.surgery[k].points[i]);
+        copt.surgery[k].points = std::move(kept);
+      }
+      const long dropped = std::count(drop.begin(), drop.end(), 1);
+      if (dropped > 0)
+        log(fmt::format("surgery: {} automatic point{} left out beside landmarks", dropped,
+                        dropped == 1 ? "" : "s"));
+    }
     add_landmark_points();
     if (!copt.is_valid(&why)) throw InvalidInput(why);
     log(fmt::format("surgery: {} points at the surfaces' extremities", auto_points));

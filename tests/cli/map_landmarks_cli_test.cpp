@@ -52,6 +52,34 @@ TEST(MapLandmarks, EveryLandmarkMapsExactlyOntoItsPartnerBothWays) {
   EXPECT_EQ(v.exit_code, 0) << v.output;
 }
 
+TEST(MapLandmarks, AutomaticSurgeryPointsBesideALandmarkAreLeftOut) {
+  // The automatic points of a first run, given as landmarks with the same
+  // automatic points: each landmark sits on one, which is left out on both
+  // surfaces (two holes there would touch), so there are three holes, not six.
+  const fs::path dir = scratch_dir("map_landmarks_auto");
+  const fs::path a = generated_surface_file(dir, 1, 1500);
+  const fs::path b = generated_surface_file(dir, 1, 2000);
+  const fs::path first = dir / "first";
+  const CommandResult r0 = run_cli(fmt::format("consistent {} {} --surgery auto:3 --out {} -q",
+                                               a.string(), b.string(), first.string()));
+  ASSERT_EQ(r0.exit_code, 0) << r0.output;
+  nlohmann::json lists = nlohmann::json::array();
+  for (const fs::path& d : {first / ("0-" + a.stem().string()), first / ("1-" + b.stem().string())})
+    lists.push_back(read_json(d / "decomposition.json")["surgery"]["vertices"]);
+  ASSERT_EQ(lists[0].size(), 3u);
+  const fs::path landmarks = dir / "landmarks.json";
+  write_text(landmarks, nlohmann::json{{"landmarks", lists}}.dump());
+  const fs::path out = dir / "out";
+  const CommandResult r =
+      run_cli(fmt::format("consistent {} {} --surgery auto:3 --landmarks {} --out {}", a.string(),
+                          b.string(), landmarks.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 automatic points left out beside landmarks"), std::string::npos)
+      << r.output;
+  const nlohmann::json d = read_json(out / ("0-" + a.stem().string()) / "decomposition.json");
+  EXPECT_EQ(d["surgery"]["vertices"], lists[0]);
+}
+
 TEST(MapLandmarks, ALandmarksFileWithoutLandmarksOrForOtherSurfacesIsOneLine) {
   const fs::path dir = scratch_dir("map_landmarks_bad");
   const fs::path a = generated_surface_file(dir, 1, 1500);
