@@ -31,15 +31,17 @@ bool is_map_file(const std::string& path) {
 namespace {
 
 // "" when the direction is a bijective-looking map, else the problem.
-std::string check_direction(const io::H5Reader& h5, const std::string& group,
-                            const mesh::TriangleMesh& source, const mesh::TriangleMesh& target) {
-  std::size_t fr = 0, fc = 0, br = 0, bc = 0, pr = 0, pc = 0;
-  const std::vector<std::int32_t> face = h5.read_i32(group + "/face", &fr, &fc);
-  const std::vector<double> bary = h5.read_f64(group + "/barycentric", &br, &bc);
-  const std::vector<double> pos = h5.read_f64(group + "/position", &pr, &pc);
+std::string check_direction(const io::H5Reader& h5, const std::string& h5_path,
+                            const std::string& group, const mesh::TriangleMesh& source,
+                            const mesh::TriangleMesh& target) {
+  // The checked reader: one row per vertex in every dataset (a short one is
+  // named with its own size), faces on the target (ReadError otherwise).
+  const MapDirection d =
+      read_map_direction(h5, h5_path, group, source.n_vertices(), target.n_faces());
+  const std::vector<std::int32_t>& face = d.face;
+  const std::vector<double>& bary = d.barycentric;
+  const std::vector<double>& pos = d.position;
   const std::size_t n = static_cast<std::size_t>(source.n_vertices());
-  if (fr != n || br != n || pr != n || bc != 3 || pc != 3)
-    return fmt::format("{}: {} rows for {} vertices", group, fr, n);
   std::vector<Eigen::Vector3d> image(n);
   std::vector<mesh::Index> image_face(n);
   for (std::size_t v = 0; v < n; ++v) {
@@ -190,7 +192,7 @@ int run_validate_map(const std::string& path, bool quiet) {
         b.n_vertices() != h5.attr_i64("/", "vertices_b"))
       throw std::runtime_error("the input meshes changed since the map was made");
     for (const auto& [group, s, t] : {std::tuple{"a_to_b", &a, &b}, std::tuple{"b_to_a", &b, &a}}) {
-      const std::string problem = check_direction(h5, group, *s, *t);
+      const std::string problem = check_direction(h5, path, group, *s, *t);
       if (!problem.empty()) {
         std::cerr << fmt::format("invalid: {}: {}\n", path, problem);
         return 1;
@@ -224,7 +226,10 @@ int run_validate_map(const std::string& path, bool quiet) {
                     : "no bijectivity certificate (a map of schema version 1)");
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << fmt::format("invalid: {}: {}\n", path, e.what());
+    // Readers' messages may start with the path already.
+    const std::string what = e.what();
+    const bool named = what.rfind(path + ": ", 0) == 0;
+    std::cerr << fmt::format("invalid: {}\n", named ? what : path + ": " + what);
     return 1;
   }
 }
