@@ -40,6 +40,7 @@ struct ExperimentOptions {
   int renders = 0;  // models whose best job is rendered into the summary
   bool dry_run = false;
   bool quiet = false;
+  int max_jobs = 0;  // 0: the suite's "max_jobs", else kMaxSuiteJobs
 };
 
 // The plots of results/plot_experiment.py (matplotlib on Debian's python3)
@@ -101,7 +102,7 @@ int run_experiment(const ExperimentOptions& o) {
     throw InvalidInput(fmt::format("--jobs must be in 1..256, not {}", o.jobs));
   ExperimentSuite suite;
   try {
-    suite = read_suite(o.suite);  // checked whole before anything runs
+    suite = read_suite(o.suite, o.max_jobs);  // checked whole before anything runs
   } catch (const std::exception&) {
     if (!rank0) return 2;  // rank 0 reports it
     throw;
@@ -197,6 +198,11 @@ Runner add_experiment_command(CLI::App& app) {
   sub->add_flag("--dry-run", o->dry_run,
                 "Check the suite and list its jobs (largest first: id, command, models, "
                 "configuration, work estimate) on stdout without running anything");
+  sub->add_option("--max-jobs", o->max_jobs,
+                  fmt::format("Refuse a suite of more jobs (counted before any is listed; "
+                              "default the suite's \"max_jobs\", else {})",
+                              kMaxSuiteJobs))
+      ->check(CLI::Range(1, kMaxSuiteJobsCeiling));
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   return [o] { return run_experiment(*o); };
 }

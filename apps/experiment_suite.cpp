@@ -27,6 +27,47 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A suite's problems: every one counted, the first kShownProblems kept (a
+// suite of 10^6 bad generated models is 11 lines, not 10^6).
+constexpr std::size_t kShownProblems = 10;
+class Problems {
+ public:
+  void push_back(std::string p) {
+    if (shown_.size() < kShownProblems) shown_.push_back(std::move(p));
+    ++count_;
+  }
+  bool empty() const { return count_ == 0; }
+  std::size_t size() const { return count_; }
+  const std::vector<std::string>& shown() const { return shown_; }
+
+ private:
+  std::vector<std::string> shown_;
+  std::size_t count_ = 0;
+};
+
+// a x b, saturating at UINT64_MAX (a grid's product may overflow).
+std::uint64_t times(std::uint64_t a, std::uint64_t b) {
+  if (a == 0 || b == 0) return 0;
+  return a > std::numeric_limits<std::uint64_t>::max() / b
+             ? std::numeric_limits<std::uint64_t>::max()
+             : a * b;
+}
+std::uint64_t plus(std::uint64_t a, std::uint64_t b) {
+  return a > std::numeric_limits<std::uint64_t>::max() - b
+             ? std::numeric_limits<std::uint64_t>::max()
+             : a + b;
+}
+
+// The number of combinations of a {key: value or [values]} object's lists
+// (only the keys counted by `counted`), without forming them.
+template <class Counted>
+std::uint64_t product_size(const nlohmann::json& g, Counted counted) {
+  std::uint64_t n = 1;
+  for (const auto& [k, v] : g.items())
+    if (counted(k)) n = times(n, v.is_array() ? v.size() : 1);
+  return n;
+}
+
 struct KeyInfo {
   std::string flag;
   enum Kind { Name, Integer, Number } kind;
@@ -137,7 +178,7 @@ std::string check_value(const std::string& key, const nlohmann::json& v) {
 // Mesh files of a models entry: a file, a folder (its mesh files) or a glob
 // of file names ('*' and '?') in one folder.
 std::vector<fs::path> expand_models(const fs::path& base, const std::string& entry,
-                                    std::vector<std::string>& problems) {
+                                    Problems& problems) {
   const fs::path p = fs::path(entry).is_absolute() ? fs::path(entry) : base / entry;
   auto is_mesh = [](const fs::path& f) {
     std::string e = f.extension().string();
@@ -176,21 +217,38 @@ std::vector<fs::path> expand_models(const fs::path& base, const std::string& ent
   return out;
 }
 
+const std::vector<std::string>& generator_keys() {
+  static const std::vector<std::string> k = {"genus", "vertices", "bend", "taper", "major_radius"};
+  return k;
+}
+
+bool is_generate_entry(const nlohmann::json& entry) {
+  return entry.is_object() && entry.size() == 1 && entry.contains("generate") &&
+         entry["generate"].is_object();
+}
+
+// The number of surfaces a generated-models entry names (0 for a malformed
+// one), counted without forming them.
+std::uint64_t generated_count(const nlohmann::json& entry) {
+  if (!is_generate_entry(entry)) return 0;
+  return product_size(entry["generate"], [](const std::string& k) {
+    return std::find(generator_keys().begin(), generator_keys().end(), k) != generator_keys().end();
+  });
+}
+
 // A generated-models entry {"generate": {"genus": G or [..], "vertices": N or
 // [..], "bend": B or [..], "taper": T or [..], "major_radius": R or [..]}}:
 // the product of its lists.
-std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry,
-                                             std::vector<std::string>& problems) {
+std::vector<nlohmann::json> expand_generated(const nlohmann::json& entry, Problems& problems) {
   std::vector<nlohmann::json> out;
-  if (entry.size() != 1 || !entry.contains("generate") || !entry["generate"].is_object()) {
+  if (!is_generate_entry(entry)) {
     problems.push_back(fmt::format(
         "models: {} is neither a path nor {{\"generate\": {{genus, vertices, bend, taper, "
         "major_radius}}}}",
         io::json_excerpt(entry)));
     return out;
   }
-  static const std::vector<std::string> known = {"genus", "vertices", "bend", "taper",
-                                                 "major_radius"};
+  const std::vector<std::string>& known = generator_keys();
   std::vector<nlohmann::json> product = {nlohmann::json::object()};
   for (const auto& [k, v] : entry["generate"].items()) {
     if (std::find(known.begin(), known.end(), k) == known.end()) {
@@ -357,20 +415,20 @@ std::vector<std::string> ExperimentJob::arguments() const {
   return args;
 }
 
-ExperimentSuite read_suite(const std::string& path) {
+ExperimentSuite read_suite(const std::string& path, int max_jobs) {
   const nlohmann::json j = io::read_json_file(path, "experiment suite");
-  std::vector<std::string> problems;
+  Problems problems;
   ExperimentSuite suite;
   suite.path = fs::absolute(path).string();
   const fs::path base = fs::absolute(path).parent_path();
   if (!j.is_object()) throw InvalidInput(fmt::format("{}: a suite is a JSON object", path));
-  static const std::set<std::string> top = {"name", "command", "models",  "grid",
-                                            "jobs", "threads", "repeats", "comment"};
+  static const std::set<std::string> top = {"name",    "command", "models",   "grid",   "jobs",
+                                            "threads", "repeats", "max_jobs", "comment"};
   for (const auto& [k, v] : j.items())
     if (!top.count(k))
       problems.push_back(
           fmt::format("unknown key '{}' (a suite has name, command, models, grid, jobs, "
-                      "threads, repeats, comment)",
+                      "threads, repeats, max_jobs, comment)",
                       k));
   if (j.contains("command")) {
     if (!j["command"].is_string() || std::find(commands().begin(), commands().end(),
@@ -400,6 +458,49 @@ ExperimentSuite read_suite(const std::string& path) {
   };
   suite.threads = integer_key("threads", 0, std::numeric_limits<int>::max(), 1);
   const int repeats = integer_key("repeats", 1, 1000, 1);
+  if (max_jobs < 0 || max_jobs > kMaxSuiteJobsCeiling)
+    throw InvalidInput(
+        fmt::format("--max-jobs must be in 1..{}, not {}", kMaxSuiteJobsCeiling, max_jobs));
+  // The limit itself must be sound before the count is checked against it.
+  int suite_max_jobs = kMaxSuiteJobs;
+  if (j.contains("max_jobs")) {
+    try {
+      suite_max_jobs = io::json_int(j["max_jobs"], 1, kMaxSuiteJobsCeiling, "'max_jobs'");
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(fmt::format("{}: {}", path, e.what()));
+    }
+  }
+  if (max_jobs == 0) max_jobs = suite_max_jobs;  // --max-jobs wins
+
+  // The job count is checked before anything is formed (a grid of 10^9
+  // configurations is three lists of 1000 values): configurations x repeats
+  // first, then with every models entry as it is expanded.
+  const nlohmann::json grids = !j.contains("grid")    ? nlohmann::json::array()
+                               : j["grid"].is_array() ? j["grid"]
+                                                      : nlohmann::json::array({j["grid"]});
+  std::uint64_t config_count = 0;
+  for (const auto& g : grids)
+    if (g.is_object())
+      config_count = plus(
+          config_count, product_size(g, [](const std::string& k) { return keys().count(k) > 0; }));
+  if (j.contains("jobs") && j["jobs"].is_array())
+    config_count = plus(config_count, j["jobs"].size());
+  config_count = std::max<std::uint64_t>(config_count, 1);  // none: the defaults
+  std::uint64_t model_count = 0;
+  auto check_job_count = [&] {
+    const std::uint64_t models = std::max<std::uint64_t>(model_count, 1);
+    const std::uint64_t n = times(times(models, config_count), repeats);
+    if (n <= static_cast<std::uint64_t>(max_jobs)) return;
+    throw InvalidInput(fmt::format(
+        "{}: the suite makes {}{} jobs ({}{} model{} x {} configuration{} x {} repeat{}), more "
+        "than the limit of {}; raise it with \"max_jobs\": N in the suite or --max-jobs N (at "
+        "most {})",
+        path, n == std::numeric_limits<std::uint64_t>::max() ? "more than " : "at least ", n,
+        models, model_count > 1 ? " or more" : "", models == 1 ? "" : "s", config_count,
+        config_count == 1 ? "" : "s", repeats, repeats == 1 ? "" : "s", max_jobs,
+        kMaxSuiteJobsCeiling));
+  };
+  check_job_count();
 
   // Models: for decompose, files, folders, globs and generated entries; for
   // consistent and map, tuples of files or generated entries (one each).
@@ -427,6 +528,8 @@ ExperimentSuite read_suite(const std::string& path) {
   } else if (!multi) {
     for (const auto& m : j["models"]) {
       if (m.is_object()) {
+        model_count = plus(model_count, generated_count(m));
+        check_job_count();
         for (const auto& g : expand_generated(m, problems)) tuples.push_back({generated_input(g)});
         continue;
       }
@@ -434,11 +537,15 @@ ExperimentSuite read_suite(const std::string& path) {
         problems.push_back(fmt::format("models: {} is not a path", io::json_excerpt(m)));
         continue;
       }
-      for (const auto& f : expand_models(base, m.get<std::string>(), problems))
-        tuples.push_back({file_input(f)});
+      const std::vector<fs::path> files = expand_models(base, m.get<std::string>(), problems);
+      model_count = plus(model_count, files.size());
+      check_job_count();
+      for (const auto& f : files) tuples.push_back({file_input(f)});
     }
   } else {
     for (const auto& t : j["models"]) {
+      ++model_count;
+      check_job_count();
       const std::size_t need = suite.command == "map" ? 2 : 0;
       if (!t.is_array() || t.size() < 2 || (need && t.size() != need)) {
         problems.push_back(fmt::format("models: {} is not a tuple of {} models ({} suite)",
@@ -449,13 +556,14 @@ ExperimentSuite read_suite(const std::string& path) {
       std::vector<JobInput> tuple;
       for (const auto& m : t) {
         if (m.is_object()) {
-          const auto g = expand_generated(m, problems);
-          if (g.size() == 1)
-            tuple.push_back(generated_input(g[0]));
-          else if (!g.empty())
+          if (generated_count(m) > 1) {  // counted, never formed
             problems.push_back(
                 fmt::format("models: {}: a tuple's generated model takes one value per key",
                             io::json_excerpt(m)));
+            continue;
+          }
+          const auto g = expand_generated(m, problems);
+          if (g.size() == 1) tuple.push_back(generated_input(g[0]));
         } else if (!m.is_string()) {
           problems.push_back(fmt::format("models: {} is not a path", io::json_excerpt(m)));
         } else {
@@ -494,9 +602,6 @@ ExperimentSuite read_suite(const std::string& path) {
     }
   };
   // "grid": one {key: [values]} object, or a list of them (their union).
-  const nlohmann::json grids = !j.contains("grid")    ? nlohmann::json::array()
-                               : j["grid"].is_array() ? j["grid"]
-                                                      : nlohmann::json::array({j["grid"]});
   for (std::size_t gi = 0; gi < grids.size(); ++gi) {
     const nlohmann::json& g = grids[gi];
     const std::string where = grids.size() > 1 ? fmt::format("grid[{}]", gi) : "grid";
@@ -542,9 +647,14 @@ ExperimentSuite read_suite(const std::string& path) {
   if (configs.empty()) configs.push_back(nlohmann::json::object());  // the defaults
 
   if (!problems.empty()) {
-    std::string message = fmt::format("{}: {}", path, problems[0]);
-    for (std::size_t i = 1; i < problems.size(); ++i)
-      message += fmt::format("\nerror: {}: {}", path, problems[i]);
+    const std::vector<std::string>& shown = problems.shown();
+    std::string message = fmt::format("{}: {}", path, shown[0]);
+    for (std::size_t i = 1; i < shown.size(); ++i)
+      message += fmt::format("\nerror: {}: {}", path, shown[i]);
+    if (problems.size() > shown.size())
+      message += fmt::format("\nerror: {}: ... and {} more problem{}", path,
+                             problems.size() - shown.size(),
+                             problems.size() - shown.size() == 1 ? "" : "s");
     throw InvalidInput(message);
   }
   std::set<std::string> ids;

@@ -63,9 +63,18 @@ void prepare_models(ExperimentSuite& suite, const std::string& dir);
 /// The configuration keys a suite may set (every command's), as options.
 const std::vector<std::string>& experiment_config_keys();
 
-/// Reads and checks the whole suite. \throw InvalidInput listing every problem
-/// (one per line: unknown keys, missing models, bad values), ReadError when
-/// the file cannot be read.
-ExperimentSuite read_suite(const std::string& path);
+/// The most jobs a suite may make unless it sets "max_jobs" (or the command
+/// line --max-jobs): each listed job takes about 1.3 KB before anything runs.
+inline constexpr int kMaxSuiteJobs = 100000;
+/// The largest "max_jobs" / --max-jobs accepted (about 13 GB of job list).
+inline constexpr int kMaxSuiteJobsCeiling = 10000000;
+
+/// Reads and checks the whole suite. The number of jobs (models x
+/// configurations x repeats) is counted before any is formed and refused
+/// above `max_jobs` (0: the suite's "max_jobs", default kMaxSuiteJobs).
+/// \throw InvalidInput listing the problems (one per line: unknown keys,
+/// missing models, bad values; the first 10, then "... and K more problems"),
+/// or one line for too many jobs; ReadError when the file cannot be read.
+ExperimentSuite read_suite(const std::string& path, int max_jobs = 0);
 
 }  // namespace tailor::apps
