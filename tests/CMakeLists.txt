@@ -1,9 +1,10 @@
 # GoogleTest suite: every *_test.cpp below tests/, one executable, run by ctest.
 file(GLOB_RECURSE TAILOR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # The CLI's pieces with unit tests of their own (file handling, map file checks,
-# summary cells) are built in too.
+# summary cells, the suite reader of the fuzz corpus test) are built in too.
 add_executable(tailor_tests ${TAILOR_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp
                             ${PROJECT_SOURCE_DIR}/apps/consistent_backup.cpp
+                            ${PROJECT_SOURCE_DIR}/apps/experiment_suite.cpp
                             ${PROJECT_SOURCE_DIR}/apps/map_file_checks.cpp
                             ${PROJECT_SOURCE_DIR}/apps/summary_text.cpp)
 target_link_libraries(tailor_tests PRIVATE tailor_core GTest::gtest GTest::gtest_main PNG::PNG

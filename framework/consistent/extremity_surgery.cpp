@@ -23,7 +23,9 @@ void lower_distances(const mesh::TriangleMesh& m, Index source, std::vector<doub
   dist[source] = 0;
   queue.push({0.0, source});
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one.
+    const double d = queue.top().first;
+    const Index v = queue.top().second;
     queue.pop();
     if (d > dist[v]) continue;
     m.for_each_neighbor(v, [&](Index u) {
