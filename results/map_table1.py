@@ -18,7 +18,7 @@ and the map quality on the consistent test pairs.
    with a surgery pair: flipped triangles, unmapped vertices, symmetric
    Dirichlet, coverage, round trip, time.
 
-Usage: /usr/bin/python3 results/map_table1.py [--models DIR] [--out PREFIX]
+Usage: /usr/bin/python3 results/map_table1.py [--models DIR] [--out PREFIX] [--pairs-only]
 Writes PREFIX.tsv, PREFIX.md and PREFIX_pairs.{tsv,md} (default results/map_table1).
 Runs on Debian's python3 (standard library only)."""
 import argparse
@@ -334,6 +334,14 @@ def pairs(tailor, models, tmp, prefix):
             label = f"{b} (surgery auto:{n})" + ("" if interior == "auto" else f", --interior {interior}")
             cases.append((a, label, pa, pb,
                           ["--surgery", f"auto:{n}", "--max-steps", "10", "--interior", interior]))
+    # Pairs of different shapes with published landmarks (../shared/models/pairs),
+    # each landmark a surgery hole mapped exactly onto its partner (--landmarks).
+    for a, b, lm in (("eiffel_tower", "pyramid_frame", "eiffel_pyramid.landmarks.json"),
+                     ("bob", "donut", "bob_donut.landmarks.json")):
+        pa, pb = os.path.join(models, a + ".off"), os.path.join(models, b + ".off")
+        pl = os.path.join(models, "pairs", lm)
+        if os.path.exists(pa) and os.path.exists(pb) and os.path.exists(pl):
+            cases.append((a, f"{b} (--landmarks)", pa, pb, ["--landmarks", pl]))
     # A same-shape pair with boundaries: hand_868_holes2 and its own 1-to-16 subdivision.
     hand = os.path.join(models, "hand_868_holes2.off")
     if os.path.exists(hand):
@@ -366,6 +374,8 @@ def pairs(tailor, models, tmp, prefix):
                 row[f"{d}_sym_dirichlet"] = round(x["symmetric_dirichlet"], 3)
                 row[f"{d}_coverage"] = round(x["coverage"], 3)
                 row[f"{d}_round_trip_mean"] = round(m[d]["round_trip_mean"], 5)
+                row[f"{d}_round_trip_max"] = round(m[d]["round_trip_max"], 4)
+            row["domain_overlap"] = m.get("domain_overlap")
         rows.append(row)
     keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0].keys()).index(k) if k in rows[0] else 99)
     with open(prefix + "_pairs.tsv", "w", newline="") as f:
@@ -375,19 +385,22 @@ def pairs(tailor, models, tmp, prefix):
     lines = ["# Cross-surface maps of the consistent test pairs", "",
              "`tailor map A B` with the defaults; flipped = image triangles facing against the target",
              "(after smoothing; before smoothing in brackets); symmetric Dirichlet with the target",
-             "scaled to the source's area (4 = isometric); round trip in fractions of the diagonal.", "",
-             "| A | B | flipped A->B | flipped B->A | unmapped | sym. Dirichlet A->B / B->A | coverage | round trip A->B->A / B->A->B | s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "scaled to the source's area (4 = isometric); round trip (mean, max) in fractions of the diagonal;",
+             "domain_overlap the bijectivity certificate's largest half-patch value (0: two embeddings of one",
+             "domain; up to 3e-2 where curved sides keep their own points, docs/mapping.md step 6b).", "",
+             "| A | B | flipped A->B | flipped B->A | unmapped | sym. Dirichlet A->B / B->A | coverage | round trip A->B->A / B->A->B | round trip max | domain_overlap | s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["error"]:
-            lines.append(f"| {r['a']} | {r['b']} | failed: {r['error']} | | | | | | {r['seconds']} |")
+            lines.append(f"| {r['a']} | {r['b']} | failed: {r['error']} | | | | | | | | {r['seconds']} |")
             continue
         lines.append(
             f"| {r['a']} | {r['b']} | {r['a_to_b_flipped']} ({r['a_to_b_flipped_before_smoothing']}) | "
             f"{r['b_to_a_flipped']} ({r['b_to_a_flipped_before_smoothing']}) | "
             f"{r['a_to_b_unmapped'] + r['b_to_a_unmapped']} | {r['a_to_b_sym_dirichlet']} / {r['b_to_a_sym_dirichlet']} | "
             f"{r['a_to_b_coverage']} / {r['b_to_a_coverage']} | {r['a_to_b_round_trip_mean']} / "
-            f"{r['b_to_a_round_trip_mean']} | {r['seconds']} |")
+            f"{r['b_to_a_round_trip_mean']} | {r['a_to_b_round_trip_max']} / {r['b_to_a_round_trip_max']} | "
+            f"{r['domain_overlap']:.1e} | {r['seconds']} |")
     with open(prefix + "_pairs.md", "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -397,10 +410,16 @@ def main():
     ap.add_argument("--models", default=os.path.join(ROOT, "..", "shared", "models"))
     ap.add_argument("--out", default=os.path.join(HERE, "map_table1"))
     ap.add_argument("--tailor", default=os.path.join(ROOT, "build", "tailor"))
+    ap.add_argument("--pairs-only", action="store_true", help="only the pairs table (PREFIX_pairs.*)")
     args = ap.parse_args()
     if not os.path.exists(args.tailor):
         sys.exit(f"error: {args.tailor} not found (build first)")
     tmp = tempfile.mkdtemp(prefix="tailor-map-")
+    if args.pairs_only:
+        if not os.path.isdir(args.models):
+            sys.exit(f"error: {args.models} not found: no pairs")
+        pairs(args.tailor, args.models, tmp, args.out)
+        return
     table1(args.tailor, tmp, args.out)
     fat_chain_by_resolution(args.tailor, tmp, args.out)
     table1_by_criterion(args.tailor, tmp, args.out)
