@@ -25,9 +25,11 @@
 #include "criteria/builtin.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/core/error.h"
+#include "framework/map/common_boundary.h"
 #include "framework/map/cross_map.h"
 #include "framework/map/curve_map.h"
 #include "framework/map/edge_insertion.h"
+#include "framework/map/half_patch.h"
 #include "framework/map/harmonic.h"
 #include "framework/map/hexagon.h"
 #include "framework/map/hexagon_optimizer.h"
@@ -268,6 +270,49 @@ TEST_F(PlanarHexagonTest, CornerOptimizerRecoversTheHexagonsShape) {
                 1e-3 * std::abs(a) * size_)
           << "control " << k;
   }
+}
+
+TEST(CommonBoundary, SharedSidePointsGiveBothFlatteningsOneDomainOnCurvedSides) {
+  // Two triangulations of one hexagon, 8 and 11 points per side: their side
+  // points differ, so on curved sides their boundary polygons differ.
+  const Corners p = irregular_corners();
+  PlanarHexagon a = planar_hexagon(p, 8, 0.2, 1), b = planar_hexagon(p, 11, 0.2, 2);
+  HexagonShape curved = straight_shape(p);
+  for (int k = 0; k < 6; ++k) {  // every side bowed outwards by 10 % of its length
+    const Eigen::Vector2d d = p[(k + 1) % 6] - p[k];
+    curved.controls[k] += 0.1 * Eigen::Vector2d(d.y(), -d.x());
+  }
+  ASSERT_TRUE(is_simple_ccw(curved));
+  auto certificates = [&](const HexagonPatch& ha, const HexagonPatch& hb) {
+    const auto uv_a = flatten(harmonic_basis(ha, HarmonicWeights::MeanValue), curved);
+    const auto uv_b = flatten(harmonic_basis(hb, HarmonicWeights::MeanValue), curved);
+    EXPECT_EQ(count_flips(ha.mesh, uv_a), 0);
+    EXPECT_EQ(count_flips(hb.mesh, uv_b), 0);
+    return domain_overlap(certify_embedding(ha.mesh, uv_a, boundary_loop(ha)),
+                          certify_embedding(hb.mesh, uv_b, boundary_loop(hb)));
+  };
+  const double before = certificates(a.hex, b.hex);
+  EXPECT_GT(before, 1e-4);  // the chord gap
+  const Index na = a.hex.mesh.n_vertices(), nb = b.hex.mesh.n_vertices();
+  // 6 sides: b's 10 inner points into a, a's 7 into b (j / 8 = j' / 11 only at the ends).
+  EXPECT_EQ(share_boundary_points(a.hex, b.hex), 6 * (10 + 7));
+  EXPECT_EQ(a.hex.mesh.n_vertices(), na + 60);
+  EXPECT_EQ(b.hex.mesh.n_vertices(), nb + 42);
+  const auto fa = side_fractions(a.hex), fb = side_fractions(b.hex);
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(fa[k].size(), fb[k].size()) << k;
+    ASSERT_EQ(fa[k].size(), 19u);  // 8 + 11 segments share their ends: 17 inner + 2
+    for (std::size_t i = 0; i < fa[k].size(); ++i) EXPECT_NEAR(fa[k][i], fb[k][i], 1e-12);
+  }
+  for (const HexagonPatch* h : {&a.hex, &b.hex}) {
+    const topology::Topology t = topology::compute_topology(h->mesh);
+    EXPECT_EQ(t.euler_characteristic, 1);
+    EXPECT_EQ(t.boundary_loops.size(), 1u);
+    EXPECT_EQ(h->to_dec.size(), static_cast<std::size_t>(h->mesh.n_vertices()));
+    EXPECT_EQ(h->to_dec.back(), mesh::kInvalid);  // inserted vertices are unmapped
+  }
+  // One polygon: the two embeddings cover one domain.
+  EXPECT_LT(certificates(a.hex, b.hex), 1e-12);
 }
 
 TEST(HexagonLayouts, ArcLengthCornersFollowTheSideFractionsAndNamesParse) {
