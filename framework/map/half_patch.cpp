@@ -27,6 +27,19 @@ struct HexagonFlattening {
   }
 };
 
+// The report's data that follow from the meshes and their flattenings.
+void refresh_flattening_data(const HexagonPatch& ha, const HexagonPatch& hb,
+                             HalfPatchReport& report) {
+  report.triangles_a = ha.mesh.triangles();
+  report.triangles_b = hb.mesh.triangles();
+  report.faces_a = ha.mesh.n_faces();
+  report.faces_b = hb.mesh.n_faces();
+  report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
+  report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
+  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
+  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+}
+
 Eigen::Vector3d position_at(const mesh::TriangleMesh& m, const SurfacePoint& p) {
   const auto& t = m.triangle(p.face);
   return p.bary[0] * m.position(t[0]) + p.bary[1] * m.position(t[1]) + p.bary[2] * m.position(t[2]);
@@ -117,15 +130,8 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
   report.weights_b = use_b->weights;
   report.uv_a = flatten(*use_a, shape);
   report.uv_b = flatten(*use_b, shape);
-  report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
-  report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
   report.interior = FlatteningInterior::Harmonic;
-  report.triangles_a = ha.mesh.triangles();
-  report.triangles_b = hb.mesh.triangles();
-  report.faces_a = ha.mesh.n_faces();
-  report.faces_b = hb.mesh.n_faces();
-  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
-  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+  refresh_flattening_data(ha, hb, report);
   const int flips_a = count_flips(ha.mesh, report.uv_a),
             flips_b = count_flips(hb.mesh, report.uv_b);
   if (flips_a || flips_b)
@@ -155,14 +161,7 @@ bool reflatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPa
                                                 attempt(HarmonicWeights::MeanValue));
   if (!ok) return false;
   report.controls = shape.controls;
-  report.triangles_a = ha.mesh.triangles();
-  report.triangles_b = hb.mesh.triangles();
-  report.faces_a = ha.mesh.n_faces();
-  report.faces_b = hb.mesh.n_faces();
-  report.squeeze_a = area_squeeze(ha.mesh, report.uv_a);
-  report.squeeze_b = area_squeeze(hb.mesh, report.uv_b);
-  report.triangle_eps_a = triangle_angle_distortion(ha.mesh, report.uv_a);
-  report.triangle_eps_b = triangle_angle_distortion(hb.mesh, report.uv_b);
+  refresh_flattening_data(ha, hb, report);
   return true;
 }
 
