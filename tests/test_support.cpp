@@ -182,4 +182,18 @@ void write_equator_surgery_plan(const std::filesystem::path& mesh_path,
                                hi.x(), hi.y(), hi.z(), lo.x(), lo.y(), lo.z()));
 }
 
+int count_occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+void expect_one_line_refusal(const CommandResult& r, const std::string& fragment) {
+  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << r.exit_code << ": " << r.output;
+  EXPECT_EQ(count_occurrences(r.output, "error: ") + count_occurrences(r.output, "invalid: "), 1)
+      << r.output;
+  EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
+}
+
 }  // namespace tailor::testing

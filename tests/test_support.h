@@ -30,6 +30,11 @@ struct CommandResult {
 CommandResult run_shell(const std::string& command);
 /// Runs `tailor <args>` and captures its output.
 CommandResult run_cli(const std::string& args);
+/// How many times `what` occurs in `text`.
+int count_occurrences(const std::string& text, const std::string& what);
+/// A refusal: exit 1 or 2, one line, one "error: " (or `validate`'s
+/// "invalid: ") naming `fragment`.
+void expect_one_line_refusal(const CommandResult& r, const std::string& fragment);
 
 /// Rows of a TSV file with a header line, as column -> cell.
 std::vector<std::map<std::string, std::string>> read_tsv(const std::filesystem::path& path);

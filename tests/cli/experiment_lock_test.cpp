@@ -20,12 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
 // A lock held by this (test) process, as a runner would hold it.
 class HeldLock {
  public:
@@ -68,8 +62,8 @@ TEST(ExperimentLock, ASecondRunnerIsRefusedNamingTheHolder) {
       SCOPED_TRACE(shard);
       const auto r = run_cli(run + shard);
       EXPECT_EQ(r.exit_code, 2) << r.output;
-      EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
-      EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
+      EXPECT_EQ(count_occurrences(r.output, "error: "), 1) << r.output;
+      EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
       EXPECT_NE(r.output.find("another `tailor experiment` (" + holder + ")"), std::string::npos)
           << r.output;
     }

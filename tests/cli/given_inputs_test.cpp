@@ -19,19 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
-void expect_refusal(const CommandResult& r, const std::string& fragment) {
-  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << r.exit_code << ": " << r.output;
-  EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
-  EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
-  EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
-}
-
 TEST(GivenInputs, LoopsFilesThatHoldNothingAreRefused) {
   const fs::path dir = scratch_dir("given_loops");
   write_text(dir / "empty.txt", "");
@@ -49,12 +36,13 @@ TEST(GivenInputs, LoopsFilesThatHoldNothingAreRefused) {
   const fs::path a = generated_surface_file(dir, 2, 2000), b = generated_surface_file(dir, 2, 2500);
   for (const auto& [file, fragment] : cases) {
     SCOPED_TRACE(file);
-    expect_refusal(run_cli(fmt::format("decompose -q {} --out {} --loops {}", a.string(),
-                                       (dir / "d").string(), file)),
-                   fragment);
-    expect_refusal(run_cli(fmt::format("consistent -q {} {} --out {} --loops {} {}", a.string(),
-                                       b.string(), (dir / "c").string(), file, file)),
-                   fragment);
+    expect_one_line_refusal(run_cli(fmt::format("decompose -q {} --out {} --loops {}", a.string(),
+                                                (dir / "d").string(), file)),
+                            fragment);
+    expect_one_line_refusal(
+        run_cli(fmt::format("consistent -q {} {} --out {} --loops {} {}", a.string(), b.string(),
+                            (dir / "c").string(), file, file)),
+        fragment);
   }
   EXPECT_FALSE(fs::exists(dir / "d"));
   EXPECT_FALSE(fs::exists(dir / "c"));
@@ -72,7 +60,7 @@ TEST(GivenInputs, CorrespondencesThatGiveNothingAreRefused) {
   ASSERT_EQ(corr["surfaces"].size(), 2u);
   auto refused = [&](const nlohmann::json& j, const std::string& fragment) {
     write_text(dir / "c.json", j.dump());
-    expect_refusal(
+    expect_one_line_refusal(
         run_cli(fmt::format("consistent -q {} {} --out {} --correspondence {}", a.string(),
                             b.string(), (dir / "again").string(), (dir / "c.json").string())),
         fragment);
@@ -99,7 +87,7 @@ TEST(GivenInputs, MismatchedSurgeryPlansNameTheSurfaceThatDiffers) {
   const auto r =
       run_cli(fmt::format("consistent -q {} {} --out {} --surgery {}", a.string(), b.string(),
                           (dir / "o").string(), (dir / "plan.json").string()));
-  expect_refusal(r, "surface 1 has 3 surgery points and 1 pairs, surface 0 has 2 and 1");
+  expect_one_line_refusal(r, "surface 1 has 3 surgery points and 1 pairs, surface 0 has 2 and 1");
   EXPECT_EQ(r.output.find("surface 0 has 2 surgery points, surface 0"), std::string::npos);
 }
 

@@ -24,20 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
-// One "error:" line (`validate`: "invalid:") naming `fragment`, exit 1 or 2.
-void expect_refusal(const CommandResult& r, const std::string& fragment) {
-  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << r.exit_code << ": " << r.output;
-  EXPECT_EQ(count(r.output, "error: ") + count(r.output, "invalid: "), 1) << r.output;
-  EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
-  EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -54,7 +40,7 @@ TEST(InputLimits, ZeroAndSparseMeshesAreRefusedAtOnce) {
   for (const std::string& in : inputs) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = run_cli("info " + in);
-    expect_refusal(r, "zero bytes: not a mesh file");
+    expect_one_line_refusal(r, "zero bytes: not a mesh file");
     EXPECT_LT(seconds_since(t0), 5.0) << in << " was read before being refused";
   }
   // A short file of zeros too; a file of text and a few zeros is the parser's to judge.
@@ -74,11 +60,11 @@ TEST(InputLimits, JsonInputsAreCappedAndHoldNoZeroBytes) {
     EXPECT_NE(std::string(e.what()).find("larger than 256 MiB"), std::string::npos) << e.what();
   }
   auto r = run_cli("experiment /dev/zero --out " + (dir / "o").string() + " --dry-run");
-  expect_refusal(r, "is not text (it holds zero bytes)");
+  expect_one_line_refusal(r, "is not text (it holds zero bytes)");
   const fs::path mesh = generated_surface_file(dir, 1, 1000);
   r = run_cli("decompose -q " + mesh.string() + " --out " + (dir / "d").string() +
               " --criterion-config /dev/zero");
-  expect_refusal(r, "is not text");
+  expect_one_line_refusal(r, "is not text");
   EXPECT_FALSE(fs::exists(dir / "d"));
 }
 
@@ -99,9 +85,9 @@ TEST(InputLimits, DuplicateJsonKeysAreRefused) {
   const fs::path dir = scratch_dir("limits_dup");
   write_text(dir / "suite.json",
              R"({"name": "s", "command": "decompose", "models": ["a.off"], "models": ["b.off"]})");
-  expect_refusal(run_cli("experiment " + (dir / "suite.json").string() + " --out " +
-                         (dir / "o").string() + " --dry-run"),
-                 "key \"models\" appears twice");
+  expect_one_line_refusal(run_cli("experiment " + (dir / "suite.json").string() + " --out " +
+                                  (dir / "o").string() + " --dry-run"),
+                          "key \"models\" appears twice");
 }
 
 // Replaces dataset `name` of the HDF5 file by one of `rows` x `cols` doubles
@@ -140,13 +126,13 @@ TEST(InputLimits, HugeDeclaredDatasetsAreRefusedBeforeAllocating) {
   // space an attempt to allocate it would fail as bad_alloc (exit 3).
   const auto r =
       run_shell(fmt::format("ulimit -v 3000000; {} validate {} 2>&1", TAILOR_CLI, bomb.string()));
-  expect_refusal(r, "declares 300000000 values but stores only");
+  expect_one_line_refusal(r, "declares 300000000 values but stores only");
   EXPECT_LT(seconds_since(t0), 10.0);
   // The same shape over the 4 GiB limit is refused by size alone.
   replace_with_huge_dataset(bomb, "/mesh/vertices", 1'000'000'000, 3);
-  expect_refusal(run_cli("validate " + bomb.string()), "more than the limit of 4 GiB");
-  expect_refusal(run_cli("view " + bomb.string() + " --out " + (dir / "v.html").string()),
-                 "declares");
+  expect_one_line_refusal(run_cli("validate " + bomb.string()), "more than the limit of 4 GiB");
+  expect_one_line_refusal(run_cli("view " + bomb.string() + " --out " + (dir / "v.html").string()),
+                          "declares");
 
   // The map file reader (view, validate, morph of a map folder) checks the same.
   const fs::path h5 = dir / "map.h5";
