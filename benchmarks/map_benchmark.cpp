@@ -4,7 +4,8 @@
 // Ceres-optimized hexagons, smoothing) for a generated genus-3 chain of ~30K
 // vertices and a bent, tapered one of ~28K; the map alone on the searched
 // decompositions per hexagon layout; and the corner optimization per
-// half-patch pair (counters: mean and max seconds of the pairs); the
+// half-patch pair (counters: mean and max seconds of the pairs), the map with
+// the composed refinement off and on (its seconds, the certificate); the
 // per-triangle map metrics at 1 thread and at every core.
 #include <benchmark/benchmark.h>
 #include <utility>
@@ -64,12 +65,14 @@ const Decomposed& searched() {
   return d;
 }
 
-map::CrossMap run_map(const Decomposed& d, map::HexagonLayout layout) {
+map::CrossMap run_map(const Decomposed& d, map::HexagonLayout layout,
+                      int composed_iterations = -1) {
   const auto& ms = pair_of_surfaces();
   map::MapSurface a{.decomposition = &d.decompositions[0], .input = &ms[0]};
   map::MapSurface b{.decomposition = &d.decompositions[1], .input = &ms[1]};
   map::CrossMapOptions options;
   options.layout = layout;
+  if (composed_iterations >= 0) options.composed.max_iterations = composed_iterations;
   options.guide_seams = d.guided;
   return map::compute_cross_map(a, b, d.b_to_a, options);
 }
@@ -90,6 +93,19 @@ void report(benchmark::State& state, const map::CrossMap& m) {
     state.counters["ceres_mean_s"] = sum / n;
     state.counters["ceres_max_s"] = worst;
   }
+  // The composed refinement (its seconds per half-patch) and the certificate.
+  double composed = 0, composed_worst = 0, overlap = 0;
+  for (const auto& h : m.half_patches) {
+    composed += h.composed.seconds;
+    composed_worst = std::max(composed_worst, h.composed.seconds);
+    overlap = std::max(overlap, h.domain_overlap);
+  }
+  if (!m.half_patches.empty()) {
+    state.counters["composed_mean_s"] = composed / static_cast<double>(m.half_patches.size());
+    state.counters["composed_max_s"] = composed_worst;
+  }
+  state.counters["domain_overlap"] = overlap;
+  state.counters["sym_dirichlet_b_to_a"] = m.b_to_a.metrics.symmetric_dirichlet;
 }
 
 void BM_MapPipelineGenus3(benchmark::State& state) {
@@ -116,6 +132,20 @@ void BM_MapOnlyGenus3(benchmark::State& state) {
   report(state, m);
 }
 BENCHMARK(BM_MapOnlyGenus3)->Unit(benchmark::kMillisecond)->DenseRange(0, 2)->Iterations(2);
+
+// The map alone with the composed refinement off (0) and at its default
+// (30 iterations per half-patch): its cost and its effect, in one run.
+void BM_MapComposedGenus3(benchmark::State& state) {
+  const int iterations = static_cast<int>(state.range(0));
+  state.SetLabel(iterations == 0 ? "composed off" : "composed on");
+  map::CrossMap m;
+  for (auto _ : state) {
+    m = run_map(searched(), map::HexagonLayout::Optimized, iterations);
+    benchmark::DoNotOptimize(m.a_to_b.position.data());
+  }
+  report(state, m);
+}
+BENCHMARK(BM_MapComposedGenus3)->Unit(benchmark::kMillisecond)->Arg(0)->Arg(30)->Iterations(2);
 
 // The per-triangle map metrics (an OpenMP loop over faces) at 1M vertices, at
 // 1 thread (the serial loop) and at every core: a generated surface mapped
