@@ -26,12 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
 TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   const fs::path dir = scratch_dir("experiment_cli");
   for (const auto& [genus, vertices, name] : std::vector<std::tuple<int, int, std::string>>{
@@ -137,7 +131,7 @@ TEST(ExperimentCli, RunsResumesSummarizesAndRefusesBadSuites) {
   const auto bad =
       run_cli("experiment " + (dir / "bad.json").string() + " --out " + bad_out.string());
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_EQ(count(bad.output, "error:"), 5) << bad.output;
+  EXPECT_EQ(count_occurrences(bad.output, "error:"), 5) << bad.output;
   for (const char* what : {"extra", "missing.off", "lenght", "serch", "max_steps"})
     EXPECT_NE(bad.output.find(what), std::string::npos) << what;
   EXPECT_FALSE(fs::exists(bad_out));
@@ -225,7 +219,8 @@ TEST(ExperimentCli, ConsistentAndMapSuitesRunTuplesOfModels) {
   const auto listed = run_shell(std::string(TAILOR_CLI) + " experiment -q --dry-run " +
                                 (dir / "map.json").string() + " 2>/dev/null");
   ASSERT_EQ(listed.exit_code, 0) << listed.output;
-  EXPECT_EQ(count(listed.output, "\tmap\tgenus2_v1500.ply+genus2_v1800_bend30.ply\t"), 2)
+  EXPECT_EQ(count_occurrences(listed.output, "\tmap\tgenus2_v1500.ply+genus2_v1800_bend30.ply\t"),
+            2)
       << listed.output;
   EXPECT_FALSE(fs::exists(maps));
   const auto r = run_cli("experiment " + (dir / "map.json").string() + " --out " + maps.string() +

@@ -19,12 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -70,8 +64,8 @@ TEST(SuiteLimits, HugeGridsAreRefusedInOneLineBeforeListing) {
     const auto r =
         run_shell(fmt::format("{}{} experiment {} --dry-run", limit, TAILOR_CLI, suite.string()));
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
-    EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
+    EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
+    EXPECT_EQ(count_occurrences(r.output, "error: "), 1) << r.output;
     EXPECT_NE(r.output.find(fmt::format("at least {} jobs", keys == 2 ? "1000000" : "1000000000")),
               std::string::npos)
         << r.output;
@@ -92,7 +86,7 @@ TEST(SuiteLimits, TheLimitIsRaisedBySuiteKeyOrFlag) {
   write_text(dir / "s.json", suite.dump());
   auto r = run_cli("experiment " + (dir / "s.json").string() + " --dry-run");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
+  EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
   EXPECT_NE(r.output.find("at least 24 jobs (1 model x 12 configurations x 2 repeats), more than "
                           "the limit of 23"),
             std::string::npos)
@@ -111,7 +105,7 @@ TEST(SuiteLimits, TheLimitIsRaisedBySuiteKeyOrFlag) {
     write_text(dir / "s.json", suite.dump());
     r = run_cli("experiment " + (dir / "s.json").string() + " --dry-run");
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
-    EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
+    EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
     EXPECT_NE(r.output.find("'max_jobs' must be an integer in 1..10000000"), std::string::npos)
         << r.output;
   }
@@ -134,14 +128,14 @@ TEST(SuiteLimits, ManyInvalidGeneratedModelsGiveAtMostElevenLines) {
   const auto t0 = std::chrono::steady_clock::now();
   auto r = run_cli("experiment " + (dir / "m6.json").string() + " --dry-run");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(count(r.output, "\n"), 1) << r.output;
+  EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;
   EXPECT_NE(r.output.find("at least 1000000 jobs"), std::string::npos) << r.output;
   EXPECT_LT(seconds_since(t0), 5.0);
   // Within the limit, each is a problem: the first 10 are shown, then a count.
   r = run_cli("experiment " + (dir / "m6.json").string() + " --dry-run --max-jobs 1000000");
   EXPECT_EQ(r.exit_code, 2) << r.output.substr(0, 2000);
-  EXPECT_EQ(count(r.output, "\n"), 11) << r.output.substr(0, 2000);
-  EXPECT_EQ(count(r.output, "error: "), 11) << r.output.substr(0, 2000);
+  EXPECT_EQ(count_occurrences(r.output, "\n"), 11) << r.output.substr(0, 2000);
+  EXPECT_EQ(count_occurrences(r.output, "error: "), 11) << r.output.substr(0, 2000);
   EXPECT_NE(r.output.find("genus must be between 1 and"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("... and 999990 more problems"), std::string::npos) << r.output;
   // A few problems are all shown, with no count line.
@@ -150,8 +144,8 @@ TEST(SuiteLimits, ManyInvalidGeneratedModelsGiveAtMostElevenLines) {
   write_text(dir / "m3.json", suite.dump());
   r = run_cli("experiment " + (dir / "m3.json").string() + " --dry-run");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(count(r.output, "\n"), 1) << r.output;  // genus 1 and 2 are fine
-  EXPECT_EQ(count(r.output, "more problem"), 0) << r.output;
+  EXPECT_EQ(count_occurrences(r.output, "\n"), 1) << r.output;  // genus 1 and 2 are fine
+  EXPECT_EQ(count_occurrences(r.output, "more problem"), 0) << r.output;
 }
 
 }  // namespace
