@@ -19,17 +19,21 @@ bash scripts/install-deps.sh
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTAILOR_FUZZ=ON -DTAILOR_BUILD_TESTS=OFF -DTAILOR_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build-fuzz --target fuzz_off fuzz_obj fuzz_ply fuzz_stl $(printf 'fuzz_%s ' $readers)
-# Seeds come from the regular CLI (built by scripts/build.sh); without one,
-# build it here too.
+# Seeds come from the regular CLI (scripts/build.sh; not from build-fuzz:
+# clang 14 cannot compile framework/map); without one, build it.
 tailor=build/tailor
-if [ ! -x "$tailor" ]; then
-  cmake --build build-fuzz --target tailor
-  tailor=build-fuzz/tailor
-fi
+[ -x "$tailor" ] || bash scripts/build.sh
 
 corpus=build-fuzz/corpus
 mkdir -p "$corpus"/{off,obj,ply,stl} build-fuzz/findings
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
+# The fuzzers write each input to a file under TMPDIR: a private folder in
+# memory when there is one (about 40 times the executions of a disk /tmp).
+shm=/tmp
+[ -d /dev/shm ] && [ -w /dev/shm ] && shm=/dev/shm
+TMPDIR="$(mktemp -d "$shm/tailor-fuzz.XXXXXX")"
+export TMPDIR
+trap 'rm -rf "$TMPDIR"' EXIT
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
 for ext in off obj ply; do
   "$tailor" generate --genus 2 --vertices 1000 --out "$corpus/$ext/g2.$ext" > /dev/null
@@ -70,13 +74,35 @@ for ext in off obj ply stl; do
   fi
 done
 for r in $readers; do
-  max_len=65536
-  case $r in trajectory | map) max_len=262144 ;; esac  # the CLI's .h5 seeds
+  max_len=65536 timeout=10
+  # The .h5 readers: the CLI's seeds are larger; an input runs in milliseconds.
+  case $r in trajectory | map) max_len=262144 timeout=3 ;; esac
   echo "fuzz: $r for ${output_seconds} s"
   build-fuzz/fuzz_$r "$corpus/$r" tests/fuzz/corpus/$r -max_total_time="$output_seconds" \
-    -timeout=10 -rss_limit_mb=4096 -max_len=$max_len -print_final_stats=1 \
-    -artifact_prefix=build-fuzz/findings/$r- 2>&1 |
-    grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' || true
+    -timeout=$timeout -rss_limit_mb=4096 -max_len=$max_len -print_final_stats=1 \
+    -artifact_prefix=build-fuzz/findings/$r- > build-fuzz/fuzz-$r.log 2>&1 || true
+  grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' \
+    build-fuzz/fuzz-$r.log || true
+  # Known and not ours to fix here: Debian's libhdf5 1.10 can crash (a read
+  # from NULL in H5F__accum_read, overflows in H5O__msg_iterate_real), loop
+  # for ever (H5Aread of a variable-length string) or allocate 4 GB (a
+  # corrupt local heap) on a corrupt file, and so can `tailor view`,
+  # `validate` or `morph` on such a file. A finding of an .h5 reader whose
+  # innermost frame of libhdf5 or Tailor is libhdf5's is reported and kept
+  # (build-fuzz/findings/known-hdf5-*), not failed; one in Tailor's code, a
+  # leak or a stray exception fails.
+  case $r in
+    trajectory | map)
+      for t in build-fuzz/findings/$r-{crash,timeout,oom}-*; do
+        [ -e "$t" ] || continue
+        if sed -n '/ERROR: /,/SUMMARY/p' build-fuzz/fuzz-$r.log |
+          grep -m1 -E '^ +#[0-9]+ .*(libhdf5|tailor::|LLVMFuzzerTestOneInput)' | grep -q libhdf5; then
+          echo "fuzz: warning: $r: a crash or hang inside libhdf5 (known, kept as known-hdf5-${t##*/})" >&2
+          mv "$t" "build-fuzz/findings/known-hdf5-${t##*/}"
+        fi
+      done
+      ;;
+  esac
   if ls build-fuzz/findings/$r-* > /dev/null 2>&1; then
     echo "fuzz: $r found a failing input: $(ls build-fuzz/findings/$r-*)" >&2
     exit 1
