@@ -71,10 +71,14 @@ void flatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HexagonL
       return {&ca, &cb};
     return {&fa.basis(HarmonicWeights::MeanValue), &fb.basis(HarmonicWeights::MeanValue)};
   };
-  const auto [reg_a, reg_b] = pair_bases(regular);
+  // (Named copies, not structured bindings: lambdas below capture them,
+  // which clang 14 does not allow.)
+  const auto regular_bases = pair_bases(regular);
+  const HexagonBasis *reg_a = regular_bases.first, *reg_b = regular_bases.second;
   report.eps_a[0] = eps_of(fa, regular, *reg_a);
   report.eps_b[0] = eps_of(fb, regular, *reg_b);
-  const auto [arc_a, arc_b] = pair_bases(arc);
+  const auto arc_bases = pair_bases(arc);
+  const HexagonBasis *arc_a = arc_bases.first, *arc_b = arc_bases.second;
   report.eps_a[1] = eps_of(fa, arc, *arc_a);
   report.eps_b[1] = eps_of(fb, arc, *arc_b);
 

@@ -99,7 +99,8 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
     queue.push({0, s});
   }
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
+    const double d = queue.top().first;  // (no structured binding: the lambda
+    const Index v = queue.top().second;  // below captures them, not in clang 14)
     queue.pop();
     if (d > dist[v]) continue;
     if (is_target[v] && from[v] != mesh::kInvalid) {

@@ -202,8 +202,8 @@ struct Smoother {
                                          {2 * extent, -2 * extent},
                                          {2 * extent, 2 * extent},
                                          {-2 * extent, 2 * extent}};
-    for (const auto& [a, b] : edges) {
-      const Eigen::Vector2d e = b - a;
+    for (const auto& edge : edges) {
+      const Eigen::Vector2d a = edge.first, e = edge.second - a;  // captured below (clang 14)
       auto side = [&](const Eigen::Vector2d& y) {
         const Eigen::Vector2d d = y - a;
         return e.x() * d.y() - e.y() * d.x();  // > 0: left of a -> b
