@@ -16,7 +16,6 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
-#include "framework/map/common_boundary.h"
 #include "framework/map/curve_map.h"
 #include "framework/map/edge_insertion.h"
 #include "framework/map/harmonic.h"
@@ -511,40 +510,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       report.pants = p;
       report.half = j;
       flatten_half_patch(ha[j], hex_b[p][j], options.layout, options.optimizer, report);
-      // One boundary polygon for both (the layouts' eps above are the meshes'
-      // own). Where the shared points fold the chosen layout, the hexagons
-      // stay as they were: a fallback layout distorts the map far more than
-      // the curved sides' chord gap (reported as domain_mismatch).
-      bool straight_sides = true;
-      for (int k = 0; k < 6; ++k)
-        straight_sides =
-            straight_sides &&
-            (report.controls[k] - 0.5 * (report.corners[k] + report.corners[(k + 1) % 6])).norm() <=
-                1e-12 * (1 + report.corners[k].norm());
-      if (straight_sides) {
-        report.common_boundary = "straight";
-      } else {
-        HexagonPatch shared_a = ha[j], shared_b = hex_b[p][j];
-        HalfPatchReport shared = report;
-        if (share_boundary_points(shared_a, shared_b) > 0 &&
-            reflatten_half_patch(shared_a, shared_b, shared)) {
-          ha[j] = std::move(shared_a);
-          hex_b[p][j] = std::move(shared_b);
-          report = std::move(shared);
-          report.common_boundary = "shared";
-        } else {
-          // The same corners with straight sides: both polygons are then the
-          // hexagon itself, whatever points lie on its sides.
-          HalfPatchReport straight = report;
-          straight.controls = straight_shape(straight.corners).controls;
-          if (is_simple_ccw(HexagonShape{straight.corners, straight.controls}) &&
-              reflatten_half_patch(ha[j], hex_b[p][j], straight)) {
-            straight.note = "straight sides: shared boundary points fold the curved ones";
-            straight.common_boundary = "straight";
-            report = std::move(straight);
-          }
-        }
-      }
+      give_one_boundary(ha[j], hex_b[p][j], report);
     }
     std::lock_guard lock(progress_mutex);
     ++done;

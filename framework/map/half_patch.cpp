@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "framework/core/error.h"
+#include "framework/map/common_boundary.h"
 #include "framework/map/triangle_locator.h"
 
 namespace tailor::map {
@@ -167,6 +168,39 @@ bool reflatten_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPa
   report.controls = shape.controls;
   refresh_flattening_data(ha, hb, report);
   return true;
+}
+
+void give_one_boundary(HexagonPatch& ha, HexagonPatch& hb, HalfPatchReport& report) {
+  bool straight_sides = true;  // every control at its side's midpoint
+  const Corners midpoints = straight_shape(report.corners).controls;
+  for (int k = 0; k < 6; ++k)
+    straight_sides = straight_sides && (report.controls[k] - midpoints[k]).norm() <=
+                                           1e-12 * (1 + report.corners[k].norm());
+  if (straight_sides) {
+    report.common_boundary = "straight";
+    return;
+  }
+  // On copies: where the shared points fold the layout, the hexagons stay as
+  // they were (the arc-length corners instead would distort the map far more
+  // than the chord gap: anchor / anchor_dense symmetric Dirichlet 5.0 -> 30).
+  HexagonPatch shared_a = ha, shared_b = hb;
+  HalfPatchReport shared = report;
+  if (share_boundary_points(shared_a, shared_b) > 0 &&
+      reflatten_half_patch(shared_a, shared_b, shared)) {
+    ha = std::move(shared_a);
+    hb = std::move(shared_b);
+    report = std::move(shared);
+    report.common_boundary = "shared";
+    return;
+  }
+  HalfPatchReport straight = report;
+  straight.controls = straight_shape(straight.corners).controls;
+  if (is_simple_ccw(HexagonShape{straight.corners, straight.controls}) &&
+      reflatten_half_patch(ha, hb, straight)) {
+    straight.note = "straight sides: shared boundary points fold the curved ones";
+    straight.common_boundary = "straight";
+    report = std::move(straight);
+  }
 }
 
 void refine_half_patch(const HexagonPatch& ha, const HexagonPatch& hb, HalfPatchReport& report) {

@@ -79,6 +79,15 @@ void flatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HexagonLay
 /// Returns false (the report partly overwritten) when both fold.
 bool reflatten_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
 
+/// After flatten_half_patch(): gives both flattenings one boundary polygon,
+/// so that they embed one domain (report.common_boundary says how):
+/// "straight" when the sides are straight already (both polygons are the
+/// hexagon); else "shared" (share_boundary_points(), then reflattened), or,
+/// where that folds, the same corners with straight sides; else "own" (the
+/// curved sides through each one's own points: a chord gap, reported by the
+/// certificate). The layouts' eps entries stay the meshes' own.
+void give_one_boundary(HexagonPatch& a, HexagonPatch& b, HalfPatchReport& report);
+
 /// Refines both harmonic flattenings of a report (refine_interior(), fold-free
 /// as they are) and records it.
 void refine_half_patch(const HexagonPatch& a, const HexagonPatch& b, HalfPatchReport& report);
