@@ -169,15 +169,15 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
       std::vector<char> drop(copt.surgery[0].points.size(), 0);
       for (int k = 0; k < n; ++k) {
         const double near = 4 * mesh::mean_edge_length(meshes[k]);
+        std::vector<Eigen::Vector3d> at;  // the landmarks' vertices, snapped once
+        for (std::size_t l = 0; l < landmarks[k].size(); ++l)
+          at.push_back(meshes[k].position(
+              consistent::snap_point(meshes[k], landmarks[k][l], fmt::format("landmark {}", l))));
         for (std::size_t i = 0; i < drop.size(); ++i) {
           const Eigen::Vector3d x = meshes[k].position(consistent::snap_point(
               meshes[k], copt.surgery[k].points[i], fmt::format("surgery point {}", i)));
-          for (std::size_t l = 0; l < landmarks[k].size(); ++l)
-            if ((meshes[k].position(consistent::snap_point(meshes[k], landmarks[k][l],
-                                                           fmt::format("landmark {}", l))) -
-                 x)
-                    .norm() < near)
-              drop[i] = 1;
+          for (const Eigen::Vector3d& y : at)
+            if ((y - x).norm() < near) drop[i] = 1;
         }
       }
       for (int k = 0; k < n; ++k) {

@@ -9,9 +9,7 @@
 // the flattening's area) by SLIM with the fold-free line search of Smith &
 // Schaefer (composed_refinement.h: the composed map onto the plane): the
 // energy is infinite at a fold and no step reaches one, so the result is an
-// embedding whenever the start is. (It was Ceres' Levenberg-Marquardt on the
-// energy as squares: 12 s on a 13K-triangle half-patch of human_man / cow,
-// stopped by the function tolerance far above the minimum on squeezed legs.)
+// embedding whenever the start is.
 #pragma once
 
 #include <array>
