@@ -15,6 +15,7 @@
 #include "apps/map_file_checks.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
+#include "framework/io/guarded_read.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/io/json_file.h"
 #include "framework/io/read_mesh.h"
@@ -60,6 +61,7 @@ int run_morph_checked(const MorphOptions& o) {
   const std::string to_name = json_string(metrics["surfaces"][to]["name"], "the name");
   const std::string map_path =
       (dir / json_string(metrics["files"]["map"], "the map file")).string();
+  io::guard_hdf5_file(map_path);  // libhdf5 itself may crash on a corrupt file
   const io::H5Reader h5(map_path);
   // The mapped meshes: the inputs, or their refinements (older maps name
   // only the inputs).

@@ -15,6 +15,7 @@
 #include "apps/validate_map.h"
 #include "framework/consistent/handle_tearing.h"
 #include "framework/core/error.h"
+#include "framework/io/guarded_read.h"
 #include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
 #include "framework/pd/decomposition_io.h"
@@ -291,6 +292,18 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
   return 0;
 }
 
+// Reads the .h5 file once in a guarded child first (libhdf5 itself may crash
+// or hang on a corrupt file); false after printing why it cannot be read.
+bool hdf5_file_is_safe(const std::string& path) {
+  try {
+    io::guard_hdf5_file(path);
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << "invalid: " << e.what() << "\n";
+    return false;
+  }
+}
+
 // A map folder (`tailor map` output): its consistent decompositions (unless
 // the map was made `--from` another folder into this one), then the map.
 int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::path& dir) {
@@ -313,12 +326,15 @@ int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::pat
     std::cerr << "invalid: " << e.what() << "\n";
     return 1;
   }
+  if (!hdf5_file_is_safe(map_file)) return 1;
   return run_validate_map(map_file, o.quiet);
 }
 
 int run_validate(const ValidateOptions& o) {
-  if (std::filesystem::path(o.input).extension() == ".h5")
+  if (std::filesystem::path(o.input).extension() == ".h5") {
+    if (!hdf5_file_is_safe(o.input)) return 1;
     return is_map_file(o.input) ? run_validate_map(o.input, o.quiet) : run_validate_log(o);
+  }
   if (std::filesystem::is_directory(o.input) &&
       std::filesystem::exists(std::filesystem::path(o.input) / "metrics.json") &&
       (std::filesystem::exists(std::filesystem::path(o.input) / "consistent.json") ||

@@ -18,6 +18,7 @@
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/colors.h"
+#include "framework/io/guarded_read.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/io/json_file.h"
 #include "framework/map/map_metrics.h"
@@ -247,6 +248,7 @@ nlohmann::json surface_from_folder(const SurfaceSource& src, nlohmann::json* gra
 // Surfaces and steps from a trajectory log (single or joint).
 void add_log(const std::string& log, const std::vector<SurfaceSource>& sources,
              const ViewOptions& options, nlohmann::json& data) {
+  io::guard_hdf5_file(log);  // libhdf5 itself may crash on a corrupt file
   const search::TrajectoryContents first = search::read_trajectory_mesh(log, 0);
   const int n = first.n_surfaces;
   if (first.n_steps == 0) throw ReadError(fmt::format("{}: the log has no steps", log));
@@ -403,6 +405,7 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
   if (std::string why; !metrics_are_numeric(metrics, &why))
     throw ReadError(fmt::format("{}: {}", (dir / "metrics.json").string(), why));
   const std::string map_path = (dir / metrics.at("files").at("map").get<std::string>()).string();
+  io::guard_hdf5_file(map_path);
   const io::H5Reader h5(map_path);
   const std::array<std::string, 2> side = {"a", "b"};
   std::array<mesh::TriangleMesh, 2> meshes;

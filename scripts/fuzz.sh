@@ -83,26 +83,10 @@ for r in $readers; do
     -artifact_prefix=build-fuzz/findings/$r- > build-fuzz/fuzz-$r.log 2>&1 || true
   grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' \
     build-fuzz/fuzz-$r.log || true
-  # Known and not ours to fix here: Debian's libhdf5 1.10 can crash (a read
-  # from NULL in H5F__accum_read, overflows in H5O__msg_iterate_real), loop
-  # for ever (H5Aread of a variable-length string) or allocate 4 GB (a
-  # corrupt local heap) on a corrupt file, and so can `tailor view`,
-  # `validate` or `morph` on such a file. A finding of an .h5 reader whose
-  # innermost frame of libhdf5 or Tailor is libhdf5's is reported and kept
-  # (build-fuzz/findings/known-hdf5-*), not failed; one in Tailor's code, a
-  # leak or a stray exception fails.
-  case $r in
-    trajectory | map)
-      for t in build-fuzz/findings/$r-{crash,timeout,oom}-*; do
-        [ -e "$t" ] || continue
-        if sed -n '/ERROR: /,/SUMMARY/p' build-fuzz/fuzz-$r.log |
-          grep -m1 -E '^ +#[0-9]+ .*(libhdf5|tailor::|LLVMFuzzerTestOneInput)' | grep -q libhdf5; then
-          echo "fuzz: warning: $r: a crash or hang inside libhdf5 (known, kept as known-hdf5-${t##*/})" >&2
-          mv "$t" "build-fuzz/findings/known-hdf5-${t##*/}"
-        fi
-      done
-      ;;
-  esac
+  # Debian's libhdf5 1.10 can crash, loop for ever or allocate 4 GB on a
+  # corrupt file; the .h5 readers (as the CLI) read every file first in a
+  # guarded child (framework/io/guarded_read.h), so such a file is a one-line
+  # refusal and any crash, hang or out-of-memory here is a failure.
   if ls build-fuzz/findings/$r-* > /dev/null 2>&1; then
     echo "fuzz: $r found a failing input: $(ls build-fuzz/findings/$r-*)" >&2
     exit 1

@@ -17,6 +17,7 @@
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/io/guarded_read.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/io/json_file.h"
 #include "framework/pd/cut_system.h"
@@ -32,6 +33,11 @@ struct OutputReader {
   std::string_view file;
   void (*read)(const std::string& path);
 };
+
+// The guarded child's limits here: well inside the fuzzers' 3 s per input
+// and their memory limit (the CLI's are 60 s of CPU, 6 GiB).
+inline constexpr io::GuardLimits kGuardLimits{
+    .extra_address_space = std::uint64_t{2} << 30, .cpu_seconds = 1, .wall_seconds = 2};
 
 inline void read_decomposition(const std::string& path) { (void)pd::read_decomposition_json(path); }
 
@@ -64,6 +70,7 @@ inline void read_suite(const std::string& path) {
 // The mesh and attributes of up to 4 surfaces, up to 4 steps of 2, and the
 // candidates, as `tailor validate FILE.h5` reads them.
 inline void read_trajectory(const std::string& path) {
+  io::guard_hdf5_file(path, kGuardLimits);  // as the CLI: libhdf5 may crash on a corrupt file
   const search::TrajectoryContents t = search::read_trajectory_mesh(path, 0);
   for (int s = 1; s < std::min(t.n_surfaces, 4); ++s) (void)search::read_trajectory_mesh(path, s);
   for (int k = 0; k < std::min(t.n_steps, 4); ++k)
@@ -77,6 +84,7 @@ inline void read_trajectory(const std::string& path) {
 // value checks are reached; every direction is tried, the first refusal is
 // thrown.
 inline void read_map(const std::string& path) {
+  io::guard_hdf5_file(path, kGuardLimits);
   const io::H5Reader h5(path);
   std::size_t rows = 4, cols = 0;
   if (h5.has("a_to_b/position")) (void)h5.read_f64("a_to_b/position", &rows, &cols);
