@@ -17,11 +17,13 @@
 #include "apps/commands.h"
 #include "apps/consistent_run.h"
 #include "apps/profile_output.h"
+#include "apps/run_folder.h"
 #include "apps/run_options.h"
 #include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/extremity_surgery.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
+#include "framework/core/run_id.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
@@ -259,6 +261,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
 
   // The output folder exists from here on, so an interrupted run keeps its log.
   pd::prepare_output_folder(c.out);
+  begin_run_folder(c.out, "consistent");  // marked in progress (apps/run_folder.h)
   std::unique_ptr<search::TrajectoryLog> trajectory;
   std::unique_ptr<search::LoggingObserver> observer;
   // The state takes the decompositions over (no copy of the meshes); their
@@ -415,10 +418,13 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                       {"refinement_splits", init.stats[k].refinement_splits}};
     pd::write_decomposition_folder(folders[k], out_dec, extra);
   }
+  nlohmann::json correspondence = init.correspondence.to_json(names);
+  correspondence["run_id"] = core::current_run_id();
   io::write_text_atomically((fs::path(c.out) / "correspondence.json").string(),
-                            init.correspondence.to_json(names).dump(1) + "\n");
+                            correspondence.dump(1) + "\n");
   nlohmann::json summary;
   summary["schema"] = "tailor-consistent";
+  summary["run_id"] = core::current_run_id();
   summary["surfaces"] = nlohmann::json::array();
   for (int k = 0; k < n; ++k)
     summary["surfaces"].push_back({{"input", fs::absolute(c.inputs[k]).string()},
@@ -501,6 +507,7 @@ Runner add_consistent_command(CLI::App& app) {
   add_consistent_options(sub, *o);
   return [o, sub] {
     run_consistent(*o, *sub);
+    finish_run_folder(o->out);
     return 0;
   };
 }

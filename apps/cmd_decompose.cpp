@@ -14,6 +14,7 @@
 #include "apps/commands.h"
 #include "apps/cross_evaluation.h"
 #include "apps/profile_output.h"
+#include "apps/run_folder.h"
 #include "apps/run_options.h"
 #include "criteria/builtin.h"
 #include "framework/consistent/extremity_surgery.h"
@@ -126,6 +127,9 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
   std::unique_ptr<search::TrajectoryLog> trajectory;
   std::unique_ptr<search::LoggingObserver> observer;
   std::string log_path;
+  // Marked in progress before anything is written, complete last (apps/run_folder.h).
+  pd::prepare_output_folder(d.out);
+  begin_run_folder(d.out, "decompose");
   if (!o.no_log) {
     log_path =
         o.log_path.empty() ? (std::filesystem::path(d.out) / "trajectory.h5").string() : o.log_path;
@@ -203,6 +207,7 @@ int run_decompose(const DecomposeOptions& d, const CLI::App& app) {
                                                static_cast<int>(dec.pants.size()))
                                       .dump(1) +
                                   "\n");
+  finish_run_folder(d.out);
   double total = 0;
   for (const auto& [k, s] : dec.timings) total += s;
   log(fmt::format(

@@ -19,9 +19,12 @@
 #include "apps/map_from.h"
 #include "apps/map_output.h"
 #include "apps/map_run.h"
+#include "apps/run_folder.h"
 #include "framework/core/error.h"
+#include "framework/core/run_id.h"
 #include "framework/io/atomic_file.h"
 #include "framework/map/cross_map.h"
+#include "framework/pd/decomposition_io.h"
 
 namespace tailor::apps {
 namespace {
@@ -86,6 +89,9 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
 
   ConsistentOutputs run;
   if (m.from.empty()) {
+    // Marked in progress before the consistent stage writes, complete last.
+    pd::prepare_output_folder(c.out);
+    begin_run_folder(c.out, "map");
     run = run_consistent(c, app);
   } else {
     run = load_consistent_outputs(m.from);
@@ -93,7 +99,12 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
       throw InvalidInput(fmt::format("--from {}: {} surfaces; a map needs exactly two", m.from,
                                      run.decompositions.size()));
     c.inputs = run.inputs;
-    if (c.out != m.from) fs::create_directories(c.out);
+    if (c.out != m.from) {
+      fs::create_directories(c.out);
+      begin_run_folder(c.out, "map");
+    } else if (const std::string id = folder_run_id(m.from); !id.empty()) {
+      begin_run_folder(c.out, "map", id);  // the map joins the run of the decompositions
+    }  // else an older tailor's folder: the map's files carry no run id either
     log(fmt::format("map: decompositions read from {}", m.from));
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -143,6 +154,7 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   }
   options.seams = attempt->seams;  // metrics.json records the seams the kept map used
   write_map_outputs(c.out, names, surfaces, result, options, seconds);
+  if (!core::current_run_id().empty()) finish_run_folder(c.out);
   const map::MapMetrics& ab = result.a_to_b.metrics;
   const map::MapMetrics& ba = result.b_to_a.metrics;
   log(fmt::format(

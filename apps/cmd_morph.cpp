@@ -13,6 +13,7 @@
 
 #include "apps/commands.h"
 #include "apps/map_file_checks.h"
+#include "apps/run_folder.h"
 #include "framework/core/error.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/guarded_read.h"
@@ -49,6 +50,8 @@ int run_morph_checked(const MorphOptions& o) {
   if (!forward && o.direction != "b-to-a")
     throw InvalidInput(fmt::format("--direction must be a-to-b or b-to-a, not '{}'", o.direction));
   const fs::path dir(o.dir);
+  if (const std::string problem = run_folder_problem(o.dir); !problem.empty())
+    throw ReadError(problem);  // not complete, or parts of different runs
   // Not const: a missing key reads as null (and is refused below), never out of range.
   nlohmann::json metrics = io::read_json_file((dir / "metrics.json").string(),
                                               "map metrics (is this a `tailor map` folder?)");

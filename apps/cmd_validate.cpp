@@ -12,6 +12,8 @@
 
 #include "apps/commands.h"
 #include "apps/map_file_checks.h"
+#include "apps/run_folder.h"
+#include "apps/validate_facts.h"
 #include "apps/validate_map.h"
 #include "framework/consistent/handle_tearing.h"
 #include "framework/core/error.h"
@@ -331,6 +333,17 @@ int run_validate_map_folder(const ValidateOptions& o, const std::filesystem::pat
 }
 
 int run_validate(const ValidateOptions& o) {
+  // A folder (or a file in one) must be complete and of one run; a log or
+  // map file given by itself is read as it is (a killed run keeps its log).
+  if (std::filesystem::path(o.input).extension() != ".h5") {
+    const std::string problem = std::filesystem::is_directory(o.input)
+                                    ? run_folder_problem(o.input)
+                                    : run_folder_problem_of_file(o.input);
+    if (!problem.empty()) {
+      std::cerr << "invalid: " << problem << "\n";
+      return 1;
+    }
+  }
   if (std::filesystem::path(o.input).extension() == ".h5") {
     if (!hdf5_file_is_safe(o.input)) return 1;
     return is_map_file(o.input) ? run_validate_map(o.input, o.quiet) : run_validate_log(o);
@@ -399,6 +412,12 @@ int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile*
       std::cerr << fmt::format("invalid: {}: surgery: {}\n", path, problem);
       return 1;
     }
+  }
+  // What the file records beyond the cycles: counts, genus, costs, version.
+  if (const std::string problem = recorded_facts_problem(file.json, m, file.cycles, r);
+      !problem.empty()) {
+    std::cerr << fmt::format("invalid: {}: {}\n", path, problem);
+    return 1;
   }
   if (!quiet)
     std::cout << fmt::format(

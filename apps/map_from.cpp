@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/run_folder.h"
 #include "framework/core/error.h"
 #include "framework/io/json_file.h"
 #include "framework/mesh/mesh_check.h"
@@ -34,6 +35,8 @@ namespace {}  // namespace
 
 ConsistentOutputs load_consistent_outputs(const std::string& dir) {
   const fs::path root(dir);
+  if (const std::string problem = run_folder_problem(dir); !problem.empty())
+    throw ReadError("--from " + problem);  // not complete, or parts of different runs
   const nlohmann::json summary =
       io::read_json_file((root / "consistent.json").string(), "consistent summary (--from)");
   if (summary.value("schema", "") != "tailor-consistent")

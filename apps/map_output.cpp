@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/core/run_id.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_file.h"
 #include "framework/io/png_image.h"
@@ -158,6 +159,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
                         {"hexagon_iterations", options.optimizer.max_iterations},
                         {"composed_iterations", options.composed.max_iterations}};
   metrics["seconds"] = seconds;
+  if (!core::current_run_id().empty()) metrics["run_id"] = core::current_run_id();
   metrics["files"] = {{"map", names.map_file},
                       {"a_on_b", names.a_on_b},
                       {"b_on_a", names.b_on_a},
@@ -176,6 +178,7 @@ void write_map_outputs(const std::string& dir, const MapOutputNames& names,
   h5.attr("/", "faces_a", static_cast<std::int64_t>(a.n_faces()));
   h5.attr("/", "faces_b", static_cast<std::int64_t>(b.n_faces()));
   h5.attr("/", "metrics_json", metrics.dump());
+  if (!core::current_run_id().empty()) h5.attr("/", "run_id", core::current_run_id());
   write_direction(h5, "a_to_b", result.a_to_b);
   write_direction(h5, "b_to_a", result.b_to_a);
   write_half_patches(h5, result.half_patches);

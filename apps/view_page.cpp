@@ -15,6 +15,7 @@
 
 #include "apps/map_file_checks.h"
 #include "apps/map_from.h"
+#include "apps/run_folder.h"
 #include "framework/consistent/surgery.h"
 #include "framework/core/error.h"
 #include "framework/io/colors.h"
@@ -528,6 +529,10 @@ std::string embeddable_json(const nlohmann::json& data) {
 
 nlohmann::json view_data_of(const std::string& input, const ViewOptions& options) {
   const fs::path in(input);
+  // A folder must be complete and of one run (a log by itself is shown as it is).
+  if (fs::is_directory(in))
+    if (const std::string problem = run_folder_problem(input); !problem.empty())
+      throw ReadError(problem);
   nlohmann::json data;
   data["schema"] = "tailor-view";
   data["schema_version"] = 1;

@@ -18,6 +18,7 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/core/run_id.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/hdf5_errors.h"
 
@@ -626,6 +627,8 @@ TrajectoryLog::TrajectoryLog(const std::string& path, const std::vector<RunInfo>
     attr_string(m.file, "hdf5_version", fmt::format("{}.{}.{}", major, minor, release));
     attr_string(m.file, "created", iso_time_now());
     attr_string(m.file, "status", "running");
+    // The run that writes it (apps/run_folder.h); none outside a command.
+    if (!core::current_run_id().empty()) attr_string(m.file, "run_id", core::current_run_id());
 
     m.surfaces.resize(surfaces.size());
     if (surfaces.size() == 1) {

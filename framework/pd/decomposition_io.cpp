@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "framework/core/error.h"
+#include "framework/core/run_id.h"
 #include "framework/io/atomic_file.h"
 #include "framework/io/colors.h"
 #include "framework/io/json_file.h"
@@ -46,6 +47,8 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
   nlohmann::json j;
   j["format"] = "tailor-decomposition";
   j["version"] = 1;
+  // The run that wrote it (apps/run_folder.h); none outside a command.
+  if (!core::current_run_id().empty()) j["run_id"] = core::current_run_id();
   j["mesh"] = mesh_file;
   j["vertices"] = dec.positions.size();
   j["faces"] = dec.triangles.size();
@@ -83,7 +86,8 @@ void prepare_output_folder(const std::string& dir) {
     const bool ok =
         fs::is_directory(target) &&
         (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
-         fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json"));
+         fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json") ||
+         fs::exists(target / ".tailor-run"));  // a run's marker (apps/run_folder.h)
     if (!ok)
       throw InvalidInput(
           fmt::format("{}: exists and is not a previous tailor output folder; refusing to "

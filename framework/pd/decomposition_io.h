@@ -20,7 +20,8 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
 
 /// Creates the output folder, or checks that an existing one may be
 /// reused: it must be empty or hold a previous tailor output
-/// (decomposition.json or trajectory.h5).
+/// (decomposition.json, consistent.json, trajectory.h5 or the run marker
+/// .tailor-run).
 /// \throw InvalidInput otherwise (nothing is touched).
 void prepare_output_folder(const std::string& dir);
 
