@@ -67,6 +67,7 @@ void copy_map_with(const fs::path& src, const fs::path& dst, const std::string& 
     const io::H5Reader in(src.string());
     for (const char* a : {"schema", "input_a", "input_b", "mesh_a", "mesh_b", "metrics_json"})
       strings[a] = in.attr_string("/", a);
+    if (in.has_attr("/", "run_id")) strings["run_id"] = in.attr_string("/", "run_id");
     for (const char* a : {"schema_version", "vertices_a", "vertices_b", "faces_a", "faces_b"})
       ints[a] = in.attr_i64("/", a);
     for (int k = 0; k < 2; ++k) {

@@ -153,7 +153,9 @@ TEST(OutputLinks, DecomposeNeverWritesThroughLinks) {
               (dir / "log.h5").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_replaced(dir / "log.h5", v3);
-  EXPECT_EQ(run_cli("validate " + out.string()).exit_code, 0);
+  // The folder's trajectory.h5 is the second run's, its decomposition.json
+  // the third's: a mixed folder (apps/run_folder.h); the log itself is valid.
+  expect_one_line_refusal(run_cli("validate " + out.string()), "trajectory.h5 comes from run");
   EXPECT_EQ(run_cli("validate " + (dir / "log.h5").string()).exit_code, 0);
   EXPECT_EQ(temporaries(out), 0);
 }
