@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
@@ -28,8 +29,10 @@ namespace fs = std::filesystem;
 
 class RunFolder : public ::testing::Test {
  protected:
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static void SetUpTestSuite() {
-    dir_ = scratch_dir("run_folder");
+    // Per process: ctest runs each test of the suite in its own, in parallel.
+    dir_ = scratch_dir(fmt::format("run_folder_{}", ::getpid()));
     a_ = generated_surface_file(dir_, 2, 1000);
     b_ = bent_surface_file(dir_, 2, 1100, 20, 0);
     ASSERT_EQ(run_cli("decompose -q " + a_.string() + " --out " + (dir_ / "d").string() +

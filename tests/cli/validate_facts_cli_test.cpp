@@ -3,6 +3,8 @@
 // the original input, and each recorded count, genus, boundary count, cycle
 // cost, total cost, format and schema version edited, are refused in one
 // line; the untouched folders (length and a field criterion) stay valid.
+#include <unistd.h>
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -20,8 +22,10 @@ namespace fs = std::filesystem;
 
 class ValidateFacts : public ::testing::Test {
  protected:
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static void SetUpTestSuite() {
-    dir_ = scratch_dir("validate_facts");
+    // Per process: ctest runs each test of the suite in its own, in parallel.
+    dir_ = scratch_dir(fmt::format("validate_facts_{}", ::getpid()));
     input_ = generated_surface_file(dir_, 2, 1000);
     for (const char* criterion : {"length", "minima"}) {
       const auto r = run_cli(fmt::format("decompose -q {} --out {} --criterion {} --max-steps 2",
