@@ -34,6 +34,7 @@
 #include "framework/topology/topology.h"
 #include "search/log_observer.h"
 #include "search/search.h"
+#include "search/search_driver.h"
 #include "search/sha256.h"
 #include "search/trajectory_log.h"
 
@@ -60,6 +61,10 @@ consistent::Correspondence read_correspondence(const std::string& path) {
   }
 }
 
+std::size_t landmarks_count(const std::vector<std::vector<consistent::SurgeryPoint>>& landmarks) {
+  return landmarks.empty() ? 0 : landmarks[0].size();
+}
+
 }  // namespace
 
 ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& app) {
@@ -75,6 +80,10 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   std::unique_ptr<search::SearchStrategy> strategy = search::make_strategy(o.search, strategy_opts);
   search::SearchOptions sopts = search_options(o);
   sopts.surface_weights = c.weights;
+  if (!(c.cycle_matching >= 0) || !std::isfinite(c.cycle_matching))
+    throw InvalidInput(
+        fmt::format("--cycle-matching must be a number >= 0, not {}", c.cycle_matching));
+  sopts.cycle_matching = c.cycle_matching;
   if (!c.weights.empty() && static_cast<int>(c.weights.size()) != n)
     throw InvalidInput(fmt::format("--weights: {} weights for {} surfaces", c.weights.size(), n));
   std::string why;
@@ -113,15 +122,26 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   // --landmarks: surgery points after the plan's own (per surface, in order),
   // and, without a correspondence file, the alignment's landmarks.
   std::vector<std::vector<consistent::SurgeryPoint>> landmarks;
-  if (!c.landmarks_file.empty()) {
-    const consistent::Correspondence given = read_correspondence(c.landmarks_file);
+  std::string landmarks_file = c.landmarks_file;
+  // `map`: a --correspondence file of landmarks only is taken as --landmarks
+  // (a map that honours the user's landmarks exactly, not only in alignment).
+  if (landmarks_file.empty() && c.landmark_holes && copt.correspondence &&
+      copt.correspondence->surfaces.empty() && !copt.correspondence->landmarks.empty()) {
+    landmarks_file = c.correspondence_file;
+    log(
+        fmt::format("{}: landmarks only: they are punched as surgery holes and mapped exactly "
+                    "(as --landmarks)",
+                    landmarks_file));
+  }
+  if (!landmarks_file.empty()) {
+    const consistent::Correspondence given = read_correspondence(landmarks_file);
     if (!given.surfaces.empty() || given.landmarks.empty())
       throw InvalidInput(
           fmt::format("--landmarks: {} must hold \"landmarks\" only (loops go in --correspondence)",
-                      c.landmarks_file));
+                      landmarks_file));
     if (static_cast<int>(given.landmarks.size()) != n)
-      throw InvalidInput(fmt::format("--landmarks: {} has landmarks for {} surfaces, not {}",
-                                     c.landmarks_file, given.landmarks.size(), n));
+      throw InvalidInput(fmt::format("{}: landmarks for {} surfaces, not {}", landmarks_file,
+                                     given.landmarks.size(), n));
     landmarks = given.landmarks;
     if (!copt.correspondence) {
       consistent::Correspondence align;
@@ -182,20 +202,36 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
             if ((y - x).norm() < near) drop[i] = 1;
         }
       }
+      // The landmarks count towards the N holes of auto:N: automatic points
+      // are matched by the alignment only, and beside a semantic
+      // correspondence a mismatched extremity pair distorts the whole map
+      // (bob / donut with 9 landmarks: symmetric Dirichlet 5.9 alone, 2e7
+      // with 6 more extremity points).
+      const std::size_t wanted = static_cast<std::size_t>(auto_points) > landmarks[0].size()
+                                     ? static_cast<std::size_t>(auto_points) - landmarks[0].size()
+                                     : 0;
+      std::size_t kept_count = 0;
+      for (std::size_t i = 0; i < drop.size(); ++i)
+        if (!drop[i] && kept_count++ >= wanted) drop[i] = 2;
       for (int k = 0; k < n; ++k) {
         std::vector<consistent::SurgeryPoint> kept;
         for (std::size_t i = 0; i < drop.size(); ++i)
           if (!drop[i]) kept.push_back(copt.surgery[k].points[i]);
         copt.surgery[k].points = std::move(kept);
       }
-      const long dropped = std::count(drop.begin(), drop.end(), 1);
-      if (dropped > 0)
-        log(fmt::format("surgery: {} automatic point{} left out beside landmarks", dropped,
-                        dropped == 1 ? "" : "s"));
+      const long near_landmark = std::count(drop.begin(), drop.end(), 1);
+      if (near_landmark > 0)
+        log(fmt::format("surgery: {} automatic point{} left out beside landmarks", near_landmark,
+                        near_landmark == 1 ? "" : "s"));
     }
     add_landmark_points();
     if (!copt.is_valid(&why)) throw InvalidInput(why);
-    log(fmt::format("surgery: {} points at the surfaces' extremities", auto_points));
+    const std::size_t automatic = copt.surgery[0].points.size() - landmarks_count(landmarks);
+    log(fmt::format("surgery: {} point{} at the surfaces' extremities{}", automatic,
+                    automatic == 1 ? "" : "s",
+                    landmarks.empty() ? ""
+                                      : fmt::format(", {} at landmarks (auto:{} counts both)",
+                                                    landmarks_count(landmarks), auto_points)));
   }
   const double read_seconds = since(t0);
   for (int k = 1; k < n && c.refuse_torn_handles; ++k)
@@ -251,8 +287,9 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   nlohmann::json config = run_config(o, *criterion, copts, strategy_opts, sopts);
   config["surfaces"] = c.inputs;
   config["weights"] = c.weights;
+  config["cycle_matching"] = sopts.cycle_matching;
   config["correspondence"] = c.correspondence_file;
-  config["landmarks"] = c.landmarks_file;
+  config["landmarks"] = landmarks_file;
   config["loops"] = c.loops_files;
   config["correspondence_mode"] = init.correspondence.mode;
   config["loop_transfer"] = c.loop_transfer;
@@ -261,7 +298,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
 
   // The output folder exists from here on, so an interrupted run keeps its log.
   pd::prepare_output_folder(c.out);
-  begin_run_folder(c.out, "consistent");  // marked in progress (apps/run_folder.h)
+  begin_run_folder(c.out, c.run_command);  // marked in progress (apps/run_folder.h)
   std::unique_ptr<search::TrajectoryLog> trajectory;
   std::unique_ptr<search::LoggingObserver> observer;
   // The state takes the decompositions over (no copy of the meshes); their
@@ -292,6 +329,10 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   sopts.progress = [&](const std::string& s) { log("  " + s); };
   const auto ts = std::chrono::steady_clock::now();
   const search::SearchResult sr = strategy->run(initial, *criterion, sopts, observer.get());
+  const std::vector<double> matching_scales = search::cycle_matching_scales(initial);
+  const double initial_total =
+      initial.total_cost +
+      sopts.cycle_matching * search::cycle_matching_term(initial, matching_scales);
   const double search_seconds = since(ts);
   if (o.search != "none")
     log(fmt::format(
@@ -366,9 +407,15 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
                                 {"evaluated", sr.evaluated},
                                 {"reused", sr.reused},
                                 {"best_step", sr.best_step},
-                                {"initial_cost", initial.total_cost},
+                                {"initial_cost", initial_total},
                                 {"final_cost", sr.best.total_cost},
                                 {"seconds", search_seconds}};
+  // The totals hold the cycle matching term (weight x term) beside the
+  // weighted surface costs.
+  search_json["cycle_matching"] = {
+      {"weight", sopts.cycle_matching},
+      {"initial_term", search::cycle_matching_term(initial, matching_scales)},
+      {"final_term", search::cycle_matching_term(sr.best, matching_scales)}};
   for (int k = 0; k < n; ++k) {
     const pd::Decomposition& out_dec =
         written.empty() || written[k].positions.empty() ? decs[k] : written[k];
@@ -497,6 +544,12 @@ void add_consistent_options(CLI::App* sub, ConsistentCliOptions& o, bool pair) {
   sub->add_option("--weights", o.weights,
                   "Weight of each surface's cost in the summed cost (default 1 each)")
       ->delimiter(',');
+  sub->add_option("--cycle-matching", o.cycle_matching,
+                  "Weight of the cycles' length matching in the joint search: adds W x the "
+                  "summed difference of corresponding cycles' costs (surface k's scaled by its "
+                  "initial total over surface 0's), so corresponding pants are alike in shape; "
+                  "0 = off")
+      ->capture_default_str();
   add_run_options(sub, o.run);
 }
 

@@ -50,6 +50,8 @@ struct MapCliOptions {
 int run_map(const MapCliOptions& m, const CLI::App& app) {
   ConsistentCliOptions c = m.consistent;
   c.refuse_torn_handles = true;
+  c.landmark_holes = true;
+  c.run_command = "map";
   if (!m.from.empty()) {
     if (!c.inputs.empty())
       throw InvalidInput("map --from DIR takes no meshes (they are the ones DIR was made of)");
@@ -89,9 +91,8 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
 
   ConsistentOutputs run;
   if (m.from.empty()) {
-    // Marked in progress before the consistent stage writes, complete last.
-    pd::prepare_output_folder(c.out);
-    begin_run_folder(c.out, "map");
+    // The consistent stage marks the folder in progress (once its checks
+    // pass, so a refused run leaves nothing); the map marks it complete last.
     run = run_consistent(c, app);
   } else {
     run = load_consistent_outputs(m.from);

@@ -23,6 +23,7 @@ struct ConsistentCliOptions {
   std::string landmarks_file;
   std::vector<std::string> loops_files;
   std::vector<double> weights;
+  double cycle_matching = 1;  // search::SearchOptions::cycle_matching
   std::string loop_transfer = "auto";
   std::string arc_guide = "auto";
   std::string match_resolution = "on";
@@ -30,6 +31,10 @@ struct ConsistentCliOptions {
   /// Refuse (one line, before any output) surfaces that would need torn
   /// handles (different genus): the map stage cannot use them yet.
   bool refuse_torn_handles = false;
+  /// A --correspondence file of landmarks only is used as --landmarks (`map`).
+  bool landmark_holes = false;
+  /// The command named in the output folder's run marker (apps/run_folder.h).
+  std::string run_command = "consistent";
 };
 
 /// Registers the meshes, --out and the consistent options on `sub`; with

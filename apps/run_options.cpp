@@ -132,8 +132,9 @@ void add_run_options(CLI::App* sub, RunOptions& o) {
       ->capture_default_str();
   sub->add_option("--surgery", o.surgery_file,
                   "JSON surgery points (vertex ids or xyz) and pairs: punch holes, pair them "
-                  "(paper 2.5); or auto:N, holes at N geodesic extremities (tips), matched "
-                  "across surfaces after alignment; see docs/consistent.md");
+                  "(paper 2.5); or auto:N, N holes in all: landmarks (--landmarks) first, the "
+                  "rest at geodesic extremities (tips), matched across surfaces after "
+                  "alignment; see docs/consistent.md");
   sub->add_flag("--largest-component", o.largest_component,
                 "Keep only the largest connected component");
   sub->add_flag("--reorient", o.reorient, "Fix inconsistent face orientation");

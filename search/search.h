@@ -33,6 +33,16 @@ struct SearchOptions {
   /// Weight of each surface's cost in a joint state's total (§4.2); empty =
   /// 1 for every surface. Otherwise one positive weight per surface.
   std::vector<double> surface_weights;
+  /// Joint searches: weight of the cycles' length matching. A state's total
+  /// is then the weighted sum of the surfaces' costs plus this weight times
+  /// sum over cycles c and surfaces k >= 1 of the part of |b - a| above 25 %
+  /// of (a + b) / 2, with a = cost_0(c), b = cost_k(c) / s_k, where s_k is
+  /// surface k's initial total cycle cost over surface 0's (its scale; the
+  /// 25 % are the edge paths' noise between remeshes of one shape). Corresponding cycles of a
+  /// different length ratio than the surfaces' bound pants of different shapes, and a map between
+  /// them is distorted there; with a weight the search prefers decompositions whose corresponding
+  /// cycles are alike. 0 = off (each surface's own costs only).
+  double cycle_matching = 0;
   /// Cycles no move may replace (e.g. the cycles bounding surgery pairs, so
   /// each pair stays one pants with its two holes).
   std::vector<int> frozen_cycles;

@@ -24,6 +24,8 @@ bool SearchOptions::is_valid(std::string* why) const {
   if (time_limit < 0) return fail("--time-limit must be >= 0 (0 = none)");
   for (double w : surface_weights)
     if (!(w > 0) || !std::isfinite(w)) return fail("surface weights must be positive numbers");
+  if (!(cycle_matching >= 0) || !std::isfinite(cycle_matching))
+    return fail("the cycle matching weight must be a number >= 0");
   return true;
 }
 
@@ -58,6 +60,18 @@ double weighted_total(const std::vector<double>& costs, const std::vector<double
   for (std::size_t k = 0; k < costs.size(); ++k)
     t += (weights.empty() ? 1.0 : weights[k]) * costs[k];
   return t;
+}
+
+// Every surface's cycle costs, `moved` replaced by `moved_costs[k]` on surface
+// k (moved < 0: none).
+std::vector<std::vector<double>> cycle_costs_of(const SearchState& s, int moved = -1,
+                                                const std::vector<double>& moved_costs = {}) {
+  std::vector<std::vector<double>> out;
+  for (int k = 0; k < s.n_surfaces(); ++k) {
+    out.push_back(s.surface(k).cycle_costs);
+    if (moved >= 0) out.back()[moved] = moved_costs[k];
+  }
+  return out;
 }
 
 }  // namespace
@@ -142,6 +156,45 @@ bool SearchDriver::out_of_time() const {
   return options_.time_limit > 0 && elapsed() >= options_.time_limit;
 }
 
+std::vector<double> cycle_matching_scales(const SearchState& initial) {
+  std::vector<double> scale(initial.n_surfaces(), 1.0);
+  auto cycle_total = [&](int k) {
+    double t = 0;
+    for (double c : initial.surface(k).cycle_costs) t += c;
+    return t;
+  };
+  for (int k = 1; k < initial.n_surfaces(); ++k)
+    if (cycle_total(0) > 0 && cycle_total(k) > 0) scale[k] = cycle_total(k) / cycle_total(0);
+  return scale;
+}
+
+double cycle_matching_term(const std::vector<std::vector<double>>& cycle_costs,
+                           const std::vector<double>& scale) {
+  // Differences up to kMatchingSlack of the pair's mean are free: edge paths
+  // of two meshes of one shape differ that much (a coarse mesh's zigzag), and
+  // charging them sent anchor / anchor_dense into another basin (symmetric
+  // Dirichlet 5.0 -> 21.8). Pants of different shapes differ by factors.
+  constexpr double kMatchingSlack = 0.25;
+  double mismatch = 0;
+  for (std::size_t k = 1; k < cycle_costs.size(); ++k)
+    for (std::size_t c = 0; c < cycle_costs[0].size(); ++c) {
+      const double a = cycle_costs[0][c], b = cycle_costs[k][c] / scale[k];
+      mismatch += std::max(0.0, std::abs(b - a) - kMatchingSlack * 0.5 * (a + b));
+    }
+  return mismatch;
+}
+
+double cycle_matching_term(const SearchState& state, const std::vector<double>& scale) {
+  return cycle_matching_term(cycle_costs_of(state), scale);
+}
+
+double SearchDriver::joint_total(const std::vector<double>& surface_costs,
+                                 const std::vector<std::vector<double>>& cycle_costs) const {
+  const double total = weighted_total(surface_costs, options_.surface_weights);
+  if (options_.cycle_matching <= 0 || cycle_costs.size() < 2) return total;
+  return total + options_.cycle_matching * cycle_matching_term(cycle_costs, matching_scale_);
+}
+
 int SearchDriver::start(const SearchState& initial) {
   if (!options_.surface_weights.empty() &&
       static_cast<int>(options_.surface_weights.size()) != initial.n_surfaces())
@@ -150,17 +203,20 @@ int SearchDriver::start(const SearchState& initial) {
   SearchStep s;
   s.index = 0;
   SearchState copy = initial;
+  matching_scale_ = cycle_matching_scales(initial);
+  if (options_.cycle_matching > 0)
+    copy.total_cost = joint_total(initial.surface_costs(), cycle_costs_of(initial));
   copy.serial = next_serial_++;
   s.state = std::make_shared<const SearchState>(std::move(copy));
   s.elapsed = elapsed();
   steps_.push_back(s);
-  step_costs_ = {initial.total_cost};
+  step_costs_ = {s.state->total_cost};
   retired_ = {0};
   best_step_ = 0;
   mark_visited(initial);
   step_of_key_[state_key(initial)] = 0;
   if (observer_) observer_->on_step(s);
-  progress(fmt::format("step 0: initial decomposition, cost {:.6g}", initial.total_cost));
+  progress(fmt::format("step 0: initial decomposition, cost {:.6g}", s.state->total_cost));
   last_accept_ = std::chrono::steady_clock::now();
   return 0;
 }
@@ -356,12 +412,14 @@ std::vector<Candidate> SearchDriver::evaluate(const std::shared_ptr<const Search
       c.ok = rec.ok;
       c.failure = rec.failure;
       if (c.ok && keep) {
-        state.total_cost = weighted_total(c.surface_costs, options_.surface_weights);
+        state.total_cost =
+            joint_total(c.surface_costs, cycle_costs_of(*from, moves[i].cycle, rec.new_cycle_cost));
         c.state = adopt(std::move(state), from->serial, replaced_pants(graph, moves[i].cycle));
       }
     }
     if (c.ok) {
-      c.cost = weighted_total(c.surface_costs, options_.surface_weights);
+      c.cost =
+          joint_total(c.surface_costs, cycle_costs_of(*from, moves[i].cycle, rec.new_cycle_cost));
       c.key = key_of(moves[i].cycle, rec.moved_cycle_key);
       c.outcome = visited(c) ? Outcome::Visited : Outcome::Rejected;
     } else {
@@ -422,7 +480,7 @@ bool SearchDriver::materialize(Candidate& c) {
     state.surfaces.push_back(
         std::make_shared<const pd::Decomposition>(std::move(results[k].result)));
   }
-  state.total_cost = weighted_total(costs, options_.surface_weights);
+  state.total_cost = joint_total(costs, cycle_costs_of(state));
   c.surface_costs = costs;
   c.cost = state.total_cost;  // the same as predicted up to rounding
   c.state = adopt(std::move(state), from.serial, replaced_pants(graph_of(from), c.move.cycle));

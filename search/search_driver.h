@@ -24,6 +24,14 @@ std::vector<std::size_t> state_key(const pd::Decomposition& dec);
 std::vector<std::size_t> state_key(const SearchState& state);
 /// One key entry per cycle of `dec`, in cycle order (state_key sorts them).
 std::vector<std::size_t> cycle_keys(const pd::Decomposition& dec);
+
+/// Cycle matching (SearchOptions::cycle_matching): each surface's scale, its
+/// initial total cycle cost over surface 0's (1 for surface 0).
+std::vector<double> cycle_matching_scales(const SearchState& initial);
+/// The matching term of a state (before its weight): over cycles c and
+/// surfaces k >= 1, the part of |cost_k(c) / scale_k - cost_0(c)| above 25 %
+/// of the two's mean.
+double cycle_matching_term(const SearchState& state, const std::vector<double>& scale);
 /// The key entry of cycle `c` alone.
 std::size_t cycle_key(const pd::Decomposition& dec, int c);
 
@@ -102,8 +110,14 @@ class SearchDriver {
   pd::MoveResult apply_on_surface(const SearchState& from, int k, const pd::MoveSpec& move,
                                   const pd::MoveResult* first) const;
 
+  /// A joint state's total: the weighted surface costs, plus the cycle
+  /// matching term (SearchOptions::cycle_matching) over the cycles' costs.
+  double joint_total(const std::vector<double>& surface_costs,
+                     const std::vector<std::vector<double>>& cycle_costs) const;
+
   const criteria::Criterion& criterion_;
   SearchOptions options_;
+  std::vector<double> matching_scale_;  // per surface, set by start()
   SearchObserver* observer_;
   std::vector<SearchStep> steps_;
   std::set<std::vector<std::size_t>> visited_;

@@ -226,7 +226,35 @@ TEST(ConsistentCli, ThreeSurfacesWithWeights) {
   double weighted = 0;
   for (const auto& e : s["surfaces"])
     weighted += e["weight"].get<double>() * e["final_cost"].get<double>();
-  EXPECT_NEAR(weighted, s["search"]["final_cost"].get<double>(), 1e-6 * weighted);
+  // The total is the weighted costs plus the cycle matching term (default weight 1).
+  const nlohmann::json& m = s["search"]["cycle_matching"];
+  EXPECT_EQ(m["weight"].get<double>(), 1.0);
+  EXPECT_NEAR(weighted + m["final_term"].get<double>(), s["search"]["final_cost"].get<double>(),
+              1e-6 * weighted);
+}
+
+TEST(ConsistentCli, CycleMatchingWeightIsAnOption) {
+  const fs::path dir = scratch_dir("consistent_cycle_matching");
+  const fs::path a = generated_surface_file(dir, 2, 1500), b = generated_surface_file(dir, 2, 2500);
+  for (const char* w : {"0", "2.5"}) {
+    SCOPED_TRACE(w);
+    const fs::path out = dir / (std::string("out") + w);
+    const auto r = run_cli(fmt::format("consistent -q {} {} --cycle-matching {} --out {}",
+                                       a.string(), b.string(), w, out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_output(out, 2);
+    const nlohmann::json s = read_json(out / "consistent.json");
+    const nlohmann::json& m = s["search"]["cycle_matching"];
+    EXPECT_EQ(m["weight"].get<double>(), std::stod(w));
+    double summed = 0;
+    for (const auto& e : s["surfaces"]) summed += e["final_cost"].get<double>();
+    EXPECT_NEAR(summed + std::stod(w) * m["final_term"].get<double>(),
+                s["search"]["final_cost"].get<double>(), 1e-6 * summed);
+  }
+  const auto bad = run_cli(fmt::format("consistent {} {} --cycle-matching -1 --out {}", a.string(),
+                                       b.string(), (dir / "bad").string()));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
 TEST(ConsistentCli, BadInputsGetOneLineAndNoOutput) {

@@ -80,6 +80,70 @@ TEST(MapLandmarks, AutomaticSurgeryPointsBesideALandmarkAreLeftOut) {
   EXPECT_EQ(d["surgery"]["vertices"], lists[0]);
 }
 
+TEST(MapLandmarks, ACorrespondenceFileOfLandmarksOnlyIsHonouredExactly) {
+  // `map --correspondence FILE` with landmarks only: the same as --landmarks
+  // (a map honours the user's landmarks, not only in its alignment).
+  const fs::path dir = scratch_dir("map_landmarks_correspondence");
+  const fs::path a = generated_surface_file(dir, 2, 2500);
+  const fs::path b = generated_surface_file(dir, 2, 3500);
+  const mesh::TriangleMesh ma = mesh::load_mesh(a.string());
+  nlohmann::json pa = nlohmann::json::array(), pb = nlohmann::json::array();
+  for (mesh::Index v : {mesh::Index{10}, mesh::Index{900}, mesh::Index{1800}}) {
+    const Eigen::Vector3d x = ma.position(v);
+    pa.push_back(v);
+    pb.push_back({{"xyz", {x.x(), x.y(), x.z()}}});
+  }
+  const fs::path landmarks = dir / "landmarks.json";
+  write_text(landmarks, nlohmann::json{{"landmarks", {pa, pb}}}.dump());
+  const fs::path out = dir / "out";
+  const CommandResult r = run_cli(fmt::format("map {} {} --correspondence {} --out {}", a.string(),
+                                              b.string(), landmarks.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("landmarks only: they are punched as surgery holes"), std::string::npos)
+      << r.output;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  for (const char* d : {"a_to_b", "b_to_a"}) {
+    SCOPED_TRACE(d);
+    EXPECT_EQ(m[d]["centres"].get<int>(), 3);
+    EXPECT_EQ(m[d]["centre_error"].get<double>(), 0.0);
+  }
+  // `consistent` keeps them for the alignment only: no holes.
+  const fs::path cons = dir / "consistent";
+  const CommandResult c =
+      run_cli(fmt::format("consistent {} {} --correspondence {} --out {} -q", a.string(),
+                          b.string(), landmarks.string(), cons.string()));
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const nlohmann::json d = read_json(cons / ("0-" + a.stem().string()) / "decomposition.json");
+  EXPECT_FALSE(d.contains("surgery") && !d["surgery"].is_null()) << d["surgery"].dump();
+}
+
+TEST(MapLandmarks, AutomaticSurgeryCountsTheLandmarksAmongItsHoles) {
+  // auto:5 with 3 landmarks (on three of the automatic points): 3 landmark
+  // holes and 2 automatic ones, 5 in all.
+  const fs::path dir = scratch_dir("map_landmarks_count");
+  const fs::path a = generated_surface_file(dir, 1, 1500);
+  const fs::path b = generated_surface_file(dir, 1, 2000);
+  const fs::path first = dir / "first";
+  const CommandResult r0 = run_cli(fmt::format("consistent {} {} --surgery auto:3 --out {} -q",
+                                               a.string(), b.string(), first.string()));
+  ASSERT_EQ(r0.exit_code, 0) << r0.output;
+  nlohmann::json lists = nlohmann::json::array();
+  for (const fs::path& d : {first / ("0-" + a.stem().string()), first / ("1-" + b.stem().string())})
+    lists.push_back(read_json(d / "decomposition.json")["surgery"]["vertices"]);
+  const fs::path landmarks = dir / "landmarks.json";
+  write_text(landmarks, nlohmann::json{{"landmarks", lists}}.dump());
+  const fs::path out = dir / "out";
+  const CommandResult r =
+      run_cli(fmt::format("consistent {} {} --surgery auto:5 --landmarks {} --out {}", a.string(),
+                          b.string(), landmarks.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 points at the surfaces' extremities, 3 at landmarks"),
+            std::string::npos)
+      << r.output;
+  const nlohmann::json d = read_json(out / ("0-" + a.stem().string()) / "decomposition.json");
+  EXPECT_EQ(d["surgery"]["vertices"].size(), 5u);
+}
+
 TEST(MapLandmarks, ALandmarksFileWithoutLandmarksOrForOtherSurfacesIsOneLine) {
   const fs::path dir = scratch_dir("map_landmarks_bad");
   const fs::path a = generated_surface_file(dir, 1, 1500);

@@ -426,6 +426,74 @@ TEST(Consistent, JointSearchIsThreadIndependentAndWeighted) {
   EXPECT_THROW(search::make_state(init.decompositions, {1.0, -2.0}), InvalidInput);
 }
 
+// The cycle matching term (SearchOptions::cycle_matching): corresponding
+// cycles' costs, surface 1's scaled by the surfaces' initial cycle totals,
+// are charged beyond 25 % of their mean, on top of the summed costs.
+double matching_term(const std::vector<double>& a, const std::vector<double>& b, double scale) {
+  double m = 0;
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    const double y = b[c] / scale;
+    m += std::max(0.0, std::abs(y - a[c]) - 0.25 * 0.5 * (a[c] + y));
+  }
+  return m;
+}
+
+double cycle_total(const pd::Decomposition& d) {
+  double t = 0;
+  for (double c : d.cycle_costs) t += c;
+  return t;
+}
+
+TEST(Consistent, CycleMatchingChargesCorrespondingCyclesOfOtherProportions) {
+  // A genus-3 chain and a copy stretched 3x along its length: the cycles
+  // around the chain grow, those around the handles' arms do not.
+  std::vector<mesh::TriangleMesh> ms;
+  ms.push_back(asymmetric_surface(3, 3000));
+  std::vector<Eigen::Vector3d> p = ms[0].positions();
+  for (Eigen::Vector3d& x : p) x.x() *= 3;
+  ms.push_back(mesh::TriangleMesh(std::move(p), ms[0].triangles()));
+  criteria::LengthCriterion length;
+  const ConsistentResult init = consistent_initial_decomposition(ptrs(ms), length, {});
+  const pd::Decomposition &a = init.decompositions[0], &b = init.decompositions[1];
+  const double scale = cycle_total(b) / cycle_total(a);
+  const double initial_term = matching_term(a.cycle_costs, b.cycle_costs, scale);
+  ASSERT_GT(initial_term, 0);  // the stretch changes the proportions
+  // Step 0's total is the summed cost plus the term.
+  const search::SearchResult none =
+      search::make_strategy("greedy")->run(search::make_state(init.decompositions), length,
+                                           {.max_steps = 0, .cycle_matching = 1}, nullptr);
+  EXPECT_NEAR(none.best.total_cost, a.total_cost + b.total_cost + initial_term, 1e-9);
+  // The search with the term ends with corresponding cycles closer in
+  // proportion than the search without it.
+  auto final_term = [&](const search::SearchResult& r) {
+    return matching_term(r.best_surface(0).cycle_costs, r.best_surface(1).cycle_costs, scale);
+  };
+  const search::SearchResult plain = search::make_strategy("greedy")->run(
+      search::make_state(init.decompositions), length, {.max_steps = 20}, nullptr);
+  const search::SearchResult matched =
+      search::make_strategy("greedy")->run(search::make_state(init.decompositions), length,
+                                           {.max_steps = 20, .cycle_matching = 1}, nullptr);
+  EXPECT_LE(final_term(matched), final_term(plain));
+  EXPECT_NEAR(
+      matched.best.total_cost,
+      matched.best_surface(0).total_cost + matched.best_surface(1).total_cost + final_term(matched),
+      1e-9);
+  // A scaled copy has the same proportions: the term is 0 and changes nothing.
+  std::vector<mesh::TriangleMesh> same;
+  same.push_back(ms[0]);
+  same.push_back(moved(ms[0], {.rotation = Eigen::Matrix3d::Identity(), .scale = 2.0}));
+  const ConsistentResult init2 = consistent_initial_decomposition(ptrs(same), length, {});
+  const search::SearchResult off = search::make_strategy("greedy")->run(
+      search::make_state(init2.decompositions), length, {.max_steps = 20}, nullptr);
+  const search::SearchResult on =
+      search::make_strategy("greedy")->run(search::make_state(init2.decompositions), length,
+                                           {.max_steps = 20, .cycle_matching = 1}, nullptr);
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(off.best_surface(k).cycles, on.best_surface(k).cycles);
+  search::SearchOptions bad;
+  bad.cycle_matching = -1;
+  EXPECT_FALSE(bad.is_valid(nullptr));
+}
+
 TEST(Consistent, WrittenCorrespondenceReproducesTheDecompositions) {
   const mesh::TriangleMesh a = asymmetric_surface(2, 2500);
   const mesh::TriangleMesh b = moved(asymmetric_surface(2, 3500), random_similarity(2));
