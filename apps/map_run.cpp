@@ -165,10 +165,13 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   if (!still_fails()) return;
   const consistent::SurfaceCorrespondence& sc = run.correspondence.surfaces[1];
   std::vector<Alternative> alternatives;
-  if (c.loop_transfer == "auto" && sc.loops == "matched")
+  // Without cut loops (genus 0: surgery holes only) the loop choices change
+  // nothing (human_man / cow ran the same consistent stage and map 3 times).
+  const bool has_loops = !sc.cut_loops.empty();
+  if (has_loops && c.loop_transfer == "auto" && sc.loops == "matched")
     alternatives.push_back({"B's cut loops traced along A's", "--loop-transfer always",
                             [](ConsistentCliOptions& o) { o.loop_transfer = "always"; }, true});
-  if (c.loop_transfer == "auto" && sc.loops == "transferred")
+  if (has_loops && c.loop_transfer == "auto" && sc.loops == "transferred")
     alternatives.push_back({"B's own cut loops, matched to A's", "--loop-transfer never",
                             [](ConsistentCliOptions& o) { o.loop_transfer = "never"; }});
   if (c.arc_guide == "auto" && !sc.arc_guided)
@@ -178,7 +181,7 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   // search moves them on to where B's own geometry wants them. 3holes /
   // genus3 (equal weights: 0 / 24 flipped) maps fold-free at 0.35 / 1.04 %,
   // then, with the shortest seams, 0.41 / 0.88 %.
-  if (c.loop_transfer == "auto" && sc.loops == "matched" && c.weights.empty())
+  if (has_loops && c.loop_transfer == "auto" && sc.loops == "matched" && c.weights.empty())
     alternatives.push_back({"B's cut loops traced along A's, B's cost weighted twice",
                             "--loop-transfer always --weights 1 2",
                             [](ConsistentCliOptions& o) {
@@ -208,6 +211,15 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
   }
   int best = -1;  // -1: the first run
   bool tracing_failed = false;
+  // The cycles of every run mapped so far (the first one's first): a run
+  // that ends in the same decompositions gives the same map.
+  std::vector<std::pair<std::string, std::vector<std::vector<std::vector<pd::Index>>>>> mapped;
+  auto cycles_of = [](const ConsistentOutputs& r) {
+    std::vector<std::vector<std::vector<pd::Index>>> cycles;
+    for (const pd::Decomposition& d : r.decompositions) cycles.push_back(d.cycles);
+    return cycles;
+  };
+  mapped.emplace_back("the first run", cycles_of(run));
   for (int i = 0; first_files && i < static_cast<int>(alternatives.size()) && still_fails(); ++i) {
     const Alternative& alt = alternatives[i];
     if (alt.traces && tracing_failed) {
@@ -231,13 +243,21 @@ void retry_with_other_choices(const ConsistentCliOptions& c, const CLI::App& app
       ConsistentCliOptions o = c;
       alt.set(o);
       ConsistentOutputs again = run_consistent(o, app);
-      MapAttempt second = map_consistent_run(again, map_mesh, options);
-      outcome = summary(second.result);
-      if (!attempt || better(second.result, attempt->result)) {
-        run = std::move(again);
-        attempt = std::move(second);
-        best = i;
-        kept = true;
+      const auto cycles = cycles_of(again);
+      const auto same = std::find_if(mapped.begin(), mapped.end(),
+                                     [&](const auto& m) { return m.second == cycles; });
+      if (same != mapped.end()) {
+        outcome = fmt::format("the same decompositions as {}: not mapped again", same->first);
+      } else {
+        mapped.emplace_back(alt.what, cycles);
+        MapAttempt second = map_consistent_run(again, map_mesh, options);
+        outcome = summary(second.result);
+        if (!attempt || better(second.result, attempt->result)) {
+          run = std::move(again);
+          attempt = std::move(second);
+          best = i;
+          kept = true;
+        }
       }
     } catch (const consistent::TracingError& e) {
       outcome = fmt::format("failed ({})", e.what());
