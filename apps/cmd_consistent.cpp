@@ -491,7 +491,7 @@ ConsistentOutputs run_consistent(const ConsistentCliOptions& c, const CLI::App& 
   log(
       fmt::format("consistent decomposition of {} surfaces: summed total {:.6g} (initial {:.6g}); "
                   "wrote {}/consistent.json, correspondence.json, one folder per surface{}",
-                  n, sr.best.total_cost, initial.total_cost, c.out,
+                  n, sr.best.total_cost, initial_total, c.out,
                   log_path.empty() ? "" : " and the trajectory " + log_path));
   ConsistentOutputs outputs;
   outputs.inputs = c.inputs;
