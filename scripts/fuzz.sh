@@ -25,6 +25,8 @@ tailor=build/tailor
 [ -x "$tailor" ] || bash scripts/build.sh
 
 corpus=build-fuzz/corpus
+# Findings are this run's only (an earlier run's failing inputs stay in its log).
+rm -rf build-fuzz/findings
 mkdir -p "$corpus"/{off,obj,ply,stl} build-fuzz/findings
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 # The fuzzers write each input to a file under TMPDIR: a private folder in
@@ -74,12 +76,16 @@ for ext in off obj ply stl; do
   fi
 done
 for r in $readers; do
-  max_len=65536 timeout=10
+  max_len=65536 timeout=10 malloc_limit=4096
   # The .h5 readers: the CLI's seeds are larger; an input runs in milliseconds.
-  case $r in trajectory | map) max_len=262144 timeout=3 ;; esac
+  # Their guarded child (framework/io/guarded_read.h) may allocate up to its
+  # own limit of 6 GiB, so libFuzzer's per-malloc limit (which the child
+  # inherits) lies above it: a larger allocation fails there, a refusal.
+  case $r in trajectory | map) max_len=262144 timeout=3 malloc_limit=6400 ;; esac
   echo "fuzz: $r for ${output_seconds} s"
   build-fuzz/fuzz_$r "$corpus/$r" tests/fuzz/corpus/$r -max_total_time="$output_seconds" \
-    -timeout=$timeout -rss_limit_mb=4096 -max_len=$max_len -print_final_stats=1 \
+    -timeout=$timeout -rss_limit_mb=4096 -malloc_limit_mb=$malloc_limit -max_len=$max_len \
+    -print_final_stats=1 \
     -artifact_prefix=build-fuzz/findings/$r- > build-fuzz/fuzz-$r.log 2>&1 || true
   grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' \
     build-fuzz/fuzz-$r.log || true

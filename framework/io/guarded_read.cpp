@@ -25,6 +25,13 @@
 #include "framework/core/error.h"
 #include "framework/io/hdf5_errors.h"
 
+// Set by the sanitizer runtimes (ASan, UBSan) when a build has them: the
+// function a sanitizer report calls before the process dies. libFuzzer sets
+// it to write the current input as a crash of the fuzz target; a guarded
+// child must die alone (its death is the caller's refusal), so it clears it.
+// Weak, so null in a build without sanitizers.
+extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
+
 namespace tailor::io {
 
 namespace {
@@ -260,6 +267,9 @@ std::uint64_t address_space_bytes() {
 
 void run_child(const std::function<std::string()>& probe, const GuardLimits& limits,
                std::uint64_t address_space, int fd, bool keep_stderr) {
+  // No handler or sanitizer callback of the caller (e.g. libFuzzer's, which
+  // would record the input as a crash of the caller) runs when the child dies.
+  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGSYS, SIGXCPU, SIGALRM, SIGPIPE})
     signal(sig, SIG_DFL);
   sigset_t none;

@@ -7,8 +7,10 @@ file(GLOB TAILOR_READER_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/framework/io/*.cpp
   ${PROJECT_SOURCE_DIR}/framework/mesh/*.cpp
   ${PROJECT_SOURCE_DIR}/framework/topology/*.cpp)
-# Result writers with their own libraries (HDF5, libpng) are not readers.
-list(FILTER TAILOR_READER_SOURCES EXCLUDE REGEX "framework/io/(hdf5_file|png_image)\\.cpp$")
+# Files with their own libraries (the HDF5 and libpng writers, the guarded
+# HDF5 read) are not mesh readers.
+list(FILTER TAILOR_READER_SOURCES EXCLUDE REGEX
+     "framework/io/(hdf5_file|png_image|guarded_read)\\.cpp$")
 add_library(tailor_readers STATIC ${TAILOR_READER_SOURCES})
 target_include_directories(tailor_readers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tailor_readers PUBLIC
