@@ -38,6 +38,7 @@ struct MapCliOptions {
   std::string anchor = "alignment";
   std::string seams = "auto";
   std::string sides = "curved";
+  std::string seam_winding = "free";
   std::string from;  // an earlier consistent (or map) output folder
   int smooth_iterations = 20;
   int smooth_band = 2;
@@ -65,6 +66,10 @@ int run_map(const MapCliOptions& m, const CLI::App& app) {
   options.layout = map::parse_hexagon_layout(m.hexagon);
   options.interior = map::parse_flattening_interior(m.interior);
   options.anchor = map::parse_curve_anchor(m.anchor);
+  if (m.seam_winding != "free" && m.seam_winding != "match")
+    throw InvalidInput(
+        fmt::format("--seam-winding must be free or match, not '{}'", m.seam_winding));
+  options.match_seam_winding = m.seam_winding == "match";
   // auto: the middle seams, and the shortest where their map fails.
   const bool seams_fallback = m.seams == "auto";
   try {
@@ -211,6 +216,12 @@ Runner add_map_command(CLI::App& app) {
                   "shortest paths, each boundary halved) | disk (A's ends the paper's way: "
                   "shortest paths in a harmonic flattening of the pants onto a disk, its longest "
                   "boundary on the circle; the seams run between those ends on the surface)")
+      ->capture_default_str();
+  sub->add_option("--seam-winding", o->seam_winding,
+                  "How B's seams wind around their pants' boundaries: free (the shortest "
+                  "between their ends) | match (the shortest that winds as A's seam does, "
+                  "measured over the pants' flows); metrics.json reports both surfaces' seam "
+                  "twists (seam_winding) either way")
       ->capture_default_str();
   sub->add_option("--map-mesh", o->map_mesh,
                   "Which mesh of each surface the map carries: auto (the input's, or where the "

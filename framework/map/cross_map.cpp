@@ -20,6 +20,7 @@
 #include "framework/map/edge_insertion.h"
 #include "framework/map/harmonic.h"
 #include "framework/map/pants_patch.h"
+#include "framework/map/seam_twist.h"
 #include "framework/map/seams.h"
 #include "framework/map/triangle_locator.h"
 
@@ -332,6 +333,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   if (anchor_at_seams) free_b = extract_pants(dec_b, sb.mesh, sb.curves);
   const int n_pants = static_cast<int>(pants_a.size());
   std::vector<Seams> seams_a(n_pants);
+  std::vector<std::optional<std::array<SeamTwist, 3>>> twists_a(n_pants);
   const bool keep_to_middle = options.seams != SeamMetric::Shortest;
   std::vector<std::optional<Seams>> seams_free_b(n_pants);
   std::vector<Index> faces_b_of(n_pants, 0);
@@ -352,6 +354,14 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
         seams_a[p] = seams_between(pants_a[p], ends, nullptr, keep_to_middle);
       } catch (const AlgorithmError&) {
         // keep the free seams
+      }
+      // How A's seams wind, for B's to wind alike (each flow cut along a seam).
+      {
+        const PantsFlows flows = pants_flows(pants_a[p], seams_a[p]);
+        if (!flows[0].empty() && !flows[1].empty() && !flows[2].empty()) {
+          twists_a[p].emplace();
+          for (int s = 0; s < 3; ++s) (*twists_a[p])[s] = seam_twist(flows, s, seams_a[p][s]);
+        }
       }
     } else {
       split_boundary_chords(free_b[p]);
@@ -466,6 +476,7 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
   map_curves(sa, sb, maps, true, sa.mesh.n_vertices(), image_a);
   map_curves(sb, sa, maps, false, sb.mesh.n_vertices(), image_b);
   out.half_patches.resize(2 * n_pants);
+  out.seam_winding.resize(n_pants);
   std::mutex progress_mutex;
   int done = 0;
   // Per pants: both surfaces' hexagons, B's matched to A's (hex_b[p][j]
@@ -488,7 +499,9 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
           guides[s].points.push_back(a_to_b_frame.apply(pants_a[p].mesh.position(v)));
       }
     const Seams seams_b = with_refinement(pb, [&] {
-      return seams_between(pb, ends, options.guide_seams ? &guides : nullptr, keep_to_middle);
+      return seams_between(pb, ends, options.guide_seams ? &guides : nullptr, keep_to_middle,
+                           twists_a[p] ? &*twists_a[p] : nullptr, &out.seam_winding[p],
+                           options.match_seam_winding);
     });
     std::array<HexagonPatch, 2>& ha = hex_a[p];
     ha = slice_pants(pants_a[p], seams_a[p]);
@@ -563,6 +576,14 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
           "the area (a protrusion; round trips suffer): --interior symmetric-dirichlet spreads it",
           r.pants, r.half, squeeze));
   }
+
+  for (int p = 0; p < n_pants && options.match_seam_winding; ++p)
+    for (int s = 0; s < 3; ++s)
+      if (twists_a[p] && !out.seam_winding[p].matched[s])
+        out.warnings.push_back(fmt::format(
+            "pants {} seam {}: no seam of B between its ends winds as A's does (twists {:.2f}, "
+            "{:.2f} on A): B's is the shortest between them, and the halves may differ",
+            p, s, out.seam_winding[p].wanted_own[s], out.seam_winding[p].wanted_previous[s]));
 
   // Onto the input meshes, then smoothing across the cycles there.
   t0 = Clock::now();
@@ -746,6 +767,34 @@ nlohmann::json CrossMap::to_json() const {
     patches.push_back(p);
   }
   j["half_patches"] = patches;
+  // Per pants and seam: the twists over the seam's flow and the previous
+  // flow on A and B (seam_twist.h), and whether B's seam winds as A's.
+  // twist_error: B's twist less A's, wrapped to (-1/2, 1/2]: how far B's ends
+  // sit from where A's flows put them (below 0.1 between remeshes of one
+  // shape; near 1/2 the hexagons are turned half a boundary against each other).
+  nlohmann::json winding = nlohmann::json::array();
+  double worst_twist_error = 0;
+  for (std::size_t p = 0; p < seam_winding.size(); ++p) {
+    const SeamWinding& w = seam_winding[p];
+    if (!w.used) continue;
+    nlohmann::json seams = nlohmann::json::array();
+    auto wrapped = [](double x) { return x - std::round(x); };
+    for (int s = 0; s < 3; ++s) {
+      const double e_own = wrapped(w.own[s] - w.wanted_own[s]);
+      const double e_prev = wrapped(w.previous[s] - w.wanted_previous[s]);
+      if (std::isfinite(e_own) && std::isfinite(e_prev))
+        worst_twist_error = std::max({worst_twist_error, std::abs(e_own), std::abs(e_prev)});
+      seams.push_back({{"twist_error", {finite_or_null(e_own), finite_or_null(e_prev)}}});
+    }
+    for (int s = 0; s < 3; ++s) {
+      seams[s]["twist_a"] = {finite_or_null(w.wanted_own[s]), finite_or_null(w.wanted_previous[s])};
+      seams[s]["twist_b"] = {finite_or_null(w.own[s]), finite_or_null(w.previous[s])};
+      seams[s]["winding_matched"] = w.matched[s];
+    }
+    winding.push_back({{"pants", p}, {"seams", seams}});
+  }
+  j["seam_winding"] = winding;
+  j["seam_twist_error_max"] = worst_twist_error;
   double overlap = 0;
   for (const HalfPatchReport& r : half_patches) overlap = std::max(overlap, r.domain_overlap);
   j["domain_overlap"] = overlap;

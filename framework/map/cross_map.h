@@ -67,6 +67,14 @@ struct CrossMapOptions {
   /// alignment only (as the consistent stage's arc guides): `tailor map`
   /// sets it where that stage guided surface B.
   bool guide_seams = false;
+  /// B's seam s is the shortest that winds around its pants' boundaries as
+  /// A's seam s does (seam_twist.h); off (default): the shortest between its
+  /// ends. Both ways metrics.json reports the seams' twists (seam_winding).
+  /// On it made 3holes / genus3 worse (symmetric Dirichlet 82 -> 11485):
+  /// there the ends themselves are up to half a turn off (the fractional
+  /// twists differ by up to 0.45; below 0.1 on remeshes of one shape), which
+  /// no choice of winding repairs.
+  bool match_seam_winding = false;
   CornerOptimizerOptions optimizer;
   /// The composed map's distortion lowered inside the bijections
   /// (composed_refinement.h); max_iterations 0 = off.
@@ -96,6 +104,9 @@ struct DirectionalMap {
 struct CrossMap {
   DirectionalMap a_to_b, b_to_a;
   std::vector<HalfPatchReport> half_patches;
+  /// Per pants: how B's seams wind against A's (seams_between()'s report;
+  /// empty entries where winding was not matched).
+  std::vector<SeamWinding> seam_winding;
   /// Per curve (cycles, then original boundaries): the arc-length map's
   /// anchors (t_A, t_B), and how they were chosen ("seams", "seams of pants
   /// P", "agreement", "alignment").

@@ -11,6 +11,7 @@
 
 #include "framework/core/error.h"
 #include "framework/map/harmonic.h"
+#include "framework/map/seam_twist.h"
 #include "framework/pd/cut_mesh.h"
 
 namespace tailor::map {
@@ -319,7 +320,9 @@ Seams free_seams(const PantsPatch& pants, SeamMetric metric) {
 }
 
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
-                    const std::array<pd::ArcGuide, 3>* guides, bool keep_to_middle) {
+                    const std::array<pd::ArcGuide, 3>* guides, bool keep_to_middle,
+                    const std::array<SeamTwist, 3>* twists, SeamWinding* winding,
+                    bool match_winding) {
   const mesh::TriangleMesh& m = pants.mesh;
   const Index n = m.n_vertices();
   std::array<std::optional<pd::GuideDistance>, 3> near;
@@ -327,6 +330,16 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
     if (!(*guides)[s].empty()) near[s].emplace((*guides)[s]);
   std::vector<char> blocked(n, 0);
   for (const auto& e : ends) blocked[e[0]] = blocked[e[1]] = 1;
+  // The pants' flows, each cut along a first shortest path between its ends.
+  PantsFlows flows;
+  if (twists) {
+    std::array<std::vector<Index>, 3> cuts;
+    for (int s = 0; s < 3; ++s)
+      cuts[s] =
+          shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), std::vector<char>(n, 0));
+    flows = pants_flows(pants, cuts);
+  }
+  auto solved = [&](int s) { return !flows[s].empty() && !flows[(s + 2) % 3].empty(); };
   Seams seams;
   std::vector<double> pull;  // seam 0's middle_pull, once seam 0 is found
   for (int s = 0; s < 3; ++s) {
@@ -342,7 +355,21 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
           if (!own[u] && !m.is_boundary_vertex(u)) here[u] = 1;
         });
     const pd::GuideDistance* guide = near[s] ? &*near[s] : nullptr;
+    bool matched = false;
     auto find = [&](const std::vector<double>* factor) {
+      // Of the wanted winding where one is wanted; else (or where no such
+      // seam is free) the shortest between the ends.
+      if (twists && match_winding && solved(s))
+        for (const std::vector<char>* walls : {&here, &blocked}) {
+          std::vector<Index> path =
+              shortest_path_with_twist(m, flows, s, (*twists)[s], ends[s][0], ends[s][1], *walls,
+                                       kNearBoundaryCost, guide, factor);
+          if (!path.empty()) {
+            matched = true;
+            return path;
+          }
+        }
+      matched = false;
       std::vector<Index> path = shortest_interior_path(m, {ends[s][0]}, mark(n, {ends[s][1]}), here,
                                                        kNearBoundaryCost, guide, factor);
       if (path.empty())
@@ -352,14 +379,29 @@ Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 
     };
     seams[s] = find(pull.empty() ? nullptr : &pull);
     if (seams[s].empty()) no_seam(pants, s);
+    bool seam_matched = matched;
     if (s == 0 && keep_to_middle) {
       // As the free seams: seam 0 along the middle streamline, seams 1 and 2
       // in the middle as seen across it.
       if (const auto pull0 = streamline_pull(m, seams[0], pants.curve_vertices[2]); !pull0.empty())
-        if (auto middle = find(&pull0); !middle.empty()) seams[0] = std::move(middle);
+        if (auto middle = find(&pull0); !middle.empty() && (matched || !seam_matched)) {
+          seams[0] = std::move(middle);
+          seam_matched = matched;
+        }
       pull = middle_pull(m, seams[0]);
     }
     block(blocked, seams[s]);
+    if (winding && twists) {
+      winding->used = true;
+      winding->wanted_own[s] = (*twists)[s].own;
+      winding->wanted_previous[s] = (*twists)[s].previous;
+      winding->matched[s] = seam_matched;
+      if (solved(s)) {
+        const SeamTwist got = seam_twist(flows, s, seams[s]);
+        winding->own[s] = got.own;
+        winding->previous[s] = got.previous;
+      }
+    }
   }
   return seams;
 }

@@ -97,14 +97,31 @@ std::vector<Eigen::Vector2d> disk_flattening(const PantsPatch& pants);
 /// exist (the pants is too thin for three disjoint paths at this resolution).
 Seams free_seams(const PantsPatch& pants, SeamMetric metric = SeamMetric::Surface);
 
+struct SeamTwist;  // seam_twist.h
+
+/// How seams_between() met prescribed twists: per seam the twists wanted (the
+/// other surface's seam's), the ones its seam has, and whether that seam is
+/// the shortest of the wanted winding (false: no such seam is disjoint from
+/// the others, or the pants' flows could not be solved; it is then the
+/// shortest seam between its ends).
+struct SeamWinding {
+  std::array<double, 3> wanted_own{}, wanted_previous{}, own{}, previous{};
+  std::array<bool, 3> matched{false, false, false};
+  bool used = false;  // twists were prescribed
+};
+
 /// Seams between given ends: ends[s] = {vertex on slot s, vertex on slot s+1}.
 /// With `guides` (one per seam, empty ones ignored), seam s follows guide s:
 /// the other surface's seam carried into this one's frame, so that the two
 /// surfaces' seams run alike, not merely between corresponding ends. With
-/// `keep_to_middle` false, plain shortest paths (SeamMetric::Shortest).
+/// `twists` (seam_twist.h; the other surface's seams'), the seams' twists are
+/// reported in `winding`, and with `match_winding` seam s is the shortest
+/// that winds around the pants' boundaries as the other surface's seam s does. With `keep_to_middle` false, plain
+/// shortest paths (SeamMetric::Shortest).
 /// \throw AlgorithmError when none exist.
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
-                    const std::array<pd::ArcGuide, 3>* guides = nullptr,
-                    bool keep_to_middle = true);
+                    const std::array<pd::ArcGuide, 3>* guides = nullptr, bool keep_to_middle = true,
+                    const std::array<SeamTwist, 3>* twists = nullptr,
+                    SeamWinding* winding = nullptr, bool match_winding = true);
 
 }  // namespace tailor::map

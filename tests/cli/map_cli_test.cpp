@@ -243,6 +243,28 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   EXPECT_EQ(ms["options"]["curve_anchor"], "seams");
   ASSERT_EQ(ms["curves"].size(), 3u);
   for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
+  // Seam winding: both surfaces' seam twists are reported; on these alike
+  // tubes B's ends sit where A's flows put them (twist errors below 0.1), and
+  // `match` finds every seam of the winding A's has.
+  EXPECT_EQ(m["options"]["seam_winding"], "free") << "the default";
+  for (const char* winding : {"free", "match"}) {
+    SCOPED_TRACE(winding);
+    const nlohmann::json mw =
+        map_with(std::string("winding_") + winding, std::string("--seam-winding ") + winding);
+    ASSERT_FALSE(mw.is_null());
+    EXPECT_EQ(mw["options"]["seam_winding"], winding);
+    ASSERT_EQ(mw["seam_winding"].size(), 2u);  // two pants
+    for (const auto& p : mw["seam_winding"])
+      for (const auto& seam : p["seams"]) {
+        EXPECT_LT(std::abs(seam["twist_error"][0].get<double>()), 0.1) << seam;
+        EXPECT_LT(std::abs(seam["twist_error"][1].get<double>()), 0.1) << seam;
+        if (std::string(winding) == "match") {
+          EXPECT_TRUE(seam["winding_matched"].get<bool>()) << seam;
+        }
+      }
+    EXPECT_LT(mw["seam_twist_error_max"].get<double>(), 0.1);
+    for (const char* d : {"a_to_b", "b_to_a"}) EXPECT_EQ(mw[d]["metrics"]["flipped_triangles"], 0);
+  }
   // The paper's seams (chosen in each pants' disk flattening), and the
   // default surface seams, each fold-free and recorded. On these mirror
   // symmetric tubes both cut along the mirror plane; on a sheared copy of A
@@ -482,6 +504,7 @@ TEST(MapCli, BadInputsGetOneLineAndNoMapFiles) {
       {pair + " --hexagon bogus", "unknown hexagon layout 'bogus'", 2},
       {pair + " --curve-anchor bogus", "unknown curve anchor 'bogus'", 2},
       {pair + " --seams bogus", "--seams must be auto, surface, shortest or disk, not 'bogus'", 2},
+      {pair + " --seam-winding twisted", "--seam-winding must be free or match, not 'twisted'", 2},
       {pair + " --interior bogus", "unknown flattening interior 'bogus'", 2},
       {pair + " --smooth-iterations -1", "--smooth-iterations", 2},
       {pair + " --smooth-band -3", "--smooth-band", 2},
