@@ -28,11 +28,15 @@ namespace fs = std::filesystem;
 namespace {
 
 // A suite's problems: every one counted, the first kShownProblems kept (a
-// suite of 10^6 bad generated models is 11 lines, not 10^6).
+// suite of 10^6 bad generated models is 11 lines, not 10^6). A problem said
+// in the same words as the one before or as one shown (e.g. one bad value
+// in a model list that expands to several models) is said once.
 constexpr std::size_t kShownProblems = 10;
 class Problems {
  public:
   void push_back(std::string p) {
+    if (p == last_ || std::find(shown_.begin(), shown_.end(), p) != shown_.end()) return;
+    last_ = p;
     if (shown_.size() < kShownProblems) shown_.push_back(std::move(p));
     ++count_;
   }
@@ -42,6 +46,7 @@ class Problems {
 
  private:
   std::vector<std::string> shown_;
+  std::string last_;
   std::size_t count_ = 0;
 };
 
