@@ -195,7 +195,9 @@ Runner add_map_command(CLI::App& app) {
                   "folder instead of computing them (no meshes then; --out defaults to it)");
   sub->add_option("--curve-anchor", o->anchor,
                   "Where corresponding cycles start: alignment (best match after aligning B to "
-                  "A) | seams (where both surfaces' own seams meet them)")
+                  "A) | seams (where both surfaces' own seams meet them) | flows (the alignment's, "
+                  "each curve then turned so that B's seam ends sit where B's pants' flows put "
+                  "A's)")
       ->capture_default_str();
   sub->add_option("--smooth-iterations", o->smooth_iterations,
                   "Sweeps of the smoothing across the cycles (0 = none)")

@@ -18,6 +18,7 @@
 #include "framework/core/error.h"
 #include "framework/map/curve_map.h"
 #include "framework/map/edge_insertion.h"
+#include "framework/map/flow_offsets.h"
 #include "framework/map/harmonic.h"
 #include "framework/map/pants_patch.h"
 #include "framework/map/seam_twist.h"
@@ -54,11 +55,20 @@ bool CrossMapOptions::is_valid(std::string* why) const {
 CurveAnchor parse_curve_anchor(const std::string& name) {
   if (name == "seams") return CurveAnchor::Seams;
   if (name == "alignment") return CurveAnchor::Alignment;
-  throw InvalidInput(fmt::format("unknown curve anchor '{}' (choose seams or alignment)", name));
+  if (name == "flows") return CurveAnchor::Flows;
+  throw InvalidInput(
+      fmt::format("unknown curve anchor '{}' (choose alignment, seams or flows)", name));
 }
 
 std::string to_string(CurveAnchor anchor) {
-  return anchor == CurveAnchor::Seams ? "seams" : "alignment";
+  switch (anchor) {
+    case CurveAnchor::Seams:
+      return "seams";
+    case CurveAnchor::Flows:
+      return "flows";
+    default:
+      return "alignment";
+  }
 }
 
 namespace {
@@ -304,6 +314,67 @@ void round_trip(DirectionalMap& there, const DirectionalMap& back, const mesh::T
 
 }  // namespace
 
+namespace {
+// --curve-anchor flows (flow_offsets.h): every curve map turned so that B's
+// seam ends sit where B's pants' flows put A's (A's seam twists).
+void turn_curves_by_flows(const pd::Decomposition& dec_b, const SurfaceData& sa,
+                          const SurfaceData& sb, const std::vector<PantsPatch>& pants_a,
+                          const std::vector<Seams>& seams_a,
+                          const std::vector<std::optional<std::array<SeamTwist, 3>>>& twists_a,
+                          std::vector<CurveCorrespondence>& maps, CrossMap& out) {
+  const int n_pants = static_cast<int>(pants_a.size());
+  const int n_curves = static_cast<int>(maps.size());
+  const std::vector<PantsPatch> pants_b = extract_pants(dec_b, sb.mesh, sb.curves);
+  std::vector<FlowTerms> terms(n_pants);
+  tbb::parallel_for(0, n_pants, [&](int p) {
+    if (!twists_a[p]) return;
+    const PantsPatch& pb = pants_b[p];
+    FlowTerms& t = terms[p];
+    t.curve = pants_a[p].curve;  // slot s is the same curve on both surfaces
+    t.wanted = *twists_a[p];
+    const Index n = pb.mesh.n_vertices();
+    std::array<std::vector<Index>, 3> cuts;
+    for (int f = 0; f < 3; ++f) {
+      std::vector<char> target(n, 0);
+      for (Index v : pb.curve_vertices[(f + 1) % 3]) target[v] = 1;
+      cuts[f] =
+          shortest_interior_path(pb.mesh, pb.curve_vertices[f], target, std::vector<char>(n, 0));
+    }
+    const PantsFlows flows = pants_flows(pb, cuts);
+    for (int f = 0; f < 3; ++f) {
+      if (flows[f].empty()) continue;
+      t.solved[f] = true;
+      for (int q : {f, (f + 1) % 3}) {
+        LoopFlow& loop = t.flow[f][q];
+        const int k = pb.curve[q];
+        for (Index v : pb.curve_vertices[q]) {
+          const Index d = pb.to_dec[v];
+          loop.t.push_back(sb.params[k].param(sb.index_on[d]));
+          loop.psi.push_back(flows[f][v]);
+        }
+        loop.sort_by_t();
+      }
+    }
+    for (int s = 0; s < 3; ++s)
+      for (int e = 0; e < 2; ++e) {
+        const int k = pants_a[p].curve[e == 0 ? s : (s + 1) % 3];
+        const Index d = pants_a[p].to_dec[e == 0 ? seams_a[p][s].front() : seams_a[p][s].back()];
+        t.end_t[s][e] = maps[k].a_to_b(sa.params[k].param(sa.index_on[d]));
+      }
+  });
+  const std::vector<double> delta = flow_offsets(terms, n_curves);
+  out.flow_energy = {flow_twist_energy(terms, std::vector<double>(n_curves, 0.0)),
+                     flow_twist_energy(terms, delta)};
+  for (int k = 0; k < n_curves; ++k) {
+    if (delta[k] == 0) continue;
+    std::vector<std::pair<double, double>> anchors = maps[k].anchors();
+    for (auto& [ta, tb] : anchors) tb = wrap01(tb + delta[k]);
+    maps[k] = CurveCorrespondence(anchors);
+    out.curve_anchor_source[k] += fmt::format(", turned by {:.3f} (flows)", delta[k]);
+  }
+}
+}  // namespace
+
 CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
                            const consistent::Similarity& b_to_a, const CrossMapOptions& options) {
   std::string why;
@@ -418,6 +489,8 @@ CrossMap compute_cross_map(const MapSurface& a, const MapSurface& b,
       }
     }
   }
+  if (options.anchor == CurveAnchor::Flows)
+    turn_curves_by_flows(dec_b, sa, sb, pants_a, seams_a, twists_a, maps, out);
   for (const auto& m : maps) out.curve_anchors.push_back(m.anchors());
   {
     const double scale =
@@ -795,6 +868,8 @@ nlohmann::json CrossMap::to_json() const {
   }
   j["seam_winding"] = winding;
   j["seam_twist_error_max"] = worst_twist_error;
+  if (!flow_energy.empty())
+    j["curve_flow_energy"] = {{"before", flow_energy[0]}, {"after", flow_energy[1]}};
   double overlap = 0;
   for (const HalfPatchReport& r : half_patches) overlap = std::max(overlap, r.domain_overlap);
   j["domain_overlap"] = overlap;

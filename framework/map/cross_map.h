@@ -51,8 +51,11 @@ enum class CurveAnchor {
   /// poor; on the shared
   /// test pairs it is not better than `alignment` (see docs/mapping.md).
   Seams,
+  /// The alignment's rotations, then each curve turned so that B's seam
+  /// ends sit where B's pants' flows put A's (flow_offsets.h).
+  Flows,
 };
-CurveAnchor parse_curve_anchor(const std::string& name);  // "seams" | "alignment"
+CurveAnchor parse_curve_anchor(const std::string& name);  // "alignment" | "seams" | "flows"
 std::string to_string(CurveAnchor anchor);
 
 struct CrossMapOptions {
@@ -107,6 +110,9 @@ struct CrossMap {
   /// Per pants: how B's seams wind against A's (seams_between()'s report;
   /// empty entries where winding was not matched).
   std::vector<SeamWinding> seam_winding;
+  /// --curve-anchor flows: the seams' summed squared twist errors before and
+  /// after the curves were turned (flow_offsets.h); empty otherwise.
+  std::vector<double> flow_energy;
   /// Per curve (cycles, then original boundaries): the arc-length map's
   /// anchors (t_A, t_B), and how they were chosen ("seams", "seams of pants
   /// P", "agreement", "alignment").

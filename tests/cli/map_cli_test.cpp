@@ -243,6 +243,14 @@ TEST(MapCli, EveryHexagonLayoutAndNoSmoothing) {
   EXPECT_EQ(ms["options"]["curve_anchor"], "seams");
   ASSERT_EQ(ms["curves"].size(), 3u);
   for (const auto& c : ms["curves"]) EXPECT_FALSE(c["anchors"].empty());
+  // Curve maps turned by the pants' flows: recorded, with the seams' twist
+  // energy lowered (or kept).
+  const nlohmann::json mf = map_with("flows", "--curve-anchor flows");
+  ASSERT_FALSE(mf.is_null());
+  EXPECT_EQ(mf["options"]["curve_anchor"], "flows");
+  EXPECT_LE(mf["curve_flow_energy"]["after"].get<double>(),
+            mf["curve_flow_energy"]["before"].get<double>());
+  for (const char* d : {"a_to_b", "b_to_a"}) EXPECT_EQ(mf[d]["metrics"]["flipped_triangles"], 0);
   // Seam winding: both surfaces' seam twists are reported; on these alike
   // tubes B's ends sit where A's flows put them (twist errors below 0.1), and
   // `match` finds every seam of the winding A's has.

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "framework/map/flow_offsets.h"
 #include "framework/map/pants_patch.h"
 #include "framework/map/seam_twist.h"
 #include "framework/map/seams.h"
@@ -151,6 +152,37 @@ TEST(SeamTwist, SeamsBetweenReportsTwistsAndMatchesAWantedWinding) {
     EXPECT_EQ(matched[s], free_s[s]);
   }
   (void)m;
+}
+
+}  // namespace
+}  // namespace tailor::map
+
+namespace tailor::map {
+namespace {
+
+TEST(FlowOffsets, ACurveIsTurnedToWhereTheFlowPutsTheSeamEnd) {
+  // One pants whose flow 0 runs once round slot 0 (psi = t along it) and is
+  // 0 elsewhere: seam 0's twist is -(its start's psi), so its end at t = 0.1
+  // has twist -0.1, and a wanted twist of -0.4 needs curve 0 turned by 0.3.
+  FlowTerms p;
+  p.curve = {0, 1, 2};
+  p.solved = {true, false, false};
+  for (int i = 0; i < 64; ++i) {
+    p.flow[0][0].t.push_back((i * 37 % 64) / 64.0);  // any order
+    p.flow[0][0].psi.push_back((i * 37 % 64) / 64.0);
+  }
+  p.flow[0][0].sort_by_t();
+  EXPECT_NEAR(p.flow[0][0].at(0.5 + 1.0 / 128), 0.5 + 1.0 / 128, 1e-12);
+  EXPECT_NEAR(p.flow[0][0].at(1.0 - 1.0 / 128), 1.0 - 1.0 / 128, 1e-12) << "across the wrap";
+  p.end_t[0] = {0.1, 0.6};
+  p.wanted[0] = {-0.4, 0.0};
+  const std::vector<FlowTerms> pants = {p};
+  const double before = flow_twist_energy(pants, {0.0, 0.0, 0.0});
+  EXPECT_NEAR(before, 0.3 * 0.3, 1e-9);
+  const std::vector<double> delta = flow_offsets(pants, 3);
+  EXPECT_NEAR(delta[0], 0.3, 1.0 / 512);
+  EXPECT_LT(flow_twist_energy(pants, delta), 1e-5);
+  EXPECT_EQ(delta[1], 0.0) << "no term depends on curve 1's turn";
 }
 
 }  // namespace
