@@ -80,6 +80,28 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
   return j;
 }
 
+namespace {
+
+// True when `dir` holds only what a Tailor run killed before its first
+// output leaves: temporary files or folders of its atomic writers (a name
+// with ".tmp.", io/atomic_file.h) and subfolders (not links) holding only
+// such leftovers, e.g. a surface's folder it had begun. Anything else (a
+// file of someone else's) makes it foreign.
+bool only_leftovers(const fs::path& dir, int depth) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; it != end; it.increment(ec)) {
+    if (ec) return false;
+    if (it->path().filename().string().find(".tmp.") != std::string::npos) continue;
+    if (depth > 0 && !it->is_symlink(ec) && it->is_directory(ec) &&
+        only_leftovers(it->path(), depth - 1))
+      continue;
+    return false;
+  }
+  return !ec;
+}
+
+}  // namespace
+
 void prepare_output_folder(const std::string& dir) {
   const fs::path target = fs::absolute(dir).lexically_normal();
   if (fs::exists(target)) {
@@ -87,7 +109,8 @@ void prepare_output_folder(const std::string& dir) {
         fs::is_directory(target) &&
         (fs::is_empty(target) || fs::exists(target / "decomposition.json") ||
          fs::exists(target / "trajectory.h5") || fs::exists(target / "consistent.json") ||
-         fs::exists(target / ".tailor-run"));  // a run's marker (apps/run_folder.h)
+         fs::exists(target / ".tailor-run") ||  // a run's marker (apps/run_folder.h)
+         only_leftovers(target, 2));            // a run killed before its marker
     if (!ok)
       throw InvalidInput(
           fmt::format("{}: exists and is not a previous tailor output folder; refusing to "

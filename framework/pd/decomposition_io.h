@@ -21,7 +21,8 @@ nlohmann::json decomposition_to_json(const Decomposition& dec, const std::string
 /// Creates the output folder, or checks that an existing one may be
 /// reused: it must be empty or hold a previous tailor output
 /// (decomposition.json, consistent.json, trajectory.h5 or the run marker
-/// .tailor-run).
+/// .tailor-run), or only what a run killed before writing its marker leaves
+/// (`*.tmp.*` temporaries, and subfolders holding only those).
 /// \throw InvalidInput otherwise (nothing is touched).
 void prepare_output_folder(const std::string& dir);
 

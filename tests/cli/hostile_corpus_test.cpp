@@ -1643,18 +1643,26 @@ TEST(HostileCorpus, PlantedLinksAndKills) {
                       {frames}});
         }
         // The rerun completes, and its folder is valid.
-        // Open gap: a decompose killed within ~0.1 s leaves a folder that its
-        // rerun refuses ("exists and is not a previous tailor output
-        // folder"), so the rerun and its folder are either for now.
-        const Expect rerun = what == 0 && at < 0.2 ? Expect::Either : Expect::Accept;
-        const Outcome again = corpus.run({name + " [rerun]", args, rerun, {out}});
+        corpus.run({name + " [rerun]", args, Expect::Accept, {out}});
         if (what != 2)
-          corpus.run({name + " [rerun validate]",
-                      {"validate", "-q", target},
-                      again.exit_code == 0 ? Expect::Accept : Expect::Either,
-                      {}});
+          corpus.run({name + " [rerun validate]", {"validate", "-q", target}, Expect::Accept, {}});
       }
     }
+  }
+  // What a run killed before its marker leaves (the moment a kill above may
+  // miss): only temporaries and subfolders of them, accepted by a rerun; a
+  // foreign file beside them is still refused.
+  for (const bool foreign : {false, true}) {
+    const fs::path out = corpus.path(fmt::format("kills/leftovers_{}", foreign));
+    write_file(out / ".tailor-run.tmp.AbCdEf", "{");
+    write_file(out / "0-a" / "mesh.off.tmp.QwErTy", "OFF\n");
+    fs::create_directories(out / "flattening");
+    if (foreign) write_file(out / "notes.txt", "mine\n");
+    corpus.run({fmt::format("decompose into a killed run's leftovers{}",
+                            foreign ? " and a foreign file" : ""),
+                {"decompose", "-q", a.string(), "--out", out.string(), "--max-steps", "1"},
+                foreign ? Expect::Refuse : Expect::Accept,
+                foreign ? std::vector<fs::path>{} : std::vector<fs::path>{out}});
   }
   // The victims are unchanged (the listing checks cover them too).
   EXPECT_EQ(read_all(victims / "file"), "precious\n");
