@@ -76,6 +76,11 @@ int run_morph_checked(const MorphOptions& o) {
   const std::string from_mesh = mesh_path(from), to_mesh = mesh_path(to);
   const mesh::TriangleMesh source = mesh::load_mesh(from_mesh);
   const mesh::TriangleMesh target = mesh::load_mesh(to_mesh);
+  {
+    const mesh::TriangleMesh& a = forward ? source : target;
+    const mesh::TriangleMesh& b = forward ? target : source;
+    check_map_header(h5, map_path, {a.n_vertices(), a.n_faces(), b.n_vertices(), b.n_faces()});
+  }
   // Every row and face index checked against the meshes before any is used.
   const std::vector<double> image = read_map_direction(h5, map_path, from + "_to_" + to,
                                                        source.n_vertices(), target.n_faces(), false)

@@ -17,6 +17,39 @@ std::string map_face_problem(const std::vector<std::int32_t>& face, std::int64_t
   return "";
 }
 
+void check_map_header(const io::H5Reader& h5, const std::string& path,
+                      const MapMeshCounts& meshes) {
+  auto fail = [&](const std::string& problem) {
+    return ReadError(fmt::format("{}: {}", path, problem));
+  };
+  if (!h5.has_attr("/", "schema")) throw fail("no 'schema' attribute (not a Tailor map file)");
+  if (const std::string schema = h5.attr_string("/", "schema"); schema != kMapSchema)
+    throw fail(fmt::format("schema {}, not '{}' (not a Tailor map file)",
+                           io::json_excerpt(nlohmann::json(schema)), kMapSchema));
+  if (!h5.has_attr("/", "schema_version")) throw fail("no 'schema_version' attribute");
+  if (const std::int64_t v = h5.attr_i64("/", "schema_version");
+      v < kOldestMapSchemaVersion || v > kMapSchemaVersion)
+    throw fail(fmt::format(
+        "schema version {}, but this tailor reads map files of versions {}..{} (made by another "
+        "tailor?)",
+        v, kOldestMapSchemaVersion, kMapSchemaVersion));
+  const std::pair<const char*, std::int64_t> counts[] = {{"vertices_a", meshes.vertices_a},
+                                                         {"vertices_b", meshes.vertices_b},
+                                                         {"faces_a", meshes.faces_a},
+                                                         {"faces_b", meshes.faces_b}};
+  for (const auto& [name, expected] : counts) {
+    const bool vertices = name[0] == 'v';
+    if (!h5.has_attr("/", name)) {
+      if (vertices) throw fail(fmt::format("no '{}' attribute", name));
+      continue;  // older map files record no face counts
+    }
+    if (const std::int64_t recorded = h5.attr_i64("/", name); recorded != expected)
+      throw fail(fmt::format(
+          "'{}' is {}, but the mapped mesh has {} {} (the meshes changed since the map was made?)",
+          name, recorded, expected, vertices ? "vertices" : "faces"));
+  }
+}
+
 MapDirection read_map_direction(const io::H5Reader& h5, const std::string& path,
                                 const std::string& group, std::int64_t source_vertices,
                                 std::int64_t target_faces, bool with_barycentric) {

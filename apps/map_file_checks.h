@@ -34,6 +34,23 @@ std::string map_face_problem(const std::vector<std::int32_t>& face, std::int64_t
 std::string map_value_problem(const std::vector<double>& xyz,
                               const std::vector<std::int32_t>& face);
 
+/// The map file schema this tailor writes and the oldest it reads.
+inline constexpr const char* kMapSchema = "tailor-map";
+inline constexpr std::int64_t kMapSchemaVersion = 2, kOldestMapSchemaVersion = 1;
+
+/// The counts of the two mapped meshes, in the file's order (a, then b).
+struct MapMeshCounts {
+  std::int64_t vertices_a = 0, faces_a = 0, vertices_b = 0, faces_b = 0;
+};
+
+/// Checks the root attributes of the map file at `path`: "schema" is
+/// kMapSchema, "schema_version" an integer in kOldestMapSchemaVersion ..
+/// kMapSchemaVersion, and "vertices_a", "vertices_b", "faces_a", "faces_b"
+/// (each where the file records it; the vertex counts always) equal the
+/// meshes' counts. Every reader calls it before reading a dataset.
+/// \throw ReadError "<path>: ..." (one line) on the first mismatch.
+void check_map_header(const io::H5Reader& h5, const std::string& path, const MapMeshCounts& meshes);
+
 /// Reads `group` of the map file at `path`, checked against the meshes:
 /// source_vertices rows in each dataset (3 columns for barycentric and
 /// position), face indices as map_face_problem, and finite positions (of

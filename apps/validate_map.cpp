@@ -22,7 +22,7 @@ namespace tailor::apps {
 bool is_map_file(const std::string& path) {
   try {
     const io::H5Reader h5(path);
-    return h5.attr_string("/", "schema") == "tailor-map";
+    return h5.attr_string("/", "schema") == kMapSchema;
   } catch (const std::exception&) {
     return false;
   }
@@ -188,9 +188,7 @@ int run_validate_map(const std::string& path, bool quiet) {
     };
     const mesh::TriangleMesh a = mesh_of("a");
     const mesh::TriangleMesh b = mesh_of("b");
-    if (a.n_vertices() != h5.attr_i64("/", "vertices_a") ||
-        b.n_vertices() != h5.attr_i64("/", "vertices_b"))
-      throw std::runtime_error("the input meshes changed since the map was made");
+    check_map_header(h5, path, {a.n_vertices(), a.n_faces(), b.n_vertices(), b.n_faces()});
     for (const auto& [group, s, t] : {std::tuple{"a_to_b", &a, &b}, std::tuple{"b_to_a", &b, &a}}) {
       const std::string problem = check_direction(h5, path, group, *s, *t);
       if (!problem.empty()) {

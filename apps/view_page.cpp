@@ -415,6 +415,9 @@ void add_map(const fs::path& dir, const std::vector<SurfaceSource>& sources, nlo
     const nlohmann::json& s = metrics.at("surfaces").at(side[k]);
     meshes[k] = mesh::load_mesh(s.value("mesh", s.at("input").get<std::string>()));
   }
+  check_map_header(
+      h5, map_path,
+      {meshes[0].n_vertices(), meshes[0].n_faces(), meshes[1].n_vertices(), meshes[1].n_faces()});
   // The morph moves each surface onto its images brought into its own frame
   // (the alignment of the correspondence), so it is a change of shape, not a
   // rigid motion of one surface onto the other's place.

@@ -1482,24 +1482,23 @@ TEST(HostileCorpus, TamperedMaps) {
            {"metrics_json", std::string(100000, '[')}}) {
     const fs::path folder = t.copy(m, fmt::format("h5_attr_{}_{}", n++, attr));
     set_root_string(folder / map_name, attr, value);
-    // Open gap: the map .h5's "schema" attribute is not checked by any reader.
-    readers(map_name + " attribute " + attr, folder,
-            attr == "schema" ? Expect::Either : Expect::Refuse,
-            attr == "run_id" ? Expect::Refuse : Expect::Either,
-            attr == "run_id" ? Expect::Refuse : Expect::Either);
+    // Every reader checks the schema and the run id (check_map_header,
+    // run_folder.h); metrics_json is read by validate only.
+    const Expect all = attr == "schema" || attr == "run_id" ? Expect::Refuse : Expect::Either;
+    readers(map_name + " attribute " + attr, folder, Expect::Refuse, all, all);
   }
   for (const auto& [attr, value] :
        std::vector<std::pair<std::string, long long>>{{"vertices_a", 5},
                                                       {"vertices_b", 4294967296LL},
                                                       {"faces_a", -1},
-                                                      {"schema_version", 99}}) {
+                                                      {"faces_b", 7},
+                                                      {"schema_version", 99},
+                                                      {"schema_version", 0}}) {
     const fs::path folder = t.copy(m, fmt::format("h5_attr_{}_{}", n++, attr));
     set_root_int(folder / map_name, attr, value);
-    // Open gap: the map .h5's schema_version and faces_a are not checked by
-    // any reader, vertices_a / vertices_b only by validate.
-    const Expect checked =
-        attr == "vertices_a" || attr == "vertices_b" ? Expect::Refuse : Expect::Either;
-    readers(map_name + " attribute " + attr, folder, checked, Expect::Either, Expect::Either);
+    // The header's schema version and counts: checked by every reader.
+    readers(map_name + " attribute " + attr, folder, Expect::Refuse, Expect::Refuse,
+            Expect::Refuse);
   }
   for (const auto& [what, damage] : byte_damage(fs::file_size(h5))) {
     const fs::path folder = t.copy(m, "h5_bytes_" + what);
