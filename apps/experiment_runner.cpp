@@ -152,8 +152,7 @@ FolderLock::FolderLock(const std::string& dir, const std::string& shard) {
   }
   if (::flock(whole_, LOCK_SH | LOCK_NB) != 0) throw busy(recorded_pid(whole_path));
   std::string name = shard;  // "K/N" -> "K-of-N"
-  if (const auto slash = name.find('/'); slash != std::string::npos)
-    name.replace(slash, 1, "-of-");
+  if (const auto slash = name.find('/'); slash != std::string::npos) name.replace(slash, 1, "-of-");
   const fs::path shard_path = fs::path(dir) / (".lock.shard-" + name);
   shard_ = open_lock_file(shard_path);
   if (::flock(shard_, LOCK_EX | LOCK_NB) != 0) {
@@ -171,9 +170,36 @@ FolderLock::~FolderLock() {
   if (whole_ >= 0) ::close(whole_);
 }
 
+namespace {
+
+void refuse_links_below(const fs::path& dir, int depth) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    if (it->is_symlink(ec)) {
+      std::error_code ignored;
+      throw InvalidInput(fmt::format(
+          "{}: is a symbolic link (to {}); tailor experiment writes no output through a link: "
+          "remove it, or use another --out",
+          p.string(), fs::read_symlink(p, ignored).string()));
+    }
+    if (depth > 0 && it->is_directory(ec)) refuse_links_below(p, depth - 1);
+  }
+}
+
+}  // namespace
+
+void refuse_links_in_experiment_folder(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  refuse_links_below(dir, 2);  // DIR/*, DIR/*/*, DIR/*/*/*
+}
+
 FolderLock prepare_run_folder(ExperimentSuite& suite, const std::string& dir,
                               const std::string& shard) {
+  refuse_links_in_experiment_folder(dir);
   FolderLock lock(dir, shard);
+  refuse_links_in_experiment_folder(dir);  // none planted while it was not held
   const fs::path root(dir), jobs_dir = root / "jobs";
   std::error_code ec;
   fs::create_directories(jobs_dir, ec);

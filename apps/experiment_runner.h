@@ -54,9 +54,19 @@ struct RunnerResult {
   double pending_estimate = 0, finished_estimate = 0;
 };
 
+/// Refuses an experiment folder DIR holding a symbolic link anywhere an
+/// experiment writes (DIR/jobs, a job's folder or a file in it, summary.tsv,
+/// summary.md, suite.json, .lock, models/, pictures/: every entry down to
+/// DIR/*/*/*, links not followed): an experiment writes no output through a
+/// link, so a planted DIR/jobs -> elsewhere cannot make it write elsewhere.
+/// DIR itself may be a link (the user's choice). Nothing when DIR is absent.
+/// \throw InvalidInput "DIR/jobs: is a symbolic link (to T); ..." (one line).
+void refuse_links_in_experiment_folder(const std::string& dir);
+
 /// Locks DIR (FolderLock), creates DIR/jobs, writes DIR/suite.json (the
 /// suite as run) and the generated models; the lock is held until the result
-/// is destroyed. \throw InvalidInput when DIR cannot be used or is locked.
+/// is destroyed. \throw InvalidInput when DIR cannot be used (holds a link,
+/// refuse_links_in_experiment_folder) or is locked.
 FolderLock prepare_run_folder(ExperimentSuite& suite, const std::string& dir,
                               const std::string& shard);
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cross_evaluation.h"
+#include "apps/experiment_runner.h"
 #include "apps/experiment_suite.h"
 #include "apps/summary_text.h"
 #include "criteria/builtin.h"
@@ -147,6 +148,7 @@ std::string scaling_fit_section(const std::vector<nlohmann::json>& rows) {
 }  // namespace
 
 SummaryCounts write_experiment_summary(const std::string& dir) {
+  refuse_links_in_experiment_folder(dir);  // nothing written through a link
   const fs::path jobs = fs::path(dir) / "jobs";
   if (!fs::is_directory(jobs))
     throw ReadError(fmt::format("{}: no jobs folder (not an experiment output?)", dir));

@@ -1574,15 +1574,30 @@ TEST(HostileCorpus, PlantedLinksAndKills) {
     const fs::path suite = corpus.path("suite.json");
     write_file(suite,
                R"({"name": "s", "models": [")" + a.string() + R"("], "grid": [{"max_steps": 0}]})");
-    // Open gap (not run here): a planted OUT/jobs link to a folder outside
-    // is followed, the jobs are written into it.
+    // An experiment writes nothing through a link in its folder (the jobs
+    // folder, a job's folder, the summaries, the lock): refused in one line.
     for (const std::string& f :
-         {std::string("summary.tsv"), std::string("summary.md"), std::string(".lock")}) {
-      const fs::path out = planted(f, f == "jobs" ? victims / "folder" : victims / "file");
+         {std::string("jobs"), std::string("jobs/x.partial"), std::string("summary.tsv"),
+          std::string("summary.md"), std::string(".lock"), std::string("suite.json")}) {
+      const fs::path out =
+          planted(f, f == "jobs" || f == "jobs/x.partial" ? victims / "folder" : victims / "file");
       corpus.run({"experiment into " + f + " -> victim",
                   {"experiment", "-q", suite.string(), "--out", out.string(), "--no-plots"},
-                  Expect::Either,
-                  {out}});
+                  Expect::Refuse,
+                  {}});
+    }
+    // --summarize of a finished experiment's folder with a planted summary link.
+    const fs::path done = corpus.path("links/experiment_done");
+    must(run_cli("experiment -q " + q(suite) + " --out " + q(done) + " --no-plots"));
+    for (const std::string& f : {std::string("summary.md"), std::string("jobs")}) {
+      fs::rename(done / f, done / (f + ".real"));
+      fs::create_symlink(f == "jobs" ? done / "jobs.real" : victims / "file", done / f);
+      corpus.run({"experiment --summarize with " + f + " a link",
+                  {"experiment", "-q", "--summarize", done.string(), "--no-plots"},
+                  Expect::Refuse,
+                  {}});
+      fs::remove(done / f);
+      fs::rename(done / (f + ".real"), done / f);
     }
   }
   // Kills: decompose, map and experiment stopped with SIGKILL at several
