@@ -2,6 +2,7 @@
 // [--step K]`: recomputes from the files alone whether the cycles form a
 // pants decomposition of the mesh (for a trajectory log: of one step, or of
 // every step). Exit 0 valid, 1 invalid (or unreadable), with the reason.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "apps/run_folder.h"
 #include "apps/validate_facts.h"
 #include "apps/validate_map.h"
+#include "framework/consistent/consistent_decomposition.h"
 #include "framework/consistent/handle_tearing.h"
 #include "framework/core/error.h"
 #include "framework/io/guarded_read.h"
@@ -230,6 +232,77 @@ std::string surgery_problem(const nlohmann::json& j, const std::vector<pd::Pants
 
 int run_validate_one(const std::string& path, bool quiet, pd::DecompositionFile* out);
 
+// The problem of a consistent (or map) folder's correspondence.json against
+// the surfaces' decompositions (read and checked), "" when none: the schema
+// and its version; what Correspondence::from_json checks (exact integers,
+// 32-bit indices, the shape); one entry per surface, whose cut and boundary
+// loops are loops (3 vertices at least) of vertex ids of that surface's mesh,
+// cut loops given wherever the surface has a genus to cut; every pairing
+// step (i, j) positions in Algorithm 1's list W (0 <= i < j < |W|, which
+// shrinks by one per step, from the initial boundaries), no more steps than
+// the surfaces need.
+std::string correspondence_problem(const std::filesystem::path& path,
+                                   const std::vector<pd::DecompositionFile>& files) {
+  try {
+    const nlohmann::json j = io::read_json_file(path.string(), "correspondence");
+    if (!j.is_object()) return "not a JSON object";
+    if (j.value("schema", "") != "tailor-correspondence")
+      return "not a Tailor correspondence (schema is not tailor-correspondence)";
+    io::json_integer(j.contains("schema_version") ? j.at("schema_version") : nlohmann::json(), 1, 1,
+                     "'schema_version' (this tailor reads version 1)");
+    const consistent::Correspondence c = consistent::Correspondence::from_json(j);
+    if (c.surfaces.size() != files.size())
+      return fmt::format("{} surfaces for {} decompositions", c.surfaces.size(), files.size());
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      const nlohmann::json& dec = files[k].json;
+      const std::int64_t n = io::json_integer(dec.at("vertices"), 0, io::kMaxIndexLimit,
+                                              "the decomposition's 'vertices'");
+      const std::int64_t genus =
+          io::json_integer(dec.at("genus"), 0, io::kMaxIndexLimit, "the decomposition's 'genus'");
+      const consistent::SurfaceCorrespondence& s = c.surfaces[k];
+      if (genus > 0 && s.cut_loops.empty())
+        return fmt::format("surface {} has no cut loops, but its surface has genus {}", k, genus);
+      for (const auto& [name, loops] :
+           {std::pair{"cut_loops", &s.cut_loops}, std::pair{"boundary_loops", &s.boundary_loops}})
+        for (std::size_t l = 0; l < loops->size(); ++l) {
+          const auto& loop = (*loops)[l];
+          if (loop.size() < 3)
+            return fmt::format("surface {} {}[{}] has {} vertices (a loop has 3 at least)", k, name,
+                               l, loop.size());
+          for (std::size_t i = 0; i < loop.size(); ++i)
+            if (loop[i] >= n)
+              return fmt::format("surface {} {}[{}][{}] is vertex {}, but its mesh has {} vertices",
+                                 k, name, l, i, loop[i], n);
+        }
+    }
+    if (!c.pairing.empty() && !c.surfaces.empty()) {
+      const nlohmann::json& first = j.at("surfaces").at(0);
+      const std::int64_t w0 =
+          first.contains("initial_boundaries") && first.at("initial_boundaries").is_array()
+              ? static_cast<std::int64_t>(first.at("initial_boundaries").size())
+              : static_cast<std::int64_t>(2 * c.surfaces[0].cut_loops.size() +
+                                          c.surfaces[0].boundary_loops.size());
+      if (static_cast<std::int64_t>(c.pairing.size()) > std::max<std::int64_t>(0, w0 - 3))
+        return fmt::format("{} pairing steps for {} initial boundaries (at most {})",
+                           c.pairing.size(), w0, std::max<std::int64_t>(0, w0 - 3));
+      for (std::size_t step = 0; step < c.pairing.size(); ++step) {
+        const auto [i, jj] = c.pairing[step];
+        const std::int64_t w = w0 - static_cast<std::int64_t>(step);
+        if (!(i >= 0 && i < jj && jj < w))
+          return fmt::format("pairing step {} is [{}, {}], not two positions i < j of {}", step, i,
+                             jj, w);
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return fmt::format("malformed ({})", e.what());
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    const std::string prefix = path.string() + ": ";
+    return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+  }
+  return {};
+}
+
 // A consistent output folder's consistent.json (or the folder): every
 // surface's decomposition valid, and all of them with the same PD-graph.
 int run_validate_consistent(const ValidateOptions& o, const std::filesystem::path& summary) {
@@ -286,6 +359,28 @@ int run_validate_consistent(const ValidateOptions& o, const std::filesystem::pat
                                k, problem);
       return 1;
     }
+  }
+  // The correspondence the folder records (consistent.json names it).
+  {
+    std::string name;
+    if (j.contains("correspondence") && j.at("correspondence").is_string())
+      name = j.at("correspondence").get<std::string>();
+    else if (j.contains("correspondence"))
+      name = "?";
+    const std::filesystem::path rel(name);
+    if (!name.empty() && (rel.is_absolute() || name.find("..") != std::string::npos ||
+                          !j.at("correspondence").is_string())) {
+      std::cerr << fmt::format("invalid: {}: 'correspondence' is not a file name in the folder\n",
+                               summary.string());
+      return 1;
+    }
+    const std::filesystem::path corr =
+        summary.parent_path() / (name.empty() ? "correspondence.json" : name);
+    if (!name.empty() || std::filesystem::exists(corr))
+      if (const std::string problem = correspondence_problem(corr, files); !problem.empty()) {
+        std::cerr << fmt::format("invalid: {}: {}\n", corr.string(), problem);
+        return 1;
+      }
   }
   if (!o.quiet)
     std::cout << fmt::format("valid: {}: {} consistent decompositions (same PD-graph{})\n",

@@ -1389,6 +1389,29 @@ TEST(HostileCorpus, TamperedMaps) {
            [](ordered_json& j) { j["surfaces"][1]["cut_loops"] = ordered_json::array(); }},
           {"correspondence.json", "schema_version_2",
            [](ordered_json& j) { j["schema_version"] = 2; }},
+          {"correspondence.json", "schema_other",
+           [](ordered_json& j) { j["schema"] = "tailor-other"; }},
+          {"correspondence.json", "cut_loop_vertex_fraction",
+           [](ordered_json& j) { j["surfaces"][1]["cut_loops"][0][1] = 3.5; }},
+          {"correspondence.json", "cut_loop_too_short",
+           [](ordered_json& j) {
+             j["surfaces"][0]["cut_loops"][1] = ordered_json::array({1, 2});
+           }},
+          {"correspondence.json", "boundary_loop_vertex_4294967296",
+           [](ordered_json& j) {
+             j["surfaces"][0]["boundary_loops"] = ordered_json::array({{1, 2, 4294967296LL}});
+           }},
+          {"correspondence.json", "boundary_loop_vertex_out_of_range",
+           [](ordered_json& j) {
+             j["surfaces"][1]["boundary_loops"] = ordered_json::array({{1, 2, 99999}});
+           }},
+          {"correspondence.json", "pairing_reversed",
+           [](ordered_json& j) {
+             j["pairing"][0] = ordered_json::array({j["pairing"][0][1], j["pairing"][0][0]});
+           }},
+          {"correspondence.json", "pairing_out_of_range",
+           [](ordered_json& j) { j["pairing"][0][1] = 99; }},
+          {"correspondence.json", "one_surface", [](ordered_json& j) { j["surfaces"].erase(1); }},
           {"correspondence.json", "run_id_other",
            [](ordered_json& j) { j["run_id"] = "3333333333333333-20200101T000000Z"; }},
           {"consistent.json", "run_id_other",
@@ -1423,10 +1446,9 @@ TEST(HostileCorpus, TamperedMaps) {
     // validate checks everything; view and morph read the map and refuse a
     // folder of mixed runs; other edits they may not read.
     const bool mixed = name == "run_id_other";
-    // Open gap (issue 31 item 9): validate does not read a map folder's
-    // correspondence.json back, so its edits are not refused yet.
-    const Expect validate =
-        file == "correspondence.json" && !mixed ? Expect::Either : Expect::Refuse;
+    // validate reads correspondence.json back and checks it against the
+    // decompositions (cmd_validate.cpp, correspondence_problem).
+    const Expect validate = Expect::Refuse;
     readers(file + " " + name, folder, validate, mixed ? Expect::Refuse : Expect::Either,
             mixed ? Expect::Refuse : Expect::Either);
   }
