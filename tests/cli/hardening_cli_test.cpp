@@ -7,6 +7,7 @@
 // truncated (4294967296 -> 0, 5.7 -> 5) in surgery, correspondence, suite and
 // decomposition.json; model names with '|', HTML, tab and newline in the
 // experiment summary.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -93,7 +94,12 @@ void copy_map_with(const fs::path& src, const fs::path& dst, const std::string& 
 class HardeningMap : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = scratch_dir("hardening_map");
+    // One folder per test process (ctest runs each test of the suite in its
+    // own, in parallel): named by the gtest filter, which names the test.
+    std::string name = "hardening_map_" + ::testing::GTEST_FLAG(filter);
+    for (char& c : name)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    dir_ = scratch_dir(name.substr(0, 120));
     const fs::path a = generated_surface_file(dir_, 2, 1500);
     const fs::path b = bent_surface_file(dir_, 2, 2000, 30, 0.1);
     const auto r =
