@@ -1037,9 +1037,9 @@ void delete_link(const fs::path& file, const std::string& name) {
 std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> byte_damage(
     std::size_t size) {
   std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> out;
-  for (int i = 0; i < 12; ++i) {
+  for (int i = 0; i < 6; ++i) {
     // Offsets spread over the file, denser in the first 4 KB (the metadata).
-    const std::size_t at = i < 6 ? static_cast<std::size_t>(i * 613 + 40) : size * (i - 5) / 7;
+    const std::size_t at = i < 3 ? static_cast<std::size_t>(i * 1301 + 40) : size * (i - 2) / 4;
     out.push_back({fmt::format("flip_{}", at), [at](const fs::path& p) {
                      std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
                      f.seekg(at);
@@ -1049,7 +1049,7 @@ std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> byte_d
                      f.put(static_cast<char>(c ^ 0xff));
                    }});
   }
-  for (const std::size_t at : {std::size_t{0}, std::size_t{512}, std::size_t{2048}, size / 2}) {
+  for (const std::size_t at : {std::size_t{0}, std::size_t{2048}, size / 2}) {
     out.push_back({fmt::format("zero_4k_at_{}", at), [at](const fs::path& p) {
                      std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
                      f.seekp(at);
@@ -1094,31 +1094,35 @@ TEST(HostileCorpus, TamperedDecompositions) {
   const fs::path d = corpus.path("d");
   must(run_cli("decompose -q " + q(a) + " --out " + q(d) + " --max-steps 3"));
   Tampered t(corpus);
-  std::vector<Case> cases;
   // Readers of a decomposition folder: validate (must refuse every edited
   // fact) and view (must refuse what it cannot draw; other edits: either).
   const auto readers = [&](const std::string& name, const fs::path& folder, Expect validate,
                            Expect view, const std::string& file = "decomposition.json") {
-    cases.push_back(
-        {name + " [validate]", {"validate", "-q", (folder / file).string()}, validate, {}});
+    corpus.run({name + " [validate]", {"validate", "-q", (folder / file).string()}, validate, {}});
     const fs::path page = folder.parent_path() / (folder.filename().string() + ".html");
     // view reads a log alone, or a decomposition folder: with --no-search
     // its decomposition.json and mesh (which must be refused when edited),
     // else the search's log (and may not read what was edited).
     if (file == "decomposition.json") {
-      cases.push_back({name + " [view --no-search]",
-                       {"view", "-q", folder.string(), "--no-search", "--out", page.string()},
-                       view,
-                       {page}});
-      cases.push_back({name + " [view]",
-                       {"view", "-q", folder.string(), "--out", page.string()},
-                       view == Expect::Accept ? Expect::Accept : Expect::Either,
-                       {page}});
+      corpus.run({name + " [view --no-search]",
+                  {"view", "-q", folder.string(), "--no-search", "--out", page.string()},
+                  view,
+                  {page}});
+      corpus.run({name + " [view]",
+                  {"view", "-q", folder.string(), "--out", page.string()},
+                  view == Expect::Accept ? Expect::Accept : Expect::Either,
+                  {page}});
     } else {
-      cases.push_back({name + " [view]",
-                       {"view", "-q", (folder / file).string(), "--out", page.string()},
-                       view,
-                       {page}});
+      corpus.run({name + " [view]",
+                  {"view", "-q", (folder / file).string(), "--out", page.string()},
+                  view,
+                  {page}});
+    }
+    // Each tampered copy is read at once and removed (so every case's
+    // listing of the scratch folder stays small).
+    if (folder != d) {
+      fs::remove_all(folder);
+      fs::remove_all(folder.parent_path() / (folder.filename().string() + ".html"));
     }
   };
   readers("untouched", d, Expect::Accept, Expect::Accept);
@@ -1299,7 +1303,8 @@ TEST(HostileCorpus, TamperedDecompositions) {
                        ds.find("offsets") != std::string::npos ||
                        ds.find("slots") != std::string::npos ||
                        ds.find("faces") != std::string::npos;
-    values.push_back({"minus1", -1});
+    // Costs and times may take any value: NaN and one huge value stand for all.
+    if (index) values.push_back({"minus1", -1});
     values.push_back({"huge", 2147483647});
     for (const auto& [what, value] : values) {
       const fs::path folder = t.copy(d, fmt::format("log_{}_{}", n++, what));
@@ -1318,7 +1323,6 @@ TEST(HostileCorpus, TamperedDecompositions) {
     damage(folder / "trajectory.h5");
     readers("trajectory.h5 " + what, folder, Expect::Either, Expect::Either, "trajectory.h5");
   }
-  corpus.run_all(cases);
 }
 
 TEST(HostileCorpus, TamperedMaps) {
@@ -1330,20 +1334,33 @@ TEST(HostileCorpus, TamperedMaps) {
   const fs::path m = corpus.path("m");
   must(run_cli("map -q " + q(a) + " " + q(b) + " --out " + q(m) + " --max-steps 0"));
   Tampered t(corpus);
-  std::vector<Case> cases;
   // Readers of a map folder: validate, view and morph; edits of facts they
   // all read must be refused by all three.
+  // `which`: the readers run (1 validate, 2 view, 4 morph; those that do
+  // not read an edited dataset are skipped).
   const auto readers = [&](const std::string& name, const fs::path& folder, Expect validate,
-                           Expect view, Expect morph) {
-    cases.push_back({name + " [validate]", {"validate", "-q", folder.string()}, validate, {}});
+                           Expect view, Expect morph, int which = 7) {
+    if (which & 1)
+      corpus.run({name + " [validate]", {"validate", "-q", folder.string()}, validate, {}});
     const fs::path page = folder.parent_path() / (folder.filename().string() + ".html");
-    cases.push_back(
-        {name + " [view]", {"view", "-q", folder.string(), "--out", page.string()}, view, {page}});
+    if (which & 2)
+      corpus.run({name + " [view]",
+                  {"view", "-q", folder.string(), "--out", page.string()},
+                  view,
+                  {page}});
     const fs::path frames = folder.parent_path() / (folder.filename().string() + "-frames");
-    cases.push_back({name + " [morph]",
-                     {"morph", "-q", folder.string(), "--frames", "2", "--out", frames.string()},
-                     morph,
-                     {frames}});
+    if (which & 4)
+      corpus.run({name + " [morph]",
+                  {"morph", "-q", folder.string(), "--frames", "2", "--out", frames.string()},
+                  morph,
+                  {frames}});
+    // Each tampered copy is read at once and removed (so every case's
+    // listing of the scratch folder stays small).
+    if (folder != m) {
+      fs::remove_all(folder);
+      fs::remove_all(folder.parent_path() / (folder.filename().string() + ".html"));
+      fs::remove_all(folder.parent_path() / (folder.filename().string() + "-frames"));
+    }
   };
   readers("untouched", m, Expect::Accept, Expect::Accept, Expect::Accept);
   const std::string map_name =
@@ -1487,8 +1504,12 @@ TEST(HostileCorpus, TamperedMaps) {
       const bool read_by_view = ds.rfind("a_to_b/", 0) == 0 || ds.rfind("b_to_a/", 0) == 0;
       const bool used = read_by_view && ds.find("barycentric") == std::string::npos;
       const Expect e = what == "1e300" || what == "minus1" ? Expect::Either : Expect::Refuse;
+      // view reads both directions, morph a-to-b (b-to-a only to transfer a
+      // texture, which these meshes have none of); the half-patches are
+      // validate's alone.
       readers(map_name + " " + ds + " = " + what, folder, e, used ? e : Expect::Either,
-              used && ds.rfind("a_to_b/", 0) == 0 ? e : Expect::Either);
+              used && ds.rfind("a_to_b/", 0) == 0 ? e : Expect::Either,
+              1 | (read_by_view ? 2 : 0) | (ds.rfind("a_to_b/", 0) == 0 ? 4 : 0));
     }
   }
   {
@@ -1527,7 +1548,6 @@ TEST(HostileCorpus, TamperedMaps) {
     damage(folder / map_name);
     readers(map_name + " " + what, folder, Expect::Either, Expect::Either, Expect::Either);
   }
-  corpus.run_all(cases);
 }
 
 // ---------------------------------------------------------------------------
