@@ -191,7 +191,10 @@ double cycle_matching_term(const SearchState& state, const std::vector<double>& 
 double SearchDriver::joint_total(const std::vector<double>& surface_costs,
                                  const std::vector<std::vector<double>>& cycle_costs) const {
   const double total = weighted_total(surface_costs, options_.surface_weights);
-  if (options_.cycle_matching <= 0 || cycle_costs.size() < 2) return total;
+  // (Scales exist once start() ran; before, or for another surface count, no term.)
+  if (options_.cycle_matching <= 0 || cycle_costs.size() < 2 ||
+      matching_scale_.size() != cycle_costs.size())
+    return total;
   return total + options_.cycle_matching * cycle_matching_term(cycle_costs, matching_scale_);
 }
 
