@@ -15,6 +15,21 @@
 
 namespace tailor::testing {
 
+/// Whether this build runs under AddressSanitizer (scripts/sanitize.sh): its
+/// shadow memory needs terabytes of address space, so tests of address-space
+/// limits (ulimit -v, RLIMIT_AS) cannot run there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 /// The folder of real test meshes (../shared/models next to the repository,
 /// or $TAILOR_MODELS), or nullopt when it is absent (a user's clone).
 std::optional<std::filesystem::path> shared_models_dir();

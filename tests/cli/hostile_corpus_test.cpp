@@ -892,7 +892,10 @@ TEST(HostileCorpus, BadJsonInputs) {
   std::string valid_loops;
   for (const auto& loop : corr["surfaces"][0]["cut_loops"]) {
     std::string line;
-    for (const auto& v : loop) line += (line.empty() ? "" : " ") + std::to_string(v.get<int>());
+    for (const auto& v : loop) {
+      if (!line.empty()) line += ' ';
+      line += std::to_string(v.get<int>());
+    }
     valid_loops += line + "\n";
   }
   const fs::path loops_in = corpus.path("in/loops");

@@ -123,11 +123,14 @@ TEST(InputLimits, HugeDeclaredDatasetsAreRefusedBeforeAllocating) {
   EXPECT_LT(fs::file_size(bomb), 4u << 20);
   const auto t0 = std::chrono::steady_clock::now();
   // 2.4 GB declared (under the 4 GiB limit) in a few KB: with 3 GB of address
-  // space an attempt to allocate it would fail as bad_alloc (exit 3).
-  const auto r =
-      run_shell(fmt::format("ulimit -v 3000000; {} validate {} 2>&1", TAILOR_CLI, bomb.string()));
-  expect_one_line_refusal(r, "declares 300000000 values but stores only");
-  EXPECT_LT(seconds_since(t0), 10.0);
+  // space an attempt to allocate it would fail as bad_alloc (exit 3). (Not
+  // under AddressSanitizer, whose shadow memory needs more address space.)
+  if (!kAddressSanitizer) {
+    const auto r =
+        run_shell(fmt::format("ulimit -v 3000000; {} validate {} 2>&1", TAILOR_CLI, bomb.string()));
+    expect_one_line_refusal(r, "declares 300000000 values but stores only");
+    EXPECT_LT(seconds_since(t0), 10.0);
+  }
   // The same shape over the 4 GiB limit is refused by size alone.
   replace_with_huge_dataset(bomb, "/mesh/vertices", 1'000'000'000, 3);
   expect_one_line_refusal(run_cli("validate " + bomb.string()), "more than the limit of 4 GiB");

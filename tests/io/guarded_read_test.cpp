@@ -63,6 +63,8 @@ TEST(GuardedRead, AnEndlessLoopIsStoppedByTheTimeLimits) {
 }
 
 TEST(GuardedRead, AHugeAllocationIsRefusedByTheMemoryLimit) {
+  if (kAddressSanitizer)
+    GTEST_SKIP() << "address-space limits do not apply under AddressSanitizer (its shadow memory)";
   const io::GuardLimits small{.extra_address_space = std::uint64_t{256} << 20};
   const std::string why = io::run_guarded(
       [] {
