@@ -19,6 +19,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The vertices of a first run's `--surgery auto:3` points, per surface
+// ({"landmarks": ...}'s lists); empty when that run fails.
+nlohmann::json automatic_points(const fs::path& dir, const fs::path& a, const fs::path& b) {
+  const fs::path first = dir / "first";
+  const CommandResult r0 = run_cli(fmt::format("consistent {} {} --surgery auto:3 --out {} -q",
+                                               a.string(), b.string(), first.string()));
+  EXPECT_EQ(r0.exit_code, 0) << r0.output;
+  nlohmann::json lists = nlohmann::json::array();
+  if (r0.exit_code != 0) return lists;
+  for (const fs::path& d : {first / ("0-" + a.stem().string()), first / ("1-" + b.stem().string())})
+    lists.push_back(read_json(d / "decomposition.json")["surgery"]["vertices"]);
+  return lists;
+}
+
 TEST(MapLandmarks, EveryLandmarkMapsExactlyOntoItsPartnerBothWays) {
   const fs::path dir = scratch_dir("map_landmarks");
   // Two resolutions of one genus-2 chain: the same positions name
@@ -59,13 +73,8 @@ TEST(MapLandmarks, AutomaticSurgeryPointsBesideALandmarkAreLeftOut) {
   const fs::path dir = scratch_dir("map_landmarks_auto");
   const fs::path a = generated_surface_file(dir, 1, 1500);
   const fs::path b = generated_surface_file(dir, 1, 2000);
-  const fs::path first = dir / "first";
-  const CommandResult r0 = run_cli(fmt::format("consistent {} {} --surgery auto:3 --out {} -q",
-                                               a.string(), b.string(), first.string()));
-  ASSERT_EQ(r0.exit_code, 0) << r0.output;
-  nlohmann::json lists = nlohmann::json::array();
-  for (const fs::path& d : {first / ("0-" + a.stem().string()), first / ("1-" + b.stem().string())})
-    lists.push_back(read_json(d / "decomposition.json")["surgery"]["vertices"]);
+  const nlohmann::json lists = automatic_points(dir, a, b);
+  ASSERT_EQ(lists.size(), 2u);
   ASSERT_EQ(lists[0].size(), 3u);
   const fs::path landmarks = dir / "landmarks.json";
   write_text(landmarks, nlohmann::json{{"landmarks", lists}}.dump());
@@ -123,13 +132,8 @@ TEST(MapLandmarks, AutomaticSurgeryCountsTheLandmarksAmongItsHoles) {
   const fs::path dir = scratch_dir("map_landmarks_count");
   const fs::path a = generated_surface_file(dir, 1, 1500);
   const fs::path b = generated_surface_file(dir, 1, 2000);
-  const fs::path first = dir / "first";
-  const CommandResult r0 = run_cli(fmt::format("consistent {} {} --surgery auto:3 --out {} -q",
-                                               a.string(), b.string(), first.string()));
-  ASSERT_EQ(r0.exit_code, 0) << r0.output;
-  nlohmann::json lists = nlohmann::json::array();
-  for (const fs::path& d : {first / ("0-" + a.stem().string()), first / ("1-" + b.stem().string())})
-    lists.push_back(read_json(d / "decomposition.json")["surgery"]["vertices"]);
+  const nlohmann::json lists = automatic_points(dir, a, b);
+  ASSERT_EQ(lists.size(), 2u);
   const fs::path landmarks = dir / "landmarks.json";
   write_text(landmarks, nlohmann::json{{"landmarks", lists}}.dump());
   const fs::path out = dir / "out";
