@@ -63,9 +63,7 @@ std::vector<Index> shortest_path_with_twist(const mesh::TriangleMesh& m, const P
     return (static_cast<std::size_t>(v) * kSheets + (a + kSheetRange)) * kSheets +
            (b + kSheetRange);
   };
-  std::vector<char> near_boundary(n, 0);
-  for (Index v = 0; v < n; ++v)
-    if (m.is_boundary_vertex(v)) m.for_each_neighbor(v, [&](Index u) { near_boundary[u] = 1; });
+  const SeamStepCost step(m, near_boundary_cost, guide, vertex_factor);
   const std::size_t n_states = static_cast<std::size_t>(n) * kSheets * kSheets;
   std::vector<double> dist(n_states, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> from(n_states, std::numeric_limits<std::size_t>::max());
@@ -101,10 +99,7 @@ std::vector<Index> shortest_path_with_twist(const mesh::TriangleMesh& m, const P
       const int a2 = a - static_cast<int>(std::lround(own[u] - own[v]));
       const int b2 = b - static_cast<int>(std::lround(previous[u] - previous[v]));
       if (std::abs(a2) > kSheetRange || std::abs(b2) > kSheetRange) return;
-      double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
-      if (guide) factor *= guide->factor(0.5 * (m.position(v) + m.position(u)));
-      if (vertex_factor) factor *= 0.5 * ((*vertex_factor)[v] + (*vertex_factor)[u]);
-      const double nd = d + factor * m.edge_length(v, u);
+      const double nd = d + step(v, u);
       const std::size_t y = state(u, a2, b2);
       if (nd < dist[y]) {
         dist[y] = nd;

@@ -81,6 +81,25 @@ std::vector<double> stream_function(const mesh::TriangleMesh& m, const std::vect
   return harmonic_across(m, cut, third);
 }
 
+SeamStepCost::SeamStepCost(const mesh::TriangleMesh& mesh, double near_boundary_cost,
+                           const pd::GuideDistance* guide, const std::vector<double>* vertex_factor)
+    : mesh_(mesh),
+      near_boundary_cost_(near_boundary_cost),
+      guide_(guide),
+      vertex_factor_(vertex_factor),
+      near_boundary_(mesh.n_vertices(), 0) {
+  for (Index v = 0; v < mesh.n_vertices(); ++v)
+    if (mesh.is_boundary_vertex(v))
+      mesh.for_each_neighbor(v, [&](Index u) { near_boundary_[u] = 1; });
+}
+
+double SeamStepCost::operator()(Index v, Index u) const {
+  double factor = !mesh_.is_boundary_vertex(u) && near_boundary_[u] ? near_boundary_cost_ : 1.0;
+  if (guide_) factor *= guide_->factor(0.5 * (mesh_.position(v) + mesh_.position(u)));
+  if (vertex_factor_) factor *= 0.5 * ((*vertex_factor_)[v] + (*vertex_factor_)[u]);
+  return factor * mesh_.edge_length(v, u);
+}
+
 std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           const std::vector<Index>& sources,
                                           const std::vector<char>& is_target,
@@ -88,9 +107,7 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
                                           double near_boundary_cost, const pd::GuideDistance* guide,
                                           const std::vector<double>* vertex_factor) {
   const Index n = m.n_vertices();
-  std::vector<char> near_boundary(n, 0);
-  for (Index v = 0; v < n; ++v)
-    if (m.is_boundary_vertex(v)) m.for_each_neighbor(v, [&](Index u) { near_boundary[u] = 1; });
+  const SeamStepCost step(m, near_boundary_cost, guide, vertex_factor);
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<Index> from(n, mesh::kInvalid);
   using Item = std::pair<double, Index>;
@@ -114,10 +131,7 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& m,
     m.for_each_neighbor(v, [&](Index u) {
       if (blocked[u]) return;
       if (m.is_boundary_vertex(u) && !is_target[u]) return;
-      double factor = !m.is_boundary_vertex(u) && near_boundary[u] ? near_boundary_cost : 1.0;
-      if (guide) factor *= guide->factor(0.5 * (m.position(v) + m.position(u)));
-      if (vertex_factor) factor *= 0.5 * ((*vertex_factor)[v] + (*vertex_factor)[u]);
-      const double nd = d + factor * m.edge_length(v, u);
+      const double nd = d + step(v, u);
       if (nd < dist[u]) {
         dist[u] = nd;
         from[u] = v;

@@ -38,6 +38,22 @@ std::vector<Index> shortest_interior_path(const mesh::TriangleMesh& mesh,
                                           const pd::GuideDistance* guide = nullptr,
                                           const std::vector<double>* vertex_factor = nullptr);
 
+/// The cost of a seam's step v -> u as shortest_interior_path() charges it:
+/// its length times `near_boundary_cost` onto an inner vertex next to the
+/// boundary, the guide's factor and the mean of the two ends' vertex factors.
+struct SeamStepCost {
+  SeamStepCost(const mesh::TriangleMesh& mesh, double near_boundary_cost,
+               const pd::GuideDistance* guide, const std::vector<double>* vertex_factor);
+  double operator()(Index v, Index u) const;
+
+ private:
+  const mesh::TriangleMesh& mesh_;
+  double near_boundary_cost_;
+  const pd::GuideDistance* guide_;
+  const std::vector<double>* vertex_factor_;
+  std::vector<char> near_boundary_;
+};
+
 /// The harmonic function of the mesh cut open along `seam` (a path of inner
 /// vertices between two boundary vertices): 0 on the seam's left bank, 1 on
 /// its right, natural boundary conditions on the boundaries (cotangent
@@ -116,9 +132,9 @@ struct SeamWinding {
 /// surfaces' seams run alike, not merely between corresponding ends. With
 /// `twists` (seam_twist.h; the other surface's seams'), the seams' twists are
 /// reported in `winding`, and with `match_winding` seam s is the shortest
-/// that winds around the pants' boundaries as the other surface's seam s does. With `keep_to_middle` false, plain
-/// shortest paths (SeamMetric::Shortest).
-/// \throw AlgorithmError when none exist.
+/// that winds around the pants' boundaries as the other surface's seam s does. With
+/// `keep_to_middle` false, plain shortest paths (SeamMetric::Shortest). \throw AlgorithmError when
+/// none exist.
 Seams seams_between(const PantsPatch& pants, const std::array<std::array<Index, 2>, 3>& ends,
                     const std::array<pd::ArcGuide, 3>* guides = nullptr, bool keep_to_middle = true,
                     const std::array<SeamTwist, 3>* twists = nullptr,
